@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(tessera VERSION 0.1.0 LANGUAGES C CXX)
+
+# Thin root: options, the shared compile-options target, then one folder per module.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TESSERA_WERROR "Treat warnings as errors" OFF)
+option(TESSERA_BUILD_TESTS "Build tests, conformance runner and benchmarks" ON)
+set(TESSERA_SANITIZE "" CACHE STRING "Sanitizers, e.g. address;undefined")
+set(TESSERA_CORPUS_DIR "${CMAKE_SOURCE_DIR}/../shared/corpus" CACHE PATH "Conformance corpus")
+set(TESSERA_SCENES_DIR "${CMAKE_SOURCE_DIR}/../shared/scenes" CACHE PATH "Benchmark scenes")
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+
+# Every Tessera target links this: warnings, -Werror in CI, sanitizers.
+add_library(tessera_options INTERFACE)
+add_library(tessera::options ALIAS tessera_options)
+target_compile_options(tessera_options INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers
+  $<$<BOOL:${TESSERA_WERROR}>:-Werror>)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  # x86-64-v3 (AVX2, FMA): every machine this project runs on has it (ENVIRONMENT.md).
+  target_compile_options(tessera_options INTERFACE -O3 $<$<STREQUAL:${CMAKE_SYSTEM_PROCESSOR},x86_64>:-march=x86-64-v3>)
+endif()
+if(TESSERA_SANITIZE)
+  string(REPLACE ";" "," tessera_san "${TESSERA_SANITIZE}")
+  target_compile_options(tessera_options INTERFACE -fsanitize=${tessera_san} -fno-omit-frame-pointer)
+  target_link_options(tessera_options INTERFACE -fsanitize=${tessera_san})
+endif()
+target_link_libraries(tessera_options INTERFACE Threads::Threads)
+
+add_subdirectory(protocol)
+add_subdirectory(renderer)
+add_subdirectory(client)
+add_subdirectory(server)
+if(TESSERA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,14 @@
+# tessera::dl — the display-list model, builder, validator, limits and JSON text form.
+find_package(nlohmann_json REQUIRED)
+
+add_library(tessera_dl
+  src/status.cpp
+  src/builder.cpp
+  src/names.cpp
+  src/validate.cpp
+  src/json_read.cpp
+  src/json_write.cpp
+)
+add_library(tessera::dl ALIAS tessera_dl)
+target_include_directories(tessera_dl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tessera_dl PUBLIC tessera::options PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,104 @@
+#pragma once
+/// \file
+/// The renderer seam: the one interface the CLI, the daemon and the tests render through.
+/// Backends (null, CPU, later GPU) implement `Renderer`; nothing above this seam sees a
+/// rasterizer or GL.
+
+#include "tessera/dl/display_list.h"
+#include "tessera/render/render_target.h"
+
+#include <atomic>
+#include <bitset>
+#include <memory>
+#include <string>
+
+namespace tessera::render {
+
+enum class BackendKind : uint8_t { kAuto = 0, kCpu = 1, kGpu = 2, kNull = 3 };
+
+const char* backendKindName(BackendKind kind);
+/// Parses "auto", "cpu", "gpu", "null".
+Result<BackendKind> parseBackendKind(std::string_view text);
+
+/// A rectangle of output pixels: [x, x + width) × [y, y + height).
+struct PixelRect {
+    int32_t x = 0, y = 0;
+    uint32_t width = 0, height = 0;
+    bool isEmpty() const { return width == 0 || height == 0; }
+};
+
+/// How to render one display list.
+struct RenderOptions {
+    /// Size of the whole output image, pixels.
+    uint32_t width = 0, height = 0;
+    /// Page space → output pixel space (y down, origin at the output's top-left).
+    dl::Affine pageToDevice = {};
+    /// The part of the output to render; empty = all of it. The target's size must equal the
+    /// region's size; target pixel (0, 0) is output pixel (region.x, region.y).
+    PixelRect region = {};
+    /// Worker threads; 0 = one per hardware thread.
+    uint32_t threads = 0;
+    /// Side of the square tiles work is split into, pixels (16..4096).
+    uint32_t tileSize = 256;
+    bool antialias = true;
+    /// Maximum distance between a curve and its polyline, device pixels (0.01..4).
+    float flatteningTolerance = 0.1f;
+    /// When set and becoming true, rendering stops at the next tile and returns kCancelled.
+    const std::atomic<bool>* cancel = nullptr;
+};
+
+/// What a backend can do.
+struct Capabilities {
+    std::bitset<dl::kCommandTagCount> commands;  ///< tags drawn (others give kUnsupported)
+    bool rgba8 = true;                           ///< PixelFormat::kRgba8Premultiplied
+    bool nchannel = false;                       ///< PixelFormat::kNChannel8
+    bool hardware = false;                       ///< runs on a real GPU
+    uint32_t maxSamples = 0;                     ///< MSAA samples (0 = analytic coverage)
+    uint32_t maxTargetDimension = 1u << 15;      ///< width or height of one target
+};
+
+/// A rendering backend. An instance may keep warm state (threads, contexts) between calls.
+/// Thread-safety: render() may be called from one thread at a time per instance.
+class Renderer {
+public:
+    virtual ~Renderer() = default;
+
+    /// Short stable name: "cpu", "gpu", "null".
+    virtual const char* name() const = 0;
+    virtual BackendKind kind() const = 0;
+    virtual Capabilities capabilities() const = 0;
+
+    /// Ok when render() would draw every construct of `list` with `options`; otherwise
+    /// kUnsupported naming the first construct that is not drawn, or kInvalidArgument for bad
+    /// options. Cheap: it does not render.
+    virtual Status supports(const dl::DisplayList& list, const RenderOptions& options) const = 0;
+
+    /// Renders `list` into `target`. Clears the target to transparent first. On error the
+    /// target's contents are unspecified. Errors: kInvalidArgument (options/target mismatch),
+    /// kUnsupported (a construct this backend does not draw yet), kCancelled, kOutOfMemory.
+    virtual Status render(const dl::DisplayList& list, const RenderTarget& target,
+                          const RenderOptions& options) = 0;
+};
+
+/// Checks options and target against each other and the list's limits: sizes non-zero and under
+/// `maxOutputPixels`, region inside the output, target size = region size, tile size and
+/// tolerance in range, transform finite and invertible.
+Status validateOptions(const RenderOptions& options, const RenderTarget& target,
+                       uint64_t maxOutputPixels = dl::Limits{}.maxOutputPixels);
+
+/// The page → device transform that fits `page` into width × height keeping its aspect ratio,
+/// centred (SVG's xMidYMid meet).
+dl::Affine fitPageTransform(const dl::Rect& page, uint32_t width, uint32_t height);
+
+/// Output size and transform for rendering `page` at `dpi` (page units are 1/72 inch), sized as
+/// `mutool draw -r` does: the transformed page box rounded out to whole pixels.
+struct PageRaster {
+    uint32_t width = 0, height = 0;
+    dl::Affine pageToDevice;
+};
+Result<PageRaster> rasterAtDpi(const dl::Rect& page, float dpi);
+
+/// A backend that draws nothing and always succeeds (clears the target). For server tests.
+std::unique_ptr<Renderer> createNullRenderer();
+
+} // namespace tessera::render
