@@ -1,2 +1,3 @@
 add_subdirectory(import)
+add_subdirectory(imageio)
 add_subdirectory(cli)

@@ -6,6 +6,10 @@ add_library(tessera_dl
   src/builder.cpp
   src/names.cpp
   src/validate.cpp
+  src/validate_color.cpp
+  src/validate_resources.cpp
+  src/validate_shading.cpp
+  src/validate_commands.cpp
   src/json_read.cpp
   src/json_write.cpp
 )

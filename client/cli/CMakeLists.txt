@@ -1,0 +1,24 @@
+# tessera::cli — the `tessera` command implementations (testable); `tessera` — its thin main.
+# TODO(lead): drop this guard once tessera::import and dl/json.h have landed.
+if(NOT TARGET tessera::import OR NOT EXISTS ${PROJECT_SOURCE_DIR}/protocol/include/tessera/dl/json.h)
+  message(STATUS "tessera CLI: skipped until tessera::import and tessera/dl/json.h exist")
+  return()
+endif()
+find_package(CLI11 CONFIG REQUIRED)
+
+add_library(tessera_cli
+  src/command_line.cpp
+  src/document_loader.cpp
+  src/render_command.cpp
+  src/render_request.cpp
+)
+add_library(tessera::cli ALIAS tessera_cli)
+target_include_directories(tessera_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(tessera_cli PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")
+target_link_libraries(tessera_cli
+  PUBLIC tessera::dl tessera::render_api tessera::options
+  PRIVATE tessera::import tessera::imageio tessera::render_backends CLI11::CLI11)
+
+add_executable(tessera_exe src/main.cpp)
+set_target_properties(tessera_exe PROPERTIES OUTPUT_NAME tessera)
+target_link_libraries(tessera_exe PRIVATE tessera::cli tessera::options)

@@ -1,0 +1,119 @@
+// CLI11 throws for parse results (errors, --help, --version): every throw is caught here and
+// turned into a Status or an exit status, so nothing escapes runCli().
+
+#include "tessera/cli/command_line.h"
+
+#include "tessera/cli/render_command.h"
+
+#include <CLI/CLI.hpp>
+
+#include <ostream>
+#include <sstream>
+#include <vector>
+
+#ifndef TESSERA_VERSION
+#define TESSERA_VERSION "unknown"
+#endif
+
+namespace tessera::cli {
+namespace {
+
+/// Raw values of the `render` options; optional ones are kept only when given.
+struct RenderOptionValues {
+    uint32_t width = 0, height = 0;
+    float dpi = 0;
+    std::string backend = "auto";
+    CLI::Option *widthOption = nullptr, *heightOption = nullptr, *dpiOption = nullptr;
+};
+
+void addRenderOptions(CLI::App& command, RenderRequest& request, RenderOptionValues& values) {
+    command.add_option("INPUT", request.input,
+                       "display list (.json) or document (.pdf, .svg, ...) to render")
+        ->required();
+    command.add_option("-o,--output", request.output, "image file to write (.png, .tif, .jpg, ...)");
+    values.widthOption = command.add_option("--width", values.width,
+                                            "output width in pixels; the page is fitted, centred");
+    values.heightOption = command.add_option("--height", values.height,
+                                             "output height in pixels; the page is fitted, centred");
+    values.dpiOption = command.add_option("--dpi", values.dpi,
+                                          "resolution, page units being 1/72 inch (default 72)");
+    command.add_option("--page", request.page, "page to render, from 1")->capture_default_str();
+    command.add_option("--backend", values.backend, "auto, cpu or gpu")->capture_default_str();
+    command.add_option("--threads", request.threads, "worker threads, 0 = one per hardware thread")
+        ->capture_default_str();
+    command.add_option("--tile", request.tileSize, "tile side in pixels (16..4096)")
+        ->capture_default_str();
+    command.add_option("--dump-json", request.dumpJson, "also write the display list as JSON");
+}
+
+Result<RenderRequest> finishRequest(RenderRequest request, const RenderOptionValues& values) {
+    if (values.widthOption->count() > 0) request.width = values.width;
+    if (values.heightOption->count() > 0) request.height = values.height;
+    if (values.dpiOption->count() > 0) request.dpi = values.dpi;
+    auto backend = render::parseBackendKind(values.backend);
+    if (!backend) return backend.status();
+    request.backend = *backend;
+    TESSERA_RETURN_IF_ERROR(validateRequest(request));
+    return request;
+}
+
+Status usageError(const std::string& message) {
+    return {ErrorCode::kInvalidArgument, message + " (see 'tessera render --help')"};
+}
+
+} // namespace
+
+Result<std::optional<RenderRequest>> parseCommandLine(std::span<const std::string> args,
+                                                      std::ostream& out) {
+    try {
+        CLI::App app{"Tessera: renders pages of the PDF imaging model", "tessera"};
+        app.set_version_flag("--version", std::string("tessera ") + TESSERA_VERSION);
+        app.require_subcommand(1);
+        RenderRequest request;
+        RenderOptionValues values;
+        CLI::App* render = app.add_subcommand("render", "render one page to an image file");
+        addRenderOptions(*render, request, values);
+
+        // CLI11 consumes its argument vector from the back, without the program name.
+        std::vector<std::string> reversed(args.rbegin(), args.rend());
+        if (!reversed.empty()) reversed.pop_back();
+        try {
+            app.parse(reversed);
+        } catch (const CLI::ParseError& e) {
+            if (e.get_exit_code() != 0) return usageError(e.what());
+            std::ostringstream ignored;
+            (void)app.exit(e, out, ignored); // prints the help or version text
+            return std::optional<RenderRequest>{};
+        }
+        auto finished = finishRequest(std::move(request), values);
+        if (!finished) return finished.status();
+        return std::optional<RenderRequest>{std::move(finished).value()};
+    } catch (const std::exception& e) {
+        return Status(ErrorCode::kInternal, std::string("command line: ") + e.what());
+    }
+}
+
+int runCli(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
+    auto printError = [&err](const Status& status) {
+        err << "tessera: error: " << status.toString() << '\n';
+    };
+    try {
+        auto parsed = parseCommandLine(args, out);
+        if (!parsed) {
+            printError(parsed.status());
+            return parsed.status().code() == ErrorCode::kInvalidArgument ? kExitUsage : kExitFailure;
+        }
+        if (!parsed->has_value()) return kExitOk;
+        const Status status = runRender(**parsed, out, err);
+        if (!status.isOk()) {
+            printError(status);
+            return kExitFailure;
+        }
+        return kExitOk;
+    } catch (const std::exception& e) {
+        printError(Status(ErrorCode::kInternal, e.what()));
+        return kExitFailure;
+    }
+}
+
+} // namespace tessera::cli

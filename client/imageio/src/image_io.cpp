@@ -1,0 +1,138 @@
+// OpenImageIO adapter. OIIO keeps pixels associated (premultiplied) in memory and converts to a
+// file's straight alpha itself, with float rounding; for PNG we convert ourselves with exact
+// 8-bit rounding (alpha.h) and tell OIIO the data is already unassociated. OIIO may throw
+// (std::bad_alloc, fmt errors): every entry point catches, so no exception leaves this module.
+
+#include "tessera/imageio/image_io.h"
+
+#include "tessera/imageio/alpha.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <new>
+#include <system_error>
+#include <vector>
+
+namespace tessera::imageio {
+namespace {
+
+namespace fs = std::filesystem;
+using OIIO::ImageInput;
+using OIIO::ImageOutput;
+using OIIO::ImageSpec;
+using OIIO::TypeDesc;
+
+/// Readers refuse images over this many pixels (4 GiB of RGBA8) before allocating.
+constexpr uint64_t kMaxReadPixels = 1ull << 30;
+
+Status ioError(const std::string& what, const std::string& path, const std::string& detail) {
+    std::string message = what + " '" + path + "'";
+    if (!detail.empty()) message += ": " + detail;
+    return {ErrorCode::kIo, std::move(message)};
+}
+
+/// RGB8 of a premultiplied image composited over opaque white, for formats without alpha
+/// (JPEG, ...): the page as a viewer shows it. Over white, result = c + (255 − a).
+std::vector<uint8_t> flattenOverWhite(const render::RgbaImage& image) {
+    const uint64_t count = uint64_t(image.width()) * image.height();
+    std::vector<uint8_t> rgb(count * 3);
+    const uint8_t* src = image.data();
+    for (uint64_t i = 0; i < count; ++i, src += 4)
+        for (int k = 0; k < 3; ++k)
+            rgb[i * 3 + k] = uint8_t(std::min(255, src[k] + (255 - src[3])));
+    return rgb;
+}
+
+Status writeWithOiio(const std::string& path, const render::RgbaImage& image) {
+    auto out = ImageOutput::create(path);
+    if (!out) return ioError("no image writer for", path, OIIO::geterror());
+    const bool hasAlpha = out->supports("alpha");
+    const bool straight = hasAlpha && std::string(out->format_name()) == "png";
+    ImageSpec spec(int(image.width()), int(image.height()), hasAlpha ? 4 : 3, TypeDesc::UINT8);
+    std::vector<uint8_t> pixels;
+    if (!hasAlpha) {
+        pixels = flattenOverWhite(image);
+    } else if (straight) {
+        pixels.assign(image.data(), image.data() + image.sizeBytes());
+        unpremultiplyPixels(pixels.data(), uint64_t(image.width()) * image.height());
+        spec.attribute("oiio:UnassociatedAlpha", 1);
+    }
+    const void* data = pixels.empty() ? static_cast<const void*>(image.data()) : pixels.data();
+    if (!out->open(path, spec)) return ioError("cannot open for writing", path, out->geterror());
+    const bool written = out->write_image(TypeDesc::UINT8, data);
+    const bool closed = out->close();
+    if (!written || !closed) return ioError("cannot write", path, out->geterror());
+    return Status::ok();
+}
+
+/// Index of the alpha channel of a file, or -1.
+int alphaChannelOf(const ImageSpec& spec) {
+    if (spec.alpha_channel >= 0) return spec.alpha_channel;
+    if (spec.nchannels == 2 || spec.nchannels == 4) return spec.nchannels - 1;
+    return -1;
+}
+
+/// Maps a file's channels (gray, gray + alpha, RGB, RGBA, more) onto RGBA8.
+void expandToRgba(const std::vector<uint8_t>& src, const ImageSpec& spec, render::RgbaImage& dst) {
+    const int n = spec.nchannels, alpha = alphaChannelOf(spec);
+    const bool gray = n < 3 || (alpha >= 0 && alpha < 3);
+    const uint64_t count = uint64_t(dst.width()) * dst.height();
+    uint8_t* out = dst.data();
+    for (uint64_t i = 0; i < count; ++i, out += 4) {
+        const uint8_t* px = &src[i * uint64_t(n)];
+        out[0] = px[0];
+        out[1] = gray ? px[0] : px[1];
+        out[2] = gray ? px[0] : px[2];
+        out[3] = alpha >= 0 ? px[alpha] : 255;
+    }
+}
+
+Result<render::RgbaImage> readWithOiio(const std::string& path) {
+    ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1); // leave straight files straight: see above
+    auto in = ImageInput::open(path, &config);
+    if (!in) return ioError("cannot read image", path, OIIO::geterror());
+    const ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1)
+        return ioError("unsupported image layout in", path, "");
+    if (uint64_t(spec.width) * uint64_t(spec.height) > kMaxReadPixels)
+        return Status(ErrorCode::kLimitExceeded, "image '" + path + "' is over 2^30 pixels");
+    std::vector<uint8_t> raw(uint64_t(spec.width) * spec.height * spec.nchannels);
+    if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::UINT8, raw.data()))
+        return ioError("cannot decode", path, in->geterror());
+    render::RgbaImage image(uint32_t(spec.width), uint32_t(spec.height));
+    expandToRgba(raw, spec, image);
+    if (alphaChannelOf(spec) >= 0 && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0)
+        premultiplyPixels(image.data(), uint64_t(spec.width) * spec.height);
+    return image;
+}
+
+} // namespace
+
+Status writeImage(const std::string& path, const render::RgbaImage& premultiplied) {
+    if (premultiplied.width() == 0 || premultiplied.height() == 0)
+        return {ErrorCode::kIo, "cannot write an empty image to '" + path + "'"};
+    try {
+        return writeWithOiio(path, premultiplied);
+    } catch (const std::bad_alloc&) {
+        return {ErrorCode::kOutOfMemory, "out of memory writing '" + path + "'"};
+    } catch (const std::exception& e) {
+        return ioError("cannot write", path, e.what());
+    }
+}
+
+Result<render::RgbaImage> readImage(const std::string& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) return Status(ErrorCode::kNotFound, "no such file '" + path + "'");
+    try {
+        return readWithOiio(path);
+    } catch (const std::bad_alloc&) {
+        return Status(ErrorCode::kOutOfMemory, "out of memory reading '" + path + "'");
+    } catch (const std::exception& e) {
+        return ioError("cannot read image", path, e.what());
+    }
+}
+
+} // namespace tessera::imageio

@@ -1,0 +1,1 @@
+# tessera::import — documents (PDF, SVG, XPS, ... through MuPDF) to display lists.

@@ -1,0 +1,11 @@
+# tessera::render_cpu — the CPU reference backend.
+add_library(tessera_render_cpu
+  src/cpu_renderer.cpp
+  src/coverage_rasterizer.cpp
+  src/prepared_scene.cpp
+  src/thread_pool.cpp
+  src/tile_renderer.cpp
+)
+add_library(tessera::render_cpu ALIAS tessera_render_cpu)
+target_include_directories(tessera_render_cpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tessera_render_cpu PUBLIC tessera::render_api PRIVATE tessera::render_common)

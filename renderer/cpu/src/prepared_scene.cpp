@@ -1,0 +1,189 @@
+#include "prepared_scene.h"
+
+#include "thread_pool.h"
+
+#include "tessera/render/color_convert.h"
+#include "tessera/render/stroke.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tessera::cpu {
+namespace {
+
+/// A group the CPU draws in place: Normal, opaque, no mask, no knockout. With Normal blending
+/// and full opacity, compositing the group's result over the backdrop equals painting its
+/// elements directly, isolated or not (PDF 32000-1 §11.4.7; DESIGN: trivial-group elision).
+bool isTrivialGroup(const dl::Group& g) {
+    return g.blend == dl::BlendMode::kNormal && g.opacity == 1.0f &&
+           g.softMask == dl::kNone && !g.knockout;
+}
+
+Status unsupported(uint32_t index, const dl::Command& c, const std::string& what) {
+    return {ErrorCode::kUnsupported, "command " + std::to_string(index) + " (" +
+                                         dl::commandTagName(c.tag) + "): " + what +
+                                         " is not drawn by the cpu backend yet"};
+}
+
+Status checkPaint(const dl::DisplayList& list, uint32_t index, const dl::Command& c) {
+    const dl::Paint& p = list.paint(c.paint);
+    if (p.kind == dl::PaintKind::kShading) return unsupported(index, c, "shading paint");
+    if (p.kind == dl::PaintKind::kPattern) return unsupported(index, c, "tiling pattern paint");
+    if (p.blend != dl::BlendMode::kNormal)
+        return unsupported(index, c, std::string("blend mode ") + dl::blendModeName(p.blend));
+    return Status::ok();
+}
+
+std::array<uint8_t, 4> premultipliedColor(const dl::DisplayList& list, const dl::Paint& paint) {
+    float rgb[3];
+    render::toDeviceRgb(list, paint.space, list.components(paint), rgb);
+    const float a = std::clamp(paint.alpha, 0.0f, 1.0f);
+    std::array<uint8_t, 4> out;
+    for (int i = 0; i < 3; ++i) out[i] = uint8_t(std::lround(rgb[i] * a * 255.0f));
+    out[3] = uint8_t(std::lround(a * 255.0f));
+    return out;
+}
+
+dl::Rect boundsOf(const render::FlatPath& path) {
+    dl::Rect r = dl::Rect::empty();
+    for (const dl::Point& p : path.points) r.include(p);
+    return r;
+}
+
+} // namespace
+
+Status checkSupported(const dl::DisplayList& list) {
+    const auto commands = list.mainCommands();
+    for (uint32_t i = 0; i < commands.size(); ++i) {
+        const dl::Command& c = commands[i];
+        const uint32_t index = list.data().main.firstCommand + i;
+        switch (c.tag) {
+        case dl::CommandTag::kFillPath:
+        case dl::CommandTag::kStrokePath: TESSERA_RETURN_IF_ERROR(checkPaint(list, index, c)); break;
+        case dl::CommandTag::kPushClipPath:
+        case dl::CommandTag::kPushClipStroke:
+        case dl::CommandTag::kPopClip:
+        case dl::CommandTag::kEndGroup: break;
+        case dl::CommandTag::kBeginGroup: {
+            const dl::Group& g = list.data().groups[c.resource];
+            if (g.softMask != dl::kNone) return unsupported(index, c, "soft mask");
+            if (g.knockout) return unsupported(index, c, "knockout group");
+            if (g.blend != dl::BlendMode::kNormal)
+                return unsupported(index, c, std::string("group blend mode ") + dl::blendModeName(g.blend));
+            if (g.opacity != 1.0f) return unsupported(index, c, "group opacity");
+            break;
+        }
+        case dl::CommandTag::kDrawImage: return unsupported(index, c, "image");
+        case dl::CommandTag::kDrawImageMask: return unsupported(index, c, "image mask");
+        case dl::CommandTag::kFillShading:
+            return unsupported(index, c, std::string("shading (") +
+                                             dl::shadingKindName(list.data().shadings[list.paint(c.paint).shading].kind) + ")");
+        }
+    }
+    return Status::ok();
+}
+
+PreparedScene::PreparedScene() = default;
+PreparedScene::~PreparedScene() = default;
+
+void PreparedScene::buildGeometry(const dl::DisplayList& list, const render::RenderOptions& options,
+                                  uint32_t index, render::Stroker& stroker) {
+    const dl::Command& c = list.mainCommands()[index];
+    PreparedCommand& out = mCommands[index];
+    out.tag = c.tag;
+    out.rule = c.fillRule;
+    out.elided = false;
+    out.geometry.clear();
+    out.bounds = dl::Rect::empty();
+    const bool isStroke = c.tag == dl::CommandTag::kStrokePath || c.tag == dl::CommandTag::kPushClipStroke;
+    const bool isFill = c.tag == dl::CommandTag::kFillPath || c.tag == dl::CommandTag::kPushClipPath;
+    if (c.tag == dl::CommandTag::kBeginGroup || c.tag == dl::CommandTag::kEndGroup) out.elided = true;
+    if (!isStroke && !isFill) return;
+    const dl::PathRange& path = list.path(c.path);
+    const dl::Affine m = list.transform(c.transform).then(options.pageToDevice);
+    if (isFill) {
+        render::flattenPath(list.verbs(path), list.points(path), m, options.flatteningTolerance, out.geometry);
+    } else {
+        const dl::StrokeStyle& s = list.stroke(c.stroke);
+        render::StrokeParams params;
+        params.width = s.width;
+        params.join = s.join;
+        params.cap = s.cap;
+        params.miterLimit = s.miterLimit;
+        params.dashes = list.dashes(s);
+        params.dashPhase = s.dashPhase;
+        stroker.stroke(list.verbs(path), list.points(path), m, params, options.flatteningTolerance, out.geometry);
+        out.rule = dl::FillRule::kNonZero;
+    }
+    out.bounds = boundsOf(out.geometry);
+    if (c.paint != dl::kNone) out.color = premultipliedColor(list, list.paint(c.paint));
+}
+
+void PreparedScene::narrowBounds() {
+    // Clips only shrink what is drawn: each command's bounds are cut by every enclosing clip,
+    // so a tile outside a clip never sees the clip or anything under it. The validator
+    // guarantees balance, so the stack never underflows.
+    std::vector<dl::Rect> stack;
+    stack.reserve(16);
+    stack.push_back(mRegionBounds);
+    for (PreparedCommand& c : mCommands) {
+        switch (c.tag) {
+        case dl::CommandTag::kFillPath:
+        case dl::CommandTag::kStrokePath: c.bounds = c.bounds.intersect(stack.back()); break;
+        case dl::CommandTag::kPushClipPath:
+        case dl::CommandTag::kPushClipStroke:
+            c.bounds = c.bounds.intersect(stack.back());
+            stack.push_back(c.bounds);
+            break;
+        case dl::CommandTag::kBeginGroup: stack.push_back(stack.back()); break;
+        case dl::CommandTag::kPopClip:
+            c.bounds = stack.back();
+            stack.pop_back();
+            break;
+        case dl::CommandTag::kEndGroup: stack.pop_back(); break;
+        default: break;
+        }
+        if (c.bounds.isEmpty()) c.bounds = dl::Rect::empty();
+    }
+}
+
+void PreparedScene::binCommands(const render::PixelRect& region, uint32_t tileSize) {
+    mTileColumns = (region.width + tileSize - 1) / tileSize;
+    mTileRows = (region.height + tileSize - 1) / tileSize;
+    mBins.resize(size_t(mTileColumns) * mTileRows);
+    for (auto& bin : mBins) bin.clear();
+    const float inv = 1.0f / float(tileSize);
+    for (uint32_t i = 0; i < mCommands.size(); ++i) {
+        const PreparedCommand& c = mCommands[i];
+        if (c.elided || c.bounds.isEmpty()) continue;
+        auto tileOf = [&](float v, float origin, uint32_t count) {
+            return uint32_t(std::clamp(std::floor((v - origin) * inv), 0.0f, float(count - 1)));
+        };
+        const uint32_t c0 = tileOf(c.bounds.x0, float(region.x), mTileColumns);
+        const uint32_t c1 = tileOf(c.bounds.x1, float(region.x), mTileColumns);
+        const uint32_t r0 = tileOf(c.bounds.y0, float(region.y), mTileRows);
+        const uint32_t r1 = tileOf(c.bounds.y1, float(region.y), mTileRows);
+        for (uint32_t r = r0; r <= r1; ++r)
+            for (uint32_t col = c0; col <= c1; ++col) mBins[r * mTileColumns + col].push_back(i);
+    }
+}
+
+Status PreparedScene::prepare(const dl::DisplayList& list, const render::RenderOptions& options,
+                              const render::PixelRect& region, ThreadPool& pool, uint32_t threads) {
+    TESSERA_RETURN_IF_ERROR(checkSupported(list));
+    const auto count = uint32_t(list.mainCommands().size());
+    mCommands.resize(count);
+    while (mStrokers.size() < pool.threadCount()) mStrokers.push_back(std::make_unique<render::Stroker>());
+    constexpr uint32_t kChunk = 32;
+    pool.parallelFor((count + kChunk - 1) / kChunk, threads, [&](uint32_t chunk, uint32_t thread) {
+        const uint32_t end = std::min(count, (chunk + 1) * kChunk);
+        for (uint32_t i = chunk * kChunk; i < end; ++i) buildGeometry(list, options, i, *mStrokers[thread]);
+    });
+    mRegionBounds = {float(region.x), float(region.y), float(region.x) + float(region.width),
+                     float(region.y) + float(region.height)};
+    narrowBounds();
+    binCommands(region, options.tileSize);
+    return Status::ok();
+}
+
+} // namespace tessera::cpu

@@ -1,0 +1,40 @@
+#pragma once
+/// \file
+/// Renders one tile of a PreparedScene into the target: clears it, then rasterizes the tile's
+/// bin in paint order with a stack of clip masks.
+
+#include "coverage_rasterizer.h"
+#include "prepared_scene.h"
+
+#include "tessera/render/render_target.h"
+
+#include <vector>
+
+namespace tessera::cpu {
+
+/// Per-thread tile state: the rasterizer and the clip-mask stack, reused across tiles.
+class TileRenderer {
+public:
+    /// Renders tile `tile` of `scene`. `target` pixel (0, 0) is the region's top-left.
+    void render(const PreparedScene& scene, uint32_t tile, const render::RenderTarget& target,
+                uint32_t tileSize, bool antialias);
+
+    /// The effective clip at one nesting level: the intersection of every clip up to it.
+    struct Clip {
+        enum class Kind : uint8_t { kAll, kNone, kMask } kind = Kind::kAll;
+        std::vector<uint8_t> mask; ///< tile-sized coverage when kind == kMask
+    };
+
+private:
+    void pushClip(const PreparedCommand& command, uint32_t width, uint32_t height, bool antialias);
+    void paint(const PreparedCommand& command, uint8_t* origin, size_t stride, bool antialias);
+    const Clip& top() const { return mClips[mDepth]; }
+
+    CoverageRasterizer mRaster;
+    std::vector<Clip> mClips; ///< [0] is "no clip"; [mDepth] is current
+    uint32_t mDepth = 0;
+    uint32_t mWidth = 0, mHeight = 0;
+    float mOriginX = 0, mOriginY = 0; ///< device position of the tile's top-left corner
+};
+
+} // namespace tessera::cpu

@@ -1,0 +1,104 @@
+#include "case_runner.h"
+
+#include "tessera/imageio/image_io.h"
+
+#include <chrono>
+#include <cstdio>
+
+namespace tessera::conformance {
+namespace {
+
+std::string formatPercent(uint64_t part, uint64_t whole) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f%%", whole == 0 ? 0.0 : 100.0 * double(part) / double(whole));
+    return text;
+}
+
+/// "max delta 87, 1684 px (1.87%) over 24, budget 450 px; mean 0.41/255".
+std::string describeStats(const CaseResult& r) {
+    char mean[32];
+    std::snprintf(mean, sizeof mean, "%.2f", r.stats.meanAbs);
+    return "max delta " + std::to_string(r.stats.maxDelta) + ", " +
+           std::to_string(r.stats.pixelsOver) + " px (" +
+           formatPercent(r.stats.pixelsOver, r.stats.pixels) + ") over " +
+           std::to_string(r.tolerance.maxDelta) + ", budget " + std::to_string(r.pixelBudget) +
+           " px; mean " + mean + "/255";
+}
+
+bool withinTolerance(const CaseResult& r) {
+    return r.stats.maxDelta <= r.tolerance.maxDelta || r.stats.pixelsOver <= r.pixelBudget;
+}
+
+} // namespace
+
+std::string describeDropped(const std::vector<DroppedConstruct>& dropped) {
+    std::string text;
+    for (const DroppedConstruct& d : dropped) {
+        if (!text.empty()) text += ", ";
+        text += d.construct + "×" + std::to_string(d.count);
+    }
+    return text;
+}
+
+CaseRunner::CaseRunner(std::unique_ptr<render::Renderer> renderer, std::mutex& importMutex,
+                       uint32_t renderThreads)
+    : mRenderer(std::move(renderer)), mImportMutex(importMutex), mRenderThreads(renderThreads) {}
+
+Result<import::ImportResult> CaseRunner::importDocument(const std::string& path) {
+    std::lock_guard<std::mutex> lock(mImportMutex);
+    return import::importDocument(path, import::ImportOptions{});
+}
+
+bool CaseRunner::renderCase(const ConformanceCase& c, CaseResult& result) {
+    Result<import::ImportResult> imported = importDocument(c.documentPath);
+    if (!imported) {
+        result.reason = "import: " + imported.status().toString();
+        return false;
+    }
+    for (const auto& w : imported->warnings) result.dropped.push_back({w.construct, w.count});
+    const uint32_t width = result.expected.width(), height = result.expected.height();
+    render::RenderOptions options;
+    options.width = width;
+    options.height = height;
+    options.pageToDevice = render::fitPageTransform(imported->list.page(), width, height);
+    options.threads = mRenderThreads;
+    result.actual = render::RgbaImage(width, height);
+    const Status rendered = mRenderer->render(imported->list, result.actual.target(), options);
+    if (!rendered) {
+        result.reason = std::string("renderer: ") + rendered.toString();
+        return false;
+    }
+    return true;
+}
+
+CaseResult CaseRunner::run(const ConformanceCase& c, const Tolerance& tolerance) {
+    const auto start = std::chrono::steady_clock::now();
+    CaseResult result;
+    result.tolerance = tolerance;
+    if (!c.excludedReason.empty()) {
+        result.verdict = Verdict::kExcluded;
+        result.reason = c.excludedReason;
+        return result;
+    }
+    auto expected = imageio::readImage(c.expectedPath);
+    if (!expected) {
+        result.reason = "expected image: " + expected.status().toString();
+        return result;
+    }
+    result.expected = std::move(*expected);
+    if (renderCase(c, result)) {
+        result.compared = true;
+        result.stats = test::compare(result.actual, result.expected, tolerance.maxDelta, true);
+        result.pixelBudget = tolerance.pixelBudget(result.stats.pixels);
+        result.verdict = withinTolerance(result) ? Verdict::kPass : Verdict::kFail;
+        result.reason = describeStats(result);
+    }
+    if (result.verdict == Verdict::kFail && !result.dropped.empty())
+        result.reason += "; import dropped: " + describeDropped(result.dropped);
+    if (result.verdict == Verdict::kPass) result.actual = result.expected = render::RgbaImage();
+    result.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return result;
+}
+
+} // namespace tessera::conformance

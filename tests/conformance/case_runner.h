@@ -1,0 +1,71 @@
+#pragma once
+/// \file
+/// Running one conformance case: import the document, render it at its expected image's size
+/// (fitted, centred), compare over white, judge against the case's tolerance.
+
+#include "case_discovery.h"
+#include "expectation_tables.h"
+#include "image_compare.h"
+
+#include "tessera/import/importer.h"
+#include "tessera/render/renderer.h"
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace tessera::conformance {
+
+enum class Verdict {
+    kPass,     ///< within tolerance
+    kFail,     ///< over tolerance, or the importer, renderer or image reader returned an error
+    kExcluded, ///< not run: ConformanceCase::excludedReason
+};
+
+/// A construct the importer dropped (ImportResult::warnings), kept for failure reasons.
+struct DroppedConstruct {
+    std::string construct;
+    uint32_t count = 0;
+};
+
+/// What running one case gave.
+struct CaseResult {
+    Verdict verdict = Verdict::kFail;
+    /// Why it failed or was excluded, in one line: "import: Unsupported: shading",
+    /// "max delta 255, 812 px over 24 (budget 450)", ...; for a pass, the measured numbers.
+    std::string reason;
+    bool compared = false;   ///< stats and budget are meaningful
+    test::DiffStats stats;   ///< over white, threshold = tolerance.maxDelta
+    Tolerance tolerance;
+    uint64_t pixelBudget = 0;
+    std::vector<DroppedConstruct> dropped;
+    double milliseconds = 0;
+    /// Kept for failures only, for the actual/expected/diff PNGs; empty otherwise.
+    render::RgbaImage actual, expected;
+};
+
+/// Runs cases on one renderer. One instance per worker thread; instances share `importMutex`,
+/// because the importer's header promises nothing about concurrent calls.
+class CaseRunner {
+public:
+    CaseRunner(std::unique_ptr<render::Renderer> renderer, std::mutex& importMutex,
+               uint32_t renderThreads);
+
+    CaseResult run(const ConformanceCase& c, const Tolerance& tolerance);
+
+private:
+    /// importDocument under mImportMutex.
+    Result<import::ImportResult> importDocument(const std::string& path);
+    /// Import + render into `result.actual`; false (with result.reason set) on an error.
+    bool renderCase(const ConformanceCase& c, CaseResult& result);
+
+    std::unique_ptr<render::Renderer> mRenderer;
+    std::mutex& mImportMutex;
+    uint32_t mRenderThreads;
+};
+
+/// "clipPath×2, linearGradient×1"; empty when nothing was dropped.
+std::string describeDropped(const std::vector<DroppedConstruct>& dropped);
+
+} // namespace tessera::conformance

@@ -1,0 +1,161 @@
+#include "conformance_run.h"
+
+#include "expectation_tables.h"
+#include "image_compare.h"
+
+#include "tessera/imageio/image_io.h"
+#include "tessera/render/backends.h"
+
+#include <atomic>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+namespace tessera::conformance {
+namespace {
+
+/// "resvg/shapes/rect/x" → "resvg_shapes_rect_x", a file name stem for --out.
+std::string fileStem(const std::string& id) {
+    std::string stem = id;
+    for (char& ch : stem)
+        if (ch == '/') ch = '_';
+    return stem;
+}
+
+/// Writes <stem>.actual.png, .expected.png, .diff.png (actual and diff only when rendered).
+void writeFailureImages(const std::string& outDir, const std::string& id, const CaseResult& r,
+                        std::vector<std::string>& errors) {
+    const std::string base = (std::filesystem::path(outDir) / fileStem(id)).string();
+    auto write = [&](const std::string& suffix, const render::RgbaImage& image) {
+        const Status s = imageio::writeImage(base + suffix, image);
+        if (!s) errors.push_back(id + ": " + s.toString());
+    };
+    if (r.expected.width() != 0) write(".expected.png", r.expected);
+    if (!r.compared) return;
+    write(".actual.png", r.actual);
+    write(".diff.png", test::diffImage(r.actual, r.expected, r.tolerance.maxDelta, true));
+}
+
+/// The state worker threads share: cases to take, where results go.
+struct SharedRun {
+    const RunConfig& config;
+    const std::vector<Tolerance>& tolerances;
+    std::vector<CaseReport>& reports;
+    std::atomic<size_t> next{0};
+    std::mutex importMutex, errorMutex;
+    std::vector<std::string> imageErrors;
+};
+
+void workerLoop(SharedRun& run, std::unique_ptr<render::Renderer> renderer, uint32_t threads) {
+    CaseRunner runner(std::move(renderer), run.importMutex, threads);
+    for (size_t i = run.next++; i < run.reports.size(); i = run.next++) {
+        CaseReport& report = run.reports[i];
+        report.result = runner.run(report.testCase, run.tolerances[i]);
+        if (report.result.verdict != Verdict::kFail || run.config.outDir.empty()) continue;
+        std::vector<std::string> errors;
+        writeFailureImages(run.config.outDir, report.testCase.id, report.result, errors);
+        report.result.actual = report.result.expected = render::RgbaImage();
+        std::lock_guard<std::mutex> lock(run.errorMutex);
+        run.imageErrors.insert(run.imageErrors.end(), errors.begin(), errors.end());
+    }
+}
+
+/// One renderer per worker, created up front so that a backend that cannot start is an error
+/// of the run, not of every case.
+Result<std::vector<std::unique_ptr<render::Renderer>>> createRenderers(const RunConfig& config) {
+    std::vector<std::unique_ptr<render::Renderer>> renderers;
+    for (uint32_t i = 0; i < std::max(1u, config.jobs); ++i) {
+        auto renderer = render::createRenderer(config.backend, {config.jobs > 1 ? 1u : 0u});
+        if (!renderer) return renderer.status();
+        renderers.push_back(std::move(*renderer));
+    }
+    return renderers;
+}
+
+Status prepareReports(const RunConfig& config, std::vector<CaseReport>& reports,
+                      std::vector<Tolerance>& tolerances) {
+    auto cases = discoverCases(config.suite, config.corpusDir, config.includes);
+    if (!cases) return cases.status();
+    auto table = ToleranceTable::load(config.tolerancesPath);
+    if (!table) return table.status();
+    for (ConformanceCase& c : *cases) {
+        auto tolerance = table->lookup(c.id);
+        if (!tolerance) return tolerance.status();
+        tolerances.push_back(*tolerance);
+        reports.push_back({std::move(c), {}, Outcome::kFailed, {}});
+    }
+    return Status::ok();
+}
+
+} // namespace
+
+const char* outcomeName(Outcome outcome) {
+    switch (outcome) {
+    case Outcome::kPassed: return "passed";
+    case Outcome::kFailed: return "failed";
+    case Outcome::kKnownFailure: return "known-failure";
+    case Outcome::kUnexpectedPass: return "unexpected-pass";
+    case Outcome::kExcluded: return "excluded";
+    }
+    return "?";
+}
+
+Outcome classify(Verdict verdict, bool listed) {
+    switch (verdict) {
+    case Verdict::kPass: return listed ? Outcome::kUnexpectedPass : Outcome::kPassed;
+    case Verdict::kFail: return listed ? Outcome::kKnownFailure : Outcome::kFailed;
+    case Verdict::kExcluded: return Outcome::kExcluded;
+    }
+    return Outcome::kFailed;
+}
+
+void countOutcome(Outcome outcome, bool strict, RunSummary& s) {
+    switch (outcome) {
+    case Outcome::kPassed: ++s.passed; break;
+    case Outcome::kFailed: ++s.failed; break;
+    case Outcome::kKnownFailure: ++s.knownFailures, ++s.skipped; break;
+    case Outcome::kExcluded: ++s.excluded, ++s.skipped; break;
+    case Outcome::kUnexpectedPass:
+        ++s.unexpectedPasses;
+        ++(strict ? s.failed : s.passed);
+        break;
+    }
+}
+
+Result<RunReport> runConformance(const RunConfig& config) {
+    RunReport report{config, {}, {}, {}, {}};
+    std::vector<Tolerance> tolerances;
+    TESSERA_RETURN_IF_ERROR(prepareReports(config, report.cases, tolerances));
+    KnownFailures known;
+    if (!config.knownFailuresPath.empty()) {
+        auto loaded = KnownFailures::load(config.knownFailuresPath);
+        if (!loaded) return loaded.status();
+        known = std::move(*loaded);
+    }
+    if (!config.outDir.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(config.outDir, ec);
+        if (ec) return Status(ErrorCode::kIo, "cannot create '" + config.outDir + "': " + ec.message());
+    }
+    auto renderers = createRenderers(config);
+    if (!renderers) return renderers.status();
+    report.backendName = (*renderers)[0]->name();
+
+    SharedRun shared{config, tolerances, report.cases};
+    const uint32_t threadsEach = renderers->size() > 1 ? 1 : 0;
+    std::vector<std::thread> workers;
+    for (auto& renderer : *renderers)
+        workers.emplace_back(workerLoop, std::ref(shared), std::move(renderer), threadsEach);
+    for (std::thread& worker : workers) worker.join();
+    report.imageErrors = std::move(shared.imageErrors);
+
+    for (CaseReport& c : report.cases) {
+        const std::string* listed = known.reason(c.testCase.id);
+        if (listed) c.listedReason = *listed;
+        c.outcome = classify(c.result.verdict, listed != nullptr);
+        countOutcome(c.outcome, config.strict, report.summary);
+    }
+    return report;
+}
+
+} // namespace tessera::conformance

@@ -1,0 +1,3 @@
+
+add_subdirectory(imageio)
+add_subdirectory(cpu)

@@ -1,0 +1,11 @@
+# TODO(lead): drop this guard with the one in client/cli/CMakeLists.txt.
+if(NOT TARGET tessera::cli)
+  return()
+endif()
+add_executable(tessera_cli_tests command_line_test.cpp render_request_test.cpp tessera_binary_test.cpp)
+target_link_libraries(tessera_cli_tests PRIVATE tessera::cli tessera::imageio tessera::options
+  GTest::gtest_main)
+# The binary tests run the real executable.
+add_dependencies(tessera_cli_tests tessera_exe)
+target_compile_definitions(tessera_cli_tests PRIVATE TESSERA_CLI_PATH="$<TARGET_FILE:tessera_exe>")
+gtest_discover_tests(tessera_cli_tests)

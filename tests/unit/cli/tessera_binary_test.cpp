@@ -1,0 +1,142 @@
+// Runs the real `tessera` executable (TESSERA_CLI_PATH) on a display list written here.
+
+#include "tessera/dl/builder.h"
+#include "tessera/dl/json.h"
+#include "tessera/imageio/image_io.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace tessera {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+    int exitStatus = -1;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+class TesseraBinaryTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        mDir = fs::temp_directory_path() /
+               ("tessera_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+        fs::create_directories(mDir);
+    }
+    void TearDown() override { fs::remove_all(mDir); }
+    fs::path file(const std::string& name) const { return mDir / name; }
+
+    /// Runs `tessera ARGS` through the shell, stdout and stderr to files.
+    Outcome run(const std::string& args) const {
+        const std::string command = std::string("'") + TESSERA_CLI_PATH + "' " + args + " >'" +
+                                    file("stdout.txt").string() + "' 2>'" +
+                                    file("stderr.txt").string() + "'";
+        const int raw = std::system(command.c_str());
+        Outcome outcome;
+        outcome.exitStatus = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+        outcome.out = slurp(file("stdout.txt"));
+        outcome.err = slurp(file("stderr.txt"));
+        return outcome;
+    }
+
+    /// A 100 × 100 page whose left half is opaque red.
+    fs::path writeHalfRedPage() const {
+        dl::DisplayListBuilder builder({0, 0, 100, 100});
+        dl::PathBuilder rect;
+        rect.rect(0, 0, 50, 100);
+        const float red[3] = {1, 0, 0};
+        builder.fillPath(builder.addPath(rect), 0, dl::FillRule::kNonZero,
+                         builder.addSolidPaint(dl::kDeviceRGB, red));
+        auto list = builder.build();
+        EXPECT_TRUE(list.isOk()) << list.status().toString();
+        const fs::path path = file("half_red.json");
+        std::ofstream(path) << dl::writeJson(*list);
+        return path;
+    }
+
+    fs::path mDir;
+};
+
+int lineCount(const std::string& text) { return int(std::count(text.begin(), text.end(), '\n')); }
+
+TEST_F(TesseraBinaryTest, RendersJsonDisplayListToPng) {
+    const fs::path input = writeHalfRedPage(), output = file("out.png");
+    const Outcome o = run("render '" + input.string() + "' -o '" + output.string() +
+                          "' --width 20 --backend cpu --threads 1");
+    ASSERT_EQ(o.exitStatus, 0) << o.err;
+    EXPECT_EQ(o.out.rfind("wrote " + output.string() + " (20x20, backend cpu, ", 0), 0u) << o.out;
+    ASSERT_TRUE(fs::exists(output));
+
+    auto image = imageio::readImage(output.string());
+    ASSERT_TRUE(image.isOk()) << image.status().toString();
+    ASSERT_EQ(image->width(), 20u);
+    ASSERT_EQ(image->height(), 20u);
+    const uint8_t* inside = image->pixel(4, 10);
+    const uint8_t* outside = image->pixel(15, 10);
+    EXPECT_EQ(inside[0], 255);
+    EXPECT_EQ(inside[1], 0);
+    EXPECT_EQ(inside[3], 255);
+    EXPECT_EQ(outside[3], 0);
+}
+
+TEST_F(TesseraBinaryTest, DumpJsonWritesAReadableDisplayList) {
+    const fs::path input = writeHalfRedPage(), dump = file("dump.json");
+    const Outcome o = run("render '" + input.string() + "' --dump-json '" + dump.string() + "'");
+    ASSERT_EQ(o.exitStatus, 0) << o.err;
+    auto list = dl::readJson(slurp(dump));
+    ASSERT_TRUE(list.isOk()) << list.status().toString();
+    EXPECT_EQ(list->mainCommands().size(), 1u);
+    EXPECT_EQ(list->page(), (dl::Rect{0, 0, 100, 100}));
+}
+
+TEST_F(TesseraBinaryTest, MissingInputExitsOneWithOneErrorLine) {
+    const Outcome o = run("render '" + file("missing.json").string() + "' -o '" +
+                          file("x.png").string() + "'");
+    EXPECT_EQ(o.exitStatus, 1);
+    EXPECT_EQ(lineCount(o.err), 1) << o.err;
+    EXPECT_EQ(o.err.rfind("tessera: error: NotFound: ", 0), 0u) << o.err;
+    EXPECT_FALSE(fs::exists(file("x.png")));
+}
+
+TEST_F(TesseraBinaryTest, MalformedJsonExitsOneWithOneErrorLine) {
+    std::ofstream(file("bad.json")) << "{ \"page\": [0, 0, 1";
+    const Outcome o = run("render '" + file("bad.json").string() + "' -o '" +
+                          file("x.png").string() + "'");
+    EXPECT_EQ(o.exitStatus, 1);
+    EXPECT_EQ(lineCount(o.err), 1) << o.err;
+    EXPECT_EQ(o.err.rfind("tessera: error: ", 0), 0u) << o.err;
+}
+
+TEST_F(TesseraBinaryTest, BadFlagExitsTwo) {
+    const Outcome o = run("render in.json -o x.png --dpi 96 --width 10");
+    EXPECT_EQ(o.exitStatus, 2);
+    EXPECT_EQ(lineCount(o.err), 1) << o.err;
+    EXPECT_EQ(o.err.rfind("tessera: error: InvalidArgument: ", 0), 0u) << o.err;
+}
+
+TEST_F(TesseraBinaryTest, VersionPrintsAndExitsZero) {
+    const Outcome o = run("--version");
+    EXPECT_EQ(o.exitStatus, 0);
+    EXPECT_EQ(o.out.rfind("tessera ", 0), 0u) << o.out;
+}
+
+} // namespace
+} // namespace tessera

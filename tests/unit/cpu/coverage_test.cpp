@@ -1,0 +1,118 @@
+// Coverage exactness: analytic area coverage must reproduce the area of shapes with known area.
+#include "render_helpers.h"
+
+#include <cmath>
+
+namespace tessera::testing {
+namespace {
+
+using dl::FillRule;
+using dl::PathBuilder;
+
+TEST(Coverage, AxisAlignedRectAtFractionalCoordinatesHasExactArea) {
+    PathBuilder p;
+    p.rect(10.25f, 20.5f, 30.3f, 15.7f);
+    const auto image = renderCpu(fillList(p, FillRule::kNonZero), 64, 64);
+    // Per-pixel rounding to 1/255 bounds the error by half a level per edge pixel.
+    EXPECT_NEAR(coveredArea(image), 30.3 * 15.7, 0.2);
+    // An interior pixel is fully covered; one outside is untouched; a half-covered edge pixel
+    // at x = 10.25 has 3/4 coverage.
+    EXPECT_EQ(image.pixel(20, 30)[3], 255);
+    EXPECT_EQ(image.pixel(5, 5)[3], 0);
+    EXPECT_NEAR(image.pixel(10, 30)[3], 0.75 * 255, 1.0);
+}
+
+TEST(Coverage, RotatedSquareHasExactArea) {
+    PathBuilder p;
+    p.moveTo(50, 10).lineTo(90, 50).lineTo(50, 90).lineTo(10, 50).close();
+    const auto image = renderCpu(fillList(p, FillRule::kNonZero), 100, 100);
+    EXPECT_NEAR(coveredArea(image), 2 * 40.0 * 40.0, 0.5);
+    // The vertex pixel at a 45° diagonal through a pixel's corners is exactly half covered.
+    EXPECT_NEAR(image.pixel(30, 29)[3], 127.5, 1.0);
+}
+
+TEST(Coverage, CircleAreaMatchesPiRSquared) {
+    PathBuilder p;
+    p.ellipse(50.3f, 49.6f, 37.0f, 37.0f);
+    const auto image = renderCpu(fillList(p, FillRule::kNonZero), 100, 100);
+    // The four-cubic circle is within 0.03% of the true radius; flattening adds < 0.1 px.
+    EXPECT_NEAR(coveredArea(image), M_PI * 37.0 * 37.0, M_PI * 37 * 37 * 0.004);
+}
+
+TEST(Coverage, EvenOddLeavesTheHoleOfNestedSquares) {
+    PathBuilder p;
+    p.rect(10, 10, 80, 80).rect(30, 30, 40, 40);
+    const auto evenOdd = renderCpu(fillList(p, FillRule::kEvenOdd), 100, 100);
+    EXPECT_NEAR(coveredArea(evenOdd), 80.0 * 80 - 40 * 40, 0.01);
+    EXPECT_EQ(evenOdd.pixel(50, 50)[3], 0);
+    // Same orientation: nonzero fills the hole.
+    const auto nonZero = renderCpu(fillList(p, FillRule::kNonZero), 100, 100);
+    EXPECT_NEAR(coveredArea(nonZero), 80.0 * 80, 0.01);
+    EXPECT_EQ(nonZero.pixel(50, 50)[3], 255);
+}
+
+TEST(Coverage, OppositeWindingHoleIsEmptyUnderNonZero) {
+    PathBuilder p;
+    p.rect(10, 10, 80, 80);
+    p.moveTo(30, 30).lineTo(30, 70).lineTo(70, 70).lineTo(70, 30).close();
+    const auto image = renderCpu(fillList(p, FillRule::kNonZero), 100, 100);
+    EXPECT_NEAR(coveredArea(image), 80.0 * 80 - 40 * 40, 0.01);
+}
+
+TEST(Coverage, GeometryOutsideTheTargetIsClippedExactly) {
+    PathBuilder p;
+    p.rect(-50.5f, -20.0f, 100.0f, 60.25f); // covers x in [0, 49.5), y in [0, 40.25)
+    const auto image = renderCpu(fillList(p, FillRule::kNonZero), 64, 64);
+    EXPECT_NEAR(coveredArea(image), 49.5 * 40.25, 0.1);
+    EXPECT_EQ(image.pixel(0, 0)[3], 255);
+}
+
+TEST(Coverage, SolidColorIsPremultipliedAndOpaqueInside) {
+    PathBuilder p;
+    p.rect(0, 0, 10, 10);
+    const auto image = renderCpu(fillList(p, FillRule::kNonZero, 1.0f, 0.5f, 0.0f), 16, 16);
+    const uint8_t* px = image.pixel(5, 5);
+    EXPECT_EQ(px[0], 255);
+    EXPECT_EQ(px[1], 128);
+    EXPECT_EQ(px[2], 0);
+    EXPECT_EQ(px[3], 255);
+}
+
+TEST(Coverage, NestedClipsIntersect) {
+    dl::DisplayListBuilder builder({0, 0, 100, 100});
+    PathBuilder a, b, fill;
+    a.rect(10, 10, 50, 50);
+    b.rect(30, 30, 50, 50);
+    fill.rect(0, 0, 100, 100);
+    const float black[3] = {0, 0, 0};
+    builder.pushClipPath(builder.addPath(a), 0, FillRule::kNonZero);
+    builder.pushClipPath(builder.addPath(b), 0, FillRule::kNonZero);
+    builder.fillPath(builder.addPath(fill), 0, FillRule::kNonZero, builder.addSolidPaint(dl::kDeviceRGB, black));
+    builder.popClip();
+    builder.popClip();
+    auto list = builder.build();
+    ASSERT_TRUE(list.isOk()) << list.status().toString();
+    const auto image = renderCpu(*list, 100, 100, 2, 32);
+    EXPECT_NEAR(coveredArea(image), 30.0 * 30.0, 0.01);
+}
+
+TEST(Coverage, HalfAlphaFillComposesAsSourceOver) {
+    dl::DisplayListBuilder builder({0, 0, 10, 10});
+    PathBuilder p;
+    p.rect(0, 0, 10, 10);
+    const uint32_t path = builder.addPath(p);
+    const float white[3] = {1, 1, 1}, red[3] = {1, 0, 0};
+    builder.fillPath(path, 0, FillRule::kNonZero, builder.addSolidPaint(dl::kDeviceRGB, white));
+    builder.fillPath(path, 0, FillRule::kNonZero, builder.addSolidPaint(dl::kDeviceRGB, red, 0.5f));
+    auto list = builder.build();
+    ASSERT_TRUE(list.isOk());
+    const auto image = renderCpu(*list, 10, 10);
+    const uint8_t* px = image.pixel(3, 3);
+    EXPECT_EQ(px[0], 255);
+    EXPECT_NEAR(px[1], 127, 1);
+    EXPECT_NEAR(px[2], 127, 1);
+    EXPECT_EQ(px[3], 255);
+}
+
+} // namespace
+} // namespace tessera::testing

@@ -1,0 +1,44 @@
+#pragma once
+// Test helpers: build small display lists and render them on the CPU backend.
+
+#include "tessera/cpu/cpu_renderer.h"
+#include "tessera/dl/builder.h"
+
+#include <gtest/gtest.h>
+
+namespace tessera::testing {
+
+inline render::RgbaImage renderCpu(const dl::DisplayList& list, uint32_t width, uint32_t height,
+                                   uint32_t threads = 1, uint32_t tileSize = 256,
+                                   dl::Affine pageToDevice = {}) {
+    auto renderer = cpu::createCpuRenderer(threads);
+    render::RgbaImage image(width, height);
+    render::RenderOptions options;
+    options.width = width;
+    options.height = height;
+    options.pageToDevice = pageToDevice;
+    options.tileSize = tileSize;
+    options.threads = threads;
+    const Status status = renderer->render(list, image.target(), options);
+    EXPECT_TRUE(status.isOk()) << status.toString();
+    return image;
+}
+
+/// Sum of alpha over the image divided by 255: the covered area in pixels.
+inline double coveredArea(const render::RgbaImage& image) {
+    double sum = 0;
+    for (size_t i = 3; i < image.sizeBytes(); i += 4) sum += image.data()[i];
+    return sum / 255.0;
+}
+
+inline dl::DisplayList fillList(const dl::PathBuilder& path, dl::FillRule rule,
+                                float r = 0, float g = 0, float b = 0, float w = 100, float h = 100) {
+    dl::DisplayListBuilder builder({0, 0, w, h});
+    const float color[3] = {r, g, b};
+    builder.fillPath(builder.addPath(path), 0, rule, builder.addSolidPaint(dl::kDeviceRGB, color));
+    auto list = builder.build();
+    EXPECT_TRUE(list.isOk()) << list.status().toString();
+    return std::move(list).value();
+}
+
+} // namespace tessera::testing

@@ -1,0 +1,103 @@
+// Tiling and threading must not change pixels: every tile size, thread count and region render
+// gives the same bytes as one big tile on one thread.
+#include "render_helpers.h"
+
+#include <cstring>
+
+namespace tessera::testing {
+namespace {
+
+dl::DisplayList starScene() {
+    dl::DisplayListBuilder builder({0, 0, 300, 200});
+    for (int i = 0; i < 12; ++i) {
+        dl::PathBuilder p;
+        const float cx = 25.0f + 23.3f * float(i), cy = 40.0f + 11.7f * float(i % 7);
+        p.moveTo(cx, cy - 30).lineTo(cx + 20, cy + 25).lineTo(cx - 28, cy - 8).lineTo(cx + 28, cy - 8)
+            .lineTo(cx - 20, cy + 25).close();
+        const float color[3] = {float(i) / 12.0f, 0.5f, 1.0f - float(i) / 12.0f};
+        builder.fillPath(builder.addPath(p), 0, i % 2 ? dl::FillRule::kEvenOdd : dl::FillRule::kNonZero,
+                         builder.addSolidPaint(dl::kDeviceRGB, color, 0.8f));
+    }
+    dl::PathBuilder clip;
+    clip.ellipse(150, 100, 120, 80);
+    builder.pushClipPath(builder.addPath(clip), 0, dl::FillRule::kNonZero);
+    dl::PathBuilder band;
+    band.rect(0, 90, 300, 20);
+    const float black[3] = {0, 0, 0};
+    builder.fillPath(builder.addPath(band), 0, dl::FillRule::kNonZero, builder.addSolidPaint(dl::kDeviceRGB, black));
+    builder.popClip();
+    auto list = builder.build();
+    EXPECT_TRUE(list.isOk()) << list.status().toString();
+    return std::move(list).value();
+}
+
+TEST(Tiling, TileSizesAndThreadsGiveIdenticalPixels) {
+    const auto list = starScene();
+    const auto reference = renderCpu(list, 300, 200, 1, 4096);
+    EXPECT_GT(coveredArea(reference), 1000.0);
+    for (uint32_t tile : {16u, 64u, 100u, 256u}) {
+        for (uint32_t threads : {1u, 2u, 3u}) {
+            const auto image = renderCpu(list, 300, 200, threads, tile);
+            EXPECT_EQ(0, std::memcmp(image.data(), reference.data(), reference.sizeBytes()))
+                << "tile " << tile << " threads " << threads;
+        }
+    }
+}
+
+TEST(Tiling, RegionRenderEqualsCropOfFullRender) {
+    const auto list = starScene();
+    const auto full = renderCpu(list, 300, 200, 2, 64);
+    auto renderer = cpu::createCpuRenderer(2);
+    render::RgbaImage part(97, 61);
+    render::RenderOptions options;
+    options.width = 300;
+    options.height = 200;
+    options.region = {113, 71, 97, 61};
+    options.tileSize = 32;
+    ASSERT_TRUE(renderer->render(list, part.target(), options).isOk());
+    for (uint32_t y = 0; y < 61; ++y)
+        ASSERT_EQ(0, std::memcmp(part.pixel(0, y), full.pixel(113, y + 71), 97 * 4)) << "row " << y;
+}
+
+TEST(Tiling, CancelledRenderReportsCancelled) {
+    const auto list = starScene();
+    auto renderer = cpu::createCpuRenderer(1);
+    render::RgbaImage image(300, 200);
+    render::RenderOptions options;
+    options.width = 300;
+    options.height = 200;
+    std::atomic<bool> cancel = true;
+    options.cancel = &cancel;
+    EXPECT_EQ(renderer->render(list, image.target(), options).code(), ErrorCode::kCancelled);
+}
+
+TEST(Tiling, MismatchedTargetIsRejected) {
+    const auto list = starScene();
+    auto renderer = cpu::createCpuRenderer(1);
+    render::RgbaImage image(10, 10);
+    render::RenderOptions options;
+    options.width = 300;
+    options.height = 200;
+    EXPECT_EQ(renderer->render(list, image.target(), options).code(), ErrorCode::kInvalidArgument);
+}
+
+TEST(Tiling, UnsupportedConstructIsNamed) {
+    dl::DisplayListBuilder builder({0, 0, 10, 10});
+    dl::Group group;
+    group.opacity = 0.5f;
+    builder.beginGroup(builder.addGroup(group));
+    builder.endGroup();
+    auto list = builder.build();
+    ASSERT_TRUE(list.isOk()) << list.status().toString();
+    auto renderer = cpu::createCpuRenderer(1);
+    render::RgbaImage image(10, 10);
+    render::RenderOptions options;
+    options.width = 10;
+    options.height = 10;
+    const Status status = renderer->render(*list, image.target(), options);
+    EXPECT_EQ(status.code(), ErrorCode::kUnsupported);
+    EXPECT_NE(status.message().find("group opacity"), std::string::npos) << status.message();
+}
+
+} // namespace
+} // namespace tessera::testing
