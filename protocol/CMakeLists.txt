@@ -10,8 +10,13 @@ add_library(tessera_dl
   src/validate_resources.cpp
   src/validate_shading.cpp
   src/validate_commands.cpp
+  src/base64.cpp
+  src/json_text_writer.cpp
+  src/json_object_reader.cpp
   src/json_read.cpp
+  src/json_read_resources.cpp
   src/json_write.cpp
+  src/json_write_resources.cpp
 )
 add_library(tessera::dl ALIAS tessera_dl)
 target_include_directories(tessera_dl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,9 +1,4 @@
 # tessera::cli — the `tessera` command implementations (testable); `tessera` — its thin main.
-# TODO(lead): drop this guard once tessera::import and dl/json.h have landed.
-if(NOT TARGET tessera::import OR NOT EXISTS ${PROJECT_SOURCE_DIR}/protocol/include/tessera/dl/json.h)
-  message(STATUS "tessera CLI: skipped until tessera::import and tessera/dl/json.h exist")
-  return()
-endif()
 find_package(CLI11 CONFIG REQUIRED)
 
 add_library(tessera_cli

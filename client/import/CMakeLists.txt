@@ -1,1 +1,25 @@
 # tessera::import — documents (PDF, SVG, XPS, ... through MuPDF) to display lists.
+#
+# MuPDF 1.21 links statically (ENVIRONMENT.md). Debian builds it without ICC support (its
+# color-lcms.o is empty), so FZ_ENABLE_ICC=0 keeps our view of its headers equal to its build.
+find_path(TESSERA_MUPDF_INCLUDE_DIR mupdf/fitz.h REQUIRED)
+set(tessera_mupdf_libs mupdf mupdf-third mujs gumbo openjp2 jbig2dec jpeg harfbuzz freetype z m)
+
+add_library(tessera_import
+  src/importer.cpp
+  src/document_sniffer.cpp
+  src/mupdf_calls.cpp
+  src/import_device.cpp
+  src/page_translator.cpp
+  src/page_translator_text.cpp
+  src/page_translator_paint.cpp
+  src/path_converter.cpp
+  src/color_mapper.cpp
+  src/image_converter.cpp
+  src/shading_converter.cpp
+)
+add_library(tessera::import ALIAS tessera_import)
+target_include_directories(tessera_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(tessera_import SYSTEM PRIVATE ${TESSERA_MUPDF_INCLUDE_DIR})
+target_compile_definitions(tessera_import PRIVATE FZ_ENABLE_ICC=0)
+target_link_libraries(tessera_import PUBLIC tessera::dl tessera::options PRIVATE ${tessera_mupdf_libs})

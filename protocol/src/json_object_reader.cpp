@@ -3,7 +3,6 @@
 #include "base64.h"
 
 #include <algorithm>
-#include <cfloat>
 #include <cmath>
 
 namespace tessera::dl::detail {
@@ -37,9 +36,11 @@ Status toIndex(const Json& j, const std::string& path, uint32_t& out) {
 Status toFloat(const Json& j, const std::string& path, float& out) {
     if (!j.is_number()) return parseError(path, "expected number");
     const auto v = j.get<double>();
-    // Out-of-range double → float conversion is undefined behaviour, so reject it here.
-    if (!(std::fabs(v) <= static_cast<double>(FLT_MAX)))
-        return parseError(path, "number out of float range");
+    // Doubles from 2^128 - 2^103 up round to infinity as floats (and converting them is
+    // undefined behaviour in C++), so reject them; anything below rounds to a finite float,
+    // e.g. "3.4028235e+38", FLT_MAX's shortest form, which as a double is a bit above FLT_MAX.
+    static const double kFloatOverflow = std::ldexp((1 << 25) - 1, 103);
+    if (!(std::fabs(v) < kFloatOverflow)) return parseError(path, "number out of float range");
     out = static_cast<float>(v);
     return Status::ok();
 }

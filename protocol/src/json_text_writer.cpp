@@ -3,9 +3,8 @@
 #include "tessera/dl/types.h"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 
 namespace tessera::dl::detail {
 
@@ -13,13 +12,13 @@ std::string formatFloat(float value) {
     if (value == 0 && std::signbit(value)) return "-0.0";
     char buf[64];
     auto res = std::to_chars(buf, buf + sizeof buf, value);
-    *res.ptr = '\0';
     // A JSON reader parses to double and we round that to float: double rounding can, very
     // rarely, land on the other float. Then print the double's exact shortest form instead.
-    if (static_cast<float>(std::strtod(buf, nullptr)) != value) {
+    // (from_chars, unlike strtod, ignores the C locale's decimal point.)
+    double asDouble = 0;
+    std::from_chars(buf, res.ptr, asDouble);
+    if (static_cast<float>(asDouble) != value)
         res = std::to_chars(buf, buf + sizeof buf, static_cast<double>(value));
-        *res.ptr = '\0';
-    }
     return std::string(buf, res.ptr);
 }
 
@@ -59,7 +58,7 @@ void JsonTextWriter::close(char bracket) {
     mOut += bracket;
 }
 
-void JsonTextWriter::beginObject() { open('{', false); }
+void JsonTextWriter::beginObject(bool inlined) { open('{', inlined); }
 void JsonTextWriter::endObject() { close('}'); }
 void JsonTextWriter::beginArray(bool inlined) { open('[', inlined); }
 void JsonTextWriter::endArray() { close(']'); }

@@ -21,7 +21,8 @@ class JsonTextWriter {
 public:
     explicit JsonTextWriter(bool pretty) : mPretty(pretty) {}
 
-    void beginObject();
+    /// `inlined`: in pretty mode, keep the whole object on one line (for small records).
+    void beginObject(bool inlined = false);
     void endObject();
     /// `inlined`: in pretty mode, keep every element on one line (for arrays of scalars).
     void beginArray(bool inlined = false);

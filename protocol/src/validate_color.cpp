@@ -4,12 +4,12 @@
 namespace tessera::dl::detail {
 namespace {
 
-constexpr uint32_t kMaxFunctionInputs = 4;
-
 Status validateFunction(const ValidationContext& ctx, const SampledFunction& f) {
-    if (f.inputs < 1 || f.inputs > kMaxFunctionInputs)
-        return invalid("inputs must be 1.." + std::to_string(kMaxFunctionInputs) + ", got " +
-                       std::to_string(f.inputs));
+    // DeviceN tint transforms take one input per colorant, so inputs go up to maxColorants;
+    // maxFunctionSamples bounds the 2^inputs (at least) sample points.
+    if (f.inputs < 1) return invalid("inputs must be >= 1");
+    if (f.inputs > ctx.limits.maxColorants)
+        return limitExceeded("maxColorants", ctx.limits.maxColorants, f.inputs, "inputs");
     if (f.outputs < 1) return invalid("outputs must be >= 1");
     if (f.outputs > ctx.limits.maxColorants)
         return limitExceeded("maxColorants", ctx.limits.maxColorants, f.outputs, "outputs");

@@ -1,1 +1,57 @@
+# Conformance: tessera-conformance renders corpus cases (resvg, PDFium pixel tests) and compares
+# them with their expected images. Tolerances and known failures are data files in this folder.
 
+# tessera_imagecompare comes from ../reference, which is added after this folder: it is linked
+# by its plain name, which CMake resolves when it generates.
+if(NOT (TARGET tessera::import AND TARGET tessera::imageio AND TARGET tessera::render_backends))
+  message(STATUS "tessera-conformance not built: needs tessera::import, tessera::imageio and "
+                 "tessera::render_backends")
+  return()
+endif()
+
+find_package(nlohmann_json REQUIRED)
+
+add_library(tessera_conformance STATIC
+  case_discovery.cpp
+  case_runner.cpp
+  conformance_run.cpp
+  expectation_tables.cpp
+  run_report.cpp
+  runner_options.cpp
+)
+target_include_directories(tessera_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tessera_conformance
+  PUBLIC tessera_imagecompare tessera::import tessera::render_backends tessera::options
+  PRIVATE tessera::imageio nlohmann_json::nlohmann_json)
+target_compile_definitions(tessera_conformance PRIVATE
+  TESSERA_CONFORMANCE_DEFAULT_CORPUS="${TESSERA_CORPUS_DIR}"
+  TESSERA_CONFORMANCE_DEFAULT_TOLERANCES="${CMAKE_CURRENT_SOURCE_DIR}/tolerances.tsv")
+
+add_executable(tessera-conformance conformance_main.cpp)
+target_link_libraries(tessera-conformance PRIVATE tessera_conformance)
+
+add_executable(tessera-conformance-tests conformance_runner_test.cpp)
+target_link_libraries(tessera-conformance-tests PRIVATE tessera_conformance GTest::gtest_main)
+target_compile_definitions(tessera-conformance-tests PRIVATE
+  TESSERA_TEST_CORPUS="${TESSERA_CORPUS_DIR}")
+gtest_discover_tests(tessera-conformance-tests TEST_PREFIX "unit.conformance.")
+
+set(tessera_conformance_args
+  --corpus ${TESSERA_CORPUS_DIR}
+  --tolerances ${CMAKE_CURRENT_SOURCE_DIR}/tolerances.tsv
+  --known-failures ${CMAKE_CURRENT_SOURCE_DIR}/known_failures.tsv
+  --backend cpu --jobs 2)
+
+add_test(NAME conformance.resvg
+  COMMAND tessera-conformance --suite resvg ${tessera_conformance_args}
+    --include "shapes/*" "painting/stroke-*" "structure/*"
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out-resvg
+    --json ${CMAKE_CURRENT_BINARY_DIR}/conformance-resvg.json)
+
+add_test(NAME conformance.pdfium
+  COMMAND tessera-conformance --suite pdfium ${tessera_conformance_args}
+    --include-from ${CMAKE_CURRENT_SOURCE_DIR}/pdfium_paths.txt
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out-pdfium
+    --json ${CMAKE_CURRENT_BINARY_DIR}/conformance-pdfium.json)
+
+set_tests_properties(conformance.resvg conformance.pdfium PROPERTIES LABELS "conformance" TIMEOUT 300)

@@ -40,17 +40,11 @@ std::string describeDropped(const std::vector<DroppedConstruct>& dropped) {
     return text;
 }
 
-CaseRunner::CaseRunner(std::unique_ptr<render::Renderer> renderer, std::mutex& importMutex,
-                       uint32_t renderThreads)
-    : mRenderer(std::move(renderer)), mImportMutex(importMutex), mRenderThreads(renderThreads) {}
-
-Result<import::ImportResult> CaseRunner::importDocument(const std::string& path) {
-    std::lock_guard<std::mutex> lock(mImportMutex);
-    return import::importDocument(path, import::ImportOptions{});
-}
+CaseRunner::CaseRunner(std::unique_ptr<render::Renderer> renderer, uint32_t renderThreads)
+    : mRenderer(std::move(renderer)), mRenderThreads(renderThreads) {}
 
 bool CaseRunner::renderCase(const ConformanceCase& c, CaseResult& result) {
-    Result<import::ImportResult> imported = importDocument(c.documentPath);
+    Result<import::ImportResult> imported = import::importDocument(c.documentPath, {});
     if (!imported) {
         result.reason = "import: " + imported.status().toString();
         return false;

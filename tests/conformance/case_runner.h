@@ -11,7 +11,6 @@
 #include "tessera/render/renderer.h"
 
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -45,23 +44,20 @@ struct CaseResult {
     render::RgbaImage actual, expected;
 };
 
-/// Runs cases on one renderer. One instance per worker thread; instances share `importMutex`,
-/// because the importer's header promises nothing about concurrent calls.
+/// Runs cases on one renderer. One instance per worker thread (importDocument may run
+/// concurrently: each call has its own MuPDF context).
 class CaseRunner {
 public:
-    CaseRunner(std::unique_ptr<render::Renderer> renderer, std::mutex& importMutex,
-               uint32_t renderThreads);
+    /// `renderThreads`: RenderOptions::threads of each render (0 = one per hardware thread).
+    CaseRunner(std::unique_ptr<render::Renderer> renderer, uint32_t renderThreads);
 
     CaseResult run(const ConformanceCase& c, const Tolerance& tolerance);
 
 private:
-    /// importDocument under mImportMutex.
-    Result<import::ImportResult> importDocument(const std::string& path);
     /// Import + render into `result.actual`; false (with result.reason set) on an error.
     bool renderCase(const ConformanceCase& c, CaseResult& result);
 
     std::unique_ptr<render::Renderer> mRenderer;
-    std::mutex& mImportMutex;
     uint32_t mRenderThreads;
 };
 

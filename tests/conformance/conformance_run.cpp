@@ -7,6 +7,7 @@
 #include "tessera/render/backends.h"
 
 #include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <thread>
@@ -42,15 +43,20 @@ struct SharedRun {
     const std::vector<Tolerance>& tolerances;
     std::vector<CaseReport>& reports;
     std::atomic<size_t> next{0};
-    std::mutex importMutex, errorMutex;
+    std::mutex errorMutex;
     std::vector<std::string> imageErrors;
 };
 
 void workerLoop(SharedRun& run, std::unique_ptr<render::Renderer> renderer, uint32_t threads) {
-    CaseRunner runner(std::move(renderer), run.importMutex, threads);
+    CaseRunner runner(std::move(renderer), threads);
     for (size_t i = run.next++; i < run.reports.size(); i = run.next++) {
         CaseReport& report = run.reports[i];
+        // Before the case, so that the last line names the culprit of a crash or a hang.
+        if (run.config.verbose) std::fprintf(stderr, "RUN %s\n", report.testCase.id.c_str());
         report.result = runner.run(report.testCase, run.tolerances[i]);
+        if (run.config.verbose)
+            std::fprintf(stderr, "DONE %s %.1f ms\n", report.testCase.id.c_str(),
+                         report.result.milliseconds);
         if (report.result.verdict != Verdict::kFail || run.config.outDir.empty()) continue;
         std::vector<std::string> errors;
         writeFailureImages(run.config.outDir, report.testCase.id, report.result, errors);

@@ -25,6 +25,7 @@ struct RunConfig {
     render::BackendKind backend = render::BackendKind::kCpu;
     uint32_t jobs = 1;                  ///< worker threads, each with its own renderer
     bool strict = false;                ///< unexpected passes fail the run
+    bool verbose = false;               ///< print each case to stderr as it starts and ends
 };
 
 /// A case's result, judged against the known-failure list.

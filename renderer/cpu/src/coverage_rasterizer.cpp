@@ -11,11 +11,13 @@ void CoverageRasterizer::reset(uint32_t width, uint32_t height) {
     mHeight = height;
     // Two spare columns: an edge at the right border writes one or two cells past the last
     // pixel. Those cells only feed prefix sums of pixels we never read, so they are never
-    // marked or cleared.
-    mStride = width + 2;
+    // marked or cleared. A different width lays rows out differently and would expose that
+    // residue as coverage, so then the whole area is cleared once.
+    const uint32_t stride = width + 2;
     mWordsPerRow = (width + 63) / 64;
-    const size_t cells = size_t(mStride) * height;
-    if (mArea.size() < cells) mArea.assign(cells, 0.0f);
+    const size_t cells = size_t(stride) * height;
+    if (stride != mStride || mArea.size() < cells) mArea.assign(std::max(cells, mArea.size()), 0.0f);
+    mStride = stride;
     if (mTouched.size() < size_t(mWordsPerRow) * height) mTouched.assign(size_t(mWordsPerRow) * height, 0);
     if (mRowCoverage.size() < width) mRowCoverage.resize(width);
     mMinRow = int32_t(height);

@@ -38,7 +38,7 @@ public:
                   const render::RenderOptions& options) override {
         TESSERA_RETURN_IF_ERROR(render::validateOptions(options, target));
         if (target.format != render::PixelFormat::kRgba8Premultiplied)
-            return {ErrorCode::kUnsupported, "the cpu backend renders RGBA8 only yet (NChannel: TODO(#5))"};
+            return {ErrorCode::kUnsupported, "the cpu backend renders RGBA8 only yet (NChannel: TODO(#4))"};
         const render::PixelRect region =
             options.region.isEmpty() ? render::PixelRect{0, 0, options.width, options.height} : options.region;
         TESSERA_RETURN_IF_ERROR(mScene.prepare(list, options, region, mPool, options.threads));

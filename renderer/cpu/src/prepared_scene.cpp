@@ -70,7 +70,6 @@ Status checkSupported(const dl::DisplayList& list) {
             if (g.knockout) return unsupported(index, c, "knockout group");
             if (g.blend != dl::BlendMode::kNormal)
                 return unsupported(index, c, std::string("group blend mode ") + dl::blendModeName(g.blend));
-            if (g.opacity != 1.0f) return unsupported(index, c, "group opacity");
             break;
         }
         case dl::CommandTag::kDrawImage: return unsupported(index, c, "image");
@@ -97,7 +96,11 @@ void PreparedScene::buildGeometry(const dl::DisplayList& list, const render::Ren
     out.bounds = dl::Rect::empty();
     const bool isStroke = c.tag == dl::CommandTag::kStrokePath || c.tag == dl::CommandTag::kPushClipStroke;
     const bool isFill = c.tag == dl::CommandTag::kFillPath || c.tag == dl::CommandTag::kPushClipPath;
-    if (c.tag == dl::CommandTag::kBeginGroup || c.tag == dl::CommandTag::kEndGroup) out.elided = true;
+    if (c.tag == dl::CommandTag::kBeginGroup) {
+        const dl::Group& g = list.data().groups[c.resource];
+        out.elided = isTrivialGroup(g);
+        out.opacity = uint8_t(std::lround(std::clamp(g.opacity, 0.0f, 1.0f) * 255.0f));
+    }
     if (!isStroke && !isFill) return;
     const dl::PathRange& path = list.path(c.path);
     const dl::Affine m = list.transform(c.transform).then(options.pageToDevice);
@@ -121,26 +124,43 @@ void PreparedScene::buildGeometry(const dl::DisplayList& list, const render::Ren
 
 void PreparedScene::narrowBounds() {
     // Clips only shrink what is drawn: each command's bounds are cut by every enclosing clip,
-    // so a tile outside a clip never sees the clip or anything under it. The validator
-    // guarantees balance, so the stack never underflows.
-    std::vector<dl::Rect> stack;
-    stack.reserve(16);
-    stack.push_back(mRegionBounds);
-    for (PreparedCommand& c : mCommands) {
+    // so a tile outside a clip never sees the clip or anything under it. A group's begin and end
+    // get the union of what it draws, so tiles it leaves untouched never make a layer. The
+    // validator guarantees balance, so neither stack underflows.
+    std::vector<dl::Rect> clips{mRegionBounds};
+    std::vector<std::pair<uint32_t, dl::Rect>> groups; // begin index, union of contents
+    auto addToGroup = [&](const dl::Rect& r) {
+        if (groups.empty() || r.isEmpty()) return;
+        dl::Rect& u = groups.back().second;
+        u = u.isEmpty() ? r : dl::Rect{std::min(u.x0, r.x0), std::min(u.y0, r.y0),
+                                       std::max(u.x1, r.x1), std::max(u.y1, r.y1)};
+    };
+    for (uint32_t i = 0; i < mCommands.size(); ++i) {
+        PreparedCommand& c = mCommands[i];
         switch (c.tag) {
         case dl::CommandTag::kFillPath:
-        case dl::CommandTag::kStrokePath: c.bounds = c.bounds.intersect(stack.back()); break;
+        case dl::CommandTag::kStrokePath:
+            c.bounds = c.bounds.intersect(clips.back());
+            addToGroup(c.bounds);
+            break;
         case dl::CommandTag::kPushClipPath:
         case dl::CommandTag::kPushClipStroke:
-            c.bounds = c.bounds.intersect(stack.back());
-            stack.push_back(c.bounds);
+            c.bounds = c.bounds.intersect(clips.back());
+            clips.push_back(c.bounds);
             break;
-        case dl::CommandTag::kBeginGroup: stack.push_back(stack.back()); break;
         case dl::CommandTag::kPopClip:
-            c.bounds = stack.back();
-            stack.pop_back();
+            c.bounds = clips.back();
+            clips.pop_back();
             break;
-        case dl::CommandTag::kEndGroup: stack.pop_back(); break;
+        case dl::CommandTag::kBeginGroup: groups.push_back({i, dl::Rect::empty()}); break;
+        case dl::CommandTag::kEndGroup: {
+            const auto [begin, bounds] = groups.back();
+            groups.pop_back();
+            mCommands[begin].bounds = c.bounds = bounds;
+            c.elided = mCommands[begin].elided;
+            addToGroup(bounds);
+            break;
+        }
         default: break;
         }
         if (c.bounds.isEmpty()) c.bounds = dl::Rect::empty();

@@ -25,6 +25,7 @@ struct PreparedCommand {
     dl::CommandTag tag = dl::CommandTag::kFillPath;
     dl::FillRule rule = dl::FillRule::kNonZero;
     bool elided = false;            ///< a trivial group's begin/end: drawn in place
+    uint8_t opacity = 255;          ///< beginGroup: the group's constant opacity
     render::FlatPath geometry;      ///< device pixels; contours implicitly closed
     dl::Rect bounds;                ///< device pixels, clipped by enclosing clips; empty = culled
     std::array<uint8_t, 4> color{}; ///< premultiplied RGBA8 (fills and strokes)

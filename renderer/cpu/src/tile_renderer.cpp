@@ -101,10 +101,29 @@ void TileRenderer::pushClip(const PreparedCommand& command, uint32_t width, uint
     else clip.kind = Clip::Kind::kMask;
 }
 
-void TileRenderer::paint(const PreparedCommand& command, uint8_t* origin, size_t stride, bool antialias) {
+void TileRenderer::beginGroup(const PreparedCommand& command) {
+    if (mLayers.size() <= mLayerDepth) mLayers.resize(mLayerDepth + 1);
+    Layer& layer = mLayers[mLayerDepth++];
+    layer.pixels.assign(size_t(mWidth) * mHeight * 4, 0);
+    layer.opacity = command.opacity;
+}
+
+void TileRenderer::endGroup() {
+    // Normal blend: the group's result is composited like one object, with its constant
+    // opacity as the source's alpha (PDF 32000-1 §11.4.8, §11.6.4.4). Isolated and
+    // non-isolated groups agree when every element inside uses Normal (checkSupported).
+    const Layer& layer = mLayers[--mLayerDepth];
+    uint8_t* dst = surface();
+    const size_t stride = surfaceStride();
+    for (uint32_t y = 0; y < mHeight; ++y)
+        render::compositeSrcOverImage(dst + y * stride, layer.pixels.data() + size_t(y) * mWidth * 4,
+                                      mWidth, layer.opacity);
+}
+
+void TileRenderer::paint(const PreparedCommand& command, bool antialias) {
     const Clip& clip = top();
     if (clip.kind == Clip::Kind::kNone || command.color[3] == 0) return;
-    SolidSink sink(origin, stride, command.color.data(),
+    SolidSink sink(surface(), surfaceStride(), command.color.data(),
                    clip.kind == Clip::Kind::kMask ? clip.mask.data() : nullptr, mWidth);
     mRaster.addPath(command.geometry, mOriginX, mOriginY);
     mRaster.sweep(command.rule, antialias, sink);
@@ -118,8 +137,10 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile, const rende
     mHeight = std::min(tileSize, target.height - y0);
     mOriginX = float(scene.regionX() + int32_t(x0));
     mOriginY = float(scene.regionY() + int32_t(y0));
-    uint8_t* origin = target.row(y0) + size_t(x0) * 4;
-    for (uint32_t y = 0; y < mHeight; ++y) std::memset(origin + y * target.strideBytes, 0, size_t(mWidth) * 4);
+    mBaseOrigin = target.row(y0) + size_t(x0) * 4;
+    mBaseStride = target.strideBytes;
+    for (uint32_t y = 0; y < mHeight; ++y) std::memset(mBaseOrigin + y * mBaseStride, 0, size_t(mWidth) * 4);
+    mLayerDepth = 0;
     mRaster.reset(mWidth, mHeight);
     if (mClips.empty()) mClips.resize(1);
     mClips[0].kind = Clip::Kind::kAll;
@@ -128,11 +149,13 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile, const rende
         const PreparedCommand& command = scene.command(index);
         switch (command.tag) {
         case dl::CommandTag::kFillPath:
-        case dl::CommandTag::kStrokePath: paint(command, origin, target.strideBytes, antialias); break;
+        case dl::CommandTag::kStrokePath: paint(command, antialias); break;
+        case dl::CommandTag::kBeginGroup: beginGroup(command); break;
+        case dl::CommandTag::kEndGroup: endGroup(); break;
         case dl::CommandTag::kPushClipPath:
         case dl::CommandTag::kPushClipStroke: pushClip(command, mWidth, mHeight, antialias); break;
         case dl::CommandTag::kPopClip: --mDepth; break;
-        default: break; // elided groups never reach a bin; checkSupported() rejects the rest
+        default: break; // checkSupported() rejects the rest
         }
     }
 }

@@ -25,14 +25,29 @@ public:
         std::vector<uint8_t> mask; ///< tile-sized coverage when kind == kMask
     };
 
+    /// An open transparency group's pixels in this tile (PDF §11.4): premultiplied RGBA8,
+    /// tile-sized, starting transparent.
+    struct Layer {
+        std::vector<uint8_t> pixels;
+        uint8_t opacity = 255;
+    };
+
 private:
+    void beginGroup(const PreparedCommand& command);
+    void endGroup();
     void pushClip(const PreparedCommand& command, uint32_t width, uint32_t height, bool antialias);
-    void paint(const PreparedCommand& command, uint8_t* origin, size_t stride, bool antialias);
+    void paint(const PreparedCommand& command, bool antialias);
+    uint8_t* surface() { return mLayerDepth == 0 ? mBaseOrigin : mLayers[mLayerDepth - 1].pixels.data(); }
+    size_t surfaceStride() const { return mLayerDepth == 0 ? mBaseStride : size_t(mWidth) * 4; }
     const Clip& top() const { return mClips[mDepth]; }
 
     CoverageRasterizer mRaster;
     std::vector<Clip> mClips; ///< [0] is "no clip"; [mDepth] is current
     uint32_t mDepth = 0;
+    std::vector<Layer> mLayers; ///< open groups, innermost last (entries are reused)
+    uint32_t mLayerDepth = 0;
+    uint8_t* mBaseOrigin = nullptr; ///< the target's pixel at the tile's top-left
+    size_t mBaseStride = 0;
     uint32_t mWidth = 0, mHeight = 0;
     float mOriginX = 0, mOriginY = 0; ///< device position of the tile's top-left corner
 };

@@ -1,7 +1,4 @@
-# TODO(lead): drop this guard with the one in client/cli/CMakeLists.txt.
-if(NOT TARGET tessera::cli)
-  return()
-endif()
+# Unit tests of the tessera CLI, plus tests that run the real `tessera` binary.
 add_executable(tessera_cli_tests command_line_test.cpp render_request_test.cpp tessera_binary_test.cpp)
 target_link_libraries(tessera_cli_tests PRIVATE tessera::cli tessera::imageio tessera::options
   GTest::gtest_main)

@@ -63,7 +63,8 @@ TEST(Coverage, GeometryOutsideTheTargetIsClippedExactly) {
     PathBuilder p;
     p.rect(-50.5f, -20.0f, 100.0f, 60.25f); // covers x in [0, 49.5), y in [0, 40.25)
     const auto image = renderCpu(fillList(p, FillRule::kNonZero), 64, 64);
-    EXPECT_NEAR(coveredArea(image), 49.5 * 40.25, 0.1);
+    // Rounding: at most half a level on each of the 90 edge pixels.
+    EXPECT_NEAR(coveredArea(image), 49.5 * 40.25, 90 * 0.5 / 255);
     EXPECT_EQ(image.pixel(0, 0)[3], 255);
 }
 
@@ -112,6 +113,44 @@ TEST(Coverage, HalfAlphaFillComposesAsSourceOver) {
     EXPECT_NEAR(px[1], 127, 1);
     EXPECT_NEAR(px[2], 127, 1);
     EXPECT_EQ(px[3], 255);
+}
+
+TEST(Groups, OpacityAppliesToTheGroupAsAWhole) {
+    // Two overlapping opaque squares in a group of opacity 0.5: the overlap is no darker than
+    // the rest (PDF §11.4.8), unlike two half-transparent squares painted directly.
+    dl::DisplayListBuilder builder({0, 0, 40, 20});
+    PathBuilder a, b;
+    a.rect(0, 0, 25, 20);
+    b.rect(15, 0, 25, 20);
+    const float black[3] = {0, 0, 0};
+    dl::Group group;
+    group.opacity = 0.5f;
+    builder.beginGroup(builder.addGroup(group));
+    const uint32_t paint = builder.addSolidPaint(dl::kDeviceRGB, black);
+    builder.fillPath(builder.addPath(a), 0, FillRule::kNonZero, paint);
+    builder.fillPath(builder.addPath(b), 0, FillRule::kNonZero, paint);
+    builder.endGroup();
+    auto list = builder.build();
+    ASSERT_TRUE(list.isOk()) << list.status().toString();
+    const auto image = renderCpu(*list, 40, 20, 2, 16);
+    EXPECT_NEAR(image.pixel(5, 10)[3], 128, 1);
+    EXPECT_NEAR(image.pixel(20, 10)[3], 128, 1);
+    EXPECT_NEAR(image.pixel(35, 10)[3], 128, 1);
+}
+
+TEST(Groups, TrivialGroupIsDrawnInPlace) {
+    dl::DisplayListBuilder builder({0, 0, 10, 10});
+    PathBuilder a;
+    a.rect(2, 2, 6, 6);
+    const float black[3] = {0, 0, 0};
+    builder.beginGroup(builder.addGroup(dl::Group{}));
+    builder.fillPath(builder.addPath(a), 0, FillRule::kNonZero, builder.addSolidPaint(dl::kDeviceRGB, black, 0.5f));
+    builder.endGroup();
+    auto list = builder.build();
+    ASSERT_TRUE(list.isOk());
+    const auto image = renderCpu(*list, 10, 10);
+    EXPECT_NEAR(image.pixel(5, 5)[3], 128, 1);
+    EXPECT_NEAR(coveredArea(image), 36 * 0.5, 0.2);
 }
 
 } // namespace

@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// Document import: opens a document with MuPDF and translates one page, through MuPDF's device
+/// interface, into a validated display list.
+///
+/// Page space is MuPDF's: the page rectangle from fz_bound_page, in points (1/72 inch), y down,
+/// origin top-left (already flipped from PDF's y-up user space). Command transforms are the
+/// current transformation matrices MuPDF reports for that space.
+///
+/// Thread-safety: every call creates and destroys its own MuPDF context, so calls may run
+/// concurrently from several threads. No MuPDF error (longjmp) or C++ exception escapes.
+
+#include "tessera/dl/display_list.h"
+#include "tessera/dl/limits.h"
+#include "tessera/dl/status.h"
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace tessera::import {
+
+/// What to import and under which limits.
+struct ImportOptions {
+    uint32_t page = 0; ///< 0-based page index
+    dl::Limits limits; ///< applied by the final validate (and checked early while translating)
+};
+
+/// A construct the display list can express but the importer did not translate, with a count
+/// of how often it was met (e.g. "type3 glyph in clip text", "overprint").
+struct ImportWarning {
+    std::string construct;
+    uint32_t count = 0;
+};
+
+/// One imported page.
+struct ImportResult {
+    dl::DisplayList list;                ///< page = the MuPDF page bounds
+    std::vector<ImportWarning> warnings; ///< sorted by construct name
+    uint32_t pageCount = 0;              ///< pages in the document
+};
+
+/// Opens `path` (PDF, SVG, XPS, EPUB, CBZ, images: whatever MuPDF opens, chosen by extension,
+/// or by content when the extension names no handler) and converts page `options.page`.
+/// Errors: kIo (cannot open/read), kParse (MuPDF failed to parse, or unknown type), kNotFound
+/// (page out of range), kOutOfMemory, kLimitExceeded/kInvalidArgument from validation.
+[[nodiscard]] Result<ImportResult> importDocument(const std::string& path,
+                                                  const ImportOptions& options = {});
+
+/// Same from memory; `magic` is a file name, extension or MIME type MuPDF uses to pick the
+/// handler ("x.pdf", "svg", "application/pdf"); when it names none, the content decides.
+/// `bytes` is only read during the call.
+[[nodiscard]] Result<ImportResult> importDocumentFromMemory(std::span<const uint8_t> bytes,
+                                                            const std::string& magic,
+                                                            const ImportOptions& options = {});
+
+} // namespace tessera::import

@@ -1,0 +1,60 @@
+#pragma once
+/// \file
+/// `tessera-bench`: whole-scene timings of Tessera and of Cairo on the same display list.
+/// A benchmark measures and prints; it asserts nothing about speed (STYLE: tests).
+
+#include "tessera/dl/status.h"
+#include "tessera/render/renderer.h"
+
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <span>
+#include <string>
+
+namespace tessera::bench {
+
+enum class Engine : uint8_t { kTessera = 0, kCairo = 1 };
+
+/// One benchmark run, as given on the command line.
+struct SceneBenchConfig {
+    std::string scene;               ///< document or .json display list
+    std::optional<uint32_t> width;   ///< both unset: 1920 × 1080
+    std::optional<uint32_t> height;
+    uint32_t threads = 0;            ///< 0 = one per hardware thread (Cairo: always 1)
+    uint32_t iterations = 20;        ///< timed renders after one warm-up
+    Engine engine = Engine::kTessera;
+    render::BackendKind backend = render::BackendKind::kCpu;
+    bool json = false;               ///< one JSON object per run instead of a human line
+};
+
+/// The measurements of one run.
+struct SceneBenchResult {
+    std::string scene;        ///< file name only
+    std::string engine;       ///< "tessera" or "cairo"
+    std::string backend;      ///< the backend's name ("cpu", "gpu"); "cpu" for Cairo's image surface
+    uint32_t width = 0, height = 0, threads = 0, iterations = 0;
+    double importMs = 0;
+    double medianMs = 0, minMs = 0, maxMs = 0, madMs = 0;
+    std::optional<uint32_t> cairoSkipped; ///< commands Cairo's replay did not draw
+};
+
+/// Parses the arguments (args[0] is the program name); nullopt when --help was answered on
+/// `out`. Errors: kInvalidArgument.
+Result<std::optional<SceneBenchConfig>> parseBenchArgs(std::span<const std::string> args,
+                                                       std::ostream& out);
+
+/// Imports once (timed), renders one warm-up and `iterations` timed frames.
+/// Errors: those of loading, sizing, creating the renderer and rendering.
+Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config);
+
+/// `{"scene":...,"median_ms":...}` on one line, no newline.
+std::string formatJson(const SceneBenchResult& result);
+/// A one-line human summary, no newline.
+std::string formatHuman(const SceneBenchResult& result);
+
+/// Parses, runs and prints. Errors: one line `tessera-bench: error: <Code>: <message>` on
+/// `err`; returns 2 for usage errors, 1 for others, 0 on success. Never throws.
+int runBenchCli(std::span<const std::string> args, std::ostream& out, std::ostream& err);
+
+} // namespace tessera::bench

@@ -1,0 +1,100 @@
+// CLI11 throws for parse results; everything is caught here so runBenchCli() never throws.
+
+#include "tessera/bench/scene_bench.h"
+
+#include <CLI/CLI.hpp>
+
+#include <ostream>
+#include <sstream>
+#include <vector>
+
+namespace tessera::bench {
+namespace {
+
+struct RawBenchArgs {
+    uint32_t width = 0, height = 0;
+    std::string engine = "tessera", backend = "cpu";
+    CLI::Option *widthOption = nullptr, *heightOption = nullptr;
+};
+
+void addOptions(CLI::App& app, SceneBenchConfig& config, RawBenchArgs& raw) {
+    app.add_option("--scene", config.scene, "document or .json display list")->required();
+    raw.widthOption = app.add_option("--width", raw.width, "output width (default 1920, fit)")
+                          ->check(CLI::Range(1u, 1u << 16));
+    raw.heightOption = app.add_option("--height", raw.height, "output height (default 1080, fit)")
+                           ->check(CLI::Range(1u, 1u << 16));
+    app.add_option("--threads", config.threads, "worker threads, 0 = one per hardware thread")
+        ->capture_default_str();
+    app.add_option("--iterations", config.iterations, "timed renders after one warm-up")
+        ->check(CLI::Range(1u, 100000u))
+        ->capture_default_str();
+    app.add_option("--engine", raw.engine, "tessera or cairo")->capture_default_str();
+    app.add_option("--backend", raw.backend, "Tessera backend: cpu, gpu or auto")
+        ->capture_default_str();
+    app.add_flag("--json", config.json, "print one JSON object per run");
+}
+
+Result<SceneBenchConfig> finish(SceneBenchConfig config, const RawBenchArgs& raw) {
+    if (raw.widthOption->count() > 0) config.width = raw.width;
+    if (raw.heightOption->count() > 0) config.height = raw.height;
+    if (raw.engine == "cairo") {
+        config.engine = Engine::kCairo;
+    } else if (raw.engine != "tessera") {
+        return Status(ErrorCode::kInvalidArgument,
+                      "unknown engine '" + raw.engine + "' (expected tessera or cairo)");
+    }
+    auto backend = render::parseBackendKind(raw.backend);
+    if (!backend) return backend.status();
+    config.backend = *backend;
+    return config;
+}
+
+} // namespace
+
+Result<std::optional<SceneBenchConfig>> parseBenchArgs(std::span<const std::string> args,
+                                                       std::ostream& out) {
+    try {
+        CLI::App app{"tessera-bench: whole-scene render timings, Tessera or Cairo",
+                     "tessera-bench"};
+        SceneBenchConfig config;
+        RawBenchArgs raw;
+        addOptions(app, config, raw);
+        std::vector<std::string> reversed(args.rbegin(), args.rend()); // CLI11 pops from the back
+        if (!reversed.empty()) reversed.pop_back();
+        try {
+            app.parse(reversed);
+        } catch (const CLI::ParseError& e) {
+            if (e.get_exit_code() != 0) return Status(ErrorCode::kInvalidArgument, e.what());
+            std::ostringstream ignored;
+            (void)app.exit(e, out, ignored);
+            return std::optional<SceneBenchConfig>{};
+        }
+        auto finished = finish(std::move(config), raw);
+        if (!finished) return finished.status();
+        return std::optional<SceneBenchConfig>{std::move(finished).value()};
+    } catch (const std::exception& e) {
+        return Status(ErrorCode::kInternal, std::string("command line: ") + e.what());
+    }
+}
+
+int runBenchCli(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
+    auto fail = [&err](const Status& status, int exitStatus) {
+        err << "tessera-bench: error: " << status.toString() << '\n';
+        return exitStatus;
+    };
+    try {
+        auto parsed = parseBenchArgs(args, out);
+        if (!parsed)
+            return fail(parsed.status(),
+                        parsed.status().code() == ErrorCode::kInvalidArgument ? 2 : 1);
+        if (!parsed->has_value()) return 0;
+        auto result = runSceneBench(**parsed);
+        if (!result) return fail(result.status(), 1);
+        out << ((*parsed)->json ? formatJson(*result) : formatHuman(*result)) << '\n';
+        return 0;
+    } catch (const std::exception& e) {
+        return fail(Status(ErrorCode::kInternal, e.what()), 1);
+    }
+}
+
+} // namespace tessera::bench

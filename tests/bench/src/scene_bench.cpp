@@ -1,0 +1,144 @@
+#include "tessera/bench/scene_bench.h"
+
+#include "tessera/bench/cairo_replay.h"
+#include "tessera/bench/timing_stats.h"
+#include "tessera/cli/document_loader.h"
+#include "tessera/cli/render_request.h"
+#include "tessera/render/backends.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+#include <vector>
+
+namespace tessera::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+/// Times one warm-up call (not kept) and `iterations` more of `frame`, which returns a Status.
+template <typename Frame>
+Result<std::vector<double>> timeFrames(uint32_t iterations, Frame&& frame) {
+    std::vector<double> times;
+    times.reserve(iterations);
+    for (uint32_t i = 0; i <= iterations; ++i) {
+        const auto start = Clock::now();
+        TESSERA_RETURN_IF_ERROR(frame());
+        if (i > 0) times.push_back(msSince(start));
+    }
+    return times;
+}
+
+Status runTessera(const dl::DisplayList& list, const cli::OutputGeometry& geometry,
+                  const SceneBenchConfig& config, SceneBenchResult& result,
+                  std::vector<double>& times) {
+    auto renderer = render::createRenderer(config.backend, {result.threads});
+    if (!renderer) return renderer.status();
+    result.backend = (*renderer)->name();
+    render::RenderOptions options;
+    options.width = geometry.width;
+    options.height = geometry.height;
+    options.pageToDevice = geometry.pageToDevice;
+    options.threads = result.threads;
+    render::RgbaImage image(geometry.width, geometry.height);
+    auto timed = timeFrames(config.iterations,
+                            [&] { return (*renderer)->render(list, image.target(), options); });
+    if (!timed) return timed.status();
+    times = std::move(timed).value();
+    return Status::ok();
+}
+
+Status runCairo(const dl::DisplayList& list, const cli::OutputGeometry& geometry,
+                const SceneBenchConfig& config, SceneBenchResult& result,
+                std::vector<double>& times) {
+    auto canvas = CairoCanvas::create(geometry.width, geometry.height);
+    if (!canvas) return canvas.status();
+    result.backend = "cpu";
+    result.threads = 1; // Cairo's image backend renders on the calling thread
+    CairoReplayStats stats;
+    auto timed = timeFrames(config.iterations, [&] {
+        stats = canvas->replay(list, geometry.pageToDevice);
+        return Status::ok();
+    });
+    if (!timed) return timed.status();
+    times = std::move(timed).value();
+    result.cairoSkipped = stats.skippedCommands;
+    return Status::ok();
+}
+
+std::string jsonEscape(const std::string& text) {
+    std::string out;
+    for (char c : text) {
+        if (c == '"' || c == '\\') out += '\\';
+        if (static_cast<unsigned char>(c) < 0x20) continue; // file names: drop control characters
+        out += c;
+    }
+    return out;
+}
+
+} // namespace
+
+Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config) {
+    SceneBenchResult result;
+    result.scene = std::filesystem::path(config.scene).filename().string();
+    result.engine = config.engine == Engine::kCairo ? "cairo" : "tessera";
+    result.iterations = config.iterations;
+    result.threads = config.threads > 0 ? config.threads
+                                        : std::max(1u, std::thread::hardware_concurrency());
+
+    const auto importStart = Clock::now();
+    auto document = cli::loadDocument(config.scene, 1);
+    if (!document) return document.status();
+    result.importMs = msSince(importStart);
+
+    const bool defaultSize = !config.width && !config.height;
+    auto geometry = cli::computeOutputGeometry(document->list.page(),
+                                               defaultSize ? 1920u : config.width,
+                                               defaultSize ? 1080u : config.height, std::nullopt);
+    if (!geometry) return geometry.status();
+    result.width = geometry->width;
+    result.height = geometry->height;
+
+    std::vector<double> times;
+    TESSERA_RETURN_IF_ERROR(config.engine == Engine::kCairo
+                                ? runCairo(document->list, *geometry, config, result, times)
+                                : runTessera(document->list, *geometry, config, result, times));
+    const TimingStats stats = summarize(times);
+    result.medianMs = stats.median;
+    result.minMs = stats.min;
+    result.maxMs = stats.max;
+    result.madMs = stats.mad;
+    return result;
+}
+
+std::string formatJson(const SceneBenchResult& r) {
+    char numbers[320];
+    std::snprintf(numbers, sizeof numbers,
+                  "\"width\":%u,\"height\":%u,\"threads\":%u,\"iterations\":%u,\"import_ms\":%.3f,"
+                  "\"median_ms\":%.3f,\"min_ms\":%.3f,\"max_ms\":%.3f,\"mad_ms\":%.3f",
+                  r.width, r.height, r.threads, r.iterations, r.importMs, r.medianMs, r.minMs,
+                  r.maxMs, r.madMs);
+    std::string json = "{\"scene\":\"" + jsonEscape(r.scene) + "\",\"engine\":\"" + r.engine +
+                       "\",\"backend\":\"" + r.backend + "\"," + numbers;
+    if (r.cairoSkipped) json += ",\"cairo_skipped\":" + std::to_string(*r.cairoSkipped);
+    return json + "}";
+}
+
+std::string formatHuman(const SceneBenchResult& r) {
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "%s  %s/%s  %ux%u  %uT: median %.2f ms (min %.2f, max %.2f, mad %.2f) over %u,"
+                  " import %.1f ms",
+                  r.scene.c_str(), r.engine.c_str(), r.backend.c_str(), r.width, r.height,
+                  r.threads, r.medianMs, r.minMs, r.maxMs, r.madMs, r.iterations, r.importMs);
+    std::string text = line;
+    if (r.cairoSkipped) text += ", cairo skipped " + std::to_string(*r.cairoSkipped) + " commands";
+    return text;
+}
+
+} // namespace tessera::bench
