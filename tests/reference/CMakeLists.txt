@@ -28,15 +28,15 @@ endif()
 
 # acceptance.librsvg.<scene>: `tessera render` at 1920×1080 vs librsvg, over white; pass iff
 # mean |Δ| <= 1/255 and <= 0.5% of pixels over 32/255 (compare_scene.sh holds the limits).
-if(TARGET tessera AND TARGET tessera-imgdiff AND TARGET tessera-rsvg-ref)
+if(TARGET tessera_exe AND TARGET tessera-imgdiff AND TARGET tessera-rsvg-ref)
   foreach(scene tiger boston mcseem2)
     add_test(NAME acceptance.librsvg.${scene}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_scene.sh
-        $<TARGET_FILE:tessera> $<TARGET_FILE:tessera-rsvg-ref> $<TARGET_FILE:tessera-imgdiff>
+        $<TARGET_FILE:tessera_exe> $<TARGET_FILE:tessera-rsvg-ref> $<TARGET_FILE:tessera-imgdiff>
         ${TESSERA_SCENES_DIR}/${scene}.svg ${CMAKE_CURRENT_BINARY_DIR}/acceptance 1920 1080)
     set_tests_properties(acceptance.librsvg.${scene} PROPERTIES LABELS "acceptance" TIMEOUT 300)
   endforeach()
 else()
-  message(STATUS "acceptance.librsvg.* not added: needs targets tessera, tessera-imgdiff and "
+  message(STATUS "acceptance.librsvg.* not added: needs targets tessera_exe, tessera-imgdiff and "
                  "tessera-rsvg-ref")
 endif()

@@ -16,11 +16,14 @@ using dl::Point;
 /// the chord error is at most h²/8 · max|B''| with h = 1/n (linear interpolation error of a C²
 /// curve, valid per direction hence for the distance), and |B''| <= d(d-1)·M where M is the
 /// largest second difference of the control points. So n = ceil(sqrt(d(d-1)·M / (8·tol))).
-/// `degreeFactor` is d(d-1)/8: 1/4 for quadratics, 3/4 for cubics.
-uint32_t wangSegmentCount(float maxSecondDifference, float degreeFactor, float tolerance) {
-    const float n = std::ceil(std::sqrt(degreeFactor * maxSecondDifference / tolerance));
+/// `degreeFactor` is d(d-1)/8: 1/4 for quadratics, 3/4 for cubics. Takes M² to skip the square
+/// roots in the common case n = 1 (factor·M <= tol).
+uint32_t wangSegmentCount(float maxSecondDifference2, float degreeFactor, float tolerance) {
+    const float scaled2 = degreeFactor * degreeFactor * maxSecondDifference2;
+    if (scaled2 <= tolerance * tolerance) return 1;
+    const float n = std::ceil(std::sqrt(std::sqrt(scaled2) / tolerance));
     if (!(n < static_cast<float>(kMaxCurveSegments))) return kMaxCurveSegments; // also NaN
-    return n < 1.0f ? 1u : static_cast<uint32_t>(n);
+    return static_cast<uint32_t>(n);
 }
 
 /// Builds contours from verbs; points arrive already transformed.
@@ -42,7 +45,8 @@ public:
         ensureOpen();
         const Point p0 = mOut.points.back();
         const Point a = p0 - p1 * 2.0f + p2, b = (p1 - p0) * 2.0f;
-        const uint32_t n = wangSegmentCount(length(a), 0.25f, mTolerance);
+        const uint32_t n = wangSegmentCount(dot(a, a), 0.25f, mTolerance);
+        if (n == 1) return push(p2, 0);
         const float dt = 1.0f / static_cast<float>(n);
         for (uint32_t i = 1; i < n; ++i) {
             const float t = static_cast<float>(i) * dt;
@@ -54,8 +58,8 @@ public:
         ensureOpen();
         const Point p0 = mOut.points.back();
         const Point d1 = p0 - p1 * 2.0f + p2, d2 = p1 - p2 * 2.0f + p3;
-        const float m = std::max(length(d1), length(d2));
-        const uint32_t n = wangSegmentCount(m, 0.75f, mTolerance);
+        const uint32_t n = wangSegmentCount(std::max(dot(d1, d1), dot(d2, d2)), 0.75f, mTolerance);
+        if (n == 1) return push(p3, 0);
         // Power basis: B(t) = ((a·t + b)·t + c)·t + p0.
         const Point a = p3 - p0 + (p1 - p2) * 3.0f, b = d1 * 3.0f, c = (p1 - p0) * 3.0f;
         const float dt = 1.0f / static_cast<float>(n);

@@ -34,35 +34,44 @@ constexpr float kFlatFraction = 0.01f;
 
 float square(float x) { return x * x; }
 
-/// Clockwise rotation of v by the angle whose cosine and sine are c and s.
+/// Rotation of v by the angle whose cosine and sine are c and s: clockwise for s > 0.
 Point rotateClockwise(Point v, float c, float s) { return {v.x * c + v.y * s, -v.x * s + v.y * c}; }
 
 } // namespace
 
-OutlineWriter::OutlineWriter(const OutlineStyle& style, const dl::Affine& m, bool transform,
-                             FlatPath& out)
-    : mStyle(style), mM(m), mTransform(transform), mOut(out) {
-    const float r = style.radius, ratio = style.tolerance / r;
+ArcSteps ArcSteps::forRatio(float toleranceRatio) {
+    ArcSteps a;
+    a.toleranceRatio = toleranceRatio;
+    // A chord of angle x on a circle of radius r deviates r·(1 - cos(x/2)) from it.
+    const float maxAngle = 2.0f * std::acos(std::max(-1.0f, 1.0f - toleranceRatio));
+    const float steps = std::ceil(std::numbers::pi_v<float> / maxAngle);
+    a.halfTurn = steps < static_cast<float>(kMaxHalfTurnSegments)
+                     ? std::max(2u, static_cast<uint32_t>(steps))
+                     : kMaxHalfTurnSegments; // also NaN
+    a.step = std::numbers::pi_v<float> / static_cast<float>(a.halfTurn);
+    a.cosStep = std::cos(a.step);
+    a.sinStep = std::sin(a.step);
+    return a;
+}
+
+OutlineWriter::OutlineWriter(const OutlineStyle& style, const ArcSteps& arcs, const dl::Affine& m,
+                             bool transform, FlatPath& out, std::vector<Point>& rightSide)
+    : mStyle(style), mArcs(arcs), mM(m), mTransform(transform), mOut(out), mRight(rightSide) {
+    const float ratio = style.tolerance / style.radius;
     mMiterLimit2 = square(std::max(style.miterLimit, 1.0f));
     // The miter point of a corner lies r·(2/|n0 + n1| - 1) outside the round join.
     mFlatB2 = square(2.0f / (1.0f + kFlatFraction * ratio));
     mSmoothB2 = square(2.0f / (1.0f + ratio));
-    // A chord of angle a on a circle of radius r deviates r·(1 - cos(a/2)) from it.
-    const float maxAngle = 2.0f * std::acos(std::max(-1.0f, 1.0f - ratio));
-    const float steps = std::ceil(std::numbers::pi_v<float> / maxAngle);
-    mHalfTurnSteps = steps < static_cast<float>(kMaxHalfTurnSegments)
-                         ? std::max(2u, static_cast<uint32_t>(steps))
-                         : kMaxHalfTurnSegments; // also NaN
-    mArcStep = std::numbers::pi_v<float> / static_cast<float>(mHalfTurnSteps);
-    mStepCos = std::cos(mArcStep);
-    mStepSin = std::sin(mArcStep);
 }
-
-void OutlineWriter::emit(Point p) { mOut.points.push_back(mTransform ? mM.apply(p) : p); }
 
 void OutlineWriter::endContour() {
     mOut.contourEnds.push_back(static_cast<uint32_t>(mOut.points.size()));
     mOut.contourClosed.push_back(1);
+}
+
+void OutlineWriter::appendRightReversed() {
+    mOut.points.insert(mOut.points.end(), mRight.rbegin(), mRight.rend());
+    mRight.clear();
 }
 
 void OutlineWriter::openContour(const Polyline& line, dl::LineCap capStyle) {
@@ -70,87 +79,91 @@ void OutlineWriter::openContour(const Polyline& line, dl::LineCap capStyle) {
     const size_t k = p.size();
     const float r = mStyle.radius;
     const Point n0 = perp(line.directions[0]) * r, nEnd = perp(line.directions[k - 2]) * r;
-    emit(p[0] + n0);
-    for (size_t i = 1; i + 1 < k; ++i) vertex(line, i, i - 1, i, true, true);
-    emit(p[k - 1] + nEnd);
+    mRight.clear();
+    put(mOut.points, p[0] + n0);
+    put(mRight, p[0] - n0);
+    for (size_t i = 1; i + 1 < k; ++i) vertex(line, i, i - 1, i, true);
+    put(mOut.points, p[k - 1] + nEnd);
+    put(mRight, p[k - 1] - nEnd);
     cap(p[k - 1], line.directions[k - 2], capStyle);
-    emit(p[k - 1] - nEnd);
-    for (size_t i = k - 2; i >= 1; --i) vertex(line, i, i - 1, i, false, true);
-    emit(p[0] - n0);
+    appendRightReversed();
     cap(p[0], -line.directions[0], capStyle);
     endContour();
 }
 
 void OutlineWriter::closedContour(const Polyline& line, bool pivotAtStart) {
     const size_t k = line.points.size();
-    for (size_t i = 0; i < k; ++i) {
-        vertex(line, i, (i + k - 1) % k, i, true, !(pivotAtStart && i == 0));
-    }
+    mRight.clear();
+    for (size_t i = 0; i < k; ++i) vertex(line, i, (i + k - 1) % k, i, !(pivotAtStart && i == 0));
     endContour();
-    for (size_t j = k; j-- > 0;) vertex(line, j, (j + k - 1) % k, j, false, !(pivotAtStart && j == 0));
+    appendRightReversed();
     endContour();
 }
 
-/// The join at vertex i between segments `in` and `out` (path order), on the left side of the
-/// path (forward) or on its right side, traversed backward.
-void OutlineWriter::vertex(const Polyline& line, size_t i, size_t in, size_t out, bool forward,
+/// The join at vertex i between segments `in` and `out`, on both sides: the left side goes to
+/// the output, the right side (traversed forward here) to mRight.
+void OutlineWriter::vertex(const Polyline& line, size_t i, size_t in, size_t out,
                            bool allowKite) {
-    const Point q = line.points[i], d0 = line.directions[in], d1 = line.directions[out];
-    // Decided once from the path's turn, so the two sides always disagree, also at exact
-    // 180° turns (cross = 0), where the left side is taken as the outer one.
-    const bool leftOuter = cross(d0, d1) <= 0;
-    const bool smooth = line.smooth[i] != 0;
-    if (forward) {
-        if (leftOuter) outerJoin(q, d0, d1, smooth);
-        else innerJoin(q, d0, d1, line.lengths[in], line.lengths[out], allowKite);
+    const Point d0 = line.directions[in], d1 = line.directions[out];
+    Corner c;
+    c.q = line.points[i];
+    c.n0 = perp(d0);
+    c.n1 = perp(d1);
+    c.b = c.n0 + c.n1;
+    c.b2 = dot(c.b, c.b);
+    const float turn = cross(d0, d1);
+    c.absCross = std::abs(turn);
+    c.dot = dot(d0, d1);
+    c.lenIn = line.lengths[in];
+    c.lenOut = line.lengths[out];
+    c.smooth = line.smooth[i] != 0;
+    // A right turn (or an exact 180° turn) puts the left side outside.
+    if (turn <= 0) {
+        outerJoin(mOut.points, 1, c);
+        innerJoin(mRight, -1, c, allowKite);
     } else {
-        if (!leftOuter) outerJoin(q, -d1, -d0, smooth);
-        else innerJoin(q, -d1, -d0, line.lengths[out], line.lengths[in], allowKite);
+        innerJoin(mOut.points, 1, c, allowKite);
+        outerJoin(mRight, -1, c);
     }
 }
 
-/// Outer side of a corner turning clockwise from u0 to u1 (traversal order): from q + r·n0 to
-/// q + r·n1 around the outside. Miter ratio 1/sin(phi/2) = 2/|n0 + n1| (PDF §8.4.3.5).
-void OutlineWriter::outerJoin(Point q, Point u0, Point u1, bool smooth) {
-    const float r = mStyle.radius;
-    const Point n0 = perp(u0), n1 = perp(u1), b = n0 + n1;
-    const float b2 = dot(b, b);
-    if (b2 >= mFlatB2 || (smooth && b2 >= mSmoothB2)) {
-        emit(q + b * (2.0f * r / b2)); // the miter point, within tolerance of every join
+/// Outer side s (+1 left, -1 right) of a corner: from q + s·r·n0 to q + s·r·n1 around the
+/// outside. Miter ratio 1/sin(phi/2) = 2/|n0 + n1| (PDF §8.4.3.5).
+void OutlineWriter::outerJoin(std::vector<Point>& side, float s, const Corner& c) {
+    const float r = mStyle.radius * s;
+    if (c.b2 >= mFlatB2 || (c.smooth && c.b2 >= mSmoothB2)) {
+        put(side, c.q + c.b * (2.0f * r / c.b2)); // the miter point, within tolerance of any join
         return;
     }
-    if (smooth || mStyle.join == dl::LineJoin::kRound) {
-        emit(q + n0 * r);
-        arc(q, n0 * r, std::atan2(std::abs(cross(u0, u1)), dot(u0, u1)));
-        emit(q + n1 * r);
+    if (c.smooth || mStyle.join == dl::LineJoin::kRound) {
+        put(side, c.q + c.n0 * r);
+        arc(side, c.q, c.n0 * r, std::atan2(c.absCross, c.dot), s);
+        put(side, c.q + c.n1 * r);
         return;
     }
-    if (mStyle.join == dl::LineJoin::kMiter && b2 * mMiterLimit2 >= 4.0f) {
-        emit(q + b * (2.0f * r / b2));
+    if (mStyle.join == dl::LineJoin::kMiter && c.b2 * mMiterLimit2 >= 4.0f) {
+        put(side, c.q + c.b * (2.0f * r / c.b2));
         return;
     }
-    emit(q + n0 * r); // bevel
-    emit(q + n1 * r);
+    put(side, c.q + c.n0 * r); // bevel
+    put(side, c.q + c.n1 * r);
 }
 
-/// Inner side of a corner turning counter-clockwise from u0 to u1 (traversal order).
-void OutlineWriter::innerJoin(Point q, Point u0, Point u1, float lenIn, float lenOut,
-                              bool allowKite) {
-    const float r = mStyle.radius;
-    const Point n0 = perp(u0), n1 = perp(u1), b = n0 + n1;
-    const float b2 = dot(b, b);
-    if (allowKite && b2 >= kKiteMinB2) {
+/// Inner side s (+1 left, -1 right) of a corner.
+void OutlineWriter::innerJoin(std::vector<Point>& side, float s, const Corner& c, bool allowKite) {
+    const float r = mStyle.radius * s;
+    if (allowKite && c.b2 >= kKiteMinB2) {
         // The kite reaches r·tan(theta/2) = 2r|sin theta|/b2 along each segment from the
         // vertex (to X) and r·|sin theta| (to the other offset corner): both must fit.
-        const float reach = r * std::abs(cross(u0, u1)) * std::max(1.0f, 2.0f / b2);
-        if (reach <= std::min(lenIn, lenOut)) {
-            emit(q + b * (2.0f * r / b2));
+        const float reach = mStyle.radius * c.absCross * std::max(1.0f, 2.0f / c.b2);
+        if (reach <= std::min(c.lenIn, c.lenOut)) {
+            put(side, c.q + c.b * (2.0f * r / c.b2));
             return;
         }
     }
-    emit(q + n0 * r);
-    emit(q);
-    emit(q + n1 * r);
+    put(side, c.q + c.n0 * r);
+    put(side, c.q);
+    put(side, c.q + c.n1 * r);
 }
 
 /// Cap points between q + r·perp(outward) and q - r·perp(outward) (both excluded).
@@ -160,32 +173,32 @@ void OutlineWriter::cap(Point q, Point outward, dl::LineCap capStyle) {
     switch (capStyle) {
     case dl::LineCap::kButt: return;
     case dl::LineCap::kSquare:
-        emit(q + n + e);
-        emit(q - n + e);
+        put(mOut.points, q + n + e);
+        put(mOut.points, q - n + e);
         return;
     case dl::LineCap::kRound: {
         Point v = n;
-        for (uint32_t i = 1; i < mHalfTurnSteps; ++i) {
-            v = rotateClockwise(v, mStepCos, mStepSin);
-            emit(q + v);
+        for (uint32_t i = 1; i < mArcs.halfTurn; ++i) {
+            v = rotateClockwise(v, mArcs.cosStep, mArcs.sinStep);
+            put(mOut.points, q + v);
         }
         return;
     }
     }
 }
 
-/// Interior points of the clockwise arc from center + from, sweeping `angle` radians (<= pi),
-/// in equal steps no larger than mArcStep.
-void OutlineWriter::arc(Point center, Point from, float angle) {
-    const float steps = std::ceil(angle / mArcStep);
-    const uint32_t n = steps < static_cast<float>(mHalfTurnSteps) ? static_cast<uint32_t>(steps)
-                                                                   : mHalfTurnSteps;
+/// Interior points of the arc from center + from, sweeping `angle` radians (<= pi), clockwise
+/// for s = +1 and counter-clockwise for s = -1, in equal steps no larger than the arc step.
+void OutlineWriter::arc(std::vector<Point>& side, Point center, Point from, float angle, float s) {
+    const float steps = std::ceil(angle / mArcs.step);
+    const uint32_t n = steps < static_cast<float>(mArcs.halfTurn) ? static_cast<uint32_t>(steps)
+                                                                  : mArcs.halfTurn;
     if (n <= 1) return;
-    const float step = angle / static_cast<float>(n), c = std::cos(step), s = std::sin(step);
+    const float step = angle / static_cast<float>(n), c = std::cos(step), sn = s * std::sin(step);
     Point v = from;
     for (uint32_t i = 1; i < n; ++i) {
-        v = rotateClockwise(v, c, s);
-        emit(center + v);
+        v = rotateClockwise(v, c, sn);
+        put(side, center + v);
     }
 }
 
@@ -193,16 +206,16 @@ void OutlineWriter::zeroLengthSubpath(Point center, Point direction) {
     const float r = mStyle.radius;
     const Point n = perp(direction) * r, e = direction * r;
     if (mStyle.cap == dl::LineCap::kSquare) {
-        emit(center + n - e);
-        emit(center + n + e);
-        emit(center - n + e);
-        emit(center - n - e);
+        put(mOut.points, center + n - e);
+        put(mOut.points, center + n + e);
+        put(mOut.points, center - n + e);
+        put(mOut.points, center - n - e);
     } else {
         Point v = n;
-        emit(center + v);
-        for (uint32_t i = 1; i < 2 * mHalfTurnSteps; ++i) {
-            v = rotateClockwise(v, mStepCos, mStepSin);
-            emit(center + v);
+        put(mOut.points, center + v);
+        for (uint32_t i = 1; i < 2 * mArcs.halfTurn; ++i) {
+            v = rotateClockwise(v, mArcs.cosStep, mArcs.sinStep);
+            put(mOut.points, center + v);
         }
     }
     endContour();

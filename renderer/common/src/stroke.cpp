@@ -140,7 +140,17 @@ void Stroker::stroke(std::span<const dl::Verb> verbs, std::span<const dl::Point>
         style = {0.5f, params.join, dl::LineCap::kButt, params.miterLimit, tolerance};
         transform = false;
     }
-    detail::OutlineWriter writer(style, m, transform, out);
+    const float ratio = style.tolerance / style.radius;
+    if (ratio != mArcRatio) { // strokes come in few distinct pens: cache the trigonometry
+        const detail::ArcSteps a = detail::ArcSteps::forRatio(ratio);
+        mArcRatio = ratio;
+        mArcHalfTurn = a.halfTurn;
+        mArcStep = a.step;
+        mArcCos = a.cosStep;
+        mArcSin = a.sinStep;
+    }
+    const detail::ArcSteps arcs{mArcRatio, mArcHalfTurn, mArcStep, mArcCos, mArcSin};
+    detail::OutlineWriter writer(style, arcs, m, transform, out, mRightSide);
     strokeContours(*lines, smooth, startDirections, writer);
 }
 

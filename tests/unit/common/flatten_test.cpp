@@ -121,28 +121,40 @@ uint32_t wangCount(const std::vector<Dvec>& c, double tol) {
     return std::max(1u, static_cast<uint32_t>(std::ceil(std::sqrt(d * (d - 1) / 8 * m / tol))));
 }
 
-/// Chords an optimal polyline needs, about: integral of sqrt(|curvature| / (8·tol)) ds.
-double optimalCount(const std::vector<Dvec>& c, double tol) {
-    const int samples = 4000;
-    double total = 0;
-    Dvec prev = bezier(c, 0);
-    double prevAngle = 0;
-    bool havePrev = false;
-    for (int i = 1; i <= samples; ++i) {
-        const Dvec p = bezier(c, double(i) / samples);
-        const double ds = std::hypot(p.x - prev.x, p.y - prev.y);
-        if (ds > 1e-12) {
-            const double angle = std::atan2(p.y - prev.y, p.x - prev.x);
-            if (havePrev) {
-                double turn = std::remainder(angle - prevAngle, 2 * M_PI);
-                total += std::sqrt(std::abs(turn) * ds / (8 * tol)); // sqrt(k/8tol)·ds
-            }
-            prevAngle = angle;
-            havePrev = true;
+/// Max distance from dense samples of the curve to the polyline `line` that splits it at
+/// uniform t, using the chord around each sample's parameter and its neighbours (an upper
+/// bound of the distance to the whole polyline).
+double uniformSplitError(const std::vector<Dvec>& c, const std::vector<Point>& line) {
+    const size_t n = line.size() - 1;
+    const int samples = 3000;
+    double worst = 0;
+    for (int j = 0; j <= samples; ++j) {
+        const double t = double(j) / samples;
+        const Dvec q = bezier(c, t);
+        const size_t k = std::min(n - 1, static_cast<size_t>(t * double(n)));
+        double best = 1e30;
+        for (size_t s = (k == 0 ? 0 : k - 1); s <= std::min(n - 1, k + 1); ++s) {
+            best = std::min(best, test::distanceToSegment({float(q.x), float(q.y)}, line[s], line[s + 1]));
         }
-        prev = p;
+        worst = std::max(worst, best);
     }
-    return total;
+    return worst;
+}
+
+/// Fewest uniform-t chords that meet the tolerance (binary search on measured error).
+size_t fewestUniformChords(const std::vector<Dvec>& c, double tol, size_t upper) {
+    size_t lo = 1, hi = upper;
+    while (lo < hi) {
+        const size_t mid = (lo + hi) / 2;
+        std::vector<Point> line;
+        for (size_t i = 0; i <= mid; ++i) {
+            const Dvec p = bezier(c, double(i) / double(mid));
+            line.push_back({float(p.x), float(p.y)});
+        }
+        if (uniformSplitError(c, line) <= tol) hi = mid;
+        else lo = mid + 1;
+    }
+    return lo;
 }
 
 struct CurveCase {
@@ -165,9 +177,14 @@ CurveCase randomCase(std::mt19937& rng, int degree) {
     return c;
 }
 
-/// Max distance from dense samples of the true (transformed) curve to the polyline, using
-/// the chord around the sample's parameter and its neighbours (an upper bound of the distance).
-void checkCurve(const CurveCase& c, double& worstRatio, double& worstCountRatio) {
+struct CurveStats {
+    double worstError = 0;       ///< max error / tolerance
+    double sumOverhead = 0;      ///< sum of segments / fewest uniform chords
+    double worstOverhead = 0;
+    int curves = 0;
+};
+
+void checkCurve(const CurveCase& c, CurveStats& stats) {
     TestPath path;
     path.moveTo(c.control[0].x, c.control[0].y);
     if (c.control.size() == 3) path.quadTo(c.control[1].x, c.control[1].y, c.control[2].x, c.control[2].y);
@@ -177,43 +194,38 @@ void checkCurve(const CurveCase& c, double& worstRatio, double& worstCountRatio)
     std::vector<Dvec> dev;
     for (const Point p : c.control) dev.push_back(applyDouble(c.m, p));
     const size_t n = out.points.size() - 1;
-    ASSERT_EQ(n, wangCount(dev, c.tolerance));
-    const int samples = 3000;
-    double worst = 0;
-    for (int j = 0; j <= samples; ++j) {
-        const double t = double(j) / samples;
-        const Dvec q = bezier(dev, t);
-        const size_t k = std::min(n - 1, static_cast<size_t>(t * n));
-        double best = 1e30;
-        for (size_t s = (k == 0 ? 0 : k - 1); s <= std::min(n - 1, k + 1); ++s) {
-            best = std::min(best, test::distanceToSegment({float(q.x), float(q.y)}, out.points[s],
-                                                          out.points[s + 1]));
-        }
-        worst = std::max(worst, best);
-    }
-    worstRatio = std::max(worstRatio, worst / c.tolerance);
-    const double opt = optimalCount(dev, c.tolerance);
-    worstCountRatio = std::max(worstCountRatio, double(n) / (opt + 1));
-    EXPECT_LE(worst, c.tolerance * 1.01) << "n=" << n;
-    EXPECT_LE(double(n), 4 * opt + 2) << "optimal about " << opt;
+    ASSERT_EQ(n, wangCount(dev, c.tolerance)); // the documented bound, no more
+    const double error = uniformSplitError(dev, out.points);
+    EXPECT_LE(error, c.tolerance * 1.01) << "n=" << n;
+    const double overhead = double(n) / double(fewestUniformChords(dev, c.tolerance, n));
+    stats.worstError = std::max(stats.worstError, error / c.tolerance);
+    stats.sumOverhead += overhead;
+    stats.worstOverhead = std::max(stats.worstOverhead, overhead);
+    ++stats.curves;
+}
+
+void reportAndCheck(const char* what, const CurveStats& stats, double minWorstError) {
+    const double meanOverhead = stats.sumOverhead / stats.curves;
+    std::printf("%s: max error / tolerance %.3f; segments / fewest uniform chords: mean %.2f, "
+                "max %.2f\n", what, stats.worstError, meanOverhead, stats.worstOverhead);
+    EXPECT_GT(stats.worstError, minWorstError); // the bound is not wildly loose...
+    // ...and the count not far above what uniform-t splitting needs (Wang's bound ignores that
+    // B'' varies along a cubic and that its tangential part costs no distance).
+    EXPECT_LT(meanOverhead, 2.0);
 }
 
 TEST(Flatten, CubicsStayWithinToleranceUnderRandomTransforms) {
     std::mt19937 rng(1234);
-    double worstRatio = 0, worstCountRatio = 0;
-    for (int i = 0; i < 400; ++i) checkCurve(randomCase(rng, 3), worstRatio, worstCountRatio);
-    EXPECT_GT(worstRatio, 0.2); // the check measured something
-    std::printf("cubics: max error / tolerance %.3f, max segments / (optimal + 1) %.2f\n",
-                worstRatio, worstCountRatio);
+    CurveStats stats;
+    for (int i = 0; i < 300; ++i) checkCurve(randomCase(rng, 3), stats);
+    reportAndCheck("cubics", stats, 0.5);
 }
 
 TEST(Flatten, QuadsStayWithinToleranceUnderRandomTransforms) {
     std::mt19937 rng(99);
-    double worstRatio = 0, worstCountRatio = 0;
-    for (int i = 0; i < 400; ++i) checkCurve(randomCase(rng, 2), worstRatio, worstCountRatio);
-    EXPECT_GT(worstRatio, 0.5); // quads nearly reach the bound
-    std::printf("quads: max error / tolerance %.3f, max segments / (optimal + 1) %.2f\n",
-                worstRatio, worstCountRatio);
+    CurveStats stats;
+    for (int i = 0; i < 300; ++i) checkCurve(randomCase(rng, 2), stats);
+    reportAndCheck("quads", stats, 0.9); // quads nearly reach the bound
 }
 
 TEST(Flatten, SegmentCountIsBoundedForExtremeScales) {

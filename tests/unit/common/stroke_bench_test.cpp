@@ -7,10 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -56,17 +57,27 @@ bool parsePathData(const std::string& d, ScenePath& out) {
     return true;
 }
 
+/// The value of attribute `name` inside element text `e`, or "".
+std::string attribute(const std::string& e, const std::string& name) {
+    const size_t at = e.find(" " + name + "=\"");
+    if (at == std::string::npos) return {};
+    const size_t begin = at + name.size() + 3, end = e.find('"', begin);
+    return e.substr(begin, end - begin);
+}
+
 std::vector<ScenePath> loadBostonStrokes() {
     std::ifstream file(std::string(TESSERA_SCENES_DIR) + "/boston.svg");
     std::stringstream text;
     text << file.rdbuf();
     const std::string svg = text.str();
     std::vector<ScenePath> paths;
-    const std::regex element(R"re(<path [^>]*stroke-width="([0-9.]+)"[^>]*stroke="rgb[^>]* d="([^"]*)")re");
-    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), element); it != std::sregex_iterator(); ++it) {
+    for (size_t at = svg.find("<path "); at != std::string::npos; at = svg.find("<path ", at + 1)) {
+        const std::string e = svg.substr(at, svg.find('>', at) - at);
+        const std::string stroke = attribute(e, "stroke"), width = attribute(e, "stroke-width");
+        if (stroke.empty() || stroke == "none" || width.empty()) continue;
         ScenePath p;
-        p.width = std::stof((*it)[1].str());
-        if (p.width > 0 && parsePathData((*it)[2].str(), p)) paths.push_back(std::move(p));
+        p.width = std::stof(width);
+        if (p.width > 0 && parsePathData(attribute(e, "d"), p)) paths.push_back(std::move(p));
     }
     return paths;
 }
@@ -82,7 +93,8 @@ TEST(StrokeBench, DISABLED_BostonStrokesAt1080p) {
     FlatPath out;
     StrokeParams params;
     params.miterLimit = 4;
-    const int frames = 50;
+    const char* framesEnv = std::getenv("TESSERA_BENCH_FRAMES");
+    const int frames = framesEnv ? std::max(1, std::atoi(framesEnv)) : 50;
     size_t points = 0, inputPoints = 0;
     for (const ScenePath& p : paths) inputPoints += p.points.size();
     double best = 1e30;

@@ -88,18 +88,27 @@ TEST(StrokeShapes, StrokeWiderThanTheLoopHasNoHole) {
 }
 
 TEST(StrokeShapes, SmallRegularPolygonsHaveNoHoles) {
+    // Where the pen is wider than the apothem the centre is inside the stroke; otherwise a hole.
     for (int sides = 3; sides <= 40; ++sides) {
-        for (const float width : {12.0f, 16.0f, 20.0f, 30.0f}) {
+        const float radius = 10;
+        const float apothem = radius * std::cos(std::numbers::pi_v<float> / static_cast<float>(sides));
+        for (const float width : {12.0f, 16.0f, 20.0f, 24.0f, 30.0f}) {
             TestPath path;
-            const float radius = 10;
             for (int i = 0; i < sides; ++i) {
                 const float a = 2 * std::numbers::pi_v<float> * static_cast<float>(i) / static_cast<float>(sides);
                 if (i == 0) path.moveTo(radius * std::cos(a), radius * std::sin(a));
                 else path.lineTo(radius * std::cos(a), radius * std::sin(a));
             }
             path.close();
-            const FlatPath out = strokePath(path, pen(width, LineCap::kButt, LineJoin::kRound));
-            EXPECT_NE(test::windingNumber(out, {0.01f, 0.02f}), 0) << sides << " " << width;
+            for (const LineJoin join : {LineJoin::kMiter, LineJoin::kRound, LineJoin::kBevel}) {
+                const FlatPath out = strokePath(path, pen(width, LineCap::kButt, join));
+                const bool covered = test::windingNumber(out, {0.01f, 0.02f}) != 0;
+                if (width / 2 > apothem + 0.05f) {
+                    EXPECT_TRUE(covered) << sides << " " << width;
+                } else if (width / 2 < apothem - 0.05f) {
+                    EXPECT_FALSE(covered) << sides << " " << width;
+                }
+            }
         }
     }
 }
@@ -149,19 +158,22 @@ TEST(StrokeShapes, StrokerAllocatesNothingAfterWarmUp) {
     p.dashes = dashes;
     Stroker stroker;
     FlatPath out;
-    stroker.stroke(path.verbs, path.points, Affine::scale(2, 2), p, 0.1f, out);
+    auto strokeBoth = [&] { // dashed, then solid, into an `out` that keeps its capacity
+        p.dashes = dashes;
+        out.clear();
+        stroker.stroke(path.verbs, path.points, Affine::scale(2, 2), p, 0.1f, out);
+        p.dashes = {};
+        out.clear();
+        stroker.stroke(path.verbs, path.points, Affine::scale(2, 2), p, 0.1f, out);
+    };
+    strokeBoth();
     const size_t expected = out.points.size();
-    out.clear();
     const long before = gAllocations.load();
-    stroker.stroke(path.verbs, path.points, Affine::scale(2, 2), p, 0.1f, out);
-    const long middle = gAllocations.load();
-    EXPECT_EQ(middle - before, 0);
-    p.dashes = {};
-    out.clear();
-    stroker.stroke(path.verbs, path.points, Affine::scale(2, 2), p, 0.1f, out);
+    strokeBoth();
+    strokeBoth();
     const long after = gAllocations.load();
     EXPECT_EQ(after - before, 0);
-    EXPECT_LT(out.points.size(), expected); // solid has fewer ends than dashed, so it fitted
+    EXPECT_EQ(out.points.size(), expected);
     EXPECT_GT(out.points.size(), 100u);
 }
 

@@ -32,11 +32,16 @@ TEST(ImporterPaint, BlendModeAndOpacityBecomeGroups) {
         makePdf("/GS0 gs 1 0 0 rg 10 10 50 50 re f\n", "/ExtGState << /GS0 5 0 R >>",
                 {"<< /Type /ExtGState /BM /Multiply >>"}),
         "pdf");
+    // MuPDF puts a page that uses transparency in an isolated page group, and the object with
+    // a blend mode in a non-isolated group of its own.
     const auto begins = commandsWithTag(r.list, CommandTag::kBeginGroup);
-    ASSERT_EQ(begins.size(), 1u);
-    EXPECT_EQ(commandsWithTag(r.list, CommandTag::kEndGroup).size(), 1u);
-    const dl::Group& g = r.list.data().groups[begins[0].resource];
+    ASSERT_EQ(begins.size(), 2u);
+    EXPECT_EQ(commandsWithTag(r.list, CommandTag::kEndGroup).size(), 2u);
+    EXPECT_TRUE(r.list.data().groups[begins[0].resource].isolated);
+    const dl::Group& g = r.list.data().groups[begins[1].resource];
     EXPECT_EQ(g.blend, dl::BlendMode::kMultiply);
+    EXPECT_FALSE(g.isolated);
+    EXPECT_EQ(g.bounds, (dl::Rect{10, 140, 60, 190}));
     EXPECT_TRUE(balanced(r.list, r.list.data().main));
 }
 

@@ -15,6 +15,7 @@ namespace tessera::render {
 
 namespace detail {
 class OutlineWriter;
+struct ArcSteps;
 } // namespace detail
 
 /// Most segments of a half circle (round caps; round joins use at most as many). Bounds the
@@ -76,6 +77,10 @@ private:
     std::vector<dl::Point> mDirections;     ///< per segment of mPoints: unit direction
     std::vector<float> mLengths;            ///< per segment of mPoints: length
     float mExtent = 0;                      ///< max(width, height) of mPoints' bounding box
+    std::vector<dl::Point> mRightSide;      ///< right offset of the contour being written
+    float mArcRatio = -1;                   ///< tolerance / radius that mArc* were made for
+    uint32_t mArcHalfTurn = 0;              ///< cached detail::ArcSteps, see outline_writer.h
+    float mArcStep = 0, mArcCos = 1, mArcSin = 0;
 };
 
 } // namespace tessera::render
