@@ -17,6 +17,7 @@ add_library(tessera_import
   src/color_mapper.cpp
   src/image_converter.cpp
   src/shading_converter.cpp
+  src/svg_repair.cpp
 )
 add_library(tessera::import ALIAS tessera_import)
 target_include_directories(tessera_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

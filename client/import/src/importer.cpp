@@ -7,10 +7,15 @@
 #include "import_device.h"
 #include "mupdf.h"
 #include "page_translator.h"
+#include "svg_repair.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <optional>
+#include <string_view>
 #include <sys/stat.h>
 #include <vector>
 
@@ -114,8 +119,9 @@ void runImport(ImportJob* job) {
 }
 
 /// Runs the job and turns its outcome into a Result. The translator outlives runImport.
-Result<ImportResult> runJob(ImportJob& job, const ImportOptions& options) {
-    PageTranslator translator(options.limits);
+/// `svg`: the document is SVG (PageTranslator's svgSource).
+Result<ImportResult> runJob(ImportJob& job, const ImportOptions& options, bool svg = false) {
+    PageTranslator translator(options.limits, svg);
     job.translator = &translator;
     job.page = options.page;
     runImport(&job);
@@ -126,6 +132,43 @@ Result<ImportResult> runJob(ImportJob& job, const ImportOptions& options) {
     if (job.code != ErrorCode::kOk)
         return Status(job.code, std::string("MuPDF: ") + job.message);
     return translator.finish(static_cast<uint32_t>(job.pageCount));
+}
+
+/// Whether MuPDF will read the input as SVG: its name (or magic) says so, or it names nothing
+/// and the content does.
+bool isSvgInput(std::string name, const char* sniffed) {
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const bool named = name.ends_with("svg") || name.ends_with("svg+xml");
+    const size_t dot = name.find_last_of("./");
+    const bool namesOther = dot != std::string::npos && name[dot] == '.' && !named;
+    return named || (!namesOther && sniffed && std::string_view(sniffed) == "svg");
+}
+
+/// Runs an SVG from memory, repaired first where MuPDF would hang on it (svg_repair.h).
+Result<ImportResult> runSvgJob(ImportJob& job, std::span<const uint8_t> bytes,
+                               const ImportOptions& options) {
+    const std::optional<std::vector<uint8_t>> repaired = repairSvgPoints(bytes);
+    if (repaired) bytes = *repaired;
+    job.path = nullptr;
+    job.bytes = bytes.data();
+    job.size = bytes.size();
+    job.magic = "svg";
+    return runJob(job, options, true);
+}
+
+/// Reads a whole file; kIo with the reason on failure.
+Result<std::vector<uint8_t>> readWholeFile(const std::string& path) {
+    std::FILE* file = std::fopen(path.c_str(), "rb");
+    if (!file) return Status(ErrorCode::kIo, "cannot open " + path + ": " + std::strerror(errno));
+    std::vector<uint8_t> bytes;
+    uint8_t chunk[65536];
+    size_t n;
+    while ((n = std::fread(chunk, 1, sizeof(chunk), file)) > 0) bytes.insert(bytes.end(), chunk, chunk + n);
+    const bool readError = std::ferror(file) != 0;
+    std::fclose(file);
+    if (readError) return Status(ErrorCode::kIo, "cannot read " + path);
+    return bytes;
 }
 
 } // namespace
@@ -145,6 +188,11 @@ Result<ImportResult> importDocument(const std::string& path, const ImportOptions
     ImportJob job;
     job.path = path.c_str();
     job.sniffed = sniffDocumentType(head);
+    if (isSvgInput(path, job.sniffed)) {
+        auto bytes = readWholeFile(path);
+        if (!bytes) return bytes.status();
+        return runSvgJob(job, bytes.value(), options);
+    }
     return runJob(job, options);
 }
 
@@ -156,6 +204,7 @@ Result<ImportResult> importDocumentFromMemory(std::span<const uint8_t> bytes,
     job.size = bytes.size();
     job.magic = magic.c_str();
     job.sniffed = sniffDocumentType(bytes);
+    if (isSvgInput(magic, job.sniffed)) return runSvgJob(job, bytes, options);
     return runJob(job, options);
 }
 

@@ -32,7 +32,8 @@ dl::BlendMode toBlend(int blendmode) {
 
 } // namespace
 
-PageTranslator::PageTranslator(const dl::Limits& limits) : mLimits(limits) {}
+PageTranslator::PageTranslator(const dl::Limits& limits, bool svgSource)
+    : mLimits(limits), mSvgSource(svgSource) {}
 
 PageTranslator::~PageTranslator() = default;
 
@@ -168,6 +169,7 @@ void PageTranslator::fillPath(const fz_path* path, bool evenOdd, fz_matrix ctm,
 void PageTranslator::strokePath(const fz_path* path, const fz_stroke_state* stroke,
                                 fz_matrix ctm, fz_colorspace* cs, const float* color,
                                 float alpha, fz_color_params params) {
+    if (mSvgSource && stroke && stroke->linewidth == 0) return; // see mSvgSource
     dl::PathBuilder pb;
     if (!PathConverter(pb).append(mCtx, path)) throw std::bad_alloc();
     if (pb.isEmpty()) return;

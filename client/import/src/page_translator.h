@@ -35,7 +35,9 @@ namespace tessera::import {
 /// The device callbacks (import_device.cpp) catch and report through fail().
 class PageTranslator {
 public:
-    explicit PageTranslator(const dl::Limits& limits);
+    /// `svgSource`: the document is SVG, whose stroke-width 0 means "no stroke" where PDF's
+    /// means the thinnest visible line; MuPDF's SVG reader passes the 0 through unchanged.
+    PageTranslator(const dl::Limits& limits, bool svgSource);
     ~PageTranslator();
     PageTranslator(const PageTranslator&) = delete;
     PageTranslator& operator=(const PageTranslator&) = delete;
@@ -144,6 +146,7 @@ private:
     static bool isType3(fz_context* ctx, fz_font* font);
 
     dl::Limits mLimits;
+    bool mSvgSource = false;
     dl::DisplayListBuilder mBuilder;
     Warnings mWarnings;
     fz_context* mCtx = nullptr;

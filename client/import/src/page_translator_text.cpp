@@ -99,6 +99,7 @@ void PageTranslator::fillText(const fz_text* text, fz_matrix ctm, fz_colorspace*
 void PageTranslator::strokeText(const fz_text* text, const fz_stroke_state* stroke,
                                 fz_matrix ctm, fz_colorspace* cs, const float* color,
                                 float alpha, fz_color_params params) {
+    if (mSvgSource && stroke && stroke->linewidth == 0) return; // see mSvgSource
     noteColorParams(params);
     dl::PathBuilder path;
     for (const fz_text_span* span = text->head; span && !mFailed; span = span->next) {

@@ -3,10 +3,13 @@ add_executable(tessera_import_tests
   importer_pdf_test.cpp
   importer_paint_test.cpp
   importer_errors_test.cpp
+  importer_svg_hostile_test.cpp
   test_pdf.cpp
 )
 target_link_libraries(tessera_import_tests PRIVATE tessera::import tessera::dl tessera::options
   GTest::gtest_main)
 target_compile_definitions(tessera_import_tests PRIVATE
   TESSERA_CORPUS_DIR="${TESSERA_CORPUS_DIR}" TESSERA_SCENES_DIR="${TESSERA_SCENES_DIR}")
+# svg_repair_test needs the importer's internal header.
+target_include_directories(tessera_import_tests PRIVATE ${CMAKE_SOURCE_DIR}/client/import/src)
 gtest_discover_tests(tessera_import_tests)

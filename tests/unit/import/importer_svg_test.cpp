@@ -113,6 +113,17 @@ TEST(ImporterSvg, SameStrokeStyleIsReused) {
     EXPECT_EQ(r.list.data().strokes.size(), 1u);
 }
 
+TEST(ImporterSvg, ZeroStrokeWidthDrawsNothing) {
+    // SVG: stroke-width 0 disables the stroke. PDF: 0 is a one-pixel hairline.
+    const ImportResult r = importOrFail(
+        R"svg(<svg xmlns="http://www.w3.org/2000/svg" width="100" height="100">
+             <rect x="10" y="10" width="50" height="50" fill="none" stroke="red" stroke-width="0"/>
+             <line x1="0" y1="5" x2="10" y2="15" stroke="red" stroke-width="1"/>
+           </svg>)svg",
+        "svg");
+    EXPECT_EQ(commandsWithTag(r.list, CommandTag::kStrokePath).size(), 1u);
+}
+
 std::string scene(const char* name) { return std::string(TESSERA_SCENES_DIR) + "/" + name; }
 
 TEST(ImporterScenes, TigerImportsWithFillsAndStrokes) {
