@@ -14,8 +14,15 @@ endif()
 option(TESSERA_WERROR "Treat warnings as errors" OFF)
 option(TESSERA_BUILD_TESTS "Build tests, conformance runner and benchmarks" ON)
 set(TESSERA_SANITIZE "" CACHE STRING "Sanitizers, e.g. address;undefined")
-set(TESSERA_CORPUS_DIR "${CMAKE_SOURCE_DIR}/../shared/corpus" CACHE PATH "Conformance corpus")
-set(TESSERA_SCENES_DIR "${CMAKE_SOURCE_DIR}/../shared/scenes" CACHE PATH "Benchmark scenes")
+# Test data lives in ../shared beside the checkout (or where TESSERA_SHARED_DIR points); tests
+# whose data is missing are reported as skipped.
+if(DEFINED ENV{TESSERA_SHARED_DIR})
+  set(tessera_shared_default "$ENV{TESSERA_SHARED_DIR}")
+else()
+  get_filename_component(tessera_shared_default "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+endif()
+set(TESSERA_CORPUS_DIR "${tessera_shared_default}/corpus" CACHE PATH "Conformance corpus")
+set(TESSERA_SCENES_DIR "${tessera_shared_default}/scenes" CACHE PATH "Benchmark scenes")
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)

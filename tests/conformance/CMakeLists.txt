@@ -42,6 +42,13 @@ set(tessera_conformance_args
   --known-failures ${CMAKE_CURRENT_SOURCE_DIR}/known_failures.tsv
   --backend cpu --jobs 2)
 
+if(NOT EXISTS "${TESSERA_CORPUS_DIR}/resvg/tests" OR NOT EXISTS "${TESSERA_CORPUS_DIR}/pdfium-pixel")
+  message(WARNING "conformance tests skipped: no corpus at TESSERA_CORPUS_DIR=${TESSERA_CORPUS_DIR}")
+  tessera_add_skipped_test(conformance.resvg "no corpus at ${TESSERA_CORPUS_DIR}")
+  tessera_add_skipped_test(conformance.pdfium "no corpus at ${TESSERA_CORPUS_DIR}")
+  return()
+endif()
+
 add_test(NAME conformance.resvg
   COMMAND tessera-conformance --suite resvg ${tessera_conformance_args}
     --include "shapes/*" "painting/stroke-*" "structure/*"

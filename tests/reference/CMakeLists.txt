@@ -30,6 +30,10 @@ endif()
 # mean |Δ| <= 1/255 and <= 0.5% of pixels over 32/255 (compare_scene.sh holds the limits).
 if(TARGET tessera_exe AND TARGET tessera-imgdiff AND TARGET tessera-rsvg-ref)
   foreach(scene tiger boston mcseem2)
+    if(NOT EXISTS "${TESSERA_SCENES_DIR}/${scene}.svg")
+      tessera_add_skipped_test(acceptance.librsvg.${scene} "no ${TESSERA_SCENES_DIR}/${scene}.svg")
+      continue()
+    endif()
     add_test(NAME acceptance.librsvg.${scene}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_scene.sh
         $<TARGET_FILE:tessera_exe> $<TARGET_FILE:tessera-rsvg-ref> $<TARGET_FILE:tessera-imgdiff>
