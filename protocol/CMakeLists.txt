@@ -21,3 +21,4 @@ add_library(tessera_dl
 add_library(tessera::dl ALIAS tessera_dl)
 target_include_directories(tessera_dl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tessera_dl PUBLIC tessera::options PRIVATE nlohmann_json::nlohmann_json)
+add_subdirectory(wire)

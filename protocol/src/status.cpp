@@ -19,6 +19,12 @@ const char* errorCodeName(ErrorCode code) {
     case ErrorCode::kInternal: return "Internal";
     case ErrorCode::kCancelled: return "Cancelled";
     case ErrorCode::kNotFound: return "NotFound";
+    case ErrorCode::kBusy: return "Busy";
+    case ErrorCode::kDeadlineExceeded: return "DeadlineExceeded";
+    case ErrorCode::kAlreadyExists: return "AlreadyExists";
+    case ErrorCode::kUnavailable: return "Unavailable";
+    case ErrorCode::kUnauthenticated: return "Unauthenticated";
+    case ErrorCode::kProtocol: return "Protocol";
     }
     return "Unknown";
 }

@@ -27,7 +27,15 @@ enum class ErrorCode : uint16_t {
     kInternal = 8,        ///< a failure inside a library we call (MuPDF, OIIO, GL)
     kCancelled = 9,       ///< the caller asked to stop
     kNotFound = 10,       ///< a named resource, page or file does not exist
+    kBusy = 11,           ///< the server's queue is full; retry after the hinted delay
+    kDeadlineExceeded = 12, ///< the job's deadline passed before it finished
+    kAlreadyExists = 13,  ///< a job with the same idempotency key is still queued or running
+    kUnavailable = 14,    ///< the server is draining or not ready; retry elsewhere or later
+    kUnauthenticated = 15, ///< the hello carried no token or a wrong one
+    kProtocol = 16,       ///< a frame broke the wire protocol (magic, version, size, order)
 };
+/// One past the largest ErrorCode value, for tables indexed by code.
+inline constexpr uint16_t kErrorCodeCount = 17;
 
 /// Short stable name of a code, e.g. "LimitExceeded". Never null.
 const char* errorCodeName(ErrorCode code);
