@@ -1,1 +1,3 @@
-# tesserad, the daemon, lands with issue #3 (wire protocol, scheduling, ops port).
+# tesserad, the daemon (issue #3): configuration first; the scheduling core, listeners,
+# sessions and the ops port follow.
+add_subdirectory(config)

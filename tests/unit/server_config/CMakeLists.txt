@@ -1,0 +1,3 @@
+add_executable(tessera_server_config_tests daemon_config_test.cpp)
+target_link_libraries(tessera_server_config_tests PRIVATE tessera::server_config GTest::gtest_main)
+gtest_discover_tests(tessera_server_config_tests)
