@@ -27,7 +27,7 @@ enum class ColorMode : uint8_t {
 /// Named limits on job parameters (the display list has its own, dl::Limits).
 struct JobLimits {
     uint32_t maxOutputDimension = 1u << 16;     ///< output width or height, pixels
-    uint64_t maxOutputPixels = 1ull << 32;      ///< width × height of the whole output
+    uint64_t maxOutputPixels = 1ull << 30;      ///< width × height of the whole output (= dl::Limits)
     uint32_t minTileSize = 16, maxTileSize = 4096;
     uint32_t maxSpots = 27;                     ///< spot colorants (32 channels - CMYK - alpha)
     uint32_t maxIdempotencyKeyBytes = 128;
@@ -50,11 +50,12 @@ struct JobParams {
     bool antialias = true;
     render::BackendKind backend = render::BackendKind::kAuto;
     PriorityClass priority = PriorityClass::kInteractive;
-    /// Milliseconds from receipt after which unfinished work is abandoned with kCancelled
-    /// ("deadline exceeded"); 0 = no deadline.
+    /// Milliseconds from receipt after which unfinished work is abandoned with
+    /// kDeadlineExceeded; 0 = no deadline.
     uint32_t deadlineMs = 0;
     /// Client-chosen key; a job resubmitted with the same key on the same daemon while the
-    /// first is queued, running or recently finished is not rendered twice. Empty = none.
+    /// first is still queued or running is refused with kAlreadyExists naming that job, so it is
+    /// not rendered twice (finished results are not kept for replay). Empty = none.
     std::string idempotencyKey;
 };
 
