@@ -1,3 +1,5 @@
 add_subdirectory(import)
 add_subdirectory(imageio)
+add_subdirectory(net)
 add_subdirectory(cli)
+add_subdirectory(load)

@@ -1,4 +1,6 @@
-# tesserad, the daemon (issue #3): configuration and the scheduling core; listeners,
-# sessions and the ops port follow.
+# tesserad, the daemon: configuration, the scheduling core, the ops HTTP port, and the daemon
+# itself (listeners, sessions, main).
 add_subdirectory(config)
 add_subdirectory(core)
+add_subdirectory(ops)
+add_subdirectory(daemon)

@@ -23,6 +23,7 @@ struct RenderOptionValues {
     uint32_t width = 0, height = 0;
     float dpi = 0;
     std::string backend = "auto";
+    std::string priority = "interactive";
     CLI::Option *widthOption = nullptr, *heightOption = nullptr, *dpiOption = nullptr;
 };
 
@@ -44,6 +45,11 @@ void addRenderOptions(CLI::App& command, RenderRequest& request, RenderOptionVal
     command.add_option("--tile", request.tileSize, "tile side in pixels (16..4096)")
         ->capture_default_str();
     command.add_option("--dump-json", request.dumpJson, "also write the display list as JSON");
+    command.add_option("--server", request.server,
+                       "render on a tesserad at unix:PATH or tcp:HOST:PORT instead of in-process");
+    command.add_option("--token", request.token, "shared secret for --server");
+    command.add_option("--priority", values.priority, "interactive or batch (with --server)")
+        ->capture_default_str();
 }
 
 Result<RenderRequest> finishRequest(RenderRequest request, const RenderOptionValues& values) {
@@ -53,6 +59,9 @@ Result<RenderRequest> finishRequest(RenderRequest request, const RenderOptionVal
     auto backend = render::parseBackendKind(values.backend);
     if (!backend) return backend.status();
     request.backend = *backend;
+    if (values.priority != "interactive" && values.priority != "batch")
+        return Status(ErrorCode::kInvalidArgument, "--priority must be interactive or batch, not '" + values.priority + "' (see 'tessera render --help')");
+    request.batch = values.priority == "batch";
     TESSERA_RETURN_IF_ERROR(validateRequest(request));
     return request;
 }

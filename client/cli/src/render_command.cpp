@@ -1,12 +1,15 @@
 #include "tessera/cli/render_command.h"
 
 #include "tessera/cli/document_loader.h"
+#include "tessera/cli/remote_render.h"
 #include "tessera/imageio/image_io.h"
 #include "tessera/render/backends.h"
 
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <ostream>
+#include <unistd.h>
 
 namespace tessera::cli {
 namespace {
@@ -39,6 +42,16 @@ Result<RenderedPage> renderPage(const dl::DisplayList& list, const RenderRequest
     return page;
 }
 
+/// Renders through --server, in the shape of the local result. The progress bar goes to stderr
+/// only when `err` is stderr and a terminal, so pipes and logs stay clean.
+Result<RenderedPage> renderOnServer(const dl::DisplayList& list, const RenderRequest& request,
+                                    std::ostream& err) {
+    const bool bar = &err == &std::cerr && ::isatty(STDERR_FILENO) == 1;
+    auto remote = renderRemotely(request, list, bar ? &err : nullptr);
+    if (!remote) return remote.status();
+    return RenderedPage{std::move(remote->image), remote->backendNames, remote->milliseconds};
+}
+
 } // namespace
 
 Status runRender(const RenderRequest& request, std::ostream& out, std::ostream& err) {
@@ -50,7 +63,8 @@ Status runRender(const RenderRequest& request, std::ostream& out, std::ostream& 
     if (!request.dumpJson.empty()) TESSERA_RETURN_IF_ERROR(writeJsonFile(request.dumpJson, document->list));
     if (request.output.empty()) return Status::ok();
 
-    auto page = renderPage(document->list, request);
+    auto page = request.server.empty() ? renderPage(document->list, request)
+                                       : renderOnServer(document->list, request, err);
     if (!page) return page.status();
     TESSERA_RETURN_IF_ERROR(imageio::writeImage(request.output, page->image));
     out << "wrote " << request.output << " (" << page->image.width() << 'x' << page->image.height()

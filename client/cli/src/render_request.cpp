@@ -27,6 +27,7 @@ Status validateRequest(const RenderRequest& request) {
     if (request.dpi && !(*request.dpi > 0.0f && std::isfinite(*request.dpi)))
         return usage("--dpi must be a positive number");
     if (request.page == 0) return usage("--page counts from 1");
+    if (!request.token.empty() && request.server.empty()) return usage("--token needs --server");
     if (request.tileSize < 16 || request.tileSize > 4096) return usage("--tile must be in 16..4096");
     return Status::ok();
 }

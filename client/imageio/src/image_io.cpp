@@ -7,8 +7,8 @@
 
 #include "tessera/imageio/alpha.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <new>
@@ -45,26 +45,56 @@ std::vector<uint8_t> flattenOverWhite(const render::RgbaImage& image) {
     return rgb;
 }
 
+/// The spec and pixels `out` gets for `image`: straight RGBA for PNG (exact 8-bit rounding, see
+/// the file comment), RGB over white for formats without alpha, else premultiplied as is.
+struct EncodedPixels {
+    ImageSpec spec;
+    std::vector<uint8_t> converted; ///< empty: write the image's own pixels
+};
+
+EncodedPixels pixelsFor(ImageOutput& out, const render::RgbaImage& image) {
+    const bool hasAlpha = out.supports("alpha");
+    const bool straight = hasAlpha && std::string(out.format_name()) == "png";
+    EncodedPixels encoded{
+        ImageSpec(int(image.width()), int(image.height()), hasAlpha ? 4 : 3, TypeDesc::UINT8), {}};
+    if (!hasAlpha) {
+        encoded.converted = flattenOverWhite(image);
+    } else if (straight) {
+        encoded.converted.assign(image.data(), image.data() + image.sizeBytes());
+        unpremultiplyPixels(encoded.converted.data(), uint64_t(image.width()) * image.height());
+        encoded.spec.attribute("oiio:UnassociatedAlpha", 1);
+    }
+    return encoded;
+}
+
+/// Opens `out` on `path` (or on its I/O proxy, set before), writes `image` and closes it.
+Status writeThrough(ImageOutput& out, const std::string& path, const render::RgbaImage& image) {
+    const EncodedPixels encoded = pixelsFor(out, image);
+    const void* data = encoded.converted.empty() ? static_cast<const void*>(image.data())
+                                                 : encoded.converted.data();
+    if (!out.open(path, encoded.spec))
+        return ioError("cannot open for writing", path, out.geterror());
+    const bool written = out.write_image(TypeDesc::UINT8, data);
+    const bool closed = out.close();
+    if (!written || !closed) return ioError("cannot write", path, out.geterror());
+    return Status::ok();
+}
+
 Status writeWithOiio(const std::string& path, const render::RgbaImage& image) {
     auto out = ImageOutput::create(path);
     if (!out) return ioError("no image writer for", path, OIIO::geterror());
-    const bool hasAlpha = out->supports("alpha");
-    const bool straight = hasAlpha && std::string(out->format_name()) == "png";
-    ImageSpec spec(int(image.width()), int(image.height()), hasAlpha ? 4 : 3, TypeDesc::UINT8);
-    std::vector<uint8_t> pixels;
-    if (!hasAlpha) {
-        pixels = flattenOverWhite(image);
-    } else if (straight) {
-        pixels.assign(image.data(), image.data() + image.sizeBytes());
-        unpremultiplyPixels(pixels.data(), uint64_t(image.width()) * image.height());
-        spec.attribute("oiio:UnassociatedAlpha", 1);
-    }
-    const void* data = pixels.empty() ? static_cast<const void*>(image.data()) : pixels.data();
-    if (!out->open(path, spec)) return ioError("cannot open for writing", path, out->geterror());
-    const bool written = out->write_image(TypeDesc::UINT8, data);
-    const bool closed = out->close();
-    if (!written || !closed) return ioError("cannot write", path, out->geterror());
-    return Status::ok();
+    return writeThrough(*out, path, image);
+}
+
+Result<std::vector<uint8_t>> encodePngWithOiio(const render::RgbaImage& image) {
+    const std::string name = "memory.png"; // picks the PNG writer; nothing is written to disk
+    auto out = ImageOutput::create(name);
+    if (!out) return ioError("no image writer for", name, OIIO::geterror());
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput proxy(bytes);
+    if (!out->set_ioproxy(&proxy)) return ioError("no in-memory output for", name, out->geterror());
+    TESSERA_RETURN_IF_ERROR(writeThrough(*out, name, image));
+    return std::vector<uint8_t>(bytes.begin(), bytes.end());
 }
 
 /// Index of the alpha channel of a file, or -1.
@@ -120,6 +150,18 @@ Status writeImage(const std::string& path, const render::RgbaImage& premultiplie
         return {ErrorCode::kOutOfMemory, "out of memory writing '" + path + "'"};
     } catch (const std::exception& e) {
         return ioError("cannot write", path, e.what());
+    }
+}
+
+Result<std::vector<uint8_t>> encodePng(const render::RgbaImage& premultiplied) {
+    if (premultiplied.width() == 0 || premultiplied.height() == 0)
+        return Status(ErrorCode::kIo, "cannot encode an empty image as PNG");
+    try {
+        return encodePngWithOiio(premultiplied);
+    } catch (const std::bad_alloc&) {
+        return Status(ErrorCode::kOutOfMemory, "out of memory encoding a PNG");
+    } catch (const std::exception& e) {
+        return ioError("cannot encode", "PNG", e.what());
     }
 }
 

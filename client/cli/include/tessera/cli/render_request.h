@@ -24,6 +24,11 @@ struct RenderRequest {
     render::BackendKind backend = render::BackendKind::kAuto;
     uint32_t threads = 0;   ///< worker threads; 0 = one per hardware thread
     uint32_t tileSize = 256; ///< tile side, pixels
+    /// Render on this daemon ("unix:PATH" or "tcp:HOST:PORT") instead of in-process; empty =
+    /// local. The image written is the same either way.
+    std::string server;
+    std::string token; ///< --token: shared secret for the daemon's hello
+    bool batch = false; ///< --priority batch: schedule as print work, not as a preview
 };
 
 /// Checks combinations the parser cannot: --dpi with --width/--height, zero sizes, no output at

@@ -1,0 +1,237 @@
+#include "daemon_impl.h"
+#include "daemon_log.h"
+#include "systemd_notify.h"
+
+#include <boost/asio/post.hpp>
+#include <csignal>
+#include <future>
+
+#if TESSERA_HAVE_OPS
+#include "tessera/server/ops_server.h"
+#endif
+
+namespace tessera::server {
+namespace asio = boost::asio;
+
+// ---- SessionContext -------------------------------------------------------------------------
+
+wire::JobLimits jobLimitsFor(const DaemonConfig& config) {
+    wire::JobLimits limits;
+    limits.maxOutputPixels = config.limits.maxOutputPixels;
+    return limits;
+}
+
+SessionContext::SessionContext(const DaemonConfig& daemonConfig, const DaemonTuning& daemonTuning,
+                               Scheduler& daemonScheduler)
+    : config(daemonConfig), tuning(daemonTuning), scheduler(daemonScheduler),
+      resources(uint64_t(daemonConfig.resourceCacheMiB) << 20) {
+    frameLimits.maxFrameBytes = config.maxFrameBytes;
+    decodeLimits.displayList = config.limits;
+    decodeLimits.job = jobLimitsFor(config);
+    welcome.serverName = "tesserad";
+    welcome.maxFrameBytes = config.maxFrameBytes;
+    welcome.displayListLimits = config.limits;
+    welcome.jobLimits = decodeLimits.job;
+}
+
+void SessionContext::addSession(uint64_t id, const std::shared_ptr<Session>& session) {
+    std::lock_guard lock(mSessionsMutex);
+    mSessions[id] = session;
+}
+
+void SessionContext::removeSession(uint64_t id) {
+    std::lock_guard lock(mSessionsMutex);
+    mSessions.erase(id);
+}
+
+std::vector<std::shared_ptr<Session>> SessionContext::liveSessions() {
+    std::lock_guard lock(mSessionsMutex);
+    std::vector<std::shared_ptr<Session>> live;
+    for (auto& [id, weak] : mSessions) {
+        if (auto session = weak.lock()) live.push_back(std::move(session));
+    }
+    return live;
+}
+
+// ---- Daemon::Impl: start-up -----------------------------------------------------------------
+
+Daemon::Impl::Impl(DaemonConfig config, DaemonTuning tuning)
+    : mConfig(std::move(config)), mTuning(std::move(tuning)) {}
+
+Daemon::Impl::~Impl() { shutdown(); }
+
+Status Daemon::Impl::buildScheduler() {
+    SchedulerConfig config;
+    const uint32_t hardware = std::max(1u, std::thread::hardware_concurrency());
+    config.workers = mConfig.workers != 0 ? mConfig.workers : hardware;
+    const auto interactive = size_t(wire::PriorityClass::kInteractive);
+    const auto batch = size_t(wire::PriorityClass::kBatch);
+    config.queue.classes[interactive] = {mConfig.interactiveWeight, mConfig.interactiveQueueJobs};
+    config.queue.classes[batch] = {mConfig.batchWeight, mConfig.batchQueueJobs};
+    config.jobLimits = jobLimitsFor(mConfig);
+    std::shared_ptr<RendererFactory> factory = mTuning.rendererFactory;
+    if (!factory) {
+        render::RendererConfig cpu;
+        cpu.threads = mConfig.threadsPerWorker;
+        factory = createBackendRendererFactory(mConfig.backend, cpu);
+    }
+    mScheduler = std::make_unique<Scheduler>(config, std::move(factory));
+    TESSERA_RETURN_IF_ERROR(mScheduler->start());
+    for (const WorkerInfo& worker : mScheduler->workers()) {
+        LogEvent(spdlog::level::debug, "worker warm")
+            .field("preferred", worker.preferred)
+            .field("cpu", worker.cpu)
+            .emit();
+    }
+    mContext = std::make_unique<SessionContext>(mConfig, mTuning, *mScheduler);
+    return Status::ok();
+}
+
+Status Daemon::Impl::openListeners() {
+    for (const ListenAddress& address : mConfig.listen) {
+        auto listener =
+            Listener::open(mIo, address, [this](Listener::Socket socket, const std::string& peer) {
+                onAccept(std::move(socket), peer);
+            });
+        if (!listener.isOk()) return listener.status();
+        mEndpoints.push_back({(*listener)->bound()});
+        mListeners.push_back(std::move(listener).value());
+    }
+    return Status::ok();
+}
+
+Status Daemon::Impl::openOps() {
+    if (mConfig.http.empty()) return Status::ok();
+#if TESSERA_HAVE_OPS
+    OpsHooks hooks;
+    hooks.healthy = [this] { return mStarted.load(); };
+    hooks.ready = [this] { return mReady.load(); };
+    hooks.counters = [this] {
+        const DaemonStats s = stats();
+        DaemonCounters c;
+        c.connectionsOpen = s.connectionsOpen, c.connectionsTotal = s.connectionsTotal;
+        c.handshakeFailures = s.handshakeFailures, c.framesIn = s.framesIn;
+        c.framesOut = s.framesOut, c.bytesIn = s.bytesIn, c.bytesOut = s.bytesOut;
+        c.protocolErrors = s.protocolErrors, c.resourceBytes = s.resourceBytes;
+        c.resourceCount = s.resourceCount;
+        return c;
+    };
+    auto ops = startOpsServer(mIo, mConfig.http, *mScheduler, std::move(hooks));
+    if (!ops.isOk()) return ops.status();
+    mOpsPort = (*ops)->port();
+    mOps = std::shared_ptr<OpsServer>(std::move(ops).value());
+#else
+    LogEvent(spdlog::level::warn, "ops port not built into this tesserad")
+        .field("http", mConfig.http)
+        .emit();
+#endif
+    return Status::ok();
+}
+
+void Daemon::Impl::onAccept(Listener::Socket socket, const std::string& peer) {
+    if (mContext->counters.connectionsOpen.load() >= mConfig.maxConnections) {
+        // Over the limit: accept and close at once, so the client sees EOF, not a hang.
+        boost::system::error_code ignored;
+        socket.close(ignored);
+        LogEvent(spdlog::level::warn, "connection refused: max_connections")
+            .field("listen", peer)
+            .emit();
+        return;
+    }
+    std::make_shared<Session>(*mContext, std::move(socket), peer)->start();
+}
+
+void Daemon::Impl::armWatchdog(std::chrono::milliseconds interval) {
+    mWatchdog->expires_after(interval);
+    mWatchdog->async_wait([this, interval](const boost::system::error_code& error) {
+        if (error) return;
+        notifySystemd("WATCHDOG=1");
+        armWatchdog(interval);
+    });
+}
+
+void Daemon::Impl::startSignalsAndWatchdog() {
+    if (mTuning.handleSignals) {
+        mSignals = std::make_unique<asio::signal_set>(mIo, SIGTERM, SIGINT);
+        mSignals->async_wait([this](const boost::system::error_code& error, int signal) {
+            if (error) return;
+            LogEvent(spdlog::level::info, "signal: draining").field("signal", signal).emit();
+            requestStop();
+        });
+    }
+    const std::chrono::milliseconds interval = watchdogInterval(mConfig.watchdogSeconds);
+    if (mTuning.notifySystemd && interval.count() > 0) {
+        mWatchdog = std::make_unique<asio::steady_timer>(mIo);
+        armWatchdog(interval);
+    }
+}
+
+Status Daemon::Impl::start() {
+    if (mStarted.exchange(true)) return {ErrorCode::kInvalidArgument, "Daemon started twice"};
+    Status status = buildScheduler();
+    if (status.isOk()) status = openListeners();
+    if (status.isOk()) status = openOps();
+    if (!status.isOk()) {
+        mListeners.clear();
+        if (mScheduler) mScheduler->stop();
+        mStarted = false;
+        mShutDown = true;
+        return status;
+    }
+    startSignalsAndWatchdog();
+    mWork.emplace(mIo.get_executor());
+    const uint32_t threads = std::clamp(mTuning.ioThreads, 1u, 64u);
+    for (uint32_t i = 0; i < threads; ++i)
+        mIoThreads.emplace_back([this] { mIo.run(); });
+    runOnIo([this] {
+        for (auto& listener : mListeners)
+            listener->start();
+    });
+    mReady = true;
+    if (mTuning.notifySystemd) notifySystemd("READY=1");
+    LogEvent event(spdlog::level::info, "ready");
+    for (const BoundEndpoint& endpoint : mEndpoints) {
+        event.field("listen", endpoint.address.toString());
+    }
+    event.field("workers", uint32_t(mScheduler->workers().size())).emit();
+    return Status::ok();
+}
+
+void Daemon::Impl::runOnIo(std::function<void()> work) {
+    std::promise<void> done;
+    asio::post(mIo, [&] {
+        work();
+        done.set_value();
+    });
+    done.get_future().wait();
+}
+
+DaemonStats Daemon::Impl::stats() const {
+    DaemonStats s;
+    if (!mContext) return s;
+    const AtomicDaemonCounters& c = mContext->counters;
+    s.connectionsOpen = c.connectionsOpen, s.connectionsTotal = c.connectionsTotal;
+    s.handshakeFailures = c.handshakeFailures, s.framesIn = c.framesIn;
+    s.framesOut = c.framesOut, s.bytesIn = c.bytesIn, s.bytesOut = c.bytesOut;
+    s.protocolErrors = c.protocolErrors;
+    s.resourceBytes = mContext->resources.bytesUsed();
+    s.resourceCount = mContext->resources.size();
+    return s;
+}
+
+// ---- Daemon ---------------------------------------------------------------------------------
+
+Daemon::Daemon(DaemonConfig config, DaemonTuning tuning)
+    : mImpl(std::make_unique<Impl>(std::move(config), std::move(tuning))) {}
+Daemon::~Daemon() = default;
+Status Daemon::start() { return mImpl->start(); }
+Status Daemon::run() { return mImpl->run(); }
+void Daemon::requestStop() { mImpl->requestStop(); }
+void Daemon::shutdown() { mImpl->shutdown(); }
+bool Daemon::ready() const { return mImpl->mReady.load(); }
+std::vector<BoundEndpoint> Daemon::endpoints() const { return mImpl->mEndpoints; }
+uint16_t Daemon::opsPort() const { return mImpl->mOpsPort; }
+DaemonStats Daemon::stats() const { return mImpl->stats(); }
+Scheduler& Daemon::scheduler() { return *mImpl->mScheduler; }
+
+} // namespace tessera::server
