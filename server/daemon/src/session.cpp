@@ -2,6 +2,7 @@
 
 #include "daemon_log.h"
 
+#include <algorithm>
 #include <boost/asio/bind_executor.hpp>
 #include <boost/asio/buffer.hpp>
 #include <boost/asio/post.hpp>
@@ -26,12 +27,16 @@ bool tokensEqual(std::string_view given, std::string_view expected) {
     return difference == 0;
 }
 
+/// Largest frame before the hello is done: a Hello holds at most 64 versions, a 4 KiB token and
+/// a 256-byte name, so an unauthenticated client cannot make the daemon buffer more than this.
+constexpr uint32_t kHelloFrameBytes = 16u << 10;
+
 } // namespace
 
 Session::Session(SessionContext& context, Socket socket, std::string peer)
     : mContext(context), mSocket(std::move(socket)), mHelloTimer(mSocket.get_executor()),
       mPeer(std::move(peer)), mId(context.nextSessionId.fetch_add(1)),
-      mReader(context.frameLimits) {}
+      mReader(wire::FrameLimits{std::min(context.frameLimits.maxFrameBytes, kHelloFrameBytes)}) {}
 
 Session::~Session() = default;
 
@@ -145,6 +150,7 @@ bool Session::handleHello(const wire::Frame& frame) {
     mWelcomed = true;
     mVersion = *version;
     mReader.requireVersion(*version);
+    mReader.setLimits(mContext.frameLimits); // authenticated: full-size frames from now on
     mHelloTimer.cancel();
     LogEvent(spdlog::level::info, "session ready")
         .field("session", mId)

@@ -117,6 +117,28 @@ TEST_F(DaemonTest, WrongMagicAndOversizedLengthAreProtocolErrors) {
     expectStillServing();
 }
 
+TEST_F(DaemonTest, UnauthenticatedClientCannotSendALargeFrame) {
+    // Before the hello, frames are capped at 16 KiB whatever maxFrameBytes allows, so a client
+    // without a token cannot make the daemon buffer megabytes.
+    startDaemon();
+    wire::FrameHeader big;
+    big.type = uint16_t(MessageType::kHello);
+    big.payloadBytes = (16u << 10) + 1;
+    auto client = connect();
+    ASSERT_TRUE(client->sendRaw(wire::encodeFrameHeader(big)));
+    const wire::Error refused = errorOf(client->receive());
+    EXPECT_EQ(refused.code, ErrorCode::kProtocol);
+    EXPECT_NE(refused.message.find("payload of"), std::string::npos) << refused.message;
+    EXPECT_TRUE(client->waitForClose());
+    // After the hello the configured maximum applies: a 1 MiB frame is read whole (and then
+    // refused as a malformed Ping, not for its size).
+    auto welcomed = this->welcomed();
+    ASSERT_TRUE(welcomed->sendRaw(*wire::encodeFrame(MessageType::kPing, 5, std::vector<uint8_t>(1u << 20, 0))));
+    const wire::Error malformed = errorOf(welcomed->receive());
+    EXPECT_EQ(malformed.code, ErrorCode::kProtocol);
+    EXPECT_EQ(malformed.message.find("payload of"), std::string::npos) << malformed.message;
+}
+
 TEST_F(DaemonTest, MalformedPayloadAfterHelloIsAProtocolError) {
     startDaemon();
     auto client = welcomed();

@@ -130,6 +130,10 @@ class FrameReader {
     /// when the stream broke the protocol; kOutOfMemory (sticky) when buffering failed.
     [[nodiscard]] Result<std::optional<Frame>> next();
 
+    /// Replaces the limits for the frames not yet started (a server reads the hello under small
+    /// limits and raises them once the client is authenticated).
+    void setLimits(FrameLimits limits) { mLimits = limits; }
+
     /// After the hello exchange: accept only frames of this version (0 = any supported).
     void requireVersion(uint16_t version) { mRequiredVersion = version; }
 
