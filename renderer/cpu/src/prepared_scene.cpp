@@ -83,6 +83,8 @@ Status checkSupported(const dl::DisplayList& list) {
 }
 
 PreparedScene::PreparedScene() = default;
+
+void PreparedScene::release() { mGeometryList.reset(); }
 PreparedScene::~PreparedScene() = default;
 
 void PreparedScene::buildGeometry(const dl::DisplayList& list, const render::RenderOptions& options,
@@ -93,7 +95,7 @@ void PreparedScene::buildGeometry(const dl::DisplayList& list, const render::Ren
     out.rule = c.fillRule;
     out.elided = false;
     out.geometry.clear();
-    out.bounds = dl::Rect::empty();
+    out.geometryBounds = dl::Rect::empty();
     const bool isStroke = c.tag == dl::CommandTag::kStrokePath || c.tag == dl::CommandTag::kPushClipStroke;
     const bool isFill = c.tag == dl::CommandTag::kFillPath || c.tag == dl::CommandTag::kPushClipPath;
     if (c.tag == dl::CommandTag::kBeginGroup) {
@@ -118,7 +120,7 @@ void PreparedScene::buildGeometry(const dl::DisplayList& list, const render::Ren
         stroker.stroke(list.verbs(path), list.points(path), m, params, options.flatteningTolerance, out.geometry);
         out.rule = dl::FillRule::kNonZero;
     }
-    out.bounds = boundsOf(out.geometry);
+    out.geometryBounds = boundsOf(out.geometry);
     if (c.paint != dl::kNone) out.color = premultipliedColor(list, list.paint(c.paint));
 }
 
@@ -135,6 +137,7 @@ void PreparedScene::narrowBounds() {
         u = u.isEmpty() ? r : dl::Rect{std::min(u.x0, r.x0), std::min(u.y0, r.y0),
                                        std::max(u.x1, r.x1), std::max(u.y1, r.y1)};
     };
+    for (PreparedCommand& c : mCommands) c.bounds = c.geometryBounds;
     for (uint32_t i = 0; i < mCommands.size(); ++i) {
         PreparedCommand& c = mCommands[i];
         switch (c.tag) {
@@ -190,15 +193,27 @@ void PreparedScene::binCommands(const render::PixelRect& region, uint32_t tileSi
 
 Status PreparedScene::prepare(const dl::DisplayList& list, const render::RenderOptions& options,
                               const render::PixelRect& region, ThreadPool& pool, uint32_t threads) {
-    TESSERA_RETURN_IF_ERROR(checkSupported(list));
-    const auto count = uint32_t(list.mainCommands().size());
-    mCommands.resize(count);
-    while (mStrokers.size() < pool.threadCount()) mStrokers.push_back(std::make_unique<render::Stroker>());
-    constexpr uint32_t kChunk = 32;
-    pool.parallelFor((count + kChunk - 1) / kChunk, threads, [&](uint32_t chunk, uint32_t thread) {
-        const uint32_t end = std::min(count, (chunk + 1) * kChunk);
-        for (uint32_t i = chunk * kChunk; i < end; ++i) buildGeometry(list, options, i, *mStrokers[thread]);
-    });
+    const dl::Affine& m = options.pageToDevice;
+    const bool sameGeometry = mGeometryList && &mGeometryList->data() == &list.data() &&
+                              mGeometryTolerance == options.flatteningTolerance &&
+                              m.a == mGeometryTransform.a && m.b == mGeometryTransform.b &&
+                              m.c == mGeometryTransform.c && m.d == mGeometryTransform.d &&
+                              m.e == mGeometryTransform.e && m.f == mGeometryTransform.f;
+    if (!sameGeometry) {
+        release();
+        TESSERA_RETURN_IF_ERROR(checkSupported(list));
+        const auto count = uint32_t(list.mainCommands().size());
+        mCommands.resize(count);
+        while (mStrokers.size() < pool.threadCount()) mStrokers.push_back(std::make_unique<render::Stroker>());
+        constexpr uint32_t kChunk = 32;
+        pool.parallelFor((count + kChunk - 1) / kChunk, threads, [&](uint32_t chunk, uint32_t thread) {
+            const uint32_t end = std::min(count, (chunk + 1) * kChunk);
+            for (uint32_t i = chunk * kChunk; i < end; ++i) buildGeometry(list, options, i, *mStrokers[thread]);
+        });
+        mGeometryList = list;
+        mGeometryTransform = m;
+        mGeometryTolerance = options.flatteningTolerance;
+    }
     mRegionBounds = {float(region.x), float(region.y), float(region.x) + float(region.width),
                      float(region.y) + float(region.height)};
     narrowBounds();

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace tessera::render {
@@ -27,12 +28,17 @@ struct PreparedCommand {
     bool elided = false;            ///< a trivial group's begin/end: drawn in place
     uint8_t opacity = 255;          ///< beginGroup: the group's constant opacity
     render::FlatPath geometry;      ///< device pixels; contours implicitly closed
+    dl::Rect geometryBounds;        ///< device pixels, of `geometry` alone (empty: none)
     dl::Rect bounds;                ///< device pixels, clipped by enclosing clips; empty = culled
     std::array<uint8_t, 4> color{}; ///< premultiplied RGBA8 (fills and strokes)
 };
 
 /// Device-space view of one display list for one set of options. Reused between renders to keep
-/// its allocations warm. Not thread-safe; prepare() itself runs on the pool.
+/// its allocations warm, and its geometry: rendering the same list with the same transform and
+/// tolerance again (the daemon renders a job tile by tile, one region per call) only re-clips
+/// and re-bins. It holds a reference to the last list it prepared for that check (so that
+/// list's memory stays alive until the next prepare or release()). Not thread-safe; prepare()
+/// itself runs on the pool.
 class PreparedScene {
 public:
     PreparedScene();
@@ -42,6 +48,9 @@ public:
     /// construct the CPU backend does not draw yet.
     Status prepare(const dl::DisplayList& list, const render::RenderOptions& options,
                    const render::PixelRect& region, ThreadPool& pool, uint32_t threads);
+
+    /// Drops the cached geometry and the reference to its list.
+    void release();
 
     const PreparedCommand& command(uint32_t i) const { return mCommands[i]; }
     uint32_t tileColumns() const { return mTileColumns; }
@@ -63,6 +72,10 @@ private:
     std::vector<std::unique_ptr<render::Stroker>> mStrokers; ///< one per thread
     uint32_t mTileColumns = 0, mTileRows = 0;
     dl::Rect mRegionBounds;
+    /// What the geometry in mCommands was built for (see the class comment).
+    std::optional<dl::DisplayList> mGeometryList;
+    dl::Affine mGeometryTransform;
+    float mGeometryTolerance = 0;
 };
 
 /// Ok if the CPU backend draws every construct of the main list; else kUnsupported naming the

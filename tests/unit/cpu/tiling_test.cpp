@@ -88,6 +88,42 @@ TEST(Tiling, RegionRenderEqualsCropOfFullRender) {
     EXPECT_GT(coveredArea(part), 100.0);
 }
 
+TEST(Tiling, ReusedGeometryGivesTheSamePixelsAsAFreshRenderer) {
+    // One renderer, as a daemon worker uses it: the same list region by region (geometry is
+    // reused), then another transform and another list (geometry must be rebuilt).
+    const auto stars = starScene();
+    dl::PathBuilder box;
+    box.rect(10, 10, 280, 180);
+    const auto other = fillList(box, dl::FillRule::kNonZero, 1, 0, 0, 300, 200);
+    auto renderer = cpu::createCpuRenderer(1);
+    auto renderRegionWith = [](render::Renderer& r, const dl::DisplayList& list, render::PixelRect region,
+                               dl::Affine m) {
+        render::RgbaImage image(region.width, region.height);
+        render::RenderOptions options;
+        options.width = 300;
+        options.height = 200;
+        options.region = region;
+        options.pageToDevice = m;
+        options.tileSize = region.width;
+        EXPECT_TRUE(r.render(list, image.target(), options).isOk());
+        return image;
+    };
+    const dl::Affine scaled{2, 0, 0, 2, -50, -20};
+    for (int pass = 0; pass < 2; ++pass) {
+        for (const auto& [list, m] : {std::pair{&stars, dl::Affine{}}, std::pair{&stars, scaled},
+                                      std::pair{&other, dl::Affine{}}}) {
+            for (uint32_t y = 0; y < 200; y += 100)
+                for (uint32_t x = 0; x < 300; x += 150) {
+                    const render::PixelRect region{int32_t(x), int32_t(y), 150, 100};
+                    const auto reused = renderRegionWith(*renderer, *list, region, m);
+                    const auto fresh = renderRegionWith(*cpu::createCpuRenderer(1), *list, region, m);
+                    ASSERT_EQ(std::memcmp(reused.data(), fresh.data(), fresh.sizeBytes()), 0)
+                        << "pass " << pass << " region " << x << "," << y;
+                }
+        }
+    }
+}
+
 TEST(Tiling, CancelledRenderReportsCancelled) {
     const auto list = starScene();
     auto renderer = cpu::createCpuRenderer(1);
