@@ -1,5 +1,6 @@
-#include "tessera/dl/assert.h"
 #include "tessera/dl/status.h"
+
+#include "tessera/dl/assert.h"
 
 #include <cstdio>
 #include <cstdlib>

@@ -6,7 +6,6 @@
 #include "tessera/cli/render_command.h"
 
 #include <CLI/CLI.hpp>
-
 #include <ostream>
 #include <sstream>
 #include <vector>
@@ -28,14 +27,16 @@ struct RenderOptionValues {
 };
 
 void addRenderOptions(CLI::App& command, RenderRequest& request, RenderOptionValues& values) {
-    command.add_option("INPUT", request.input,
-                       "display list (.json) or document (.pdf, .svg, ...) to render")
+    command
+        .add_option("INPUT", request.input,
+                    "display list (.json) or document (.pdf, .svg, ...) to render")
         ->required();
-    command.add_option("-o,--output", request.output, "image file to write (.png, .tif, .jpg, ...)");
+    command.add_option("-o,--output", request.output,
+                       "image file to write (.png, .tif, .jpg, ...)");
     values.widthOption = command.add_option("--width", values.width,
                                             "output width in pixels; the page is fitted, centred");
-    values.heightOption = command.add_option("--height", values.height,
-                                             "output height in pixels; the page is fitted, centred");
+    values.heightOption = command.add_option(
+        "--height", values.height, "output height in pixels; the page is fitted, centred");
     values.dpiOption = command.add_option("--dpi", values.dpi,
                                           "resolution, page units being 1/72 inch (default 72)");
     command.add_option("--page", request.page, "page to render, from 1")->capture_default_str();
@@ -60,7 +61,9 @@ Result<RenderRequest> finishRequest(RenderRequest request, const RenderOptionVal
     if (!backend) return backend.status();
     request.backend = *backend;
     if (values.priority != "interactive" && values.priority != "batch")
-        return Status(ErrorCode::kInvalidArgument, "--priority must be interactive or batch, not '" + values.priority + "' (see 'tessera render --help')");
+        return Status(ErrorCode::kInvalidArgument,
+                      "--priority must be interactive or batch, not '" + values.priority +
+                          "' (see 'tessera render --help')");
     request.batch = values.priority == "batch";
     TESSERA_RETURN_IF_ERROR(validateRequest(request));
     return request;
@@ -110,7 +113,8 @@ int runCli(std::span<const std::string> args, std::ostream& out, std::ostream& e
         auto parsed = parseCommandLine(args, out);
         if (!parsed) {
             printError(parsed.status());
-            return parsed.status().code() == ErrorCode::kInvalidArgument ? kExitUsage : kExitFailure;
+            return parsed.status().code() == ErrorCode::kInvalidArgument ? kExitUsage
+                                                                         : kExitFailure;
         }
         if (!parsed->has_value()) return kExitOk;
         const Status status = runRender(**parsed, out, err);

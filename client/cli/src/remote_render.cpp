@@ -12,13 +12,14 @@ namespace {
 void drawProgress(std::ostream& out, uint32_t done, uint32_t total) {
     constexpr uint32_t kBarWidth = 30;
     const uint32_t filled = total == 0 ? kBarWidth : uint32_t(uint64_t(done) * kBarWidth / total);
-    out << "\r[" << std::string(filled, '#') << std::string(kBarWidth - filled, ' ') << "] "
-        << done << '/' << total << " tiles" << std::flush;
+    out << "\r[" << std::string(filled, '#') << std::string(kBarWidth - filled, ' ') << "] " << done
+        << '/' << total << " tiles" << std::flush;
 }
 
 std::string joinNames(const std::vector<std::string>& names) {
     std::string joined;
-    for (const std::string& name : names) joined += (joined.empty() ? "" : ",") + name;
+    for (const std::string& name : names)
+        joined += (joined.empty() ? "" : ",") + name;
     return joined.empty() ? "none" : joined;
 }
 
@@ -47,7 +48,8 @@ Result<wire::JobParams> jobParamsFor(const RenderRequest& request, const dl::Dis
     }
     params.tileSize = request.tileSize;
     params.backend = request.backend;
-    params.priority = request.batch ? wire::PriorityClass::kBatch : wire::PriorityClass::kInteractive;
+    params.priority =
+        request.batch ? wire::PriorityClass::kBatch : wire::PriorityClass::kInteractive;
     return params;
 }
 
@@ -64,7 +66,8 @@ Result<RemoteRenderedPage> renderRemotely(const RenderRequest& request, const dl
     Status pasteError;
     client::JobHandlers handlers;
     handlers.onTile = [&](const wire::TileView& tile) {
-        if (Status pasted = assembler.paste(tile); !pasted && pasteError.isOk()) pasteError = pasted;
+        if (Status pasted = assembler.paste(tile); !pasted && pasteError.isOk())
+            pasteError = pasted;
     };
     handlers.onProgress = [&](uint32_t done, uint32_t total) {
         if (progress) drawProgress(*progress, done, total);
@@ -74,7 +77,8 @@ Result<RemoteRenderedPage> renderRemotely(const RenderRequest& request, const dl
     if (progress) *progress << '\n';
     if (!result) return result.status();
     if (!result->status.isOk()) return jobFailure(*result);
-    if (!pasteError.isOk()) return Status(ErrorCode::kProtocol, "server sent " + pasteError.message());
+    if (!pasteError.isOk())
+        return Status(ErrorCode::kProtocol, "server sent " + pasteError.message());
     if (assembler.pixelsCovered() != uint64_t(geometry->width) * geometry->height)
         return Status(ErrorCode::kProtocol,
                       "server's tiles cover " + std::to_string(assembler.pixelsCovered()) + " of " +

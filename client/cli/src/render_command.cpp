@@ -33,8 +33,7 @@ Result<RenderedPage> renderPage(const dl::DisplayList& list, const RenderRequest
     options.threads = request.threads;
     options.tileSize = request.tileSize;
 
-    RenderedPage page{render::RgbaImage(geometry->width, geometry->height),
-                      (*renderer)->name(), 0};
+    RenderedPage page{render::RgbaImage(geometry->width, geometry->height), (*renderer)->name(), 0};
     const auto start = std::chrono::steady_clock::now();
     TESSERA_RETURN_IF_ERROR((*renderer)->render(list, page.image.target(), options));
     page.milliseconds =
@@ -58,9 +57,11 @@ Status runRender(const RenderRequest& request, std::ostream& out, std::ostream& 
     TESSERA_RETURN_IF_ERROR(validateRequest(request));
     auto document = loadDocument(request.input, request.page);
     if (!document) return document.status();
-    for (const LoadWarning& warning : document->warnings) err << formatWarning(warning) << '\n';
+    for (const LoadWarning& warning : document->warnings)
+        err << formatWarning(warning) << '\n';
 
-    if (!request.dumpJson.empty()) TESSERA_RETURN_IF_ERROR(writeJsonFile(request.dumpJson, document->list));
+    if (!request.dumpJson.empty())
+        TESSERA_RETURN_IF_ERROR(writeJsonFile(request.dumpJson, document->list));
     if (request.output.empty()) return Status::ok();
 
     auto page = request.server.empty() ? renderPage(document->list, request)
@@ -68,7 +69,8 @@ Status runRender(const RenderRequest& request, std::ostream& out, std::ostream& 
     if (!page) return page.status();
     TESSERA_RETURN_IF_ERROR(imageio::writeImage(request.output, page->image));
     out << "wrote " << request.output << " (" << page->image.width() << 'x' << page->image.height()
-        << ", backend " << page->backendName << ", " << std::llround(page->milliseconds) << " ms)\n";
+        << ", backend " << page->backendName << ", " << std::llround(page->milliseconds)
+        << " ms)\n";
     return Status::ok();
 }
 

@@ -28,7 +28,8 @@ Status validateRequest(const RenderRequest& request) {
         return usage("--dpi must be a positive number");
     if (request.page == 0) return usage("--page counts from 1");
     if (!request.token.empty() && request.server.empty()) return usage("--token needs --server");
-    if (request.tileSize < 16 || request.tileSize > 4096) return usage("--tile must be in 16..4096");
+    if (request.tileSize < 16 || request.tileSize > 4096)
+        return usage("--tile must be in 16..4096");
     return Status::ok();
 }
 
@@ -50,10 +51,10 @@ Result<OutputGeometry> computeOutputGeometry(const dl::Rect& page, std::optional
         geometry = {raster->width, raster->height, raster->pageToDevice};
     }
     if (uint64_t(geometry.width) * geometry.height > maxOutputPixels)
-        return Status(ErrorCode::kLimitExceeded,
-                      "output " + std::to_string(geometry.width) + "x" +
-                          std::to_string(geometry.height) + " is over maxOutputPixels (" +
-                          std::to_string(maxOutputPixels) + ")");
+        return Status(ErrorCode::kLimitExceeded, "output " + std::to_string(geometry.width) + "x" +
+                                                     std::to_string(geometry.height) +
+                                                     " is over maxOutputPixels (" +
+                                                     std::to_string(maxOutputPixels) + ")");
     return geometry;
 }
 

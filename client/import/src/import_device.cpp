@@ -42,13 +42,16 @@ template <typename F> void guard(fz_context* ctx, fz_device* dev, F&& call) noex
 
 void fillPath(fz_context* ctx, fz_device* dev, const fz_path* path, int evenOdd, fz_matrix ctm,
               fz_colorspace* cs, const float* color, float alpha, fz_color_params params) {
-    guard(ctx, dev, [&](PageTranslator& t) { t.fillPath(path, evenOdd != 0, ctm, cs, color, alpha, params); });
+    guard(ctx, dev, [&](PageTranslator& t) {
+        t.fillPath(path, evenOdd != 0, ctm, cs, color, alpha, params);
+    });
 }
 
 void strokePath(fz_context* ctx, fz_device* dev, const fz_path* path, const fz_stroke_state* stroke,
                 fz_matrix ctm, fz_colorspace* cs, const float* color, float alpha,
                 fz_color_params params) {
-    guard(ctx, dev, [&](PageTranslator& t) { t.strokePath(path, stroke, ctm, cs, color, alpha, params); });
+    guard(ctx, dev,
+          [&](PageTranslator& t) { t.strokePath(path, stroke, ctm, cs, color, alpha, params); });
 }
 
 void clipPath(fz_context* ctx, fz_device* dev, const fz_path* path, int evenOdd, fz_matrix ctm,
@@ -61,15 +64,16 @@ void clipStrokePath(fz_context* ctx, fz_device* dev, const fz_path* path,
     guard(ctx, dev, [&](PageTranslator& t) { t.clipStrokePath(path, stroke, ctm); });
 }
 
-void fillText(fz_context* ctx, fz_device* dev, const fz_text* text, fz_matrix ctm, fz_colorspace* cs,
-              const float* color, float alpha, fz_color_params params) {
+void fillText(fz_context* ctx, fz_device* dev, const fz_text* text, fz_matrix ctm,
+              fz_colorspace* cs, const float* color, float alpha, fz_color_params params) {
     guard(ctx, dev, [&](PageTranslator& t) { t.fillText(text, ctm, cs, color, alpha, params); });
 }
 
 void strokeText(fz_context* ctx, fz_device* dev, const fz_text* text, const fz_stroke_state* stroke,
                 fz_matrix ctm, fz_colorspace* cs, const float* color, float alpha,
                 fz_color_params params) {
-    guard(ctx, dev, [&](PageTranslator& t) { t.strokeText(text, stroke, ctm, cs, color, alpha, params); });
+    guard(ctx, dev,
+          [&](PageTranslator& t) { t.strokeText(text, stroke, ctm, cs, color, alpha, params); });
 }
 
 void clipText(fz_context* ctx, fz_device* dev, const fz_text* text, fz_matrix ctm, fz_rect) {
@@ -93,7 +97,8 @@ void fillImage(fz_context* ctx, fz_device* dev, fz_image* image, fz_matrix ctm, 
 
 void fillImageMask(fz_context* ctx, fz_device* dev, fz_image* image, fz_matrix ctm,
                    fz_colorspace* cs, const float* color, float alpha, fz_color_params params) {
-    guard(ctx, dev, [&](PageTranslator& t) { t.fillImageMask(image, ctm, cs, color, alpha, params); });
+    guard(ctx, dev,
+          [&](PageTranslator& t) { t.fillImageMask(image, ctm, cs, color, alpha, params); });
 }
 
 void clipImageMask(fz_context* ctx, fz_device* dev, fz_image* image, fz_matrix ctm, fz_rect) {

@@ -24,7 +24,7 @@ namespace {
 
 /// What runImport reads and writes. Trivially destructible on purpose.
 struct ImportJob {
-    const char* path = nullptr;  ///< file to open, or null for `bytes`
+    const char* path = nullptr; ///< file to open, or null for `bytes`
     const uint8_t* bytes = nullptr;
     size_t size = 0;
     const char* magic = nullptr;   ///< handler name; null = the path's own name
@@ -127,10 +127,10 @@ Result<ImportResult> runJob(ImportJob& job, const ImportOptions& options, bool s
     runImport(&job);
     if (translator.failed()) return translator.failure();
     if (job.code == ErrorCode::kNotFound)
-        return Status(job.code, "page " + std::to_string(options.page) + " out of range: the document has " +
+        return Status(job.code, "page " + std::to_string(options.page) +
+                                    " out of range: the document has " +
                                     std::to_string(job.pageCount) + " pages");
-    if (job.code != ErrorCode::kOk)
-        return Status(job.code, std::string("MuPDF: ") + job.message);
+    if (job.code != ErrorCode::kOk) return Status(job.code, std::string("MuPDF: ") + job.message);
     return translator.finish(static_cast<uint32_t>(job.pageCount));
 }
 
@@ -164,7 +164,8 @@ Result<std::vector<uint8_t>> readWholeFile(const std::string& path) {
     std::vector<uint8_t> bytes;
     uint8_t chunk[65536];
     size_t n;
-    while ((n = std::fread(chunk, 1, sizeof(chunk), file)) > 0) bytes.insert(bytes.end(), chunk, chunk + n);
+    while ((n = std::fread(chunk, 1, sizeof(chunk), file)) > 0)
+        bytes.insert(bytes.end(), chunk, chunk + n);
     const bool readError = std::ferror(file) != 0;
     std::fclose(file);
     if (readError) return Status(ErrorCode::kIo, "cannot read " + path);

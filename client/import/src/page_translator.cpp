@@ -10,8 +10,7 @@ namespace {
 dl::Affine toAffine(fz_matrix m) { return {m.a, m.b, m.c, m.d, m.e, m.f}; }
 
 bool finiteRect(const fz_rect& r) {
-    return std::isfinite(r.x0) && std::isfinite(r.y0) && std::isfinite(r.x1) &&
-           std::isfinite(r.y1);
+    return std::isfinite(r.x0) && std::isfinite(r.y0) && std::isfinite(r.x1) && std::isfinite(r.y1);
 }
 
 /// MuPDF's "infinite" rectangles are finite floats near ±2^31; anything that large is no bound.
@@ -63,8 +62,10 @@ void PageTranslator::fail(Status status) noexcept {
 void PageTranslator::releaseMupdf() noexcept {
     if (!mCtx) return;
     if (mColors) mColors->release();
-    for (const auto& [key, id] : mImageIds) fz_drop_image(mCtx, key.first);
-    for (const auto& [shade, id] : mShadingIds) fz_drop_shade(mCtx, shade);
+    for (const auto& [key, id] : mImageIds)
+        fz_drop_image(mCtx, key.first);
+    for (const auto& [shade, id] : mShadingIds)
+        fz_drop_shade(mCtx, shade);
     mImageIds.clear();
     mShadingIds.clear();
     mDevice = nullptr;
@@ -74,7 +75,8 @@ void PageTranslator::releaseMupdf() noexcept {
 Result<ImportResult> PageTranslator::finish(uint32_t pageCount) {
     if (mFailed) return mFailure;
     if (!mStack.empty()) mWarnings.add("container left open", static_cast<uint32_t>(mStack.size()));
-    while (!mStack.empty()) closeTop();
+    while (!mStack.empty())
+        closeTop();
     auto built = mBuilder.build(mLimits);
     if (!built) return built.status();
     return ImportResult{std::move(built).value(), mWarnings.sorted(), pageCount};
@@ -91,9 +93,9 @@ uint32_t PageTranslator::addPath(const dl::PathBuilder& path) {
     mVerbs += path.verbs().size();
     mPoints += path.points().size();
     if (mVerbs > mLimits.maxVerbs || mPoints > mLimits.maxPoints)
-        fail(Status(ErrorCode::kLimitExceeded, "maxVerbs/maxPoints exceeded while importing: " +
-                                                   std::to_string(mVerbs) + " verbs, " +
-                                                   std::to_string(mPoints) + " points"));
+        fail(Status(ErrorCode::kLimitExceeded,
+                    "maxVerbs/maxPoints exceeded while importing: " + std::to_string(mVerbs) +
+                        " verbs, " + std::to_string(mPoints) + " points"));
     return mBuilder.addPath(path);
 }
 
@@ -146,16 +148,16 @@ bool PageTranslator::closeUntil(ContainerKind kind, const char* unbalancedWarnin
         mWarnings.add(unbalancedWarning);
         return false;
     }
-    while (mStack.back().kind != kind) closeTop();
+    while (mStack.back().kind != kind)
+        closeTop();
     return true;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Paths and clips
 
-void PageTranslator::fillPath(const fz_path* path, bool evenOdd, fz_matrix ctm,
-                              fz_colorspace* cs, const float* color, float alpha,
-                              fz_color_params params) {
+void PageTranslator::fillPath(const fz_path* path, bool evenOdd, fz_matrix ctm, fz_colorspace* cs,
+                              const float* color, float alpha, fz_color_params params) {
     dl::PathBuilder pb;
     if (!PathConverter(pb).append(mCtx, path)) throw std::bad_alloc();
     if (pb.isEmpty()) return;
@@ -166,9 +168,9 @@ void PageTranslator::fillPath(const fz_path* path, bool evenOdd, fz_matrix ctm,
     noteCommand();
 }
 
-void PageTranslator::strokePath(const fz_path* path, const fz_stroke_state* stroke,
-                                fz_matrix ctm, fz_colorspace* cs, const float* color,
-                                float alpha, fz_color_params params) {
+void PageTranslator::strokePath(const fz_path* path, const fz_stroke_state* stroke, fz_matrix ctm,
+                                fz_colorspace* cs, const float* color, float alpha,
+                                fz_color_params params) {
     if (mSvgSource && stroke && stroke->linewidth == 0) return; // see mSvgSource
     dl::PathBuilder pb;
     if (!PathConverter(pb).append(mCtx, path)) throw std::bad_alloc();
@@ -238,8 +240,7 @@ void PageTranslator::endGroup() {
     closeTop();
 }
 
-void PageTranslator::beginMask(fz_rect, bool luminosity, fz_colorspace* cs,
-                               const float* backdrop) {
+void PageTranslator::beginMask(fz_rect, bool luminosity, fz_colorspace* cs, const float* backdrop) {
     Container c{ContainerKind::kMaskContent};
     c.luminosity = luminosity;
     if (luminosity && cs && backdrop) {

@@ -7,10 +7,9 @@
 #include "mupdf.h"
 #include "path_converter.h"
 #include "shading_converter.h"
-#include "warnings.h"
-
 #include "tessera/dl/builder.h"
 #include "tessera/import/importer.h"
+#include "warnings.h"
 
 #include <map>
 #include <memory>
@@ -34,7 +33,7 @@ namespace tessera::import {
 /// Methods may throw std::bad_alloc; they never raise MuPDF errors (they use mupdf_calls.h).
 /// The device callbacks (import_device.cpp) catch and report through fail().
 class PageTranslator {
-public:
+  public:
     /// `svgSource`: the document is SVG, whose stroke-width 0 means "no stroke" where PDF's
     /// means the thinnest visible line; MuPDF's SVG reader passes the 0 through unchanged.
     PageTranslator(const dl::Limits& limits, bool svgSource);
@@ -85,7 +84,7 @@ public:
     /// Closes what the document left open, then builds and validates the list.
     Result<ImportResult> finish(uint32_t pageCount);
 
-private:
+  private:
     enum class ContainerKind : uint8_t {
         kClip,        ///< kPushClip*; closed by kPopClip
         kIgnoredClip, ///< a clip that could not be translated: its pop emits nothing

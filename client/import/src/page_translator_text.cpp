@@ -1,7 +1,6 @@
 // PageTranslator: text as glyph outlines (one path per call) and Type 3 glyphs.
-#include "page_translator.h"
-
 #include "mupdf_calls.h"
+#include "page_translator.h"
 
 #include <new>
 
@@ -96,9 +95,9 @@ void PageTranslator::fillText(const fz_text* text, fz_matrix ctm, fz_colorspace*
     flush();
 }
 
-void PageTranslator::strokeText(const fz_text* text, const fz_stroke_state* stroke,
-                                fz_matrix ctm, fz_colorspace* cs, const float* color,
-                                float alpha, fz_color_params params) {
+void PageTranslator::strokeText(const fz_text* text, const fz_stroke_state* stroke, fz_matrix ctm,
+                                fz_colorspace* cs, const float* color, float alpha,
+                                fz_color_params params) {
     if (mSvgSource && stroke && stroke->linewidth == 0) return; // see mSvgSource
     noteColorParams(params);
     dl::PathBuilder path;

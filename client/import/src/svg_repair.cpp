@@ -14,17 +14,20 @@ size_t numberLength(std::string_view s) {
     size_t i = 0;
     if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
     size_t digits = 0;
-    while (i < s.size() && isDigit(s[i])) ++i, ++digits;
+    while (i < s.size() && isDigit(s[i]))
+        ++i, ++digits;
     if (i < s.size() && s[i] == '.') {
         ++i;
-        while (i < s.size() && isDigit(s[i])) ++i, ++digits;
+        while (i < s.size() && isDigit(s[i]))
+            ++i, ++digits;
     }
     if (digits == 0) return 0;
     if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
         size_t j = i + 1;
         if (j < s.size() && (s[j] == '+' || s[j] == '-')) ++j;
         const size_t expStart = j;
-        while (j < s.size() && isDigit(s[j])) ++j;
+        while (j < s.size() && isDigit(s[j]))
+            ++j;
         if (j > expStart) i = j;
     }
     return i;
@@ -36,7 +39,8 @@ size_t validPointsPrefix(std::string_view value) {
     size_t i = 0;
     while (true) {
         size_t next = i;
-        while (next < value.size() && (isXmlSpace(value[next]) || value[next] == ',')) ++next;
+        while (next < value.size() && (isXmlSpace(value[next]) || value[next] == ','))
+            ++next;
         if (next == value.size()) return value.size();
         const size_t n = numberLength(value.substr(next));
         if (n == 0) return i;
@@ -52,13 +56,16 @@ std::optional<std::vector<uint8_t>> repairSvgPoints(std::span<const uint8_t> svg
     std::vector<uint8_t> out;
     size_t copied = 0; // text[0, copied) is in `out` (once out is in use)
     bool changed = false;
-    for (size_t at = text.find(kName); at != std::string_view::npos; at = text.find(kName, at + 1)) {
+    for (size_t at = text.find(kName); at != std::string_view::npos;
+         at = text.find(kName, at + 1)) {
         if (at == 0 || !isXmlSpace(text[at - 1])) continue; // part of another name
         size_t i = at + kName.size();
-        while (i < text.size() && isXmlSpace(text[i])) ++i;
+        while (i < text.size() && isXmlSpace(text[i]))
+            ++i;
         if (i == text.size() || text[i] != '=') continue;
         ++i;
-        while (i < text.size() && isXmlSpace(text[i])) ++i;
+        while (i < text.size() && isXmlSpace(text[i]))
+            ++i;
         if (i == text.size() || (text[i] != '"' && text[i] != '\'')) continue;
         const char quote = text[i];
         const size_t valueStart = i + 1, valueEnd = text.find(quote, valueStart);

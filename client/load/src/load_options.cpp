@@ -3,7 +3,6 @@
 #include "tessera/load/load_options.h"
 
 #include <CLI/CLI.hpp>
-
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -39,22 +38,26 @@ Status checkOptions(const LoadOptions& o) {
     if (o.concurrency == 0) return usage("--concurrency must be at least 1");
     if (!(o.durationS > 0)) return usage("--duration must be positive");
     if (!(o.rate >= 0) || !std::isfinite(o.rate)) return usage("--rate must be >= 0");
-    if ((o.width == 0) != (o.height == 0)) return usage("give both --width and --height, or neither");
+    if ((o.width == 0) != (o.height == 0))
+        return usage("give both --width and --height, or neither");
     if (o.tileSize < 16 || o.tileSize > 4096) return usage("--tile must be in 16..4096");
     return Status::ok();
 }
 
 void addOptions(CLI::App& app, LoadOptions& o, std::string& mix, std::string& arrivals) {
-    app.add_option("--server", o.server, "tesserad address: unix:PATH or tcp:HOST:PORT")->required();
+    app.add_option("--server", o.server, "tesserad address: unix:PATH or tcp:HOST:PORT")
+        ->required();
     app.add_option("--scene", o.scenes, "display list (.json) or document; repeatable")
-        ->required()->expected(1, -1);
+        ->required()
+        ->expected(1, -1);
     app.add_option("--concurrency", o.concurrency, "connections (closed loop: jobs in flight)")
         ->capture_default_str();
     app.add_option("--duration", o.durationS, "seconds to submit for")->capture_default_str();
     app.add_option("--rate", o.rate, "open loop: jobs/s overall (0 = closed loop)")
         ->capture_default_str();
     app.add_option("--arrivals", arrivals, "open loop spacing: poisson or fixed")
-        ->check(CLI::IsMember({"poisson", "fixed"}))->capture_default_str();
+        ->check(CLI::IsMember({"poisson", "fixed"}))
+        ->capture_default_str();
     app.add_option("--mix", mix, "class fractions, e.g. interactive=0.8,batch=0.2")
         ->capture_default_str();
     app.add_option("--width", o.width, "output width, pixels (with --height)");

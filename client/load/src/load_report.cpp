@@ -1,10 +1,9 @@
 #include "tessera/load/load_report.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <ostream>
 
 namespace tessera::load {
@@ -71,8 +70,9 @@ void printSummary(const LoadReport& report, std::ostream& out) {
     out << "tessera-load: " << report.server << ", " << report.mode << " loop, concurrency "
         << report.concurrency << ", " << std::fixed << std::setprecision(1) << report.durationS
         << " s\n";
-    out << "  jobs " << report.jobs << "  errors " << report.errors << "  busy " << report.busy << "  lost " << report.lost
-        << "  throughput " << std::setprecision(2) << report.throughput() << " jobs/s\n";
+    out << "  jobs " << report.jobs << "  errors " << report.errors << "  busy " << report.busy
+        << "  lost " << report.lost << "  throughput " << std::setprecision(2)
+        << report.throughput() << " jobs/s\n";
     printClass(out, "interactive", report.interactive);
     printClass(out, "batch", report.batch);
 }

@@ -7,9 +7,9 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
-#include <optional>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -46,14 +46,24 @@ class LoadState {
 
     /// A random scene of a random class (by the mix).
     std::pair<EncodedJob, bool> pickJob(std::mt19937_64& random) const {
-        const bool batch = std::uniform_real_distribution<double>(0, 1)(random) < mOptions.mix.batch;
+        const bool batch =
+            std::uniform_real_distribution<double>(0, 1)(random) < mOptions.mix.batch;
         const auto& jobs = batch ? mBatch : mInteractive;
         return {jobs[std::uniform_int_distribution<size_t>(0, jobs.size() - 1)(random)], batch};
     }
 
-    void countBusy() { std::lock_guard lock(mMutex); ++mReport.busy; }
-    void countError() { std::lock_guard lock(mMutex); ++mReport.errors; }
-    void countLost() { std::lock_guard lock(mMutex); ++mReport.errors, ++mReport.lost; }
+    void countBusy() {
+        std::lock_guard lock(mMutex);
+        ++mReport.busy;
+    }
+    void countError() {
+        std::lock_guard lock(mMutex);
+        ++mReport.errors;
+    }
+    void countLost() {
+        std::lock_guard lock(mMutex);
+        ++mReport.errors, ++mReport.lost;
+    }
     void recordOk(bool batch, double firstTileMs, double jobMs) {
         std::lock_guard lock(mMutex);
         ++mReport.jobs;
@@ -62,7 +72,10 @@ class LoadState {
         samples.firstTileMs.push_back(firstTileMs);
         samples.jobMs.push_back(jobMs);
     }
-    LoadReport takeReport() { std::lock_guard lock(mMutex); return std::move(mReport); }
+    LoadReport takeReport() {
+        std::lock_guard lock(mMutex);
+        return std::move(mReport);
+    }
 
   private:
     const LoadOptions& mOptions;
@@ -92,8 +105,8 @@ bool runJob(LoadState& state, Connection& connection, std::optional<uint64_t> st
         if (result->status.code() == ErrorCode::kBusy) {
             state.countBusy();
             if (!state.running()) return true;
-            std::this_thread::sleep_for(
-                std::chrono::milliseconds(result->retryAfterMs ? result->retryAfterMs : kDefaultRetryMs));
+            std::this_thread::sleep_for(std::chrono::milliseconds(
+                result->retryAfterMs ? result->retryAfterMs : kDefaultRetryMs));
             continue;
         }
         if (!result->status.isOk()) {
@@ -192,8 +205,10 @@ void openWorker(LoadState& state, Connection& connection, uint32_t worker) {
         auto [job, batch] = state.pickJob(random);
         const Clock::time_point submitted = Clock::now();
         auto id = connection.start(job);
-        if (id) queue.push({*id, job, batch, submitted});
-        else state.countError();
+        if (id)
+            queue.push({*id, job, batch, submitted});
+        else
+            state.countError();
         next += seconds(o.arrivals == Arrivals::kPoisson ? gap(random) : 1.0 / perConnectionRate);
     }
     queue.close();
@@ -240,7 +255,8 @@ Result<LoadReport> runLoad(const LoadOptions& options, const std::vector<dl::Dis
         else
             workers.emplace_back([&, i] { closedWorker(state, std::move(connections[i]), i); });
     }
-    for (std::thread& worker : workers) worker.join();
+    for (std::thread& worker : workers)
+        worker.join();
     LoadReport report = state.takeReport();
     report.server = options.server;
     report.mode = options.rate > 0 ? "open" : "closed";
@@ -251,7 +267,8 @@ Result<LoadReport> runLoad(const LoadOptions& options, const std::vector<dl::Dis
 
 Result<dl::DisplayList> loadScene(const std::string& path) {
     std::string lower = path;
-    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
     if (lower.size() < 5 || lower.substr(lower.size() - 5) != ".json") {
         auto imported = import::importDocument(path);
         if (!imported) return imported.status();

@@ -56,9 +56,8 @@ Status Connection::sendFrame(std::span<const uint8_t> frame, std::span<const uin
     return Status::ok();
 }
 
-std::shared_ptr<Connection::Pending> Connection::addPending(uint64_t requestId,
-                                                            wire::MessageType kind,
-                                                            JobHandlers handlers) {
+std::shared_ptr<Connection::Pending>
+Connection::addPending(uint64_t requestId, wire::MessageType kind, JobHandlers handlers) {
     auto pending = std::make_shared<Pending>();
     pending->requestId = requestId;
     pending->kind = kind;
@@ -122,7 +121,8 @@ Result<wire::Sha256Digest> Connection::upload(wire::ResourceKind kind, std::vect
 
 Result<uint64_t> Connection::start(EncodedJob job, JobHandlers handlers) {
     if (isDraining())
-        return Status(ErrorCode::kUnavailable, mPeerName + " is draining: submit elsewhere or later");
+        return Status(ErrorCode::kUnavailable,
+                      mPeerName + " is draining: submit elsewhere or later");
     if (job->size() > mWelcome.maxFrameBytes)
         return Status(ErrorCode::kLimitExceeded,
                       "job of " + std::to_string(job->size()) + " bytes is over the server's " +
@@ -164,8 +164,8 @@ Result<JobResult> Connection::submit(const wire::JobParams& params, const dl::Di
 }
 
 Status Connection::cancel(uint64_t requestId) {
-    auto frame = wire::encodeMessageFrame(wire::Cancel{requestId}, nextRequestId(), {},
-                                          mWelcome.version);
+    auto frame =
+        wire::encodeMessageFrame(wire::Cancel{requestId}, nextRequestId(), {}, mWelcome.version);
     if (!frame) return frame.status();
     return sendFrame(*frame);
 }

@@ -13,7 +13,8 @@ constexpr uint64_t kHelloRequestId = 1;
 /// Milliseconds left until `deadline` for poll(); -1 when there is no deadline.
 int remainingMs(Clock::time_point deadline, bool limited) {
     if (!limited) return -1;
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
     return left.count() > 0 ? int(left.count()) : 0;
 }
 
@@ -33,7 +34,8 @@ Result<wire::Frame> readOneFrame(SocketStream& stream, wire::FrameReader& frames
                                               std::to_string(timeoutMs) + " ms");
         if (!got) return Status(ErrorCode::kIo, peer + ": " + got.status().message());
         if (*got == 0)
-            return Status(ErrorCode::kIo, peer + ": the server closed the connection during the hello");
+            return Status(ErrorCode::kIo,
+                          peer + ": the server closed the connection during the hello");
         frames.append(std::span<const uint8_t>(buffer.data(), *got));
     }
 }
@@ -42,20 +44,22 @@ Result<wire::Frame> readOneFrame(SocketStream& stream, wire::FrameReader& frames
 Result<wire::Welcome> interpretAnswer(const wire::Frame& frame, const std::string& peer) {
     if (frame.header.messageType() == wire::MessageType::kError) {
         auto error = wire::decodeError(frame.payload);
-        if (!error) return Status(ErrorCode::kProtocol, peer + ": bad Error: " + error.status().message());
+        if (!error)
+            return Status(ErrorCode::kProtocol, peer + ": bad Error: " + error.status().message());
         const Status refused = wire::statusFromError(*error);
         return Status(refused.code(), peer + " refused the hello: " + refused.message());
     }
     if (frame.header.messageType() != wire::MessageType::kWelcome)
-        return Status(ErrorCode::kProtocol,
-                      peer + " answered the hello with " +
-                          wire::messageTypeName(frame.header.messageType()));
+        return Status(ErrorCode::kProtocol, peer + " answered the hello with " +
+                                                wire::messageTypeName(frame.header.messageType()));
     if (frame.header.requestId != kHelloRequestId)
-        return Status(ErrorCode::kProtocol, peer + ": Welcome with request id " +
-                                                std::to_string(frame.header.requestId));
+        return Status(ErrorCode::kProtocol,
+                      peer + ": Welcome with request id " + std::to_string(frame.header.requestId));
     auto welcome = wire::decodeWelcome(frame.payload);
-    if (!welcome) return Status(ErrorCode::kProtocol, peer + ": bad Welcome: " + welcome.status().message());
-    if (welcome->version < wire::kMinProtocolVersion || welcome->version > wire::kMaxProtocolVersion)
+    if (!welcome)
+        return Status(ErrorCode::kProtocol, peer + ": bad Welcome: " + welcome.status().message());
+    if (welcome->version < wire::kMinProtocolVersion ||
+        welcome->version > wire::kMaxProtocolVersion)
         return Status(ErrorCode::kProtocol, peer + " chose protocol version " +
                                                 std::to_string(welcome->version) +
                                                 ", which this client does not speak");
@@ -73,9 +77,8 @@ Result<std::unique_ptr<Connection>> Connection::connect(const std::string& addre
     return handshake(std::move(stream).value(), options, parsed->toString());
 }
 
-Result<std::unique_ptr<Connection>> Connection::handshake(SocketStream stream,
-                                                          const ConnectOptions& options,
-                                                          std::string peerName) {
+Result<std::unique_ptr<Connection>>
+Connection::handshake(SocketStream stream, const ConnectOptions& options, std::string peerName) {
     wire::Hello hello{wire::supportedVersions(), options.token, options.clientName};
     auto frame = wire::encodeMessageFrame(hello, kHelloRequestId);
     if (!frame) return frame.status();

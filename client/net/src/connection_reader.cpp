@@ -45,10 +45,11 @@ void Connection::readLoop() {
             break;
         }
         if (*got == 0) {
-            failure = isDraining()
-                          ? Status(ErrorCode::kUnavailable,
-                                   mPeerName + " closed the connection while draining; retry elsewhere")
-                          : Status(ErrorCode::kIo, mPeerName + " closed the connection");
+            failure =
+                isDraining()
+                    ? Status(ErrorCode::kUnavailable,
+                             mPeerName + " closed the connection while draining; retry elsewhere")
+                    : Status(ErrorCode::kIo, mPeerName + " closed the connection");
             break;
         }
         mFrames.append(std::span<const uint8_t>(buffer.data(), *got));
@@ -128,17 +129,18 @@ Status Connection::dispatch(const wire::Frame& frame) {
 Status Connection::dispatchJobFrame(const wire::Frame& frame, Pending& pending) {
     JobResult& result = pending.result;
     switch (frame.header.messageType()) {
-    case wire::MessageType::kTile:
-        return onTile(frame, pending);
+    case wire::MessageType::kTile: return onTile(frame, pending);
     case wire::MessageType::kProgress: {
         auto progress = wire::decodeProgress(frame.payload);
-        if (!progress) return protocolError(mPeerName, "bad Progress: " + progress.status().message());
+        if (!progress)
+            return protocolError(mPeerName, "bad Progress: " + progress.status().message());
         if (!result.accepted) {
             result.accepted = true;
             result.totalTiles = progress->total;
             if (pending.handlers.onAccepted) pending.handlers.onAccepted(progress->total);
         }
-        if (pending.handlers.onProgress && !pending.handlers.onProgress(progress->done, progress->total))
+        if (pending.handlers.onProgress &&
+            !pending.handlers.onProgress(progress->done, progress->total))
             (void)cancel(pending.requestId);
         return Status::ok();
     }
@@ -146,7 +148,8 @@ Status Connection::dispatchJobFrame(const wire::Frame& frame, Pending& pending) 
         auto done = wire::decodeJobDone(frame.payload);
         if (!done) return protocolError(mPeerName, "bad JobDone: " + done.status().message());
         if (done->code != ErrorCode::kOk)
-            refuse(result, Status(done->code, done->message), done->code == ErrorCode::kUnavailable, 0);
+            refuse(result, Status(done->code, done->message), done->code == ErrorCode::kUnavailable,
+                   0);
         finish(pending);
         return Status::ok();
     }

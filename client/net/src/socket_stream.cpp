@@ -1,6 +1,7 @@
 #include "tessera/client/socket_stream.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <fcntl.h>
 #include <netdb.h>
@@ -11,8 +12,6 @@
 #include <sys/uio.h>
 #include <sys/un.h>
 #include <unistd.h>
-
-#include <charconv>
 #include <utility>
 
 namespace tessera::client {
@@ -178,7 +177,8 @@ Status SocketStream::sendAll(std::span<const uint8_t> first, std::span<const uin
             return ioError("send", errno);
         }
         size_t left = size_t(sent);
-        while (index < 2 && left >= parts[index].iov_len) left -= parts[index++].iov_len;
+        while (index < 2 && left >= parts[index].iov_len)
+            left -= parts[index++].iov_len;
         if (index < 2) {
             parts[index].iov_base = static_cast<uint8_t*>(parts[index].iov_base) + left;
             parts[index].iov_len -= left;

@@ -6,7 +6,8 @@ namespace tessera::client {
 namespace {
 
 Status invalid(const wire::TileView& tile, const std::string& why) {
-    return {ErrorCode::kInvalidArgument, "tile " + std::to_string(tile.header.tileIndex) + ": " + why};
+    return {ErrorCode::kInvalidArgument,
+            "tile " + std::to_string(tile.header.tileIndex) + ": " + why};
 }
 
 } // namespace

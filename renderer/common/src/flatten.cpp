@@ -28,7 +28,7 @@ uint32_t wangSegmentCount(float maxSecondDifference2, float degreeFactor, float 
 
 /// Builds contours from verbs; points arrive already transformed.
 class ContourBuilder {
-public:
+  public:
     ContourBuilder(FlatPath& out, std::vector<uint8_t>* smooth, float tolerance, Point origin)
         : mOut(out), mSmooth(smooth), mTolerance(tolerance), mStart(origin) {}
 
@@ -78,7 +78,7 @@ public:
         mOpen = false;
     }
 
-private:
+  private:
     void begin() {
         push(mStart, 0);
         mOpen = true;

@@ -82,7 +82,8 @@ void OutlineWriter::openContour(const Polyline& line, dl::LineCap capStyle) {
     mRight.clear();
     put(mOut.points, p[0] + n0);
     put(mRight, p[0] - n0);
-    for (size_t i = 1; i + 1 < k; ++i) vertex(line, i, i - 1, i, true);
+    for (size_t i = 1; i + 1 < k; ++i)
+        vertex(line, i, i - 1, i, true);
     put(mOut.points, p[k - 1] + nEnd);
     put(mRight, p[k - 1] - nEnd);
     cap(p[k - 1], line.directions[k - 2], capStyle);
@@ -94,7 +95,8 @@ void OutlineWriter::openContour(const Polyline& line, dl::LineCap capStyle) {
 void OutlineWriter::closedContour(const Polyline& line, bool pivotAtStart) {
     const size_t k = line.points.size();
     mRight.clear();
-    for (size_t i = 0; i < k; ++i) vertex(line, i, (i + k - 1) % k, i, !(pivotAtStart && i == 0));
+    for (size_t i = 0; i < k; ++i)
+        vertex(line, i, (i + k - 1) % k, i, !(pivotAtStart && i == 0));
     endContour();
     appendRightReversed();
     endContour();
@@ -102,8 +104,7 @@ void OutlineWriter::closedContour(const Polyline& line, bool pivotAtStart) {
 
 /// The join at vertex i between segments `in` and `out`, on both sides: the left side goes to
 /// the output, the right side (traversed forward here) to mRight.
-void OutlineWriter::vertex(const Polyline& line, size_t i, size_t in, size_t out,
-                           bool allowKite) {
+void OutlineWriter::vertex(const Polyline& line, size_t i, size_t in, size_t out, bool allowKite) {
     const Point d0 = line.directions[in], d1 = line.directions[out];
     Corner c;
     c.q = line.points[i];
@@ -191,8 +192,8 @@ void OutlineWriter::cap(Point q, Point outward, dl::LineCap capStyle) {
 /// for s = +1 and counter-clockwise for s = -1, in equal steps no larger than the arc step.
 void OutlineWriter::arc(std::vector<Point>& side, Point center, Point from, float angle, float s) {
     const float steps = std::ceil(angle / mArcs.step);
-    const uint32_t n = steps < static_cast<float>(mArcs.halfTurn) ? static_cast<uint32_t>(steps)
-                                                                  : mArcs.halfTurn;
+    const uint32_t n =
+        steps < static_cast<float>(mArcs.halfTurn) ? static_cast<uint32_t>(steps) : mArcs.halfTurn;
     if (n <= 1) return;
     const float step = angle / static_cast<float>(n), c = std::cos(step), sn = s * std::sin(step);
     Point v = from;

@@ -17,9 +17,9 @@ namespace tessera::render::detail {
 /// from the last point back to the first.
 struct Polyline {
     std::span<const dl::Point> points;
-    std::span<const uint8_t> smooth;        ///< per point: 1 = inside a flattened curve
-    std::span<const dl::Point> directions;  ///< per segment, unit length
-    std::span<const float> lengths;         ///< per segment, > 0
+    std::span<const uint8_t> smooth;       ///< per point: 1 = inside a flattened curve
+    std::span<const dl::Point> directions; ///< per segment, unit length
+    std::span<const float> lengths;        ///< per segment, > 0
 };
 
 /// The pen of one stroke call, in the working space (user space, or device space for hairlines).
@@ -47,7 +47,7 @@ struct ArcSteps {
 /// segment is its +90° side), so all pieces of a stroke add up under the nonzero rule.
 /// `rightSide` is scratch for the right offset, which is built forward and appended reversed.
 class OutlineWriter {
-public:
+  public:
     OutlineWriter(const OutlineStyle& style, const ArcSteps& arcs, const dl::Affine& m,
                   bool transform, FlatPath& out, std::vector<dl::Point>& rightSide);
 
@@ -62,7 +62,7 @@ public:
 
     const OutlineStyle& style() const { return mStyle; }
 
-private:
+  private:
     /// The corner at a vertex, shared by both sides.
     struct Corner {
         dl::Point q, n0, n1, b; ///< vertex, unit left normals in and out, n0 + n1
@@ -80,8 +80,7 @@ private:
     void outerJoin(std::vector<dl::Point>& side, float s, const Corner& c);
     void innerJoin(std::vector<dl::Point>& side, float s, const Corner& c, bool allowKite);
     void cap(dl::Point q, dl::Point outward, dl::LineCap cap);
-    void arc(std::vector<dl::Point>& side, dl::Point center, dl::Point from, float angle,
-             float s);
+    void arc(std::vector<dl::Point>& side, dl::Point center, dl::Point from, float angle, float s);
 
     OutlineStyle mStyle;
     ArcSteps mArcs;

@@ -88,7 +88,8 @@ void Stroker::strokeContours(const FlatPath& lines, std::span<const uint8_t> smo
         if (k == 1) {
             // Zero-length subpath: PDF §8.4.3.3 / SVG 2 §13.4: dots for round and square caps.
             if (style.cap != dl::LineCap::kButt) {
-                writer.zeroLengthSubpath(mPoints[0], startDirections.empty() ? Point{1, 0} : startDirections[c]);
+                writer.zeroLengthSubpath(mPoints[0], startDirections.empty() ? Point{1, 0}
+                                                                             : startDirections[c]);
             }
         } else if (closed && k == 2) {
             // There and back: a segment whose two 180° joins act as caps (round or none).
@@ -136,7 +137,8 @@ void Stroker::stroke(std::span<const dl::Verb> verbs, std::span<const dl::Point>
     if (params.width == 0) {
         // Hairline (PDF §8.4.3.2): the thinnest line, here 1 device pixel, drawn in device
         // space. Dashes were measured in user space above.
-        for (Point& p : lines->points) p = m.apply(p);
+        for (Point& p : lines->points)
+            p = m.apply(p);
         style = {0.5f, params.join, dl::LineCap::kButt, params.miterLimit, tolerance};
         transform = false;
     }

@@ -1,9 +1,8 @@
 #include "prepared_scene.h"
 
-#include "thread_pool.h"
-
 #include "tessera/render/color_convert.h"
 #include "tessera/render/stroke.h"
+#include "thread_pool.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,8 +14,8 @@ namespace {
 /// and full opacity, compositing the group's result over the backdrop equals painting its
 /// elements directly, isolated or not (PDF 32000-1 §11.4.7; DESIGN: trivial-group elision).
 bool isTrivialGroup(const dl::Group& g) {
-    return g.blend == dl::BlendMode::kNormal && g.opacity == 1.0f &&
-           g.softMask == dl::kNone && !g.knockout;
+    return g.blend == dl::BlendMode::kNormal && g.opacity == 1.0f && g.softMask == dl::kNone &&
+           !g.knockout;
 }
 
 Status unsupported(uint32_t index, const dl::Command& c, const std::string& what) {
@@ -39,14 +38,16 @@ std::array<uint8_t, 4> premultipliedColor(const dl::DisplayList& list, const dl:
     render::toDeviceRgb(list, paint.space, list.components(paint), rgb);
     const float a = std::clamp(paint.alpha, 0.0f, 1.0f);
     std::array<uint8_t, 4> out;
-    for (int i = 0; i < 3; ++i) out[i] = uint8_t(std::lround(rgb[i] * a * 255.0f));
+    for (int i = 0; i < 3; ++i)
+        out[i] = uint8_t(std::lround(rgb[i] * a * 255.0f));
     out[3] = uint8_t(std::lround(a * 255.0f));
     return out;
 }
 
 dl::Rect boundsOf(const render::FlatPath& path) {
     dl::Rect r = dl::Rect::empty();
-    for (const dl::Point& p : path.points) r.include(p);
+    for (const dl::Point& p : path.points)
+        r.include(p);
     return r;
 }
 
@@ -59,7 +60,9 @@ Status checkSupported(const dl::DisplayList& list) {
         const uint32_t index = list.data().main.firstCommand + i;
         switch (c.tag) {
         case dl::CommandTag::kFillPath:
-        case dl::CommandTag::kStrokePath: TESSERA_RETURN_IF_ERROR(checkPaint(list, index, c)); break;
+        case dl::CommandTag::kStrokePath:
+            TESSERA_RETURN_IF_ERROR(checkPaint(list, index, c));
+            break;
         case dl::CommandTag::kPushClipPath:
         case dl::CommandTag::kPushClipStroke:
         case dl::CommandTag::kPopClip:
@@ -69,14 +72,18 @@ Status checkSupported(const dl::DisplayList& list) {
             if (g.softMask != dl::kNone) return unsupported(index, c, "soft mask");
             if (g.knockout) return unsupported(index, c, "knockout group");
             if (g.blend != dl::BlendMode::kNormal)
-                return unsupported(index, c, std::string("group blend mode ") + dl::blendModeName(g.blend));
+                return unsupported(index, c,
+                                   std::string("group blend mode ") + dl::blendModeName(g.blend));
             break;
         }
         case dl::CommandTag::kDrawImage: return unsupported(index, c, "image");
         case dl::CommandTag::kDrawImageMask: return unsupported(index, c, "image mask");
         case dl::CommandTag::kFillShading:
-            return unsupported(index, c, std::string("shading (") +
-                                             dl::shadingKindName(list.data().shadings[list.paint(c.paint).shading].kind) + ")");
+            return unsupported(
+                index, c,
+                std::string("shading (") +
+                    dl::shadingKindName(list.data().shadings[list.paint(c.paint).shading].kind) +
+                    ")");
         }
     }
     return Status::ok();
@@ -96,8 +103,10 @@ void PreparedScene::buildGeometry(const dl::DisplayList& list, const render::Ren
     out.elided = false;
     out.geometry.clear();
     out.geometryBounds = dl::Rect::empty();
-    const bool isStroke = c.tag == dl::CommandTag::kStrokePath || c.tag == dl::CommandTag::kPushClipStroke;
-    const bool isFill = c.tag == dl::CommandTag::kFillPath || c.tag == dl::CommandTag::kPushClipPath;
+    const bool isStroke =
+        c.tag == dl::CommandTag::kStrokePath || c.tag == dl::CommandTag::kPushClipStroke;
+    const bool isFill =
+        c.tag == dl::CommandTag::kFillPath || c.tag == dl::CommandTag::kPushClipPath;
     if (c.tag == dl::CommandTag::kBeginGroup) {
         const dl::Group& g = list.data().groups[c.resource];
         out.elided = isTrivialGroup(g);
@@ -107,7 +116,8 @@ void PreparedScene::buildGeometry(const dl::DisplayList& list, const render::Ren
     const dl::PathRange& path = list.path(c.path);
     const dl::Affine m = list.transform(c.transform).then(options.pageToDevice);
     if (isFill) {
-        render::flattenPath(list.verbs(path), list.points(path), m, options.flatteningTolerance, out.geometry);
+        render::flattenPath(list.verbs(path), list.points(path), m, options.flatteningTolerance,
+                            out.geometry);
     } else {
         const dl::StrokeStyle& s = list.stroke(c.stroke);
         render::StrokeParams params;
@@ -117,7 +127,8 @@ void PreparedScene::buildGeometry(const dl::DisplayList& list, const render::Ren
         params.miterLimit = s.miterLimit;
         params.dashes = list.dashes(s);
         params.dashPhase = s.dashPhase;
-        stroker.stroke(list.verbs(path), list.points(path), m, params, options.flatteningTolerance, out.geometry);
+        stroker.stroke(list.verbs(path), list.points(path), m, params, options.flatteningTolerance,
+                       out.geometry);
         out.rule = dl::FillRule::kNonZero;
     }
     out.geometryBounds = boundsOf(out.geometry);
@@ -134,10 +145,12 @@ void PreparedScene::narrowBounds() {
     auto addToGroup = [&](const dl::Rect& r) {
         if (groups.empty() || r.isEmpty()) return;
         dl::Rect& u = groups.back().second;
-        u = u.isEmpty() ? r : dl::Rect{std::min(u.x0, r.x0), std::min(u.y0, r.y0),
-                                       std::max(u.x1, r.x1), std::max(u.y1, r.y1)};
+        u = u.isEmpty() ? r
+                        : dl::Rect{std::min(u.x0, r.x0), std::min(u.y0, r.y0), std::max(u.x1, r.x1),
+                                   std::max(u.y1, r.y1)};
     };
-    for (PreparedCommand& c : mCommands) c.bounds = c.geometryBounds;
+    for (PreparedCommand& c : mCommands)
+        c.bounds = c.geometryBounds;
     for (uint32_t i = 0; i < mCommands.size(); ++i) {
         PreparedCommand& c = mCommands[i];
         switch (c.tag) {
@@ -174,7 +187,8 @@ void PreparedScene::binCommands(const render::PixelRect& region, uint32_t tileSi
     mTileColumns = (region.width + tileSize - 1) / tileSize;
     mTileRows = (region.height + tileSize - 1) / tileSize;
     mBins.resize(size_t(mTileColumns) * mTileRows);
-    for (auto& bin : mBins) bin.clear();
+    for (auto& bin : mBins)
+        bin.clear();
     const float inv = 1.0f / float(tileSize);
     for (uint32_t i = 0; i < mCommands.size(); ++i) {
         const PreparedCommand& c = mCommands[i];
@@ -187,7 +201,8 @@ void PreparedScene::binCommands(const render::PixelRect& region, uint32_t tileSi
         const uint32_t r0 = tileOf(c.bounds.y0, float(region.y), mTileRows);
         const uint32_t r1 = tileOf(c.bounds.y1, float(region.y), mTileRows);
         for (uint32_t r = r0; r <= r1; ++r)
-            for (uint32_t col = c0; col <= c1; ++col) mBins[r * mTileColumns + col].push_back(i);
+            for (uint32_t col = c0; col <= c1; ++col)
+                mBins[r * mTileColumns + col].push_back(i);
     }
 }
 
@@ -204,12 +219,15 @@ Status PreparedScene::prepare(const dl::DisplayList& list, const render::RenderO
         TESSERA_RETURN_IF_ERROR(checkSupported(list));
         const auto count = uint32_t(list.mainCommands().size());
         mCommands.resize(count);
-        while (mStrokers.size() < pool.threadCount()) mStrokers.push_back(std::make_unique<render::Stroker>());
+        while (mStrokers.size() < pool.threadCount())
+            mStrokers.push_back(std::make_unique<render::Stroker>());
         constexpr uint32_t kChunk = 32;
-        pool.parallelFor((count + kChunk - 1) / kChunk, threads, [&](uint32_t chunk, uint32_t thread) {
-            const uint32_t end = std::min(count, (chunk + 1) * kChunk);
-            for (uint32_t i = chunk * kChunk; i < end; ++i) buildGeometry(list, options, i, *mStrokers[thread]);
-        });
+        pool.parallelFor((count + kChunk - 1) / kChunk, threads,
+                         [&](uint32_t chunk, uint32_t thread) {
+                             const uint32_t end = std::min(count, (chunk + 1) * kChunk);
+                             for (uint32_t i = chunk * kChunk; i < end; ++i)
+                                 buildGeometry(list, options, i, *mStrokers[thread]);
+                         });
         mGeometryList = list;
         mGeometryTransform = m;
         mGeometryTolerance = options.flatteningTolerance;

@@ -40,7 +40,7 @@ struct PreparedCommand {
 /// list's memory stays alive until the next prepare or release()). Not thread-safe; prepare()
 /// itself runs on the pool.
 class PreparedScene {
-public:
+  public:
     PreparedScene();
     ~PreparedScene();
 
@@ -61,7 +61,7 @@ public:
     int32_t regionX() const { return int32_t(mRegionBounds.x0); }
     int32_t regionY() const { return int32_t(mRegionBounds.y0); }
 
-private:
+  private:
     void buildGeometry(const dl::DisplayList& list, const render::RenderOptions& options,
                        uint32_t index, render::Stroker& stroker);
     void narrowBounds();

@@ -5,12 +5,11 @@
 #include "default_config.h" // generated: kDefaultConfigToml
 
 #include <CLI/CLI.hpp>
-#include <toml++/toml.h>
-
 #include <charconv>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <toml++/toml.h>
 #include <variant>
 
 namespace tessera::server {
@@ -69,7 +68,8 @@ const Setting kSettings[] = {
 /// `queue.batch_weight` → `--queue-batch-weight`; top-level keys keep their name.
 std::string flagName(std::string_view key) {
     std::string flag = "--";
-    for (char c : key) flag += (c == '.' || c == '_') ? '-' : c;
+    for (char c : key)
+        flag += (c == '.' || c == '_') ? '-' : c;
     return flag;
 }
 
@@ -100,13 +100,15 @@ bool hasChoice(const char* choices, std::string_view value) {
 }
 
 /// Sets one value given as text (a flag, or a TOML string).
-Status setFromText(const Setting& s, std::string_view where, std::string_view text, DaemonConfig& c) {
+Status setFromText(const Setting& s, std::string_view where, std::string_view text,
+                   DaemonConfig& c) {
     FieldRef field = s.field(c);
     if (std::holds_alternative<uint32_t*>(field) || std::holds_alternative<uint64_t*>(field)) {
         uint64_t v = 0;
         const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
         if (ec != std::errc() || end != text.data() + text.size())
-            return invalid(where, "expected a non-negative integer, got '" + std::string(text) + "'");
+            return invalid(where,
+                           "expected a non-negative integer, got '" + std::string(text) + "'");
         return setUnsigned(s, where, v, field);
     }
     if (auto* p = std::get_if<std::string*>(&field)) {
@@ -116,9 +118,12 @@ Status setFromText(const Setting& s, std::string_view where, std::string_view te
         return Status::ok();
     }
     if (auto* p = std::get_if<bool*>(&field)) {
-        if (text == "true" || text == "1" || text == "yes") **p = true;
-        else if (text == "false" || text == "0" || text == "no") **p = false;
-        else return invalid(where, "expected true or false, got '" + std::string(text) + "'");
+        if (text == "true" || text == "1" || text == "yes")
+            **p = true;
+        else if (text == "false" || text == "0" || text == "no")
+            **p = false;
+        else
+            return invalid(where, "expected true or false, got '" + std::string(text) + "'");
         return Status::ok();
     }
     if (auto* p = std::get_if<render::BackendKind*>(&field)) {
@@ -134,7 +139,8 @@ Status setFromText(const Setting& s, std::string_view where, std::string_view te
 }
 
 /// Sets one value from a TOML node of the matching type.
-Status setFromToml(const Setting& s, std::string_view where, const toml::node& node, DaemonConfig& c) {
+Status setFromToml(const Setting& s, std::string_view where, const toml::node& node,
+                   DaemonConfig& c) {
     FieldRef field = s.field(c);
     if (auto* list = std::get_if<std::vector<ListenAddress>*>(&field)) {
         const toml::array* array = node.as_array();
@@ -166,8 +172,8 @@ Status applyTable(const toml::table& table, const std::string& prefix, std::stri
                   DaemonConfig& config) {
     for (const auto& [name, node] : table) {
         const std::string key = prefix + std::string(name.str());
-        const std::string where = std::string(origin) + ":" +
-                                  std::to_string(node.source().begin.line) + ": " + key;
+        const std::string where =
+            std::string(origin) + ":" + std::to_string(node.source().begin.line) + ": " + key;
         if (const toml::table* sub = node.as_table()) {
             TESSERA_RETURN_IF_ERROR(applyTable(*sub, key + ".", origin, config));
             continue;
@@ -210,13 +216,13 @@ Result<CommandLine> loadConfig(std::span<const std::string> args, std::string& o
     CommandLine cl;
     CLI::App app("tesserad: the Tessera rendering daemon", "tesserad");
     app.set_version_flag("--version", std::string("tesserad ") + TESSERA_VERSION);
-    app.add_option("--config", cl.configFile, "TOML configuration file (over the embedded defaults)");
+    app.add_option("--config", cl.configFile,
+                   "TOML configuration file (over the embedded defaults)");
     app.add_flag("--check-config", cl.checkConfig, "print the effective configuration and exit");
     std::map<std::string, std::vector<std::string>> flagValues;
     for (const Setting& s : kSettings) {
         const std::string names = flagName(s.key) + (s.alias ? std::string(",") + s.alias : "");
-        auto* option = app.add_option(names, flagValues[s.key],
-                                      std::string("config key ") + s.key);
+        auto* option = app.add_option(names, flagValues[s.key], std::string("config key ") + s.key);
         if (std::string_view(s.key) != "listen") option->expected(1);
     }
     try {

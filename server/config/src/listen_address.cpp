@@ -9,13 +9,14 @@ namespace tessera::server {
 namespace {
 
 Status badAddress(std::string_view text, std::string_view why) {
-    return {ErrorCode::kInvalidArgument,
-            "listen address '" + std::string(text) + "': " + std::string(why) +
-                " (expected unix:PATH or tcp:HOST:PORT)"};
+    return {ErrorCode::kInvalidArgument, "listen address '" + std::string(text) +
+                                             "': " + std::string(why) +
+                                             " (expected unix:PATH or tcp:HOST:PORT)"};
 }
 
 /// Splits `HOST:PORT` / `[V6]:PORT`.
-Status splitHostPort(std::string_view text, std::string_view rest, std::string& host, uint16_t& port) {
+Status splitHostPort(std::string_view text, std::string_view rest, std::string& host,
+                     uint16_t& port) {
     size_t colon;
     if (!rest.empty() && rest.front() == '[') {
         const size_t close = rest.find(']');
@@ -27,7 +28,8 @@ Status splitHostPort(std::string_view text, std::string_view rest, std::string& 
         colon = rest.rfind(':');
         if (colon == std::string_view::npos) return badAddress(text, "no port");
         host = std::string(rest.substr(0, colon));
-        if (host.find(':') != std::string::npos) return badAddress(text, "write an IPv6 host as [addr]");
+        if (host.find(':') != std::string::npos)
+            return badAddress(text, "write an IPv6 host as [addr]");
     }
     if (host.empty()) return badAddress(text, "empty host");
     const std::string_view digits = rest.substr(colon + 1);
@@ -60,7 +62,8 @@ Result<ListenAddress> parseListenAddress(std::string_view text) {
         if (a.path.empty()) return badAddress(text, "empty socket path");
         if (a.path.size() >= sizeof(sockaddr_un{}.sun_path))
             return badAddress(text, "socket path longer than " +
-                                        std::to_string(sizeof(sockaddr_un{}.sun_path) - 1) + " bytes");
+                                        std::to_string(sizeof(sockaddr_un{}.sun_path) - 1) +
+                                        " bytes");
         return a;
     }
     if (!text.starts_with("tcp:")) return badAddress(text, "unknown scheme");
@@ -70,10 +73,12 @@ Result<ListenAddress> parseListenAddress(std::string_view text) {
 }
 
 Status validateConfig(const DaemonConfig& config) {
-    if (config.listen.empty()) return {ErrorCode::kInvalidArgument, "listen: no listener configured"};
+    if (config.listen.empty())
+        return {ErrorCode::kInvalidArgument, "listen: no listener configured"};
     constexpr size_t kMinTokenBytes = 16;
     for (const ListenAddress& a : config.listen) {
-        if (a.kind == ListenAddress::Kind::kTcp && !a.isLoopback() && config.token.size() < kMinTokenBytes)
+        if (a.kind == ListenAddress::Kind::kTcp && !a.isLoopback() &&
+            config.token.size() < kMinTokenBytes)
             return {ErrorCode::kInvalidArgument,
                     "listen: " + a.toString() + " is not loopback: set a token of at least " +
                         std::to_string(kMinTokenBytes) + " bytes (token / --token)"};
@@ -91,25 +96,32 @@ Status validateConfig(const DaemonConfig& config) {
 std::string toToml(const DaemonConfig& c) {
     std::ostringstream o;
     o << "listen = [";
-    for (size_t i = 0; i < c.listen.size(); ++i) o << (i ? ", " : "") << '"' << c.listen[i].toString() << '"';
-    o << "]\nhttp = \"" << c.http << "\"\ntoken = \"" << (c.token.empty() ? "" : "<redacted>") << "\"\n";
+    for (size_t i = 0; i < c.listen.size(); ++i)
+        o << (i ? ", " : "") << '"' << c.listen[i].toString() << '"';
+    o << "]\nhttp = \"" << c.http << "\"\ntoken = \"" << (c.token.empty() ? "" : "<redacted>")
+      << "\"\n";
     o << "\n[render]\nworkers = " << c.workers << "\nthreads_per_worker = " << c.threadsPerWorker
-      << "\nbackend = \"" << render::backendKindName(c.backend) << "\"\ngpu_on_software_gl = "
-      << (c.gpuOnSoftwareGl ? "true" : "false") << "\n";
-    o << "\n[queue]\ninteractive_jobs = " << c.interactiveQueueJobs << "\nbatch_jobs = " << c.batchQueueJobs
-      << "\ninteractive_weight = " << c.interactiveWeight << "\nbatch_weight = " << c.batchWeight << "\n";
-    o << "\n[server]\nmax_frame_bytes = " << c.maxFrameBytes << "\nmax_connections = " << c.maxConnections
-      << "\nresource_cache_mib = " << c.resourceCacheMiB << "\ndrain_grace_seconds = " << c.drainGraceSeconds
+      << "\nbackend = \"" << render::backendKindName(c.backend)
+      << "\"\ngpu_on_software_gl = " << (c.gpuOnSoftwareGl ? "true" : "false") << "\n";
+    o << "\n[queue]\ninteractive_jobs = " << c.interactiveQueueJobs
+      << "\nbatch_jobs = " << c.batchQueueJobs << "\ninteractive_weight = " << c.interactiveWeight
+      << "\nbatch_weight = " << c.batchWeight << "\n";
+    o << "\n[server]\nmax_frame_bytes = " << c.maxFrameBytes
+      << "\nmax_connections = " << c.maxConnections
+      << "\nresource_cache_mib = " << c.resourceCacheMiB
+      << "\ndrain_grace_seconds = " << c.drainGraceSeconds
       << "\nwatchdog_seconds = " << c.watchdogSeconds << "\n";
     o << "\n[log]\nlevel = \"" << c.logLevel << "\"\nformat = \"" << c.logFormat << "\"\n";
     const dl::Limits& l = c.limits;
     o << "\n[limits]\nmax_commands = " << l.maxCommands << "\nmax_verbs = " << l.maxVerbs
       << "\nmax_points = " << l.maxPoints << "\nmax_nesting_depth = " << l.maxNestingDepth
       << "\nmax_sub_list_depth = " << l.maxSubListDepth << "\nmax_dashes = " << l.maxDashes
-      << "\nmax_image_dimension = " << l.maxImageDimension << "\nmax_image_pixels = " << l.maxImagePixels
-      << "\nmax_image_bytes = " << l.maxImageBytes << "\nmax_colorants = " << l.maxColorants
-      << "\nmax_function_samples = " << l.maxFunctionSamples << "\nmax_mesh_vertices = " << l.maxMeshVertices
-      << "\nmax_resources = " << l.maxResources << "\nmax_output_pixels = " << l.maxOutputPixels << "\n";
+      << "\nmax_image_dimension = " << l.maxImageDimension
+      << "\nmax_image_pixels = " << l.maxImagePixels << "\nmax_image_bytes = " << l.maxImageBytes
+      << "\nmax_colorants = " << l.maxColorants
+      << "\nmax_function_samples = " << l.maxFunctionSamples
+      << "\nmax_mesh_vertices = " << l.maxMeshVertices << "\nmax_resources = " << l.maxResources
+      << "\nmax_output_pixels = " << l.maxOutputPixels << "\n";
     return o.str();
 }
 

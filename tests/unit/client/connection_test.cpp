@@ -1,13 +1,11 @@
 #include "fake_server.h"
 #include "sample_lists.h"
-
 #include "tessera/client/connection.h"
 #include "tessera/client/tile_assembler.h"
 
-#include <gtest/gtest.h>
-
 #include <cstring>
 #include <future>
+#include <gtest/gtest.h>
 
 namespace tessera::client {
 namespace {
@@ -125,8 +123,13 @@ TEST(ConnectionTest, TilesOutOfOrderAreAssembled) {
     uint32_t accepted = 0, lastDone = 0;
     JobHandlers handlers;
     handlers.onAccepted = [&](uint32_t total) { accepted = total; };
-    handlers.onTile = [&](const wire::TileView& tile) { EXPECT_TRUE(assembler.paste(tile).isOk()); };
-    handlers.onProgress = [&](uint32_t done, uint32_t) { lastDone = done; return true; };
+    handlers.onTile = [&](const wire::TileView& tile) {
+        EXPECT_TRUE(assembler.paste(tile).isOk());
+    };
+    handlers.onProgress = [&](uint32_t done, uint32_t) {
+        lastDone = done;
+        return true;
+    };
     wire::JobParams params;
     params.width = 40;
     params.height = 24;
@@ -146,7 +149,8 @@ TEST(ConnectionTest, TilesOutOfOrderAreAssembled) {
     for (uint32_t y = 0; y < 24; ++y)
         for (uint32_t x = 0; x < 40; ++x) {
             const auto want = testing::patternPixel(x, y);
-            ASSERT_EQ(0, std::memcmp(assembler.image().pixel(x, y), want.data(), 4)) << x << "," << y;
+            ASSERT_EQ(0, std::memcmp(assembler.image().pixel(x, y), want.data(), 4))
+                << x << "," << y;
         }
 }
 
@@ -168,8 +172,9 @@ TEST(ConnectionTest, BusyCarriesRetryAfter) {
 TEST(ConnectionTest, ValidationErrorNamesCommand) {
     FakeServer server([](FakeSession& s) {
         s.welcome();
-        s.send(wire::Error{ErrorCode::kInvalidArgument, "command 3 (fillPath): path out of range", 3},
-               readSubmit(s));
+        s.send(
+            wire::Error{ErrorCode::kInvalidArgument, "command 3 (fillPath): path out of range", 3},
+            readSubmit(s));
     });
     auto connection = mustConnect(server);
     ASSERT_NE(connection, nullptr);
@@ -314,8 +319,8 @@ TEST(ConnectionTest, PingAndUpload) {
 TEST(TileAssemblerTest, RefusesTilesOutsideOrTwice) {
     TileAssembler assembler(8, 8);
     std::vector<uint8_t> pixels(4 * 4 * 4, 9);
-    wire::TileView tile{{1, 0, {4, 4, 4, 4}, render::PixelFormat::kRgba8Premultiplied, 4, "cpu", 16},
-                        pixels};
+    wire::TileView tile{
+        {1, 0, {4, 4, 4, 4}, render::PixelFormat::kRgba8Premultiplied, 4, "cpu", 16}, pixels};
     EXPECT_TRUE(assembler.paste(tile).isOk());
     EXPECT_EQ(assembler.paste(tile).code(), ErrorCode::kInvalidArgument);
     tile.header.tileIndex = 1;

@@ -1,11 +1,10 @@
 #include "fake_server.h"
 
 #include <atomic>
+#include <cstring>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
-
-#include <cstring>
 
 namespace tessera::client::testing {
 

@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-
 #include <sstream>
 
 namespace tessera::load {
@@ -11,7 +10,8 @@ namespace {
 
 TEST(PercentileTest, NearestRank) {
     std::vector<double> samples;
-    for (int i = 100; i >= 1; --i) samples.push_back(i);
+    for (int i = 100; i >= 1; --i)
+        samples.push_back(i);
     EXPECT_EQ(percentile(samples, 50), 50);
     EXPECT_EQ(percentile(samples, 90), 90);
     EXPECT_EQ(percentile(samples, 99), 99);
@@ -44,10 +44,14 @@ TEST(MixTest, ParsesAndNormalises) {
 }
 
 TEST(LoadCommandLineTest, ParsesOptions) {
-    const std::vector<std::string> args = {"tessera-load", "--server", "unix:/s", "--scene", "a.json",
-                                           "b.pdf", "--concurrency", "4", "--duration", "2",
-                                           "--rate", "50", "--mix", "interactive=0.5,batch=0.5",
-                                           "--json", "out.json"};
+    const std::vector<std::string> args = {"tessera-load",  "--server",
+                                           "unix:/s",       "--scene",
+                                           "a.json",        "b.pdf",
+                                           "--concurrency", "4",
+                                           "--duration",    "2",
+                                           "--rate",        "50",
+                                           "--mix",         "interactive=0.5,batch=0.5",
+                                           "--json",        "out.json"};
     std::ostringstream out;
     auto parsed = parseLoadCommandLine(args, out);
     ASSERT_TRUE(parsed.isOk()) << parsed.status().toString();
@@ -58,7 +62,7 @@ TEST(LoadCommandLineTest, ParsesOptions) {
     EXPECT_EQ(o.rate, 50);
     EXPECT_DOUBLE_EQ(o.mix.batch, 0.5);
     EXPECT_EQ(o.jsonPath, "out.json");
-    const std::vector<std::string> bad = {"tessera-load", "--server", "unix:/s", "--scene", "a",
+    const std::vector<std::string> bad = {"tessera-load",  "--server", "unix:/s", "--scene", "a",
                                           "--concurrency", "0"};
     EXPECT_EQ(parseLoadCommandLine(bad, out).status().code(), ErrorCode::kInvalidArgument);
 }
@@ -81,7 +85,8 @@ TEST(LoadReportTest, JsonHasTheReportedFields) {
     for (const char* cls : {"interactive", "batch"})
         for (const char* metric : {"first_tile_ms", "job_ms"})
             for (const char* stat : {"p50", "p90", "p99", "max"})
-                EXPECT_TRUE(json[cls][metric].contains(stat)) << cls << "." << metric << "." << stat;
+                EXPECT_TRUE(json[cls][metric].contains(stat))
+                    << cls << "." << metric << "." << stat;
     EXPECT_EQ(json["interactive"]["job_ms"]["p50"], 20);
     EXPECT_EQ(json["interactive"]["job_ms"]["max"], 30);
     EXPECT_EQ(json["batch"]["first_tile_ms"]["p99"], 5);

@@ -1,10 +1,8 @@
+#include "outline_measure.h"
 #include "tessera/render/flatten.h"
 
-#include "outline_measure.h"
-
-#include <gtest/gtest.h>
-
 #include <array>
+#include <gtest/gtest.h>
 #include <random>
 
 namespace tessera::render {
@@ -86,7 +84,8 @@ TEST(Flatten, CurveEndpointsAreExact) {
     ASSERT_EQ(out.contourCount(), 1u);
     EXPECT_EQ(out.points.back(), Point(20.5f, 1.25f));
     bool sawQuadEnd = false;
-    for (const Point p : out.points) sawQuadEnd |= p == Point(10, 0);
+    for (const Point p : out.points)
+        sawQuadEnd |= p == Point(10, 0);
     EXPECT_TRUE(sawQuadEnd);
 }
 
@@ -97,7 +96,8 @@ struct Dvec {
 };
 
 Dvec applyDouble(const Affine& m, Point p) {
-    return {double(m.a) * p.x + double(m.c) * p.y + m.e, double(m.b) * p.x + double(m.d) * p.y + m.f};
+    return {double(m.a) * p.x + double(m.c) * p.y + m.e,
+            double(m.b) * p.x + double(m.d) * p.y + m.f};
 }
 
 /// de Casteljau in double.
@@ -134,7 +134,8 @@ double uniformSplitError(const std::vector<Dvec>& c, const std::vector<Point>& l
         const size_t k = std::min(n - 1, static_cast<size_t>(t * double(n)));
         double best = 1e30;
         for (size_t s = (k == 0 ? 0 : k - 1); s <= std::min(n - 1, k + 1); ++s) {
-            best = std::min(best, test::distanceToSegment({float(q.x), float(q.y)}, line[s], line[s + 1]));
+            best = std::min(
+                best, test::distanceToSegment({float(q.x), float(q.y)}, line[s], line[s + 1]));
         }
         worst = std::max(worst, best);
     }
@@ -151,8 +152,10 @@ size_t fewestUniformChords(const std::vector<Dvec>& c, double tol, size_t upper)
             const Dvec p = bezier(c, double(i) / double(mid));
             line.push_back({float(p.x), float(p.y)});
         }
-        if (uniformSplitError(c, line) <= tol) hi = mid;
-        else lo = mid + 1;
+        if (uniformSplitError(c, line) <= tol)
+            hi = mid;
+        else
+            lo = mid + 1;
     }
     return lo;
 }
@@ -164,10 +167,11 @@ struct CurveCase {
 };
 
 CurveCase randomCase(std::mt19937& rng, int degree) {
-    std::uniform_real_distribution<float> coord(-50, 50), angle(0, 6.2831853f), logScale(-1.5f, 1.5f),
-        skew(-0.5f, 0.5f);
+    std::uniform_real_distribution<float> coord(-50, 50), angle(0, 6.2831853f),
+        logScale(-1.5f, 1.5f), skew(-0.5f, 0.5f);
     CurveCase c;
-    for (int i = 0; i <= degree; ++i) c.control.push_back({coord(rng), coord(rng)});
+    for (int i = 0; i <= degree; ++i)
+        c.control.push_back({coord(rng), coord(rng)});
     const float r = angle(rng), sx = std::exp(logScale(rng)), sy = std::exp(logScale(rng));
     const Affine rotate{std::cos(r), std::sin(r), -std::sin(r), std::cos(r), 0, 0};
     const Affine shear{1, 0, skew(rng), 1, coord(rng), coord(rng)};
@@ -178,8 +182,8 @@ CurveCase randomCase(std::mt19937& rng, int degree) {
 }
 
 struct CurveStats {
-    double worstError = 0;       ///< max error / tolerance
-    double sumOverhead = 0;      ///< sum of segments / fewest uniform chords
+    double worstError = 0;  ///< max error / tolerance
+    double sumOverhead = 0; ///< sum of segments / fewest uniform chords
     double worstOverhead = 0;
     int curves = 0;
 };
@@ -187,12 +191,16 @@ struct CurveStats {
 void checkCurve(const CurveCase& c, CurveStats& stats) {
     TestPath path;
     path.moveTo(c.control[0].x, c.control[0].y);
-    if (c.control.size() == 3) path.quadTo(c.control[1].x, c.control[1].y, c.control[2].x, c.control[2].y);
-    else path.cubicTo(c.control[1].x, c.control[1].y, c.control[2].x, c.control[2].y, c.control[3].x, c.control[3].y);
+    if (c.control.size() == 3)
+        path.quadTo(c.control[1].x, c.control[1].y, c.control[2].x, c.control[2].y);
+    else
+        path.cubicTo(c.control[1].x, c.control[1].y, c.control[2].x, c.control[2].y, c.control[3].x,
+                     c.control[3].y);
     FlatPath out;
     flattenPath(path.verbs, path.points, c.m, c.tolerance, out);
     std::vector<Dvec> dev;
-    for (const Point p : c.control) dev.push_back(applyDouble(c.m, p));
+    for (const Point p : c.control)
+        dev.push_back(applyDouble(c.m, p));
     const size_t n = out.points.size() - 1;
     ASSERT_EQ(n, wangCount(dev, c.tolerance)); // the documented bound, no more
     const double error = uniformSplitError(dev, out.points);
@@ -207,7 +215,8 @@ void checkCurve(const CurveCase& c, CurveStats& stats) {
 void reportAndCheck(const char* what, const CurveStats& stats, double minWorstError) {
     const double meanOverhead = stats.sumOverhead / stats.curves;
     std::printf("%s: max error / tolerance %.3f; segments / fewest uniform chords: mean %.2f, "
-                "max %.2f\n", what, stats.worstError, meanOverhead, stats.worstOverhead);
+                "max %.2f\n",
+                what, stats.worstError, meanOverhead, stats.worstOverhead);
     EXPECT_GT(stats.worstError, minWorstError); // the bound is not wildly loose...
     // ...and the count not far above what uniform-t splitting needs (Wang's bound ignores that
     // B'' varies along a cubic and that its tangential part costs no distance).
@@ -217,14 +226,16 @@ void reportAndCheck(const char* what, const CurveStats& stats, double minWorstEr
 TEST(Flatten, CubicsStayWithinToleranceUnderRandomTransforms) {
     std::mt19937 rng(1234);
     CurveStats stats;
-    for (int i = 0; i < 300; ++i) checkCurve(randomCase(rng, 3), stats);
+    for (int i = 0; i < 300; ++i)
+        checkCurve(randomCase(rng, 3), stats);
     reportAndCheck("cubics", stats, 0.5);
 }
 
 TEST(Flatten, QuadsStayWithinToleranceUnderRandomTransforms) {
     std::mt19937 rng(99);
     CurveStats stats;
-    for (int i = 0; i < 300; ++i) checkCurve(randomCase(rng, 2), stats);
+    for (int i = 0; i < 300; ++i)
+        checkCurve(randomCase(rng, 2), stats);
     reportAndCheck("quads", stats, 0.9); // quads nearly reach the bound
 }
 

@@ -5,13 +5,12 @@
 // syntax (absolute M/L/C/Z, one group transform).
 #include "tessera/render/stroke.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 #include <string>
 
@@ -87,8 +86,8 @@ TEST(StrokeBench, DISABLED_BostonStrokesAt1080p) {
     ASSERT_GT(paths.size(), 1000u);
     // viewBox 761×682 fitted into 1920×1080, then the file's scale(1,-1) translate(0,-682).
     const float s = 1080.0f / 682.0f;
-    const dl::Affine m = dl::Affine::translate(0, -682).then(dl::Affine::scale(1, -1)).then(
-        dl::Affine::scale(s, s));
+    const dl::Affine m =
+        dl::Affine::translate(0, -682).then(dl::Affine::scale(1, -1)).then(dl::Affine::scale(s, s));
     Stroker stroker;
     FlatPath out;
     StrokeParams params;
@@ -96,7 +95,8 @@ TEST(StrokeBench, DISABLED_BostonStrokesAt1080p) {
     const char* framesEnv = std::getenv("TESSERA_BENCH_FRAMES");
     const int frames = framesEnv ? std::max(1, std::atoi(framesEnv)) : 50;
     size_t points = 0, inputPoints = 0;
-    for (const ScenePath& p : paths) inputPoints += p.points.size();
+    for (const ScenePath& p : paths)
+        inputPoints += p.points.size();
     double best = 1e30;
     for (int f = 0; f < frames; ++f) {
         const auto start = std::chrono::steady_clock::now();
@@ -106,7 +106,9 @@ TEST(StrokeBench, DISABLED_BostonStrokesAt1080p) {
             stroker.stroke(p.verbs, p.points, m, params, kDefaultTolerance, out);
             points += out.points.size();
         }
-        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
         best = std::min(best, ms);
     }
     std::printf("boston: %zu stroked paths, %zu input points, %zu outline points/frame, "

@@ -1,12 +1,10 @@
 // Stroke geometry on curves and small loops: thick strokes, no holes, no spikes, no allocation.
-#include "tessera/render/stroke.h"
-
 #include "outline_measure.h"
-
-#include <gtest/gtest.h>
+#include "tessera/render/stroke.h"
 
 #include <atomic>
 #include <cstdlib>
+#include <gtest/gtest.h>
 #include <new>
 #include <numbers>
 
@@ -74,7 +72,8 @@ TEST(StrokeShapes, StrokeWiderThanTheLoopHasNoHole) {
     circle.circle(0, 0, 10);
     const FlatPath disc = strokePath(circle, pen(30), Affine::identity(), 0.02f);
     EXPECT_NE(test::windingNumber(disc, {0, 0}), 0);
-    EXPECT_NEAR(test::nonzeroArea(disc, {-26, -26, 26, 26}, 0.05), kPi * 25 * 25, 0.005 * kPi * 625);
+    EXPECT_NEAR(test::nonzeroArea(disc, {-26, -26, 26, 26}, 0.05), kPi * 25 * 25,
+                0.005 * kPi * 625);
     // An equilateral triangle of side 10 with width 8: every inner corner could use the
     // offset-line intersection, and all three kites contain the centre; it must stay covered.
     TestPath triangle;
@@ -84,20 +83,25 @@ TEST(StrokeShapes, StrokeWiderThanTheLoopHasNoHole) {
     EXPECT_NE(test::windingNumber(solid, {5, h / 3}), 0);
     // The outline is the outer miter triangle: inradius 10/(2·sqrt 3) + 4.
     const double inradius = 10 / (2 * std::sqrt(3.0)) + 4, side = inradius * 2 * std::sqrt(3.0);
-    EXPECT_NEAR(test::nonzeroArea(solid, {-10, -8, 20, 20}, 0.02), std::sqrt(3.0) / 4 * side * side, 0.3);
+    EXPECT_NEAR(test::nonzeroArea(solid, {-10, -8, 20, 20}, 0.02), std::sqrt(3.0) / 4 * side * side,
+                0.3);
 }
 
 TEST(StrokeShapes, SmallRegularPolygonsHaveNoHoles) {
     // Where the pen is wider than the apothem the centre is inside the stroke; otherwise a hole.
     for (int sides = 3; sides <= 40; ++sides) {
         const float radius = 10;
-        const float apothem = radius * std::cos(std::numbers::pi_v<float> / static_cast<float>(sides));
+        const float apothem =
+            radius * std::cos(std::numbers::pi_v<float> / static_cast<float>(sides));
         for (const float width : {12.0f, 16.0f, 20.0f, 24.0f, 30.0f}) {
             TestPath path;
             for (int i = 0; i < sides; ++i) {
-                const float a = 2 * std::numbers::pi_v<float> * static_cast<float>(i) / static_cast<float>(sides);
-                if (i == 0) path.moveTo(radius * std::cos(a), radius * std::sin(a));
-                else path.lineTo(radius * std::cos(a), radius * std::sin(a));
+                const float a = 2 * std::numbers::pi_v<float> * static_cast<float>(i) /
+                                static_cast<float>(sides);
+                if (i == 0)
+                    path.moveTo(radius * std::cos(a), radius * std::sin(a));
+                else
+                    path.lineTo(radius * std::cos(a), radius * std::sin(a));
             }
             path.close();
             for (const LineJoin join : {LineJoin::kMiter, LineJoin::kRound, LineJoin::kBevel}) {
@@ -120,7 +124,8 @@ TEST(StrokeShapes, CurveInteriorsGetRoundJoins) {
     TestPath path;
     path.moveTo(0, 0).quadTo(40, 1, 0, 2);
     const float r = 3, tol = 0.05f;
-    const FlatPath out = strokePath(path, pen(2 * r, LineCap::kButt, LineJoin::kMiter), Affine::identity(), tol);
+    const FlatPath out =
+        strokePath(path, pen(2 * r, LineCap::kButt, LineJoin::kMiter), Affine::identity(), tol);
     std::vector<Point> curve;
     for (int i = 0; i <= 4000; ++i) {
         const float t = static_cast<float>(i) / 4000, u = 1 - t;
@@ -128,10 +133,12 @@ TEST(StrokeShapes, CurveInteriorsGetRoundJoins) {
     }
     auto distanceToCurve = [&](Point p) {
         double d = 1e30;
-        for (size_t i = 0; i + 1 < curve.size(); ++i) d = std::min(d, test::distanceToSegment(p, curve[i], curve[i + 1]));
+        for (size_t i = 0; i + 1 < curve.size(); ++i)
+            d = std::min(d, test::distanceToSegment(p, curve[i], curve[i + 1]));
         return d;
     };
-    for (const Point p : out.points) EXPECT_LE(distanceToCurve(p), r + 2 * tol);
+    for (const Point p : out.points)
+        EXPECT_LE(distanceToCurve(p), r + 2 * tol);
     // Points at distance r - 2·tol along the normals at the curve's tip must be covered.
     for (const Point tip : {curve[1990], curve[2000], curve[2010]}) {
         for (int k = 0; k < 64; ++k) {
@@ -152,7 +159,12 @@ TEST(StrokeShapes, ThinStrokeOnCurvesDoesNotOverlapItself) {
 
 TEST(StrokeShapes, StrokerAllocatesNothingAfterWarmUp) {
     TestPath path;
-    path.circle(50, 50, 30).moveTo(0, 0).lineTo(100, 0).cubicTo(120, 50, 80, 70, 100, 100).moveTo(5, 5).close();
+    path.circle(50, 50, 30)
+        .moveTo(0, 0)
+        .lineTo(100, 0)
+        .cubicTo(120, 50, 80, 70, 100, 100)
+        .moveTo(5, 5)
+        .close();
     const float dashes[] = {5, 2, 0, 2};
     StrokeParams p = pen(3, LineCap::kRound, LineJoin::kRound);
     p.dashes = dashes;

@@ -13,10 +13,15 @@ dl::DisplayList starScene() {
     for (int i = 0; i < 12; ++i) {
         dl::PathBuilder p;
         const float cx = 25.0f + 23.3f * float(i), cy = 40.0f + 11.7f * float(i % 7);
-        p.moveTo(cx, cy - 30).lineTo(cx + 20, cy + 25).lineTo(cx - 28, cy - 8).lineTo(cx + 28, cy - 8)
-            .lineTo(cx - 20, cy + 25).close();
+        p.moveTo(cx, cy - 30)
+            .lineTo(cx + 20, cy + 25)
+            .lineTo(cx - 28, cy - 8)
+            .lineTo(cx + 28, cy - 8)
+            .lineTo(cx - 20, cy + 25)
+            .close();
         const float color[3] = {float(i) / 12.0f, 0.5f, 1.0f - float(i) / 12.0f};
-        builder.fillPath(builder.addPath(p), 0, i % 2 ? dl::FillRule::kEvenOdd : dl::FillRule::kNonZero,
+        builder.fillPath(builder.addPath(p), 0,
+                         i % 2 ? dl::FillRule::kEvenOdd : dl::FillRule::kNonZero,
                          builder.addSolidPaint(dl::kDeviceRGB, color, 0.8f));
     }
     dl::PathBuilder clip;
@@ -25,7 +30,8 @@ dl::DisplayList starScene() {
     dl::PathBuilder band;
     band.rect(0, 90, 300, 20);
     const float black[3] = {0, 0, 0};
-    builder.fillPath(builder.addPath(band), 0, dl::FillRule::kNonZero, builder.addSolidPaint(dl::kDeviceRGB, black));
+    builder.fillPath(builder.addPath(band), 0, dl::FillRule::kNonZero,
+                     builder.addSolidPaint(dl::kDeviceRGB, black));
     builder.popClip();
     auto list = builder.build();
     EXPECT_TRUE(list.isOk()) << list.status().toString();
@@ -63,7 +69,8 @@ TEST(Tiling, TileSizesAgreeToOneLevel) {
     const auto list = starScene();
     const auto reference = renderCpu(list, 300, 200, 1, 4096);
     for (uint32_t tile : {16u, 64u, 100u, 256u}) {
-        const auto [maxDelta, differing] = compareImages(renderCpu(list, 300, 200, 2, tile), reference);
+        const auto [maxDelta, differing] =
+            compareImages(renderCpu(list, 300, 200, 2, tile), reference);
         EXPECT_LE(maxDelta, 1) << "tile " << tile;
         EXPECT_LE(differing, reference.sizeBytes() / 1000) << "tile " << tile;
     }
@@ -81,7 +88,8 @@ TEST(Tiling, RegionRenderEqualsCropOfFullRender) {
     options.tileSize = 32;
     ASSERT_TRUE(renderer->render(list, part.target(), options).isOk());
     render::RgbaImage crop(97, 61);
-    for (uint32_t y = 0; y < 61; ++y) std::memcpy(crop.data() + y * 97 * 4, full.pixel(113, y + 71), 97 * 4);
+    for (uint32_t y = 0; y < 61; ++y)
+        std::memcpy(crop.data() + y * 97 * 4, full.pixel(113, y + 71), 97 * 4);
     const auto [maxDelta, differing] = compareImages(part, crop);
     EXPECT_LE(maxDelta, 1);
     EXPECT_LE(differing, crop.sizeBytes() / 1000);
@@ -96,8 +104,8 @@ TEST(Tiling, ReusedGeometryGivesTheSamePixelsAsAFreshRenderer) {
     box.rect(10, 10, 280, 180);
     const auto other = fillList(box, dl::FillRule::kNonZero, 1, 0, 0, 300, 200);
     auto renderer = cpu::createCpuRenderer(1);
-    auto renderRegionWith = [](render::Renderer& r, const dl::DisplayList& list, render::PixelRect region,
-                               dl::Affine m) {
+    auto renderRegionWith = [](render::Renderer& r, const dl::DisplayList& list,
+                               render::PixelRect region, dl::Affine m) {
         render::RgbaImage image(region.width, region.height);
         render::RenderOptions options;
         options.width = 300;
@@ -116,7 +124,8 @@ TEST(Tiling, ReusedGeometryGivesTheSamePixelsAsAFreshRenderer) {
                 for (uint32_t x = 0; x < 300; x += 150) {
                     const render::PixelRect region{int32_t(x), int32_t(y), 150, 100};
                     const auto reused = renderRegionWith(*renderer, *list, region, m);
-                    const auto fresh = renderRegionWith(*cpu::createCpuRenderer(1), *list, region, m);
+                    const auto fresh =
+                        renderRegionWith(*cpu::createCpuRenderer(1), *list, region, m);
                     ASSERT_EQ(std::memcmp(reused.data(), fresh.data(), fresh.sizeBytes()), 0)
                         << "pass " << pass << " region " << x << "," << y;
                 }

@@ -133,7 +133,8 @@ TEST_F(DaemonTest, UnauthenticatedClientCannotSendALargeFrame) {
     // After the hello the configured maximum applies: a 1 MiB frame is read whole (and then
     // refused as a malformed Ping, not for its size).
     auto welcomed = this->welcomed();
-    ASSERT_TRUE(welcomed->sendRaw(*wire::encodeFrame(MessageType::kPing, 5, std::vector<uint8_t>(1u << 20, 0))));
+    ASSERT_TRUE(welcomed->sendRaw(
+        *wire::encodeFrame(MessageType::kPing, 5, std::vector<uint8_t>(1u << 20, 0))));
     const wire::Error malformed = errorOf(welcomed->receive());
     EXPECT_EQ(malformed.code, ErrorCode::kProtocol);
     EXPECT_EQ(malformed.message.find("payload of"), std::string::npos) << malformed.message;

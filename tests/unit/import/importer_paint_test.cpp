@@ -1,9 +1,8 @@
 // Hand-written PDFs: transparency groups, soft masks, tiling patterns, shadings, images, text.
 #include "test_pdf.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
+#include <gtest/gtest.h>
 
 namespace tessera::import {
 namespace {
@@ -28,10 +27,10 @@ bool balanced(const dl::DisplayList& list, const dl::SubList& sub) {
 }
 
 TEST(ImporterPaint, BlendModeAndOpacityBecomeGroups) {
-    const ImportResult r = importOrFail(
-        makePdf("/GS0 gs 1 0 0 rg 10 10 50 50 re f\n", "/ExtGState << /GS0 5 0 R >>",
-                {"<< /Type /ExtGState /BM /Multiply >>"}),
-        "pdf");
+    const ImportResult r =
+        importOrFail(makePdf("/GS0 gs 1 0 0 rg 10 10 50 50 re f\n", "/ExtGState << /GS0 5 0 R >>",
+                             {"<< /Type /ExtGState /BM /Multiply >>"}),
+                     "pdf");
     // MuPDF puts a page that uses transparency in an isolated page group, and the object with
     // a blend mode in a non-isolated group of its own.
     const auto begins = commandsWithTag(r.list, CommandTag::kBeginGroup);
@@ -46,20 +45,20 @@ TEST(ImporterPaint, BlendModeAndOpacityBecomeGroups) {
 }
 
 TEST(ImporterPaint, TransparencyGroupXObject) {
-    const std::string form = streamObject(
-        "/Type /XObject /Subtype /Form /BBox [0 0 100 100] "
-        "/Group << /S /Transparency /I true /K true >>",
-        "0 1 0 rg 0 0 50 50 re f");
+    const std::string form = streamObject("/Type /XObject /Subtype /Form /BBox [0 0 100 100] "
+                                          "/Group << /S /Transparency /I true /K true >>",
+                                          "0 1 0 rg 0 0 50 50 re f");
     const ImportResult r = importOrFail(
         makePdf("/GS0 gs /Fm0 Do\n", "/XObject << /Fm0 5 0 R >> /ExtGState << /GS0 6 0 R >>",
                 {form, "<< /Type /ExtGState /ca 0.5 >>"}),
         "pdf");
     const auto begins = commandsWithTag(r.list, CommandTag::kBeginGroup);
     ASSERT_GE(begins.size(), 1u);
-    const auto isolatedKnockout = std::find_if(begins.begin(), begins.end(), [&](const dl::Command& c) {
-        const dl::Group& g = r.list.data().groups[c.resource];
-        return g.isolated && g.knockout;
-    });
+    const auto isolatedKnockout =
+        std::find_if(begins.begin(), begins.end(), [&](const dl::Command& c) {
+            const dl::Group& g = r.list.data().groups[c.resource];
+            return g.isolated && g.knockout;
+        });
     ASSERT_NE(isolatedKnockout, begins.end());
     const dl::Group& g = r.list.data().groups[isolatedKnockout->resource];
     EXPECT_FLOAT_EQ(g.opacity, 0.5f);
@@ -68,13 +67,14 @@ TEST(ImporterPaint, TransparencyGroupXObject) {
 }
 
 TEST(ImporterPaint, LuminositySoftMaskWrapsMaskedContent) {
-    const std::string maskForm = streamObject(
-        "/Type /XObject /Subtype /Form /BBox [0 0 200 200] /Group << /S /Transparency /CS /DeviceGray >>",
-        "1 g 50 50 100 100 re f");
+    const std::string maskForm = streamObject("/Type /XObject /Subtype /Form /BBox [0 0 200 200] "
+                                              "/Group << /S /Transparency /CS /DeviceGray >>",
+                                              "1 g 50 50 100 100 re f");
     const ImportResult r = importOrFail(
-        makePdf("/GS0 gs 1 0 0 rg 0 0 200 200 re f\n", "/ExtGState << /GS0 5 0 R >>",
-                {"<< /Type /ExtGState /SMask << /Type /Mask /S /Luminosity /G 6 0 R /BC [0.25] >> >>",
-                 maskForm}),
+        makePdf(
+            "/GS0 gs 1 0 0 rg 0 0 200 200 re f\n", "/ExtGState << /GS0 5 0 R >>",
+            {"<< /Type /ExtGState /SMask << /Type /Mask /S /Luminosity /G 6 0 R /BC [0.25] >> >>",
+             maskForm}),
         "pdf");
     ASSERT_EQ(r.list.data().softMasks.size(), 1u);
     const dl::SoftMask& mask = r.list.data().softMasks[0];
@@ -123,9 +123,10 @@ TEST(ImporterPaint, TilingPatternFillsWithACell) {
 
 TEST(ImporterPaint, AxialShadingKeepsGeometryAndSamplesTheFunction) {
     const ImportResult r = importOrFail(
-        makePdf("q 0 0 100 100 re W n /Sh0 sh Q\n", "/Shading << /Sh0 5 0 R >>",
-                {"<< /ShadingType 2 /ColorSpace /DeviceRGB /Coords [0 0 100 0] /Extend [true false] "
-                 "/Function << /FunctionType 2 /Domain [0 1] /C0 [1 0 0] /C1 [0 0 1] /N 1 >> >>"}),
+        makePdf(
+            "q 0 0 100 100 re W n /Sh0 sh Q\n", "/Shading << /Sh0 5 0 R >>",
+            {"<< /ShadingType 2 /ColorSpace /DeviceRGB /Coords [0 0 100 0] /Extend [true false] "
+             "/Function << /FunctionType 2 /Domain [0 1] /C0 [1 0 0] /C1 [0 0 1] /N 1 >> >>"}),
         "pdf");
     const auto fills = commandsWithTag(r.list, CommandTag::kFillShading);
     ASSERT_EQ(fills.size(), 1u);
@@ -139,20 +140,23 @@ TEST(ImporterPaint, AxialShadingKeepsGeometryAndSamplesTheFunction) {
     EXPECT_FALSE(s.extend[1]);
     const dl::SampledFunction& f = r.list.data().functions[s.function];
     EXPECT_EQ(f.size, (std::vector<uint32_t>{256}));
-    EXPECT_NEAR(f.samples[0], 1.0f, 1e-4);                  // t = 0: red
+    EXPECT_NEAR(f.samples[0], 1.0f, 1e-4);                    // t = 0: red
     EXPECT_NEAR(f.samples[f.samples.size() - 1], 1.0f, 1e-4); // t = 1: blue
     EXPECT_EQ(r.list.transform(paint.transform), (dl::Affine{1, 0, 0, -1, 0, 200}));
 }
 
 TEST(ImporterPaint, MeshShadingBecomesTriangles) {
-    // Type 4: one triangle (flag, x, y, gray per vertex), 8-bit coordinates over [0 100], 8-bit gray.
+    // Type 4: one triangle (flag, x, y, gray per vertex), 8-bit coordinates over [0 100], 8-bit
+    // gray.
     std::string data;
-    for (int v : {0, 0, 0, 0, 0, 255, 0, 255, 0, 128, 255, 0}) data += static_cast<char>(v);
+    for (int v : {0, 0, 0, 0, 0, 255, 0, 255, 0, 128, 255, 0})
+        data += static_cast<char>(v);
     const std::string mesh = streamObject(
         "/ShadingType 4 /ColorSpace /DeviceGray /BitsPerCoordinate 8 /BitsPerComponent 8 "
         "/BitsPerFlag 8 /Decode [0 100 0 100 0 1]",
         data);
-    const ImportResult r = importOrFail(makePdf("/Sh0 sh\n", "/Shading << /Sh0 5 0 R >>", {mesh}), "pdf");
+    const ImportResult r =
+        importOrFail(makePdf("/Sh0 sh\n", "/Shading << /Sh0 5 0 R >>", {mesh}), "pdf");
     const auto fills = commandsWithTag(r.list, CommandTag::kFillShading);
     ASSERT_EQ(fills.size(), 1u);
     const dl::Shading& s = r.list.data().shadings[r.list.paint(fills[0].paint).shading];
@@ -165,10 +169,10 @@ TEST(ImporterPaint, MeshShadingBecomesTriangles) {
 TEST(ImporterPaint, ImageRowZeroMapsToUnitYOne) {
     // 1 × 2 RGB image: row 0 red, row 1 blue, drawn at (5,5)-(15,25) in PDF user space.
     std::string pixels = std::string("\xFF\x00\x00", 3) + std::string("\x00\x00\xFF", 3);
-    const std::string image = streamObject(
-        "/Type /XObject /Subtype /Image /Width 1 /Height 2 /ColorSpace /DeviceRGB "
-        "/BitsPerComponent 8",
-        pixels);
+    const std::string image =
+        streamObject("/Type /XObject /Subtype /Image /Width 1 /Height 2 /ColorSpace /DeviceRGB "
+                     "/BitsPerComponent 8",
+                     pixels);
     const ImportResult r = importOrFail(
         makePdf("q 10 0 0 20 5 5 cm /Im0 Do Q\n", "/XObject << /Im0 5 0 R >>", {image}), "pdf");
     const auto draws = commandsWithTag(r.list, CommandTag::kDrawImage);
@@ -203,14 +207,14 @@ TEST(ImporterPaint, StencilMaskPaintsWhereSamplesAreZero) {
 }
 
 TEST(ImporterPaint, ImageSoftMaskBecomesAMaskedGroup) {
-    const std::string smask = streamObject(
-        "/Type /XObject /Subtype /Image /Width 2 /Height 1 /ColorSpace /DeviceGray "
-        "/BitsPerComponent 8",
-        std::string("\x40\xFF", 2));
-    const std::string image = streamObject(
-        "/Type /XObject /Subtype /Image /Width 2 /Height 1 /ColorSpace /DeviceGray "
-        "/BitsPerComponent 8 /SMask 6 0 R",
-        std::string("\x00\x80", 2));
+    const std::string smask =
+        streamObject("/Type /XObject /Subtype /Image /Width 2 /Height 1 /ColorSpace /DeviceGray "
+                     "/BitsPerComponent 8",
+                     std::string("\x40\xFF", 2));
+    const std::string image =
+        streamObject("/Type /XObject /Subtype /Image /Width 2 /Height 1 /ColorSpace /DeviceGray "
+                     "/BitsPerComponent 8 /SMask 6 0 R",
+                     std::string("\x00\x80", 2));
     const ImportResult r = importOrFail(
         makePdf("q 20 0 0 10 0 0 cm /Im0 Do Q\n", "/XObject << /Im0 5 0 R >>", {image, smask}),
         "pdf");
@@ -231,8 +235,8 @@ TEST(ImporterPaint, ImageSoftMaskBecomesAMaskedGroup) {
 }
 
 TEST(ImporterPaint, TextBecomesOneOutlinePathPerShow) {
-    const std::string corpus = std::string(TESSERA_CORPUS_DIR) +
-                               "/ghostscript-examples/text_graphic_image.pdf";
+    const std::string corpus =
+        std::string(TESSERA_CORPUS_DIR) + "/ghostscript-examples/text_graphic_image.pdf";
     if (!test::fileExists(corpus)) GTEST_SKIP() << "no " << corpus;
     auto r = importDocument(corpus);
     ASSERT_TRUE(r) << r.status().toString();
@@ -247,7 +251,8 @@ TEST(ImporterPaint, TextBecomesOneOutlinePathPerShow) {
 }
 
 TEST(ImporterPaint, CorpusDashedLinesKeepTheirDashes) {
-    const std::string corpus = std::string(TESSERA_CORPUS_DIR) + "/pdfium-pixel/pdf/dashed_lines.pdf";
+    const std::string corpus =
+        std::string(TESSERA_CORPUS_DIR) + "/pdfium-pixel/pdf/dashed_lines.pdf";
     if (!test::fileExists(corpus)) GTEST_SKIP() << "no " << corpus;
     auto r = importDocument(corpus);
     ASSERT_TRUE(r) << r.status().toString();

@@ -3,9 +3,8 @@
 #include "svg_repair.h"
 #include "test_pdf.h"
 
-#include <gtest/gtest.h>
-
 #include <chrono>
+#include <gtest/gtest.h>
 #include <string>
 
 namespace tessera::import {
@@ -21,8 +20,9 @@ std::string repaired(const std::string& svg) {
 }
 
 TEST(SvgRepair, ValidPointsAreLeftAlone) {
-    for (const char* svg : {R"(<polyline points="1,2 3,4"/>)", R"(<polygon points=' 1e2-3.5 .5+4 '/>)",
-                            R"(<path d="M0 0"/>)", R"(<x xpoints="a b"/>)"})
+    for (const char* svg :
+         {R"(<polyline points="1,2 3,4"/>)", R"(<polygon points=' 1e2-3.5 .5+4 '/>)",
+          R"(<path d="M0 0"/>)", R"(<x xpoints="a b"/>)"})
         EXPECT_FALSE(repairSvgPoints(bytesOf(svg))) << svg;
 }
 
@@ -56,12 +56,14 @@ TEST(ImporterSvgHostile, ExponentialUseTreeEndsAtTheCommandLimit) {
     options.limits.maxCommands = 10'000;
     const auto start = std::chrono::steady_clock::now();
     const auto r = importDocumentFromMemory(
-        bytesOf(R"(<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink"
+        bytesOf(
+            R"(<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink"
                    width="200" height="200"><g id="g1">
                    <use x="1" xlink:href="#g1"/><use y="1" xlink:href="#g1"/>
                    <rect width="10" height="10" fill="green"/></g></svg>)"),
         "svg", options);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (r) {
         EXPECT_LE(r->list.data().commands.size(), 10'000u); // MuPDF stopped the recursion itself
     } else {

@@ -44,7 +44,8 @@ TEST(ImporterSvg, RectFillHasItsColorAndGeometry) {
     // The rectangle's corners, whatever verbs MuPDF used, land on (10,20)-(40,60).
     const dl::Affine& m = r.list.transform(rect.transform);
     dl::Rect bounds = dl::Rect::empty();
-    for (dl::Point p : r.list.points(r.list.path(rect.path))) bounds.include(m.apply(p));
+    for (dl::Point p : r.list.points(r.list.path(rect.path)))
+        bounds.include(m.apply(p));
     EXPECT_EQ(bounds, (dl::Rect{10, 20, 40, 60}));
     const auto verbs = r.list.verbs(r.list.path(rect.path));
     ASSERT_FALSE(verbs.empty());

@@ -1,10 +1,9 @@
 // tesserad configuration: embedded defaults, files, flags over both, and every error path.
 #include "tessera/server/daemon_config.h"
 
-#include <gtest/gtest.h>
-
 #include <cstdio>
 #include <fstream>
+#include <gtest/gtest.h>
 
 namespace tessera::server {
 namespace {
@@ -32,7 +31,8 @@ TEST(DaemonConfig, EmbeddedDefaultsLoadAndMatchTheStructDefaults) {
 
 TEST(DaemonConfig, FlagsOverrideFileOverridesDefaults) {
     const std::string path = ::testing::TempDir() + "tesserad_test.toml";
-    std::ofstream(path) << "[queue]\nbatch_weight = 3\ninteractive_weight = 7\n[render]\nbackend = \"null\"\n";
+    std::ofstream(path)
+        << "[queue]\nbatch_weight = 3\ninteractive_weight = 7\n[render]\nbackend = \"null\"\n";
     DaemonConfig config;
     auto r = load({"--config", path, "--queue-batch-weight", "5", "--listen", "unix:/tmp/a.sock",
                    "--listen", "tcp:[::1]:9000", "--workers", "3"},
@@ -50,8 +50,8 @@ TEST(DaemonConfig, FlagsOverrideFileOverridesDefaults) {
 
 TEST(DaemonConfig, EverySettingIsAFlag) {
     DaemonConfig config;
-    auto r = load({"--limits-max-commands", "10", "--log-format", "text", "--render-gpu-on-software-gl",
-                   "true", "--server-drain-grace-seconds", "2"},
+    auto r = load({"--limits-max-commands", "10", "--log-format", "text",
+                   "--render-gpu-on-software-gl", "true", "--server-drain-grace-seconds", "2"},
                   config);
     ASSERT_TRUE(r.isOk()) << r.status().toString();
     EXPECT_EQ(config.limits.maxCommands, 10u);
@@ -81,7 +81,8 @@ TEST(DaemonConfig, BadValuesNameTheSetting) {
         DaemonConfig config;
         auto r = load(c.args, config);
         ASSERT_FALSE(r.isOk()) << c.args[0];
-        EXPECT_NE(r.status().message().find(c.fragment), std::string::npos) << r.status().toString();
+        EXPECT_NE(r.status().message().find(c.fragment), std::string::npos)
+            << r.status().toString();
     }
 }
 
@@ -113,7 +114,8 @@ TEST(DaemonConfig, MissingConfigFileIsIo) {
 
 TEST(DaemonConfig, PrintedConfigLoadsBackTheSame) {
     DaemonConfig config;
-    ASSERT_TRUE(load({"--queue-batch-jobs", "9", "--http", "", "--limits-max-dashes", "5"}, config).isOk());
+    ASSERT_TRUE(
+        load({"--queue-batch-jobs", "9", "--http", "", "--limits-max-dashes", "5"}, config).isOk());
     DaemonConfig again;
     ASSERT_TRUE(applyToml(toToml(config), "printed", again).isOk()) << toToml(config);
     EXPECT_EQ(toToml(again), toToml(config));

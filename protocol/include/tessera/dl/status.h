@@ -17,22 +17,22 @@ namespace tessera {
 /// Stable error codes. Values are part of the wire protocol: never renumber, only append.
 enum class ErrorCode : uint16_t {
     kOk = 0,
-    kInvalidArgument = 1, ///< malformed input: bad index, bad value, wrong arity
-    kLimitExceeded = 2,   ///< input is well-formed but over a named limit
-    kUnbalanced = 3,      ///< push/pop or begin/end commands do not match
-    kUnsupported = 4,     ///< a valid construct this backend or importer cannot do yet
-    kParse = 5,           ///< text form (JSON, SVG, PDF) could not be parsed
-    kIo = 6,              ///< file or socket error
-    kOutOfMemory = 7,     ///< an allocation the input asked for failed
-    kInternal = 8,        ///< a failure inside a library we call (MuPDF, OIIO, GL)
-    kCancelled = 9,       ///< the caller asked to stop
-    kNotFound = 10,       ///< a named resource, page or file does not exist
-    kBusy = 11,           ///< the server's queue is full; retry after the hinted delay
+    kInvalidArgument = 1,   ///< malformed input: bad index, bad value, wrong arity
+    kLimitExceeded = 2,     ///< input is well-formed but over a named limit
+    kUnbalanced = 3,        ///< push/pop or begin/end commands do not match
+    kUnsupported = 4,       ///< a valid construct this backend or importer cannot do yet
+    kParse = 5,             ///< text form (JSON, SVG, PDF) could not be parsed
+    kIo = 6,                ///< file or socket error
+    kOutOfMemory = 7,       ///< an allocation the input asked for failed
+    kInternal = 8,          ///< a failure inside a library we call (MuPDF, OIIO, GL)
+    kCancelled = 9,         ///< the caller asked to stop
+    kNotFound = 10,         ///< a named resource, page or file does not exist
+    kBusy = 11,             ///< the server's queue is full; retry after the hinted delay
     kDeadlineExceeded = 12, ///< the job's deadline passed before it finished
-    kAlreadyExists = 13,  ///< a job with the same idempotency key is still queued or running
-    kUnavailable = 14,    ///< the server is draining or not ready; retry elsewhere or later
-    kUnauthenticated = 15, ///< the hello carried no token or a wrong one
-    kProtocol = 16,       ///< a frame broke the wire protocol (magic, version, size, order)
+    kAlreadyExists = 13,    ///< a job with the same idempotency key is still queued or running
+    kUnavailable = 14,      ///< the server is draining or not ready; retry elsewhere or later
+    kUnauthenticated = 15,  ///< the hello carried no token or a wrong one
+    kProtocol = 16,         ///< a frame broke the wire protocol (magic, version, size, order)
 };
 /// One past the largest ErrorCode value, for tables indexed by code.
 inline constexpr uint16_t kErrorCodeCount = 17;
@@ -42,7 +42,7 @@ const char* errorCodeName(ErrorCode code);
 
 /// An error code plus a message. Cheap to copy when ok (the message is empty).
 class [[nodiscard]] Status {
-public:
+  public:
     Status() = default;
     Status(ErrorCode code, std::string message) : mCode(code), mMessage(std::move(message)) {}
 
@@ -56,14 +56,14 @@ public:
     /// "CodeName: message", for logs and one-line CLI errors.
     std::string toString() const;
 
-private:
+  private:
     ErrorCode mCode = ErrorCode::kOk;
     std::string mMessage;
 };
 
 /// Either a value or a non-ok Status. Like std::expected, which clang 14 lacks.
 template <typename T> class [[nodiscard]] Result {
-public:
+  public:
     Result(T value) : mStorage(std::in_place_index<0>, std::move(value)) {}
     Result(Status status) : mStorage(std::in_place_index<1>, std::move(status)) {}
     Result(ErrorCode code, std::string message)
@@ -84,7 +84,7 @@ public:
     /// The error, or an ok Status when a value is held.
     Status status() const { return isOk() ? Status::ok() : std::get<1>(mStorage); }
 
-private:
+  private:
     std::variant<T, Status> mStorage;
 };
 

@@ -14,20 +14,20 @@ namespace tessera::cli {
 
 /// The arguments of one `tessera render` invocation, as parsed from the command line.
 struct RenderRequest {
-    std::string input;     ///< .json display list, or a document the importer reads (.pdf, .svg)
-    std::string output;    ///< image file; empty = do not render (only with dumpJson)
-    std::string dumpJson;  ///< file for the display list's pretty JSON text form; empty = none
+    std::string input;    ///< .json display list, or a document the importer reads (.pdf, .svg)
+    std::string output;   ///< image file; empty = do not render (only with dumpJson)
+    std::string dumpJson; ///< file for the display list's pretty JSON text form; empty = none
     std::optional<uint32_t> width;  ///< output width, pixels (fit, keeping aspect ratio)
     std::optional<uint32_t> height; ///< output height, pixels
     std::optional<float> dpi;       ///< raster at this resolution, page units being 1/72 inch
     uint32_t page = 1;              ///< 1-based page number
     render::BackendKind backend = render::BackendKind::kAuto;
-    uint32_t threads = 0;   ///< worker threads; 0 = one per hardware thread
+    uint32_t threads = 0;    ///< worker threads; 0 = one per hardware thread
     uint32_t tileSize = 256; ///< tile side, pixels
     /// Render on this daemon ("unix:PATH" or "tcp:HOST:PORT") instead of in-process; empty =
     /// local. The image written is the same either way.
     std::string server;
-    std::string token; ///< --token: shared secret for the daemon's hello
+    std::string token;  ///< --token: shared secret for the daemon's hello
     bool batch = false; ///< --priority batch: schedule as print work, not as a preview
 };
 
@@ -47,9 +47,9 @@ struct OutputGeometry {
 /// - dpi: as `mutool draw -r dpi` sizes it; neither size nor dpi: 72 dpi.
 /// Errors: kInvalidArgument (empty page, conflicting or zero sizes), kLimitExceeded (more than
 /// `maxOutputPixels` pixels).
-Result<OutputGeometry> computeOutputGeometry(const dl::Rect& page, std::optional<uint32_t> width,
-                                             std::optional<uint32_t> height,
-                                             std::optional<float> dpi,
-                                             uint64_t maxOutputPixels = dl::Limits{}.maxOutputPixels);
+Result<OutputGeometry>
+computeOutputGeometry(const dl::Rect& page, std::optional<uint32_t> width,
+                      std::optional<uint32_t> height, std::optional<float> dpi,
+                      uint64_t maxOutputPixels = dl::Limits{}.maxOutputPixels);
 
 } // namespace tessera::cli

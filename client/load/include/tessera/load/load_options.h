@@ -35,15 +35,15 @@ struct LoadOptions {
     double rate = 0;                 ///< open loop: jobs per second overall; 0 = closed loop
     Arrivals arrivals = Arrivals::kPoisson;
     ClassMix mix;
-    uint32_t width = 0, height = 0;  ///< output size; 0 = the page at 72 dpi
+    uint32_t width = 0, height = 0; ///< output size; 0 = the page at 72 dpi
     uint32_t tileSize = 256;
     std::string token;
-    std::string jsonPath;            ///< the JSON report; empty = none
+    std::string jsonPath; ///< the JSON report; empty = none
 };
 
 /// Parses `args` (args[0] = program name). nullopt when --help was printed on `out`.
 /// Errors: kInvalidArgument (usage). Never throws.
-[[nodiscard]] Result<std::optional<LoadOptions>> parseLoadCommandLine(
-    std::span<const std::string> args, std::ostream& out);
+[[nodiscard]] Result<std::optional<LoadOptions>>
+parseLoadCommandLine(std::span<const std::string> args, std::ostream& out);
 
 } // namespace tessera::load

@@ -26,7 +26,7 @@ namespace tessera::client {
 
 /// How to open a connection.
 struct ConnectOptions {
-    std::string token;                 ///< shared secret for the Hello; empty = none
+    std::string token;                  ///< shared secret for the Hello; empty = none
     std::string clientName = "tessera"; ///< shown in the server's logs and metrics
     /// Limit for connecting, for the hello exchange, and for ping() and upload() answers,
     /// milliseconds; 0 = no limit. Jobs themselves are never timed out by the client.
@@ -50,15 +50,15 @@ struct JobResult {
     /// kOk: every tile arrived. Otherwise the refusal (kBusy, a validation code, kAlreadyExists,
     /// kUnavailable while draining) or the JobDone status (kCancelled, kDeadlineExceeded, ...).
     Status status;
-    bool accepted = false;         ///< the server sent Progress (false: refused at once)
-    bool retryable = false;        ///< kBusy, kUnavailable, or an Error marked retryable
-    uint32_t retryAfterMs = 0;     ///< kBusy (and retryable Errors): the server's hint
-    uint32_t commandIndex = dl::kNone; ///< validation errors: the offending command
-    uint32_t totalTiles = 0;       ///< from the first Progress
-    uint32_t tiles = 0;            ///< Tile frames received
+    bool accepted = false;                 ///< the server sent Progress (false: refused at once)
+    bool retryable = false;                ///< kBusy, kUnavailable, or an Error marked retryable
+    uint32_t retryAfterMs = 0;             ///< kBusy (and retryable Errors): the server's hint
+    uint32_t commandIndex = dl::kNone;     ///< validation errors: the offending command
+    uint32_t totalTiles = 0;               ///< from the first Progress
+    uint32_t tiles = 0;                    ///< Tile frames received
     std::vector<std::string> backendsUsed; ///< distinct tile backends, in first-seen order
-    double firstTileMs = 0;        ///< submit → first tile, milliseconds (0: no tile)
-    double totalMs = 0;            ///< submit → final answer, milliseconds
+    double firstTileMs = 0;                ///< submit → first tile, milliseconds (0: no tile)
+    double totalMs = 0;                    ///< submit → final answer, milliseconds
 };
 
 /// An encoded SubmitJob payload, reusable for many submissions (the request id lives in the
@@ -92,7 +92,8 @@ class Connection {
     const wire::Welcome& welcome() const { return mWelcome; }
 
     /// Stores `bytes` on the server; returns the SHA-256 it is stored under (checked against
-    /// our own hash). Errors: the server's Error, kProtocol on a wrong hash, kIo, kDeadlineExceeded.
+    /// our own hash). Errors: the server's Error, kProtocol on a wrong hash, kIo,
+    /// kDeadlineExceeded.
     [[nodiscard]] Result<wire::Sha256Digest> upload(wire::ResourceKind kind,
                                                     std::vector<uint8_t> bytes);
 
@@ -100,8 +101,8 @@ class Connection {
     /// collects the result. Errors: kIo (connection gone), kUnavailable (server draining),
     /// and encodeJob()'s.
     [[nodiscard]] Result<uint64_t> start(EncodedJob job, JobHandlers handlers = {});
-    [[nodiscard]] Result<uint64_t> start(const wire::JobParams& params,
-                                         const dl::DisplayList& list, JobHandlers handlers = {});
+    [[nodiscard]] Result<uint64_t> start(const wire::JobParams& params, const dl::DisplayList& list,
+                                         JobHandlers handlers = {});
     /// Blocks until job `requestId` has its final answer and returns it (once). A refusal or a
     /// failed job is a JobResult with a non-ok status; the Result itself fails only when the
     /// connection failed before the end (kIo, kProtocol; kUnavailable if it closed after a

@@ -26,10 +26,10 @@ enum class ColorMode : uint8_t {
 
 /// Named limits on job parameters (the display list has its own, dl::Limits).
 struct JobLimits {
-    uint32_t maxOutputDimension = 1u << 16;     ///< output width or height, pixels
-    uint64_t maxOutputPixels = 1ull << 30;      ///< width × height of the whole output (= dl::Limits)
+    uint32_t maxOutputDimension = 1u << 16; ///< output width or height, pixels
+    uint64_t maxOutputPixels = 1ull << 30;  ///< width × height of the whole output (= dl::Limits)
     uint32_t minTileSize = 16, maxTileSize = 4096;
-    uint32_t maxSpots = 27;                     ///< spot colorants (32 channels - CMYK - alpha)
+    uint32_t maxSpots = 27; ///< spot colorants (32 channels - CMYK - alpha)
     uint32_t maxIdempotencyKeyBytes = 128;
     uint32_t maxDeadlineMs = 24u * 3600 * 1000; ///< a day
 };

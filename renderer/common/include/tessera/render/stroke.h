@@ -24,18 +24,18 @@ inline constexpr uint32_t kMaxHalfTurnSegments = 500;
 
 /// Stroke parameters, all in user space (the space of the path's points).
 struct StrokeParams {
-    float width = 1;                 ///< user space; 0 = hairline (1 device pixel wide)
+    float width = 1; ///< user space; 0 = hairline (1 device pixel wide)
     dl::LineJoin join = dl::LineJoin::kMiter;
     dl::LineCap cap = dl::LineCap::kButt;
-    float miterLimit = 10;           ///< ratio miter length / width; values < 1 act as 1
-    std::span<const float> dashes;   ///< user space, alternating on/off; empty = solid
-    float dashPhase = 0;             ///< user space
+    float miterLimit = 10;         ///< ratio miter length / width; values < 1 act as 1
+    std::span<const float> dashes; ///< user space, alternating on/off; empty = solid
+    float dashPhase = 0;           ///< user space
 };
 
 /// Turns strokes into fillable outlines. Keeps scratch buffers between calls, so after warm-up a
 /// call allocates nothing except growth of the caller's `out`. Not thread-safe: one per thread.
 class Stroker {
-public:
+  public:
     /// Appends to `out` closed contours, in the space of `m` (device space), whose NONZERO fill is
     /// the stroke of the path (given in user space) with `params` interpreted in user space, so a
     /// non-uniform `m` makes the pen an ellipse, as PDF requires.
@@ -61,7 +61,7 @@ public:
     void stroke(std::span<const dl::Verb> verbs, std::span<const dl::Point> points,
                 const dl::Affine& m, const StrokeParams& params, float tolerance, FlatPath& out);
 
-private:
+  private:
     void strokeContours(const FlatPath& lines, std::span<const uint8_t> smooth,
                         std::span<const dl::Point> startDirections, detail::OutlineWriter& writer);
     size_t prepareContour(std::span<const dl::Point> points, std::span<const uint8_t> smooth,

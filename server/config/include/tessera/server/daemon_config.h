@@ -34,8 +34,8 @@ Result<ListenAddress> parseListenAddress(std::string_view text);
 
 struct DaemonConfig {
     std::vector<ListenAddress> listen;
-    std::string http;  ///< ops HTTP port, `HOST:PORT`; empty = none
-    std::string token; ///< hello token; required when any TCP listener is not loopback
+    std::string http;     ///< ops HTTP port, `HOST:PORT`; empty = none
+    std::string token;    ///< hello token; required when any TCP listener is not loopback
     uint32_t workers = 0; ///< render workers; 0 = one per hardware thread
     uint32_t threadsPerWorker = 1;
     render::BackendKind backend = render::BackendKind::kAuto;
@@ -46,8 +46,8 @@ struct DaemonConfig {
     uint32_t maxConnections = 1024;
     uint32_t resourceCacheMiB = 512;
     uint32_t drainGraceSeconds = 30;
-    uint32_t watchdogSeconds = 0; ///< 0 = take WATCHDOG_USEC from systemd, if any
-    std::string logLevel = "info"; ///< trace, debug, info, warn, error
+    uint32_t watchdogSeconds = 0;   ///< 0 = take WATCHDOG_USEC from systemd, if any
+    std::string logLevel = "info";  ///< trace, debug, info, warn, error
     std::string logFormat = "json"; ///< json or text
     dl::Limits limits;
 };

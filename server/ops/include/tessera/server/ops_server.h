@@ -9,7 +9,6 @@
 #include "tessera/server/scheduler.h"
 
 #include <boost/asio/io_context.hpp>
-
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -27,21 +26,21 @@ struct DaemonCounters {
 /// What the ops port asks the daemon. Each function is called on an I/O thread and must be
 /// cheap and thread-safe.
 struct OpsHooks {
-    std::function<bool()> healthy;             ///< process alive and able to render
-    std::function<bool()> ready;               ///< warm and accepting (not draining)
-    std::function<DaemonCounters()> counters;  ///< may be empty: zeros
+    std::function<bool()> healthy;            ///< process alive and able to render
+    std::function<bool()> ready;              ///< warm and accepting (not draining)
+    std::function<DaemonCounters()> counters; ///< may be empty: zeros
 };
 
 /// Limits of the HTTP port.
 struct OpsLimits {
-    uint64_t maxBodyBytes = 256ull << 20;  ///< POST /v1/render request body
+    uint64_t maxBodyBytes = 256ull << 20; ///< POST /v1/render request body
     uint32_t maxConnections = 256;
-    uint32_t requestTimeoutMs = 120'000;   ///< whole request, render included
+    uint32_t requestTimeoutMs = 120'000; ///< whole request, render included
 };
 
 /// The running HTTP port. Thread-safety: stop() may be called from any thread.
 class OpsServer {
-public:
+  public:
     virtual ~OpsServer() = default;
     /// The bound port (useful when started on port 0).
     virtual uint16_t port() const = 0;
