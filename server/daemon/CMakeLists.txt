@@ -19,15 +19,9 @@ add_library(tessera::server_daemon ALIAS tessera_server_daemon)
 target_include_directories(tessera_server_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tessera_server_daemon
-  PUBLIC tessera::server_config tessera::server_core tessera::wire tessera::options Boost::headers
+  PUBLIC tessera::server_config tessera::server_core tessera::server_ops tessera::wire
+    tessera::options Boost::headers
   PRIVATE spdlog::spdlog PkgConfig::tessera_systemd)
-# The ops HTTP port lands separately (server/ops); the daemon builds without it.
-if(TARGET tessera::server_ops)
-  target_link_libraries(tessera_server_daemon PRIVATE tessera::server_ops)
-  target_compile_definitions(tessera_server_daemon PRIVATE TESSERA_HAVE_OPS=1)
-else()
-  target_compile_definitions(tessera_server_daemon PRIVATE TESSERA_HAVE_OPS=0)
-endif()
 
 add_executable(tesserad src/tesserad_main.cpp)
 target_link_libraries(tesserad PRIVATE tessera::server_daemon)

@@ -7,13 +7,6 @@ namespace {
 
 Status usage(std::string message) { return {ErrorCode::kInvalidArgument, std::move(message)}; }
 
-/// The side that follows the page's aspect ratio when only the other one is given.
-uint32_t followingSide(uint32_t given, float givenPageSide, float otherPageSide) {
-    const double side = std::round(double(given) * otherPageSide / givenPageSide);
-    if (!(side >= 1.0)) return 1;
-    return side > double(UINT32_MAX) ? UINT32_MAX : uint32_t(side);
-}
-
 } // namespace
 
 Status validateRequest(const RenderRequest& request) {
@@ -42,8 +35,10 @@ Result<OutputGeometry> computeOutputGeometry(const dl::Rect& page, std::optional
         return usage("output width and height must be at least 1");
     OutputGeometry geometry;
     if (width || height) {
-        geometry.width = width ? *width : followingSide(*height, page.height(), page.width());
-        geometry.height = height ? *height : followingSide(*width, page.width(), page.height());
+        geometry.width =
+            width ? *width : render::sideKeepingAspect(*height, page.height(), page.width());
+        geometry.height =
+            height ? *height : render::sideKeepingAspect(*width, page.width(), page.height());
         geometry.pageToDevice = render::fitPageTransform(page, geometry.width, geometry.height);
     } else {
         auto raster = render::rasterAtDpi(page, dpi ? *dpi : 72.0f);

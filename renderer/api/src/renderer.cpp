@@ -15,7 +15,8 @@ const char* backendKindName(BackendKind kind) {
 }
 
 Result<BackendKind> parseBackendKind(std::string_view text) {
-    for (BackendKind k : {BackendKind::kAuto, BackendKind::kCpu, BackendKind::kGpu, BackendKind::kNull})
+    for (BackendKind k :
+         {BackendKind::kAuto, BackendKind::kCpu, BackendKind::kGpu, BackendKind::kNull})
         if (text == backendKindName(k)) return k;
     return Status(ErrorCode::kInvalidArgument,
                   "unknown backend '" + std::string(text) + "' (expected auto, cpu, gpu or null)");
@@ -25,7 +26,8 @@ namespace {
 Status invalid(std::string message) { return {ErrorCode::kInvalidArgument, std::move(message)}; }
 } // namespace
 
-Status validateOptions(const RenderOptions& o, const RenderTarget& target, uint64_t maxOutputPixels) {
+Status validateOptions(const RenderOptions& o, const RenderTarget& target,
+                       uint64_t maxOutputPixels) {
     if (o.width == 0 || o.height == 0) return invalid("output size must be non-zero");
     if (uint64_t(o.width) * o.height > maxOutputPixels)
         return {ErrorCode::kLimitExceeded, "maxOutputPixels (" + std::to_string(maxOutputPixels) +
@@ -39,7 +41,8 @@ Status validateOptions(const RenderOptions& o, const RenderTarget& target, uint6
         return invalid("target size " + std::to_string(target.width) + "x" +
                        std::to_string(target.height) + " differs from the region's " +
                        std::to_string(region.width) + "x" + std::to_string(region.height));
-    if (target.pixels == nullptr || target.strideBytes < size_t(target.width) * target.bytesPerPixel())
+    if (target.pixels == nullptr ||
+        target.strideBytes < size_t(target.width) * target.bytesPerPixel())
         return invalid("target has no pixels or a stride shorter than a row");
     if (o.tileSize < 16 || o.tileSize > 4096) return invalid("tileSize must be in 16..4096");
     if (!(o.flatteningTolerance >= 0.01f && o.flatteningTolerance <= 4.0f))
@@ -57,13 +60,21 @@ dl::Affine fitPageTransform(const dl::Rect& page, uint32_t width, uint32_t heigh
     return {s, 0, 0, s, tx, ty};
 }
 
+uint32_t sideKeepingAspect(uint32_t given, float givenPageSide, float otherPageSide) {
+    const double side = std::round(double(given) * otherPageSide / givenPageSide);
+    if (!(side >= 1.0)) return 1;
+    return side > double(UINT32_MAX) ? UINT32_MAX : uint32_t(side);
+}
+
 Result<PageRaster> rasterAtDpi(const dl::Rect& page, float dpi) {
     if (!(dpi > 0.0f) || !std::isfinite(dpi)) return invalid("dpi must be positive");
     const float s = dpi / 72.0f;
     // Round the scaled page box out to whole pixels as MuPDF's fz_round_rect does (with its
     // 0.001 slack so that 612.0001 stays 612).
-    const double x0 = std::floor(double(page.x0) * s + 0.001), y0 = std::floor(double(page.y0) * s + 0.001);
-    const double x1 = std::ceil(double(page.x1) * s - 0.001), y1 = std::ceil(double(page.y1) * s - 0.001);
+    const double x0 = std::floor(double(page.x0) * s + 0.001),
+                 y0 = std::floor(double(page.y0) * s + 0.001);
+    const double x1 = std::ceil(double(page.x1) * s - 0.001),
+                 y1 = std::ceil(double(page.y1) * s - 0.001);
     if (!(x1 > x0 && y1 > y0) || x1 - x0 > 1 << 20 || y1 - y0 > 1 << 20)
         return invalid("page at this dpi has no pixels or is absurdly large");
     PageRaster r;

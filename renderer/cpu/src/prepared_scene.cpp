@@ -208,12 +208,9 @@ void PreparedScene::binCommands(const render::PixelRect& region, uint32_t tileSi
 
 Status PreparedScene::prepare(const dl::DisplayList& list, const render::RenderOptions& options,
                               const render::PixelRect& region, ThreadPool& pool, uint32_t threads) {
-    const dl::Affine& m = options.pageToDevice;
     const bool sameGeometry = mGeometryList && &mGeometryList->data() == &list.data() &&
                               mGeometryTolerance == options.flatteningTolerance &&
-                              m.a == mGeometryTransform.a && m.b == mGeometryTransform.b &&
-                              m.c == mGeometryTransform.c && m.d == mGeometryTransform.d &&
-                              m.e == mGeometryTransform.e && m.f == mGeometryTransform.f;
+                              mGeometryTransform == options.pageToDevice;
     if (!sameGeometry) {
         release();
         TESSERA_RETURN_IF_ERROR(checkSupported(list));
@@ -229,7 +226,7 @@ Status PreparedScene::prepare(const dl::DisplayList& list, const render::RenderO
                                  buildGeometry(list, options, i, *mStrokers[thread]);
                          });
         mGeometryList = list;
-        mGeometryTransform = m;
+        mGeometryTransform = options.pageToDevice;
         mGeometryTolerance = options.flatteningTolerance;
     }
     mRegionBounds = {float(region.x), float(region.y), float(region.x) + float(region.width),

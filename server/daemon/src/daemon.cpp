@@ -6,10 +6,6 @@
 #include <csignal>
 #include <future>
 
-#if TESSERA_HAVE_OPS
-#include "tessera/server/ops_server.h"
-#endif
-
 namespace tessera::server {
 namespace asio = boost::asio;
 
@@ -102,29 +98,14 @@ Status Daemon::Impl::openListeners() {
 
 Status Daemon::Impl::openOps() {
     if (mConfig.http.empty()) return Status::ok();
-#if TESSERA_HAVE_OPS
     OpsHooks hooks;
     hooks.healthy = [this] { return mStarted.load(); };
     hooks.ready = [this] { return mReady.load(); };
-    hooks.counters = [this] {
-        const DaemonStats s = stats();
-        DaemonCounters c;
-        c.connectionsOpen = s.connectionsOpen, c.connectionsTotal = s.connectionsTotal;
-        c.handshakeFailures = s.handshakeFailures, c.framesIn = s.framesIn;
-        c.framesOut = s.framesOut, c.bytesIn = s.bytesIn, c.bytesOut = s.bytesOut;
-        c.protocolErrors = s.protocolErrors, c.resourceBytes = s.resourceBytes;
-        c.resourceCount = s.resourceCount;
-        return c;
-    };
+    hooks.counters = [this] { return stats(); };
     auto ops = startOpsServer(mIo, mConfig.http, *mScheduler, std::move(hooks));
     if (!ops.isOk()) return ops.status();
     mOpsPort = (*ops)->port();
     mOps = std::shared_ptr<OpsServer>(std::move(ops).value());
-#else
-    LogEvent(spdlog::level::warn, "ops port not built into this tesserad")
-        .field("http", mConfig.http)
-        .emit();
-#endif
     return Status::ok();
 }
 
@@ -206,8 +187,8 @@ void Daemon::Impl::runOnIo(std::function<void()> work) {
     done.get_future().wait();
 }
 
-DaemonStats Daemon::Impl::stats() const {
-    DaemonStats s;
+DaemonCounters Daemon::Impl::stats() const {
+    DaemonCounters s;
     if (!mContext) return s;
     const AtomicDaemonCounters& c = mContext->counters;
     s.connectionsOpen = c.connectionsOpen, s.connectionsTotal = c.connectionsTotal;
@@ -231,7 +212,7 @@ void Daemon::shutdown() { mImpl->shutdown(); }
 bool Daemon::ready() const { return mImpl->mReady.load(); }
 std::vector<BoundEndpoint> Daemon::endpoints() const { return mImpl->mEndpoints; }
 uint16_t Daemon::opsPort() const { return mImpl->mOpsPort; }
-DaemonStats Daemon::stats() const { return mImpl->stats(); }
+DaemonCounters Daemon::stats() const { return mImpl->stats(); }
 Scheduler& Daemon::scheduler() { return *mImpl->mScheduler; }
 
 } // namespace tessera::server

@@ -34,7 +34,7 @@ class Daemon::Impl {
     void shutdown();
     void requestStop();
     Status run();
-    DaemonStats stats() const;
+    DaemonCounters stats() const;
 
     DaemonConfig mConfig;
     DaemonTuning mTuning;
@@ -47,7 +47,7 @@ class Daemon::Impl {
     std::vector<BoundEndpoint> mEndpoints;
     std::unique_ptr<boost::asio::signal_set> mSignals;
     std::unique_ptr<boost::asio::steady_timer> mWatchdog;
-    std::shared_ptr<OpsServer> mOps; ///< shared: its type is incomplete without the ops library
+    std::shared_ptr<OpsServer> mOps;
     uint16_t mOpsPort = 0;
 
     std::atomic<bool> mStarted{false};

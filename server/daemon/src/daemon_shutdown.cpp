@@ -4,10 +4,6 @@
 #include "daemon_log.h"
 #include "systemd_notify.h"
 
-#if TESSERA_HAVE_OPS
-#include "tessera/server/ops_server.h"
-#endif
-
 namespace tessera::server {
 
 void Daemon::Impl::requestStop() {
@@ -65,9 +61,7 @@ void Daemon::Impl::shutdown() {
     runOnIo([this] {
         if (mSignals) mSignals->cancel();
         if (mWatchdog) mWatchdog->cancel();
-#if TESSERA_HAVE_OPS
         if (mOps) mOps->stop();
-#endif
     });
     mWork.reset();
     // Let the closes run, then stop whatever is left (idle keep-alive timers and the like).

@@ -114,15 +114,6 @@ Status onlyPageOne(uint32_t page) {
             "a display list has one page; page " + std::to_string(page) + " does not exist"};
 }
 
-/// The side that follows the page's aspect ratio when only the other one is given, rounded and
-/// at least 1: the rule of `tessera render` (client/cli render_request.cpp), kept equal so that
-/// both give the same PNG.
-uint32_t followingSide(uint32_t given, float givenPageSide, float otherPageSide) {
-    const double side = std::round(double(given) * otherPageSide / givenPageSide);
-    if (!(side >= 1.0)) return 1;
-    return side > double(UINT32_MAX) ? UINT32_MAX : uint32_t(side);
-}
-
 } // namespace
 
 RequestTarget splitTarget(std::string_view target) {
@@ -183,10 +174,12 @@ Result<wire::JobParams> renderJobParams(const RenderQuery& query, const dl::Disp
     if (query.width || query.height) {
         const dl::Rect& page = list.page();
         if (page.isEmpty()) return badQuery("the page is empty: nothing to fit");
-        params.width =
-            query.width ? *query.width : followingSide(*query.height, page.height(), page.width());
-        params.height =
-            query.height ? *query.height : followingSide(*query.width, page.width(), page.height());
+        params.width = query.width
+                           ? *query.width
+                           : render::sideKeepingAspect(*query.height, page.height(), page.width());
+        params.height = query.height
+                            ? *query.height
+                            : render::sideKeepingAspect(*query.width, page.width(), page.height());
     } else {
         params.dpi = query.dpi ? *query.dpi : 72.0f;
     }

@@ -49,18 +49,18 @@ struct RenderOptions {
 
 /// What a backend can do.
 struct Capabilities {
-    std::bitset<dl::kCommandTagCount> commands;  ///< tags drawn (others give kUnsupported)
-    bool rgba8 = true;                           ///< PixelFormat::kRgba8Premultiplied
-    bool nchannel = false;                       ///< PixelFormat::kNChannel8
-    bool hardware = false;                       ///< runs on a real GPU
-    uint32_t maxSamples = 0;                     ///< MSAA samples (0 = analytic coverage)
-    uint32_t maxTargetDimension = 1u << 15;      ///< width or height of one target
+    std::bitset<dl::kCommandTagCount> commands; ///< tags drawn (others give kUnsupported)
+    bool rgba8 = true;                          ///< PixelFormat::kRgba8Premultiplied
+    bool nchannel = false;                      ///< PixelFormat::kNChannel8
+    bool hardware = false;                      ///< runs on a real GPU
+    uint32_t maxSamples = 0;                    ///< MSAA samples (0 = analytic coverage)
+    uint32_t maxTargetDimension = 1u << 15;     ///< width or height of one target
 };
 
 /// A rendering backend. An instance may keep warm state (threads, contexts) between calls.
 /// Thread-safety: render() may be called from one thread at a time per instance.
 class Renderer {
-public:
+  public:
     virtual ~Renderer() = default;
 
     /// Short stable name: "cpu", "gpu", "null".
@@ -89,6 +89,12 @@ Status validateOptions(const RenderOptions& options, const RenderTarget& target,
 /// The page → device transform that fits `page` into width × height keeping its aspect ratio,
 /// centred (SVG's xMidYMid meet).
 dl::Affine fitPageTransform(const dl::Rect& page, uint32_t width, uint32_t height);
+
+/// The output side that keeps `page`'s aspect ratio when only the other side is given:
+/// `given` × otherPageSide / givenPageSide, rounded, at least 1 (and at most UINT32_MAX).
+/// Shared by `tessera render --width|--height` and the daemon's POST /v1/render, so that both
+/// size a page the same way. Precondition: givenPageSide > 0.
+uint32_t sideKeepingAspect(uint32_t given, float givenPageSide, float otherPageSide);
 
 /// Output size and transform for rendering `page` at `dpi` (page units are 1/72 inch), sized as
 /// `mutool draw -r` does: the transformed page box rounded out to whole pixels.

@@ -11,6 +11,7 @@
 
 #include "tessera/dl/status.h"
 #include "tessera/server/daemon_config.h"
+#include "tessera/server/ops_server.h"
 #include "tessera/server/renderer_factory.h"
 #include "tessera/server/scheduler.h"
 
@@ -41,13 +42,6 @@ struct DaemonTuning {
 /// A listener as bound: TCP port 0 resolved to the real port.
 struct BoundEndpoint {
     ListenAddress address;
-};
-
-/// Daemon-wide counters (the ops port's DaemonCounters, without depending on it).
-struct DaemonStats {
-    uint64_t connectionsOpen = 0, connectionsTotal = 0, handshakeFailures = 0;
-    uint64_t framesIn = 0, framesOut = 0, bytesIn = 0, bytesOut = 0, protocolErrors = 0;
-    uint64_t resourceBytes = 0, resourceCount = 0;
 };
 
 /// The running daemon. Thread-safety: requestStop(), ready(), stats(), endpoints() and
@@ -87,7 +81,7 @@ class Daemon {
     /// The ops HTTP port as bound; 0 when none.
     uint16_t opsPort() const;
 
-    DaemonStats stats() const;
+    DaemonCounters stats() const;
 
     /// Precondition: start() succeeded.
     Scheduler& scheduler();
