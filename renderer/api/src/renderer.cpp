@@ -45,6 +45,10 @@ Status validateOptions(const RenderOptions& o, const RenderTarget& target,
         target.strideBytes < size_t(target.width) * target.bytesPerPixel())
         return invalid("target has no pixels or a stride shorter than a row");
     if (o.tileSize < 16 || o.tileSize > 4096) return invalid("tileSize must be in 16..4096");
+    return validateGeometryOptions(o);
+}
+
+Status validateGeometryOptions(const RenderOptions& o) {
     if (!(o.flatteningTolerance >= 0.01f && o.flatteningTolerance <= 4.0f))
         return invalid("flatteningTolerance must be in 0.01..4 device pixels");
     if (!o.pageToDevice.isFinite() || o.pageToDevice.determinant() == 0.0f)

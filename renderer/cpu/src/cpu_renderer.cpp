@@ -1,6 +1,7 @@
 #include "tessera/cpu/cpu_renderer.h"
 
 #include "prepared_scene.h"
+#include "tessera/render/stroke.h"
 #include "thread_pool.h"
 #include "tile_renderer.h"
 
@@ -11,7 +12,7 @@ namespace tessera::cpu {
 namespace {
 
 class CpuRenderer final : public render::Renderer {
-public:
+  public:
     explicit CpuRenderer(uint32_t threads)
         : mPool(threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : threads),
           mTiles(mPool.threadCount()) {}
@@ -22,9 +23,9 @@ public:
     render::Capabilities capabilities() const override {
         render::Capabilities caps;
         using dl::CommandTag;
-        for (CommandTag t : {CommandTag::kFillPath, CommandTag::kStrokePath, CommandTag::kPushClipPath,
-                             CommandTag::kPushClipStroke, CommandTag::kPopClip,
-                             CommandTag::kBeginGroup, CommandTag::kEndGroup})
+        for (CommandTag t : {CommandTag::kFillPath, CommandTag::kStrokePath,
+                             CommandTag::kPushClipPath, CommandTag::kPushClipStroke,
+                             CommandTag::kPopClip, CommandTag::kBeginGroup, CommandTag::kEndGroup})
             caps.commands.set(size_t(t));
         caps.rgba8 = true;
         return caps;
@@ -34,14 +35,43 @@ public:
         return checkSupported(list);
     }
 
+    Result<std::shared_ptr<const render::PreparedList>>
+    prepare(const dl::DisplayList& list, const render::RenderOptions& options) override {
+        TESSERA_RETURN_IF_ERROR(render::validateGeometryOptions(options));
+        auto geometry = SceneGeometry::build(list, options, mPool, mStrokers);
+        if (!geometry) return geometry.status();
+        return std::shared_ptr<const render::PreparedList>(std::move(geometry).value());
+    }
+
     Status render(const dl::DisplayList& list, const render::RenderTarget& target,
                   const render::RenderOptions& options) override {
         TESSERA_RETURN_IF_ERROR(render::validateOptions(options, target));
         if (target.format != render::PixelFormat::kRgba8Premultiplied)
-            return {ErrorCode::kUnsupported, "the cpu backend renders RGBA8 only yet (NChannel: TODO(#4))"};
+            return {ErrorCode::kUnsupported,
+                    "the cpu backend renders RGBA8 only yet (NChannel: TODO(#4))"};
+        const SceneGeometry* geometry = nullptr;
+        if (options.prepared != nullptr) {
+            geometry = dynamic_cast<const SceneGeometry*>(options.prepared);
+            if (geometry == nullptr || !geometry->matches(list, options))
+                return {
+                    ErrorCode::kInvalidArgument,
+                    "RenderOptions::prepared was not prepared by the cpu backend for this list, "
+                    "transform and tolerance"};
+        } else {
+            // Rendering the same list with the same transform again (a document region by
+            // region) reuses the last geometry.
+            if (mLast == nullptr || !mLast->matches(list, options)) {
+                mLast.reset();
+                auto built = SceneGeometry::build(list, options, mPool, mStrokers);
+                if (!built) return built.status();
+                mLast = std::move(built).value();
+            }
+            geometry = mLast.get();
+        }
         const render::PixelRect region =
-            options.region.isEmpty() ? render::PixelRect{0, 0, options.width, options.height} : options.region;
-        TESSERA_RETURN_IF_ERROR(mScene.prepare(list, options, region, mPool, options.threads));
+            options.region.isEmpty() ? render::PixelRect{0, 0, options.width, options.height}
+                                     : options.region;
+        mScene.prepare(*geometry, region, options.tileSize);
         const uint32_t tiles = mScene.tileColumns() * mScene.tileRows();
         std::atomic<bool> cancelled = false;
         mPool.parallelFor(tiles, options.threads, [&](uint32_t tile, uint32_t thread) {
@@ -55,9 +85,11 @@ public:
         return Status::ok();
     }
 
-private:
+  private:
     ThreadPool mPool;
-    std::vector<TileRenderer> mTiles; ///< one per pool thread
+    std::vector<TileRenderer> mTiles;                        ///< one per pool thread
+    std::vector<std::unique_ptr<render::Stroker>> mStrokers; ///< one per pool thread
+    std::shared_ptr<const SceneGeometry> mLast; ///< what render() built last without `prepared`
     PreparedScene mScene;
 };
 

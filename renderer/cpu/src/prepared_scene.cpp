@@ -89,13 +89,18 @@ Status checkSupported(const dl::DisplayList& list) {
     return Status::ok();
 }
 
-PreparedScene::PreparedScene() = default;
+SceneGeometry::SceneGeometry(const dl::DisplayList& list, const render::RenderOptions& options)
+    : mList(list), mTransform(options.pageToDevice), mTolerance(options.flatteningTolerance) {}
 
-void PreparedScene::release() { mGeometryList.reset(); }
-PreparedScene::~PreparedScene() = default;
+bool SceneGeometry::matches(const dl::DisplayList& list,
+                            const render::RenderOptions& options) const {
+    return &mList.data() == &list.data() && mTolerance == options.flatteningTolerance &&
+           mTransform == options.pageToDevice;
+}
 
-void PreparedScene::buildGeometry(const dl::DisplayList& list, const render::RenderOptions& options,
-                                  uint32_t index, render::Stroker& stroker) {
+void SceneGeometry::buildCommand(const render::RenderOptions& options, uint32_t index,
+                                 render::Stroker& stroker) {
+    const dl::DisplayList& list = mList;
     const dl::Command& c = list.mainCommands()[index];
     PreparedCommand& out = mCommands[index];
     out.tag = c.tag;
@@ -135,6 +140,34 @@ void PreparedScene::buildGeometry(const dl::DisplayList& list, const render::Ren
     if (c.paint != dl::kNone) out.color = premultipliedColor(list, list.paint(c.paint));
 }
 
+Result<std::shared_ptr<const SceneGeometry>>
+SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& options,
+                     ThreadPool& pool, std::vector<std::unique_ptr<render::Stroker>>& strokers) {
+    TESSERA_RETURN_IF_ERROR(checkSupported(list));
+    std::shared_ptr<SceneGeometry> geometry(new SceneGeometry(list, options));
+    const auto count = uint32_t(list.mainCommands().size());
+    geometry->mCommands.resize(count);
+    while (strokers.size() < pool.threadCount())
+        strokers.push_back(std::make_unique<render::Stroker>());
+    constexpr uint32_t kChunk = 32;
+    pool.parallelFor((count + kChunk - 1) / kChunk, options.threads,
+                     [&](uint32_t chunk, uint32_t thread) {
+                         const uint32_t end = std::min(count, (chunk + 1) * kChunk);
+                         for (uint32_t i = chunk * kChunk; i < end; ++i)
+                             geometry->buildCommand(options, i, *strokers[thread]);
+                     });
+    // A trivial group's end is drawn in place like its begin (the validator guarantees balance).
+    std::vector<uint32_t> open;
+    for (uint32_t i = 0; i < count; ++i) {
+        PreparedCommand& c = geometry->mCommands[i];
+        if (c.tag == dl::CommandTag::kBeginGroup) open.push_back(i);
+        if (c.tag != dl::CommandTag::kEndGroup) continue;
+        c.elided = geometry->mCommands[open.back()].elided;
+        open.pop_back();
+    }
+    return std::shared_ptr<const SceneGeometry>(std::move(geometry));
+}
+
 void PreparedScene::narrowBounds() {
     // Clips only shrink what is drawn: each command's bounds are cut by every enclosing clip,
     // so a tile outside a clip never sees the clip or anything under it. A group's begin and end
@@ -149,37 +182,38 @@ void PreparedScene::narrowBounds() {
                         : dl::Rect{std::min(u.x0, r.x0), std::min(u.y0, r.y0), std::max(u.x1, r.x1),
                                    std::max(u.y1, r.y1)};
     };
-    for (PreparedCommand& c : mCommands)
-        c.bounds = c.geometryBounds;
-    for (uint32_t i = 0; i < mCommands.size(); ++i) {
-        PreparedCommand& c = mCommands[i];
+    const uint32_t count = mGeometry->size();
+    mBounds.resize(count);
+    for (uint32_t i = 0; i < count; ++i) {
+        const PreparedCommand& c = mGeometry->command(i);
+        dl::Rect& bounds = mBounds[i];
+        bounds = c.geometryBounds;
         switch (c.tag) {
         case dl::CommandTag::kFillPath:
         case dl::CommandTag::kStrokePath:
-            c.bounds = c.bounds.intersect(clips.back());
-            addToGroup(c.bounds);
+            bounds = bounds.intersect(clips.back());
+            addToGroup(bounds);
             break;
         case dl::CommandTag::kPushClipPath:
         case dl::CommandTag::kPushClipStroke:
-            c.bounds = c.bounds.intersect(clips.back());
-            clips.push_back(c.bounds);
+            bounds = bounds.intersect(clips.back());
+            clips.push_back(bounds);
             break;
         case dl::CommandTag::kPopClip:
-            c.bounds = clips.back();
+            bounds = clips.back();
             clips.pop_back();
             break;
         case dl::CommandTag::kBeginGroup: groups.push_back({i, dl::Rect::empty()}); break;
         case dl::CommandTag::kEndGroup: {
-            const auto [begin, bounds] = groups.back();
+            const auto [begin, contents] = groups.back();
             groups.pop_back();
-            mCommands[begin].bounds = c.bounds = bounds;
-            c.elided = mCommands[begin].elided;
-            addToGroup(bounds);
+            mBounds[begin] = bounds = contents;
+            addToGroup(contents);
             break;
         }
         default: break;
         }
-        if (c.bounds.isEmpty()) c.bounds = dl::Rect::empty();
+        if (bounds.isEmpty()) bounds = dl::Rect::empty();
     }
 }
 
@@ -190,50 +224,29 @@ void PreparedScene::binCommands(const render::PixelRect& region, uint32_t tileSi
     for (auto& bin : mBins)
         bin.clear();
     const float inv = 1.0f / float(tileSize);
-    for (uint32_t i = 0; i < mCommands.size(); ++i) {
-        const PreparedCommand& c = mCommands[i];
-        if (c.elided || c.bounds.isEmpty()) continue;
+    for (uint32_t i = 0; i < mGeometry->size(); ++i) {
+        const dl::Rect& bounds = mBounds[i];
+        if (mGeometry->command(i).elided || bounds.isEmpty()) continue;
         auto tileOf = [&](float v, float origin, uint32_t count) {
             return uint32_t(std::clamp(std::floor((v - origin) * inv), 0.0f, float(count - 1)));
         };
-        const uint32_t c0 = tileOf(c.bounds.x0, float(region.x), mTileColumns);
-        const uint32_t c1 = tileOf(c.bounds.x1, float(region.x), mTileColumns);
-        const uint32_t r0 = tileOf(c.bounds.y0, float(region.y), mTileRows);
-        const uint32_t r1 = tileOf(c.bounds.y1, float(region.y), mTileRows);
+        const uint32_t c0 = tileOf(bounds.x0, float(region.x), mTileColumns);
+        const uint32_t c1 = tileOf(bounds.x1, float(region.x), mTileColumns);
+        const uint32_t r0 = tileOf(bounds.y0, float(region.y), mTileRows);
+        const uint32_t r1 = tileOf(bounds.y1, float(region.y), mTileRows);
         for (uint32_t r = r0; r <= r1; ++r)
             for (uint32_t col = c0; col <= c1; ++col)
                 mBins[r * mTileColumns + col].push_back(i);
     }
 }
 
-Status PreparedScene::prepare(const dl::DisplayList& list, const render::RenderOptions& options,
-                              const render::PixelRect& region, ThreadPool& pool, uint32_t threads) {
-    const bool sameGeometry = mGeometryList && &mGeometryList->data() == &list.data() &&
-                              mGeometryTolerance == options.flatteningTolerance &&
-                              mGeometryTransform == options.pageToDevice;
-    if (!sameGeometry) {
-        release();
-        TESSERA_RETURN_IF_ERROR(checkSupported(list));
-        const auto count = uint32_t(list.mainCommands().size());
-        mCommands.resize(count);
-        while (mStrokers.size() < pool.threadCount())
-            mStrokers.push_back(std::make_unique<render::Stroker>());
-        constexpr uint32_t kChunk = 32;
-        pool.parallelFor((count + kChunk - 1) / kChunk, threads,
-                         [&](uint32_t chunk, uint32_t thread) {
-                             const uint32_t end = std::min(count, (chunk + 1) * kChunk);
-                             for (uint32_t i = chunk * kChunk; i < end; ++i)
-                                 buildGeometry(list, options, i, *mStrokers[thread]);
-                         });
-        mGeometryList = list;
-        mGeometryTransform = options.pageToDevice;
-        mGeometryTolerance = options.flatteningTolerance;
-    }
+void PreparedScene::prepare(const SceneGeometry& geometry, const render::PixelRect& region,
+                            uint32_t tileSize) {
+    mGeometry = &geometry;
     mRegionBounds = {float(region.x), float(region.y), float(region.x) + float(region.width),
                      float(region.y) + float(region.height)};
     narrowBounds();
-    binCommands(region, options.tileSize);
-    return Status::ok();
+    binCommands(region, tileSize);
 }
 
 } // namespace tessera::cpu

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// The per-render preparation of a display list for the CPU backend: device-space geometry of
-/// every drawing and clip command, resolved colors, bounds narrowed by enclosing clips, and a
-/// bin of commands per tile.
+/// The preparation of a display list for the CPU backend: device-space geometry of every drawing
+/// and clip command with resolved colors (once per list and transform), then per render the
+/// bounds narrowed by enclosing clips and a bin of commands per tile.
 
 #include "tessera/dl/display_list.h"
 #include "tessera/render/flatten.h"
@@ -29,30 +29,47 @@ struct PreparedCommand {
     uint8_t opacity = 255;          ///< beginGroup: the group's constant opacity
     render::FlatPath geometry;      ///< device pixels; contours implicitly closed
     dl::Rect geometryBounds;        ///< device pixels, of `geometry` alone (empty: none)
-    dl::Rect bounds;                ///< device pixels, clipped by enclosing clips; empty = culled
     std::array<uint8_t, 4> color{}; ///< premultiplied RGBA8 (fills and strokes)
 };
 
-/// Device-space view of one display list for one set of options. Reused between renders to keep
-/// its allocations warm, and its geometry: rendering the same list with the same transform and
-/// tolerance again (the daemon renders a job tile by tile, one region per call) only re-clips
-/// and re-bins. It holds a reference to the last list it prepared for that check (so that
-/// list's memory stays alive until the next prepare or release()). Not thread-safe; prepare()
-/// itself runs on the pool.
+/// The cpu backend's render::PreparedList: the device-space geometry and colors of every
+/// main-list command for one transform and tolerance. Built once per list (per job in the
+/// daemon), then only read, by any number of threads.
+class SceneGeometry final : public render::PreparedList {
+  public:
+    /// Flattens and strokes every command on `pool` (`strokers`: one per pool thread, grown
+    /// as needed). Errors: kUnsupported naming the first construct the cpu backend does not
+    /// draw yet.
+    static Result<std::shared_ptr<const SceneGeometry>>
+    build(const dl::DisplayList& list, const render::RenderOptions& options, ThreadPool& pool,
+          std::vector<std::unique_ptr<render::Stroker>>& strokers);
+
+    render::BackendKind kind() const override { return render::BackendKind::kCpu; }
+    /// True when this was built from `list` with `options`' transform and tolerance.
+    bool matches(const dl::DisplayList& list, const render::RenderOptions& options) const;
+
+    uint32_t size() const { return uint32_t(mCommands.size()); }
+    const PreparedCommand& command(uint32_t i) const { return mCommands[i]; }
+
+  private:
+    SceneGeometry(const dl::DisplayList& list, const render::RenderOptions& options);
+    void buildCommand(const render::RenderOptions& options, uint32_t index,
+                      render::Stroker& stroker);
+
+    const dl::DisplayList mList; ///< keeps the list's data alive for matches()
+    const dl::Affine mTransform;
+    const float mTolerance;
+    std::vector<PreparedCommand> mCommands;
+};
+
+/// One render's view of a SceneGeometry: each command's bounds narrowed by its enclosing clips
+/// and the region, and a bin of commands per tile. Reused between renders to keep its
+/// allocations warm. Not thread-safe; the geometry must outlive its use.
 class PreparedScene {
   public:
-    PreparedScene();
-    ~PreparedScene();
+    void prepare(const SceneGeometry& geometry, const render::PixelRect& region, uint32_t tileSize);
 
-    /// Builds geometry, colors, bounds and tile bins. Errors: kUnsupported naming the first
-    /// construct the CPU backend does not draw yet.
-    Status prepare(const dl::DisplayList& list, const render::RenderOptions& options,
-                   const render::PixelRect& region, ThreadPool& pool, uint32_t threads);
-
-    /// Drops the cached geometry and the reference to its list.
-    void release();
-
-    const PreparedCommand& command(uint32_t i) const { return mCommands[i]; }
+    const PreparedCommand& command(uint32_t i) const { return mGeometry->command(i); }
     uint32_t tileColumns() const { return mTileColumns; }
     uint32_t tileRows() const { return mTileRows; }
     /// Indices of the commands touching tile (column, row), in paint order.
@@ -62,20 +79,14 @@ class PreparedScene {
     int32_t regionY() const { return int32_t(mRegionBounds.y0); }
 
   private:
-    void buildGeometry(const dl::DisplayList& list, const render::RenderOptions& options,
-                       uint32_t index, render::Stroker& stroker);
     void narrowBounds();
     void binCommands(const render::PixelRect& region, uint32_t tileSize);
 
-    std::vector<PreparedCommand> mCommands;
+    const SceneGeometry* mGeometry = nullptr;
+    std::vector<dl::Rect> mBounds; ///< per command, device pixels; empty = culled
     std::vector<std::vector<uint32_t>> mBins;
-    std::vector<std::unique_ptr<render::Stroker>> mStrokers; ///< one per thread
     uint32_t mTileColumns = 0, mTileRows = 0;
     dl::Rect mRegionBounds;
-    /// What the geometry in mCommands was built for (see the class comment).
-    std::optional<dl::DisplayList> mGeometryList;
-    dl::Affine mGeometryTransform;
-    float mGeometryTolerance = 0;
 };
 
 /// Ok if the CPU backend draws every construct of the main list; else kUnsupported naming the

@@ -5,6 +5,7 @@
 
 #include "tessera/server/scheduler.h"
 
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
@@ -38,6 +39,15 @@ struct ScheduledJob {
     std::atomic<bool> cancel = false;        ///< RenderOptions::cancel of its tiles
     std::atomic<bool> useCpu = false;        ///< the preferred renderer failed a tile
     std::atomic<bool> firstTileSeen = false; ///< first-tile latency recorded
+
+    // Guarded by prepareMutex: what each backend prepared of `list` (Renderer::prepare), built
+    // by the job's first tile on that backend and shared by the rest, on any worker.
+    std::mutex prepareMutex;
+    struct Prepared {
+        bool done = false;
+        std::shared_ptr<const render::PreparedList> list; ///< null: the backend shares nothing
+    };
+    std::array<Prepared, 4> prepared; ///< indexed by render::BackendKind
 
     // Guarded by Core::mMutex.
     uint32_t inFlight = 0;          ///< tiles being rendered or delivered
@@ -110,6 +120,7 @@ class Scheduler::Core {
     const SchedulerConfig mConfig;
     const std::shared_ptr<RendererFactory> mFactory;
     SchedulerMetrics mMetrics;
+    const std::shared_ptr<BufferPool> mTileBuffers;      ///< tile pixels, recycled
     std::atomic<int64_t> mTileNanosAverage = 10'000'000; ///< moving average, for retry hints
 
     mutable std::mutex mMutex;

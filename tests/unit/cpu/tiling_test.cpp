@@ -133,6 +133,58 @@ TEST(Tiling, ReusedGeometryGivesTheSamePixelsAsAFreshRenderer) {
     }
 }
 
+TEST(Tiling, PreparedListIsSharedByRenderersAndTiles) {
+    // As the daemon does: one renderer prepares, two others render the job's regions from it.
+    const auto stars = starScene();
+    const dl::Affine scaled{2, 0, 0, 2, -50, -20};
+    render::RenderOptions options;
+    options.width = 300;
+    options.height = 200;
+    options.pageToDevice = scaled;
+    auto preparer = cpu::createCpuRenderer(1);
+    auto prepared = preparer->prepare(stars, options);
+    ASSERT_TRUE(prepared.isOk()) << prepared.status().toString();
+    ASSERT_NE(prepared->get(), nullptr);
+    EXPECT_EQ((*prepared)->kind(), render::BackendKind::kCpu);
+    auto a = cpu::createCpuRenderer(1), b = cpu::createCpuRenderer(2);
+    for (uint32_t y = 0; y < 200; y += 100)
+        for (uint32_t x = 0; x < 300; x += 150) {
+            render::RenderOptions tile = options;
+            tile.region = {int32_t(x), int32_t(y), 150, 100};
+            tile.tileSize = 64;
+            render::RgbaImage shared(150, 100), fresh(150, 100);
+            tile.prepared = prepared->get();
+            ASSERT_TRUE(((x + y) % 200 ? a : b)->render(stars, shared.target(), tile).isOk());
+            tile.prepared = nullptr;
+            ASSERT_TRUE(cpu::createCpuRenderer(1)->render(stars, fresh.target(), tile).isOk());
+            EXPECT_EQ(std::memcmp(shared.data(), fresh.data(), fresh.sizeBytes()), 0)
+                << "region " << x << "," << y;
+        }
+}
+
+TEST(Tiling, PreparedListOfAnotherTransformOrListIsRejected) {
+    const auto stars = starScene();
+    render::RenderOptions options;
+    options.width = 300;
+    options.height = 200;
+    auto renderer = cpu::createCpuRenderer(1);
+    auto prepared = renderer->prepare(stars, options);
+    ASSERT_TRUE(prepared.isOk()) << prepared.status().toString();
+    render::RgbaImage image(300, 200);
+    render::RenderOptions moved = options;
+    moved.pageToDevice = {1, 0, 0, 1, 5, 0};
+    moved.prepared = prepared->get();
+    EXPECT_EQ(renderer->render(stars, image.target(), moved).code(), ErrorCode::kInvalidArgument);
+    dl::PathBuilder box;
+    box.rect(10, 10, 280, 180);
+    const auto other = fillList(box, dl::FillRule::kNonZero, 1, 0, 0, 300, 200);
+    options.prepared = prepared->get();
+    EXPECT_EQ(renderer->render(other, image.target(), options).code(), ErrorCode::kInvalidArgument);
+    render::RenderOptions bad = options;
+    bad.pageToDevice = {0, 0, 0, 0, 0, 0};
+    EXPECT_EQ(renderer->prepare(stars, bad).status().code(), ErrorCode::kInvalidArgument);
+}
+
 TEST(Tiling, CancelledRenderReportsCancelled) {
     const auto list = starScene();
     auto renderer = cpu::createCpuRenderer(1);

@@ -27,6 +27,8 @@ struct PixelRect {
     bool isEmpty() const { return width == 0 || height == 0; }
 };
 
+class PreparedList;
+
 /// How to render one display list.
 struct RenderOptions {
     /// Size of the whole output image, pixels.
@@ -45,6 +47,21 @@ struct RenderOptions {
     float flatteningTolerance = 0.1f;
     /// When set and becoming true, rendering stops at the next tile and returns kCancelled.
     const std::atomic<bool>* cancel = nullptr;
+    /// What Renderer::prepare() of the same backend built for this list with this transform and
+    /// tolerance, or null. render() then reuses it instead of preparing the list again; a
+    /// prepared list of another backend, list, transform or tolerance is kInvalidArgument.
+    const PreparedList* prepared = nullptr;
+};
+
+/// What a backend derives from one display list for one page → device transform and one
+/// flattening tolerance before it draws any part of it (device-space geometry, resolved colors).
+/// It does not depend on the region, so a job split into tiles prepares once and every tile —
+/// on any thread, through any instance of the same backend — renders from it. Immutable once
+/// built; keeps the list's data alive.
+class PreparedList {
+  public:
+    virtual ~PreparedList() = default;
+    virtual BackendKind kind() const = 0;
 };
 
 /// What a backend can do.
@@ -78,7 +95,21 @@ class Renderer {
     /// kUnsupported (a construct this backend does not draw yet), kCancelled, kOutOfMemory.
     virtual Status render(const dl::DisplayList& list, const RenderTarget& target,
                           const RenderOptions& options) = 0;
+
+    /// Prepares `list` for every later render() with the same transform and tolerance (pass the
+    /// result in RenderOptions::prepared). Null when the backend has nothing worth sharing.
+    /// Uses options.pageToDevice, flatteningTolerance and threads only. Errors as render().
+    virtual Result<std::shared_ptr<const PreparedList>> prepare(const dl::DisplayList& list,
+                                                                const RenderOptions& options) {
+        (void)list;
+        (void)options;
+        return std::shared_ptr<const PreparedList>();
+    }
 };
+
+/// The part of validateOptions() that prepare() needs: tolerance in range, transform finite and
+/// invertible.
+Status validateGeometryOptions(const RenderOptions& options);
 
 /// Checks options and target against each other and the list's limits: sizes non-zero and under
 /// `maxOutputPixels`, region inside the output, target size = region size, tile size and
