@@ -2,6 +2,7 @@
 # tile-by-tile fairness, worker threads with GPU → CPU fallback, cancel, deadlines, drain,
 # metrics. No sockets and no wire format here.
 add_library(tessera_server_core
+  src/buffer_pool.cpp
   src/job_plan.cpp
   src/job_queue.cpp
   src/renderer_factory.cpp

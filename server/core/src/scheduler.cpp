@@ -57,6 +57,8 @@ struct Scheduler::Core::Startup {
 
 Scheduler::Core::Core(SchedulerConfig config, std::shared_ptr<RendererFactory> factory)
     : mConfig(std::move(config)), mFactory(std::move(factory)),
+      mTileBuffers(std::make_shared<BufferPool>(mConfig.recycledTileBuffers,
+                                                size_t(mConfig.recycledTileBytes))),
       mQueue(usableQueueConfig(mConfig.queue)) {}
 
 Status Scheduler::Core::start() {

@@ -30,6 +30,25 @@ render::Renderer* pickRenderer(const ScheduledJob& job, const WorkerRenderers& r
     return preferred;
 }
 
+/// Renders `options`' region of `job` with `renderer`, from the job's prepared list for that
+/// backend; the first tile to get here prepares it while later ones wait, so a job's geometry is
+/// built once however its tiles are spread over the workers.
+Status renderWith(ScheduledJob& job, render::Renderer& renderer, const render::RenderTarget& target,
+                  render::RenderOptions options) {
+    {
+        std::lock_guard<std::mutex> lock(job.prepareMutex);
+        ScheduledJob::Prepared& slot = job.prepared[size_t(renderer.kind())];
+        if (!slot.done) {
+            auto prepared = renderer.prepare(job.list, options);
+            if (!prepared) return prepared.status();
+            slot.list = std::move(prepared).value();
+            slot.done = true;
+        }
+        options.prepared = slot.list.get();
+    }
+    return renderer.render(job.list, target, options);
+}
+
 } // namespace
 
 // ---- Workers -------------------------------------------------------------------------------
@@ -83,7 +102,7 @@ Status Scheduler::Core::renderTile(ScheduledJob& job, uint32_t tile, WorkerRende
     const render::PixelRect rect = job.plan.tileRect(tile);
     result.strideBytes = size_t(rect.width) * job.plan.bytesPerPixel();
     try {
-        result.pixels.resize(result.strideBytes * rect.height);
+        result.pixels = mTileBuffers->acquire(result.strideBytes * rect.height);
     } catch (const std::bad_alloc&) {
         return {ErrorCode::kOutOfMemory, "no memory for a " + std::to_string(rect.width) + "x" +
                                              std::to_string(rect.height) + " tile"};
@@ -93,7 +112,7 @@ Status Scheduler::Core::renderTile(ScheduledJob& job, uint32_t tile, WorkerRende
     render::RenderOptions options = job.plan.tileOptions(tile);
     options.cancel = &job.cancel;
     render::Renderer* renderer = pickRenderer(job, renderers);
-    Status status = renderer->render(job.list, target, options);
+    Status status = renderWith(job, *renderer, target, options);
     if (!status.isOk() && renderer != renderers.cpu.get() &&
         status.code() != ErrorCode::kCancelled) {
         // The preferred (GPU) renderer failed: lost context, an error, or a construct it does
@@ -101,7 +120,7 @@ Status Scheduler::Core::renderTile(ScheduledJob& job, uint32_t tile, WorkerRende
         if (!job.useCpu.exchange(true)) mMetrics.fallbackJob();
         mMetrics.fallbackTile();
         renderer = renderers.cpu.get();
-        status = renderer->render(job.list, target, options);
+        status = renderWith(job, *renderer, target, options);
     }
     if (!status.isOk()) return status;
     result.job = job.id;

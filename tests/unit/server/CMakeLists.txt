@@ -1,4 +1,5 @@
 add_executable(tessera_server_tests
+  buffer_pool_test.cpp
   job_plan_test.cpp
   job_queue_test.cpp
   scheduler_test.cpp

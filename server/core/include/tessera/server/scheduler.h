@@ -19,6 +19,7 @@
 ///   that job has returned.
 
 #include "tessera/dl/display_list.h"
+#include "tessera/server/buffer_pool.h"
 #include "tessera/server/job_plan.h"
 #include "tessera/server/job_queue.h"
 #include "tessera/server/renderer_factory.h"
@@ -46,8 +47,8 @@ struct TileResult {
     uint32_t tile = 0;      ///< row-major index in the job's tile grid
     render::PixelRect rect; ///< output pixels covered by `pixels`
     render::PixelFormat format = render::PixelFormat::kRgba8Premultiplied;
-    size_t strideBytes = 0;      ///< rect.width × bytes per pixel: rows are tightly packed
-    std::vector<uint8_t> pixels; ///< rect.height rows; owned by the receiver
+    size_t strideBytes = 0; ///< rect.width × bytes per pixel: rows are tightly packed
+    PooledBuffer pixels;    ///< rect.height rows; owned by the receiver (recycled when freed)
     render::BackendKind backend = render::BackendKind::kCpu; ///< the renderer that made it
     std::string backendName; ///< its Renderer::name(), e.g. "gpu", "cpu"
     /// The job's preferred renderer failed this tile or an earlier one; the CPU made this one.
@@ -103,6 +104,9 @@ struct SchedulerConfig {
     wire::JobLimits jobLimits;    ///< what planJob() enforces
     uint32_t minRetryAfterMs = 5; ///< bounds of the kBusy retry hint
     uint32_t maxRetryAfterMs = 10'000;
+    /// Freed tile buffers kept for reuse (BufferPool): at most this many, and this many bytes.
+    uint32_t recycledTileBuffers = 64;
+    uint64_t recycledTileBytes = 64ull << 20;
 };
 
 /// A renderer set of one worker, as started: for logs and /readyz.
