@@ -242,23 +242,38 @@ void Session::writeNext() {
         return;
     }
     mWriting = true;
-    const OutFrame& front = mWriteQueue.front();
-    const std::array<asio::const_buffer, 2> buffers = {asio::buffer(front.head),
-                                                       asio::buffer(front.body)};
+    // Every queued frame (up to kMaxGather) goes out in one gathered write: a tile, its
+    // progress frame and whatever else finished meanwhile cost one syscall and one completion,
+    // not one each.
+    constexpr size_t kMaxGather = 64;
+    mWriteBuffers.clear();
+    size_t frames = 0;
+    for (const OutFrame& frame : mWriteQueue) {
+        if (frames == kMaxGather) break;
+        mWriteBuffers.push_back(asio::buffer(frame.head));
+        if (!frame.body.empty())
+            mWriteBuffers.push_back(asio::buffer(frame.body.data(), frame.body.size()));
+        ++frames;
+    }
+    mFramesInFlight = frames;
     auto self = shared_from_this();
-    asio::async_write(mSocket, buffers, [self](const error_code& error, size_t bytes) {
-        self->mWriting = false;
-        const size_t size = self->mWriteQueue.front().size();
-        self->mWriteQueue.pop_front();
-        self->mQueuedBytes.fetch_sub(size, std::memory_order_relaxed);
-        if (error) {
-            self->closeNow();
-            return;
-        }
-        self->mContext.counters.framesOut.fetch_add(1, std::memory_order_relaxed);
-        self->mContext.counters.bytesOut.fetch_add(bytes, std::memory_order_relaxed);
-        self->writeNext();
-    });
+    asio::async_write(
+        mSocket, mWriteBuffers, [self, frames](const error_code& error, size_t bytes) {
+            self->mWriting = false;
+            size_t size = 0;
+            for (size_t i = 0; i < frames; ++i) {
+                size += self->mWriteQueue.front().size();
+                self->mWriteQueue.pop_front();
+            }
+            self->mQueuedBytes.fetch_sub(size, std::memory_order_relaxed);
+            if (error) {
+                self->closeNow();
+                return;
+            }
+            self->mContext.counters.framesOut.fetch_add(frames, std::memory_order_relaxed);
+            self->mContext.counters.bytesOut.fetch_add(bytes, std::memory_order_relaxed);
+            self->writeNext();
+        });
 }
 
 void Session::sendDrain(uint32_t deadlineMs) {
@@ -283,10 +298,10 @@ void Session::closeNow() {
     mSocket.shutdown(Socket::shutdown_both, ignored);
     mSocket.close(ignored);
     // Writes in flight complete with an error and release their bytes; the rest go now.
-    for (size_t i = mWriting ? 1 : 0; i < mWriteQueue.size(); ++i) {
+    const size_t inFlight = mWriting ? mFramesInFlight : 0;
+    for (size_t i = inFlight; i < mWriteQueue.size(); ++i)
         mQueuedBytes.fetch_sub(mWriteQueue[i].size(), std::memory_order_relaxed);
-    }
-    if (mWriteQueue.size() > (mWriting ? 1u : 0u)) mWriteQueue.resize(mWriting ? 1 : 0);
+    if (mWriteQueue.size() > inFlight) mWriteQueue.resize(inFlight);
     const uint32_t cancelled = mContext.scheduler.cancelSession(mId);
     if (mRegistered) {
         mContext.removeSession(mId);

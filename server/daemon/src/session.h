@@ -29,7 +29,7 @@ namespace tessera::server {
 /// renderer's buffer: the two go out in one scatter write, no copy).
 struct OutFrame {
     std::vector<uint8_t> head;
-    std::vector<uint8_t> body;
+    PooledBuffer body;
     size_t size() const { return head.size() + body.size(); }
 };
 
@@ -104,6 +104,9 @@ class Session : public std::enable_shared_from_this<Session> {
     bool mWriting = false;
     bool mRegistered = false;
     std::deque<OutFrame> mWriteQueue;
+    /// The buffers of the write in progress: the first frames of mWriteQueue, gathered.
+    std::vector<boost::asio::const_buffer> mWriteBuffers;
+    size_t mFramesInFlight = 0; ///< frames of mWriteQueue in that write
     std::atomic<uint64_t> mQueuedBytes{0};
     std::unordered_map<uint64_t, std::shared_ptr<SessionJob>> mJobs; ///< live, by request id
 };
