@@ -2,6 +2,7 @@
 #
 # MuPDF 1.21 links statically (ENVIRONMENT.md). Debian builds it without ICC support (its
 # color-lcms.o is empty), so FZ_ENABLE_ICC=0 keeps our view of its headers equal to its build.
+# Embedded ICC profiles reach the display list anyway: see src/icc_space_installer.h.
 find_path(TESSERA_MUPDF_INCLUDE_DIR mupdf/fitz.h REQUIRED)
 set(tessera_mupdf_libs mupdf mupdf-third mujs gumbo openjp2 jbig2dec jpeg harfbuzz freetype z m)
 
@@ -15,6 +16,8 @@ add_library(tessera_import
   src/page_translator_paint.cpp
   src/path_converter.cpp
   src/color_mapper.cpp
+  src/icc_space_installer.cpp
+  src/tint_sampler.cpp
   src/image_converter.cpp
   src/shading_converter.cpp
   src/svg_repair.cpp

@@ -2,7 +2,9 @@
 add_library(tessera_render_cpu
   src/cpu_renderer.cpp
   src/coverage_rasterizer.cpp
+  src/image_paint.cpp
   src/prepared_scene.cpp
+  src/shading_paint.cpp
   src/thread_pool.cpp
   src/tile_renderer.cpp
 )

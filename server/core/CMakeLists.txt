@@ -13,4 +13,5 @@ add_library(tessera_server_core
 add_library(tessera::server_core ALIAS tessera_server_core)
 target_include_directories(tessera_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tessera_server_core
-  PUBLIC tessera::wire_types tessera::render_api tessera::render_backends tessera::dl)
+  PUBLIC tessera::wire_types tessera::render_api tessera::render_backends tessera::dl
+  PRIVATE tessera::render_common)

@@ -23,6 +23,8 @@ struct RenderOptionValues {
     float dpi = 0;
     std::string backend = "auto";
     std::string priority = "interactive";
+    std::string color = "rgb";
+    std::string spots;
     CLI::Option *widthOption = nullptr, *heightOption = nullptr, *dpiOption = nullptr;
 };
 
@@ -51,6 +53,32 @@ void addRenderOptions(CLI::App& command, RenderRequest& request, RenderOptionVal
     command.add_option("--token", request.token, "shared secret for --server");
     command.add_option("--priority", values.priority, "interactive or batch (with --server)")
         ->capture_default_str();
+    command.add_option("--color", values.color, "rgb, or cmyk: CMYK + spots (NChannel) output")
+        ->capture_default_str();
+    command.add_option("--spots", values.spots,
+                       "with --color cmyk: spot channels NAME,NAME,… or 'all' (every spot used)");
+    command.add_option("--depth", request.depth, "with --color cmyk: 8 or 16 bits per channel")
+        ->capture_default_str();
+    command.add_option("--profile", request.profile,
+                       "with --color cmyk: CMYK output ICC profile (default: Ghostscript's "
+                       "default_cmyk.icc)");
+    command.add_option("--separations", request.separations,
+                       "with --color cmyk: write PREFIX(Cyan).tif … PREFIX(Spot).tif, one gray "
+                       "TIFF per ink as gs -sDEVICE=tiffsep does");
+}
+
+/// "A,B,C" → {"A", "B", "C"}; spot names may hold spaces, not commas.
+std::vector<std::string> splitList(const std::string& text) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (start <= text.size()) {
+        const size_t comma = text.find(',', start);
+        const size_t end = comma == std::string::npos ? text.size() : comma;
+        out.push_back(text.substr(start, end - start));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return out;
 }
 
 Result<RenderRequest> finishRequest(RenderRequest request, const RenderOptionValues& values) {
@@ -65,6 +93,15 @@ Result<RenderRequest> finishRequest(RenderRequest request, const RenderOptionVal
                       "--priority must be interactive or batch, not '" + values.priority +
                           "' (see 'tessera render --help')");
     request.batch = values.priority == "batch";
+    if (values.color != "rgb" && values.color != "cmyk")
+        return Status(ErrorCode::kInvalidArgument, "--color must be rgb or cmyk, not '" +
+                                                       values.color +
+                                                       "' (see 'tessera render --help')");
+    request.cmyk = values.color == "cmyk";
+    if (values.spots == "all")
+        request.allSpots = true;
+    else if (!values.spots.empty())
+        request.spots = splitList(values.spots);
     TESSERA_RETURN_IF_ERROR(validateRequest(request));
     return request;
 }

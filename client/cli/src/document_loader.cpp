@@ -29,8 +29,8 @@ Result<std::string> readTextFile(const std::string& path) {
 
 Result<LoadedDocument> loadJson(const std::string& path, uint32_t page, const dl::Limits& limits) {
     if (page != 1)
-        return Status(ErrorCode::kNotFound,
-                      "page " + std::to_string(page) + " of '" + path + "': a JSON display list has one page");
+        return Status(ErrorCode::kNotFound, "page " + std::to_string(page) + " of '" + path +
+                                                "': a JSON display list has one page");
     auto text = readTextFile(path);
     if (!text) return text.status();
     auto list = dl::readJson(*text, limits);
@@ -48,7 +48,8 @@ Result<LoadedDocument> loadThroughImporter(const std::string& path, uint32_t pag
     auto imported = import::importDocument(path, options);
     if (!imported) return imported.status();
     std::vector<LoadWarning> warnings;
-    for (const auto& w : imported->warnings) warnings.push_back({w.construct, w.count});
+    for (const auto& w : imported->warnings)
+        warnings.push_back({w.construct, w.count});
     return LoadedDocument{std::move(imported->list), std::move(warnings), imported->pageCount};
 }
 

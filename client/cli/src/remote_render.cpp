@@ -34,7 +34,8 @@ Status jobFailure(const client::JobResult& result) {
 
 } // namespace
 
-Result<wire::JobParams> jobParamsFor(const RenderRequest& request, const dl::DisplayList& list) {
+Result<wire::JobParams> jobParamsFor(const RenderRequest& request, const dl::DisplayList& list,
+                                     const std::vector<std::string>& spots) {
     auto geometry = computeOutputGeometry(list.page(), request.width, request.height, request.dpi);
     if (!geometry) return geometry.status();
     wire::JobParams params;
@@ -48,21 +49,30 @@ Result<wire::JobParams> jobParamsFor(const RenderRequest& request, const dl::Dis
     }
     params.tileSize = request.tileSize;
     params.backend = request.backend;
+    if (request.cmyk) {
+        params.colorMode =
+            request.depth == 16 ? wire::ColorMode::kNChannel16 : wire::ColorMode::kNChannel;
+        params.spots = spots;
+    }
     params.priority =
         request.batch ? wire::PriorityClass::kBatch : wire::PriorityClass::kInteractive;
     return params;
 }
 
 Result<RemoteRenderedPage> renderRemotely(const RenderRequest& request, const dl::DisplayList& list,
+                                          const std::vector<std::string>& spots,
                                           std::ostream* progress) {
     auto geometry = computeOutputGeometry(list.page(), request.width, request.height, request.dpi);
     if (!geometry) return geometry.status();
-    auto params = jobParamsFor(request, list);
+    auto params = jobParamsFor(request, list, spots);
     if (!params) return params.status();
     auto connection = client::Connection::connect(request.server, {request.token, "tessera-cli"});
     if (!connection) return connection.status();
 
-    client::TileAssembler assembler(geometry->width, geometry->height);
+    client::TileAssembler assembler =
+        request.cmyk
+            ? client::TileAssembler(geometry->width, geometry->height, spots, request.depth)
+            : client::TileAssembler(geometry->width, geometry->height);
     Status pasteError;
     client::JobHandlers handlers;
     handlers.onTile = [&](const wire::TileView& tile) {
@@ -83,8 +93,8 @@ Result<RemoteRenderedPage> renderRemotely(const RenderRequest& request, const dl
         return Status(ErrorCode::kProtocol,
                       "server's tiles cover " + std::to_string(assembler.pixelsCovered()) + " of " +
                           std::to_string(uint64_t(geometry->width) * geometry->height) + " pixels");
-    return RemoteRenderedPage{assembler.takeImage(), joinNames(result->backendsUsed),
-                              result->totalMs};
+    return RemoteRenderedPage{assembler.takeImage(), assembler.takeNChannelImage(),
+                              joinNames(result->backendsUsed), result->totalMs};
 }
 
 } // namespace tessera::cli

@@ -1,6 +1,7 @@
 #include "tessera/cli/render_command.h"
 
 #include "tessera/cli/document_loader.h"
+#include "tessera/cli/nchannel_output.h"
 #include "tessera/cli/remote_render.h"
 #include "tessera/imageio/image_io.h"
 #include "tessera/render/backends.h"
@@ -16,11 +17,21 @@ namespace {
 
 struct RenderedPage {
     render::RgbaImage image;
+    render::NChannelImage nchannel; ///< --color cmyk
     std::string backendName;
     double milliseconds = 0;
 };
 
-Result<RenderedPage> renderPage(const dl::DisplayList& list, const RenderRequest& request) {
+/// What the page is rendered into: RGBA, or NChannel with `spots`.
+struct OutputColor {
+    bool nchannel = false;
+    std::vector<std::string> spots;
+    uint32_t depth = 8;
+    std::shared_ptr<const std::vector<uint8_t>> profile;
+};
+
+Result<RenderedPage> renderPage(const dl::DisplayList& list, const RenderRequest& request,
+                                const OutputColor& color) {
     auto geometry = computeOutputGeometry(list.page(), request.width, request.height, request.dpi);
     if (!geometry) return geometry.status();
     auto renderer = render::createRenderer(request.backend, {request.threads});
@@ -32,10 +43,17 @@ Result<RenderedPage> renderPage(const dl::DisplayList& list, const RenderRequest
     options.pageToDevice = geometry->pageToDevice;
     options.threads = request.threads;
     options.tileSize = request.tileSize;
+    options.outputProfile = color.profile;
 
-    RenderedPage page{render::RgbaImage(geometry->width, geometry->height), (*renderer)->name(), 0};
+    RenderedPage page{render::RgbaImage(), render::NChannelImage(), (*renderer)->name(), 0};
+    if (color.nchannel)
+        page.nchannel =
+            render::NChannelImage(geometry->width, geometry->height, color.spots, color.depth);
+    else
+        page.image = render::RgbaImage(geometry->width, geometry->height);
     const auto start = std::chrono::steady_clock::now();
-    TESSERA_RETURN_IF_ERROR((*renderer)->render(list, page.image.target(), options));
+    TESSERA_RETURN_IF_ERROR((*renderer)->render(
+        list, color.nchannel ? page.nchannel.target() : page.image.target(), options));
     page.milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return page;
@@ -44,11 +62,16 @@ Result<RenderedPage> renderPage(const dl::DisplayList& list, const RenderRequest
 /// Renders through --server, in the shape of the local result. The progress bar goes to stderr
 /// only when `err` is stderr and a terminal, so pipes and logs stay clean.
 Result<RenderedPage> renderOnServer(const dl::DisplayList& list, const RenderRequest& request,
-                                    std::ostream& err) {
+                                    const OutputColor& color, std::ostream& err) {
+    if (color.profile)
+        return Status(ErrorCode::kUnsupported,
+                      "--profile with --server: the output profile travels as a display-list ICC "
+                      "profile, which the CLI does not add yet; render locally");
     const bool bar = &err == &std::cerr && ::isatty(STDERR_FILENO) == 1;
-    auto remote = renderRemotely(request, list, bar ? &err : nullptr);
+    auto remote = renderRemotely(request, list, color.spots, bar ? &err : nullptr);
     if (!remote) return remote.status();
-    return RenderedPage{std::move(remote->image), remote->backendNames, remote->milliseconds};
+    return RenderedPage{std::move(remote->image), std::move(remote->nchannel), remote->backendNames,
+                        remote->milliseconds};
 }
 
 } // namespace
@@ -62,15 +85,34 @@ Status runRender(const RenderRequest& request, std::ostream& out, std::ostream& 
 
     if (!request.dumpJson.empty())
         TESSERA_RETURN_IF_ERROR(writeJsonFile(request.dumpJson, document->list));
-    if (request.output.empty()) return Status::ok();
+    if (request.output.empty() && request.separations.empty()) return Status::ok();
 
-    auto page = request.server.empty() ? renderPage(document->list, request)
-                                       : renderOnServer(document->list, request, err);
+    OutputColor color;
+    if (request.cmyk) {
+        auto spots = resolveSpots(request, document->list);
+        if (!spots) return spots.status();
+        auto profile = loadOutputProfile(request);
+        if (!profile) return profile.status();
+        color = {true, std::move(spots).value(), request.depth, std::move(profile).value()};
+    }
+    auto page = request.server.empty() ? renderPage(document->list, request, color)
+                                       : renderOnServer(document->list, request, color, err);
     if (!page) return page.status();
-    TESSERA_RETURN_IF_ERROR(imageio::writeImage(request.output, page->image));
-    out << "wrote " << request.output << " (" << page->image.width() << 'x' << page->image.height()
-        << ", backend " << page->backendName << ", " << std::llround(page->milliseconds)
-        << " ms)\n";
+    std::string written = request.output;
+    uint32_t width = page->image.width(), height = page->image.height();
+    if (color.nchannel) {
+        auto files = writeNChannelOutputs(request, document->list, page->nchannel, color.profile);
+        if (!files) return files.status();
+        written.clear();
+        for (const std::string& file : *files)
+            written += (written.empty() ? "" : ", ") + file;
+        width = page->nchannel.width();
+        height = page->nchannel.height();
+    } else {
+        TESSERA_RETURN_IF_ERROR(imageio::writeImage(request.output, page->image));
+    }
+    out << "wrote " << written << " (" << width << 'x' << height << ", backend "
+        << page->backendName << ", " << std::llround(page->milliseconds) << " ms)\n";
     return Status::ok();
 }
 

@@ -1,5 +1,6 @@
 #include "tessera/cli/render_request.h"
 
+#include <cctype>
 #include <cmath>
 
 namespace tessera::cli {
@@ -9,10 +10,20 @@ Status usage(std::string message) { return {ErrorCode::kInvalidArgument, std::mo
 
 } // namespace
 
+std::string extensionOf(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    const size_t dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
+    std::string ext = path.substr(dot);
+    for (char& c : ext)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+namespace {} // namespace
+
 Status validateRequest(const RenderRequest& request) {
     if (request.input.empty()) return usage("no INPUT given");
-    if (request.output.empty() && request.dumpJson.empty())
-        return usage("nothing to do: give -o OUTPUT and/or --dump-json FILE");
     if (request.dpi && (request.width || request.height))
         return usage("--dpi cannot be combined with --width or --height");
     if ((request.width && *request.width == 0) || (request.height && *request.height == 0))
@@ -23,6 +34,24 @@ Status validateRequest(const RenderRequest& request) {
     if (!request.token.empty() && request.server.empty()) return usage("--token needs --server");
     if (request.tileSize < 16 || request.tileSize > 4096)
         return usage("--tile must be in 16..4096");
+    if (request.output.empty() && request.dumpJson.empty() && request.separations.empty())
+        return usage("nothing to do: give -o OUTPUT, --separations PREFIX and/or --dump-json FILE");
+    if (!request.cmyk) {
+        if (!request.spots.empty() || request.allSpots) return usage("--spots needs --color cmyk");
+        if (request.depth != 8) return usage("--depth 16 needs --color cmyk");
+        if (!request.profile.empty()) return usage("--profile needs --color cmyk");
+        if (!request.separations.empty()) return usage("--separations needs --color cmyk");
+    }
+    if (request.depth != 8 && request.depth != 16) return usage("--depth must be 8 or 16");
+    if (request.allSpots && !request.spots.empty())
+        return usage("--spots takes either 'all' or a list of names");
+    if (request.cmyk && !request.output.empty()) {
+        const std::string ext = extensionOf(request.output);
+        if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".pam")
+            return usage("--color cmyk writes .tif (CMYK + spots), .pam or .png (an sRGB proof), "
+                         "not '" +
+                         request.output + "'");
+    }
     return Status::ok();
 }
 

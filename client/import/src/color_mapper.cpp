@@ -1,17 +1,13 @@
 #include "color_mapper.h"
 
 #include "mupdf_calls.h"
+#include "tint_sampler.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace tessera::import {
 namespace {
-
-/// The display list samples tint transforms with at most this many inputs (dl validation) and
-/// about this many grid points in all.
-constexpr int kMaxTintInputs = 4;
-constexpr double kTintGridPoints = 4096;
 
 float clampUnit(float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f; }
 
@@ -29,14 +25,17 @@ std::string spaceName(fz_context* ctx, fz_colorspace* cs) {
     return name && *name ? name : "unnamed";
 }
 
-/// Samples per input for an `inputs`-dimensional grid of about kTintGridPoints points: 256 for
-/// one input, then 64, 16, 8.
-uint32_t gridSize(int inputs) {
-    const double perInput = std::floor(std::pow(kTintGridPoints, 1.0 / inputs) + 1e-9);
-    return static_cast<uint32_t>(std::clamp(perInput, 2.0, 256.0));
+/// The device space with `n` components (1, 3 or 4): an ICC space's alternate.
+uint32_t deviceSpaceFor(int n) {
+    return n == 1 ? dl::kDeviceGray : n == 4 ? dl::kDeviceCMYK : dl::kDeviceRGB;
 }
 
 } // namespace
+
+void ColorMapper::addIccSpace(fz_colorspace* cs, std::span<const uint8_t> profile) {
+    auto [it, added] = mIccProfiles.try_emplace(cs, profile.begin(), profile.end());
+    if (added) fz_keep_colorspace(mCtx, cs); // released in release()
+}
 
 ColorMapping ColorMapper::mapping(fz_colorspace* cs) {
     if (!cs) return copyRoute(nullptr, dl::kDeviceGray, 1);
@@ -49,6 +48,8 @@ ColorMapping ColorMapper::mapping(fz_colorspace* cs) {
 }
 
 ColorMapping ColorMapper::build(fz_colorspace* cs) {
+    if (const auto icc = mIccProfiles.find(cs); icc != mIccProfiles.end())
+        return buildIcc(cs, icc->second);
     switch (fz_colorspace_type(mCtx, cs)) {
     case FZ_COLORSPACE_GRAY: return copyRoute(cs, dl::kDeviceGray, 1);
     case FZ_COLORSPACE_RGB: return copyRoute(cs, dl::kDeviceRGB, 3);
@@ -77,6 +78,31 @@ ColorMapping ColorMapper::converted(fz_colorspace* cs, const std::string& warnin
     return m;
 }
 
+ColorMapping ColorMapper::buildIcc(fz_colorspace* cs, const std::string& profile) {
+    const int n = fz_colorspace_n(mCtx, cs);
+    const auto known = mIccSpaceIds.find(profile);
+    if (known != mIccSpaceIds.end()) return copyRoute(cs, known->second, static_cast<uint32_t>(n));
+    dl::IccProfile p;
+    p.components = static_cast<uint32_t>(n);
+    p.bytes.assign(profile.begin(), profile.end());
+    dl::ColorSpace space;
+    space.kind = dl::ColorSpaceKind::kICC;
+    space.components = p.components;
+    space.iccProfile = mBuilder.addIccProfile(std::move(p));
+    space.alternate = deviceSpaceFor(n);
+    const uint32_t id = mBuilder.addColorSpace(std::move(space));
+    mIccSpaceIds.emplace(profile, id);
+    return copyRoute(cs, id, static_cast<uint32_t>(n));
+}
+
+bool ColorMapper::isProcessSpace(uint32_t space) const {
+    // What the display list accepts as an alternate: a device space, or an ICC space (whose own
+    // alternate is a device space).
+    if (space <= dl::kDeviceCMYK) return true;
+    const auto& spaces = mBuilder.data().colorSpaces;
+    return space < spaces.size() && spaces[space].kind == dl::ColorSpaceKind::kICC;
+}
+
 ColorMapping ColorMapper::buildSpecial(fz_colorspace* cs) {
     const int n = fz_colorspace_n(mCtx, cs);
     // A Separation/DeviceN space's alternate is u.separation.base (fitz/color.h). The union's
@@ -84,12 +110,21 @@ ColorMapping ColorMapper::buildSpecial(fz_colorspace* cs) {
     fz_colorspace* base = cs->u.separation.base;
     ColorMapping alt = mapping(base);
     fz_colorspace* altFz = base;
-    if (alt.route != ColorMapping::Route::kCopy || alt.space > dl::kDeviceCMYK) {
+    if (alt.route != ColorMapping::Route::kCopy || !isProcessSpace(alt.space)) {
+        // Lab, Indexed or another special space as alternate: the tint goes through MuPDF's
+        // conversion to RGB; the colorants themselves are kept.
+        mWarnings.add("alternate " + spaceName(mCtx, base) + " of a spot space converted to RGB");
         altFz = fz_device_rgb(mCtx);
         alt = copyRoute(altFz, dl::kDeviceRGB, 3);
     }
-    if (n < 1 || n > kMaxTintInputs) {
-        ColorMapping m = converted(cs, "DeviceN with more than 4 colorants converted to its alternate");
+    const std::optional<uint32_t> tint =
+        n >= 1 && static_cast<uint32_t>(n) <= mLimits.maxColorants
+            ? sampleTint(cs, static_cast<uint32_t>(n), altFz, alt.components)
+            : std::nullopt;
+    if (!tint) {
+        ColorMapping m =
+            converted(cs, "DeviceN with " + std::to_string(n) +
+                              " colorants converted to its alternate (tint transform too large)");
         m.target = altFz;
         m.space = alt.space;
         m.components = alt.components;
@@ -103,30 +138,29 @@ ColorMapping ColorMapper::buildSpecial(fz_colorspace* cs) {
         space.colorants.push_back(name ? name : "Colorant" + std::to_string(i));
     }
     space.alternate = alt.space;
-    space.tintTransform = sampleTint(cs, n, altFz, static_cast<int>(alt.components));
+    space.tintTransform = *tint;
     return copyRoute(cs, mBuilder.addColorSpace(std::move(space)), static_cast<uint32_t>(n));
 }
 
-uint32_t ColorMapper::sampleTint(fz_colorspace* cs, int inputs, fz_colorspace* target,
-                                 int outputs) {
-    dl::SampledFunction f;
-    f.inputs = static_cast<uint32_t>(inputs);
-    f.outputs = static_cast<uint32_t>(outputs);
-    const uint32_t size = gridSize(inputs);
-    uint32_t total = 1;
-    for (int i = 0; i < inputs; ++i) {
-        f.domain.insert(f.domain.end(), {0.0f, 1.0f});
-        f.size.push_back(size);
-        total *= size;
-    }
-    f.samples.reserve(size_t{total} * static_cast<size_t>(outputs));
-    float in[FZ_MAX_COLORS] = {}, out[FZ_MAX_COLORS] = {};
-    for (uint32_t k = 0; k < total; ++k) {
-        // First input varies fastest (dl::SampledFunction's order).
-        for (uint32_t i = 0, rest = k; i < f.inputs; ++i, rest /= size)
-            in[i] = static_cast<float>(rest % size) / static_cast<float>(size - 1);
-        convertColorNoThrow(mCtx, cs, in, target, out, outputs);
-        for (int j = 0; j < outputs; ++j) f.samples.push_back(clampUnit(out[j]));
+std::optional<uint32_t> ColorMapper::sampleTint(fz_colorspace* cs, uint32_t inputs,
+                                                fz_colorspace* target, uint32_t outputs) {
+    const std::optional<uint32_t> size = tintGridSize(inputs, outputs, mLimits.maxFunctionSamples);
+    if (!size) return std::nullopt;
+    // fz_convert_color from the spot space to its own base runs the PDF function (MuPDF's
+    // separation_via_base: u.separation.eval) and copies the result.
+    const TintEval eval = [&](const float* in, float* out) {
+        float tmp[FZ_MAX_COLORS] = {};
+        convertColorNoThrow(mCtx, cs, in, target, tmp, static_cast<int>(outputs));
+        for (uint32_t j = 0; j < outputs; ++j)
+            out[j] = clampUnit(tmp[j]);
+    };
+    if (inputs == 1) return mBuilder.addFunction(sampleTintGrid(1, outputs, *size, eval));
+    // Several inputs: the corners are enough, and exact, when the transform is multilinear
+    // (tint_sampler.h); otherwise the finest grid the budget allows.
+    dl::SampledFunction f = sampleTintGrid(inputs, outputs, 2, eval);
+    if (!cornersReproduce(f, eval)) {
+        if (*size > 2) f = sampleTintGrid(inputs, outputs, *size, eval);
+        if (*size < kCoarseTintGridSize) mWarnings.add("coarse tint transform sampling");
     }
     return mBuilder.addFunction(std::move(f));
 }
@@ -134,7 +168,7 @@ uint32_t ColorMapper::sampleTint(fz_colorspace* cs, int inputs, fz_colorspace* t
 ColorMapping ColorMapper::buildIndexed(fz_colorspace* cs) {
     fz_colorspace* base = cs->u.indexed.base;
     const ColorMapping baseMap = mapping(base);
-    if (baseMap.route != ColorMapping::Route::kCopy || fz_colorspace_n(mCtx, base) > 4)
+    if (baseMap.route != ColorMapping::Route::kCopy)
         return converted(cs, "color space " + spaceName(mCtx, cs) + " converted to RGB");
     ColorMapping m = baseMap;
     m.route = ColorMapping::Route::kIndexed;
@@ -145,7 +179,8 @@ ColorMapping ColorMapper::buildIndexed(fz_colorspace* cs) {
 void ColorMapper::apply(const ColorMapping& m, const float* in, float* out) {
     switch (m.route) {
     case ColorMapping::Route::kCopy:
-        for (uint32_t i = 0; i < m.components; ++i) out[i] = clampUnit(in[i]);
+        for (uint32_t i = 0; i < m.components; ++i)
+            out[i] = clampUnit(in[i]);
         return;
     case ColorMapping::Route::kSwapBgr:
         out[0] = clampUnit(in[2]);
@@ -158,13 +193,15 @@ void ColorMapper::apply(const ColorMapping& m, const float* in, float* out) {
         const long index = std::isfinite(in[0]) ? std::lround(in[0] * 255.0f) : 0;
         const auto i = static_cast<size_t>(std::clamp<long>(index, 0, high));
         const unsigned char* entry = m.source->u.indexed.lookup + i * m.components;
-        for (uint32_t k = 0; k < m.components; ++k) out[k] = entry[k] / 255.0f;
+        for (uint32_t k = 0; k < m.components; ++k)
+            out[k] = entry[k] / 255.0f;
         return;
     }
     case ColorMapping::Route::kConvert: {
         float tmp[FZ_MAX_COLORS] = {};
         convertColorNoThrow(mCtx, m.source, in, m.target, tmp, static_cast<int>(m.components));
-        for (uint32_t i = 0; i < m.components; ++i) out[i] = clampUnit(tmp[i]);
+        for (uint32_t i = 0; i < m.components; ++i)
+            out[i] = clampUnit(tmp[i]);
         return;
     }
     }
@@ -184,13 +221,19 @@ DlColor ColorMapper::resolve(fz_colorspace* cs, const float* color) {
 uint32_t ColorMapper::blendSpace(fz_colorspace* cs) {
     if (!cs) return dl::kNone;
     const ColorMapping m = mapping(cs);
-    if (m.route == ColorMapping::Route::kIndexed || m.space > dl::kDeviceCMYK) return dl::kNone;
-    return m.space;
+    if (m.route == ColorMapping::Route::kIndexed) return dl::kNone;
+    if (m.space <= dl::kDeviceCMYK) return m.space;
+    const dl::ColorSpace& space = mBuilder.data().colorSpaces[m.space];
+    return space.kind == dl::ColorSpaceKind::kICC ? space.alternate : dl::kNone;
 }
 
 void ColorMapper::release() {
-    for (auto& [cs, m] : mCache) fz_drop_colorspace(mCtx, cs);
+    for (auto& [cs, m] : mCache)
+        fz_drop_colorspace(mCtx, cs);
+    for (auto& [cs, profile] : mIccProfiles)
+        fz_drop_colorspace(mCtx, cs);
     mCache.clear();
+    mIccProfiles.clear();
 }
 
 } // namespace tessera::import

@@ -3,11 +3,13 @@
 /// MuPDF color spaces → display-list color spaces, cached per fz_colorspace.
 
 #include "mupdf.h"
+#include "tessera/dl/builder.h"
+#include "tessera/dl/limits.h"
 #include "warnings.h"
 
-#include "tessera/dl/builder.h"
-
 #include <array>
+#include <optional>
+#include <span>
 #include <string>
 #include <unordered_map>
 
@@ -23,10 +25,12 @@ struct DlColor {
 /// How the colors of one fz_colorspace become display-list colors.
 struct ColorMapping {
     enum class Route : uint8_t {
-        kCopy,    ///< same components (Gray, RGB, CMYK, Separation, DeviceN <= 4 colorants)
+        kCopy,    ///< same components (Gray, RGB, CMYK, Separation, DeviceN, ICC)
         kSwapBgr, ///< BGR → RGB
         kIndexed, ///< look the index up in the base's table (base routed by kCopy)
-        kConvert, ///< fz_convert_color into `target` (lossy: Lab, unknown, DeviceN > 4)
+        /// fz_convert_color into `target` (lossy: Lab, unknown, and DeviceN spaces whose tint
+        /// transform no display-list grid can hold; see tint_sampler.h)
+        kConvert,
     };
     Route route = Route::kCopy;
     uint32_t space = dl::kDeviceRGB; ///< display-list color space id
@@ -36,15 +40,32 @@ struct ColorMapping {
     std::string warning;             ///< non-empty for lossy routes: counted per use
 };
 
-/// Maps MuPDF color spaces and colors, adding display-list color spaces (Separation/DeviceN
-/// with a sampled tint transform) to the builder on first use. Keeps a reference to every
-/// fz_colorspace it caches, so pointers stay unique; call release() before the context goes.
+/// Maps MuPDF color spaces and colors, adding display-list color spaces to the builder on
+/// first use:
+/// - Separation and DeviceN (1 to maxColorants colorants): the colorant names as the PDF
+///   spells them ("PANTONE 185 C", "Cyan", "All", "None"), the alternate (a device or ICC
+///   space, mapped recursively; others become RGB) and the tint transform sampled on a grid
+///   (tint_sampler.h; "coarse tint transform sampling" is counted where the grid is coarse).
+/// - ICCBased spaces registered with addIccSpace: kICC with the profile bytes (one IccProfile
+///   and one color space per distinct profile) and the device space of the same component
+///   count as alternate. MuPDF's own device spaces stay kDeviceGray/RGB/CMYK.
+/// - Indexed: colors resolve to the base (device, Separation, DeviceN or ICC) by the table.
+/// - Lab and anything else: converted to RGB, with a warning counted per use.
+/// Keeps a reference to every fz_colorspace it caches, so pointers stay unique; call
+/// release() before the context goes.
 class ColorMapper {
-public:
-    ColorMapper(fz_context* ctx, dl::DisplayListBuilder& builder, Warnings& warnings)
-        : mCtx(ctx), mBuilder(builder), mWarnings(warnings) {}
+  public:
+    /// `limits` bounds the colorants and the sampled tint transforms it adds.
+    ColorMapper(fz_context* ctx, dl::DisplayListBuilder& builder, Warnings& warnings,
+                const dl::Limits& limits)
+        : mCtx(ctx), mBuilder(builder), mWarnings(warnings), mLimits(limits) {}
     ColorMapper(const ColorMapper&) = delete;
     ColorMapper& operator=(const ColorMapper&) = delete;
+
+    /// Makes `cs` (Gray, RGB or CMYK type, see icc_space_installer.h) stand for an embedded
+    /// ICC profile with these bytes. Call before the first mapping(cs). Keeps a reference.
+    /// May throw std::bad_alloc.
+    void addIccSpace(fz_colorspace* cs, std::span<const uint8_t> profile);
 
     /// The mapping of `cs` (null = DeviceGray). Never throws MuPDF errors.
     ColorMapping mapping(fz_colorspace* cs);
@@ -57,23 +78,30 @@ public:
     /// `out` receives m.components values.
     void apply(const ColorMapping& m, const float* in, float* out);
 
-    /// The device space (Gray, RGB, CMYK) `cs` blends in, or dl::kNone for others.
+    /// The device space (Gray, RGB, CMYK) `cs` blends in (an ICC space's alternate), or
+    /// dl::kNone for others.
     uint32_t blendSpace(fz_colorspace* cs);
 
     /// Drops the kept fz_colorspace references. Never throws.
     void release();
 
-private:
+  private:
     ColorMapping build(fz_colorspace* cs);
     ColorMapping buildSpecial(fz_colorspace* cs);
     ColorMapping buildIndexed(fz_colorspace* cs);
+    ColorMapping buildIcc(fz_colorspace* cs, const std::string& profile);
     ColorMapping converted(fz_colorspace* cs, const std::string& warning);
-    uint32_t sampleTint(fz_colorspace* cs, int inputs, fz_colorspace* target, int outputs);
+    bool isProcessSpace(uint32_t space) const;
+    std::optional<uint32_t> sampleTint(fz_colorspace* cs, uint32_t inputs, fz_colorspace* target,
+                                       uint32_t outputs);
 
     fz_context* mCtx;
     dl::DisplayListBuilder& mBuilder;
     Warnings& mWarnings;
+    dl::Limits mLimits;
     std::unordered_map<fz_colorspace*, ColorMapping> mCache;
+    std::unordered_map<fz_colorspace*, std::string> mIccProfiles; ///< profile bytes; kept refs
+    std::unordered_map<std::string, uint32_t> mIccSpaceIds;       ///< profile bytes → space id
 };
 
 } // namespace tessera::import

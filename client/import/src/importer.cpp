@@ -69,6 +69,8 @@ void runPage(fz_context* ctx, ImportJob* job, fz_document* doc, fz_page** page, 
     const fz_rect bounds = fz_bound_page(ctx, *page);
     *dev = newImportDevice(ctx, job->translator);
     job->translator->begin(ctx, *dev, cookie, bounds);
+    const IccSpaceSink sink = job->translator->iccSpaceSink();
+    installIccSpacesNoThrow(ctx, *page, sink); // before the run loads any color space
     *stage = kStageRun;
     fz_run_page(ctx, *page, *dev, fz_identity, cookie);
     fz_close_device(ctx, *dev);

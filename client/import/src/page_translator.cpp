@@ -44,12 +44,35 @@ void PageTranslator::begin(fz_context* ctx, fz_device* device, fz_cookie* cookie
     mPage = finiteRect(page) ? dl::Rect{page.x0, page.y0, page.x1, page.y1} : dl::Rect{};
     try {
         mBuilder.data().page = mPage;
-        mColors = std::make_unique<ColorMapper>(ctx, mBuilder, mWarnings);
+        mColors = std::make_unique<ColorMapper>(ctx, mBuilder, mWarnings, mLimits);
         mImages = std::make_unique<ImageConverter>(ctx, *mColors, mWarnings, mLimits);
         mShadings = std::make_unique<ShadingConverter>(ctx, *mColors, mBuilder, mWarnings, mLimits);
     } catch (...) {
         fail(Status(ErrorCode::kOutOfMemory, "out of memory starting the page"));
     }
+}
+
+IccSpaceSink PageTranslator::iccSpaceSink() noexcept {
+    IccSpaceSink sink;
+    sink.arg = this;
+    sink.installed = [](void* arg, fz_colorspace* cs, const unsigned char* profile, size_t size) {
+        auto* self = static_cast<PageTranslator*>(arg);
+        if (self->mFailed || !self->mColors) return;
+        try {
+            self->mColors->addIccSpace(cs, {profile, size});
+        } catch (...) {
+            self->fail(Status(ErrorCode::kOutOfMemory, "out of memory keeping an ICC profile"));
+        }
+    };
+    sink.skipped = [](void* arg, const char* construct) {
+        auto* self = static_cast<PageTranslator*>(arg);
+        try {
+            self->mWarnings.add(construct);
+        } catch (...) {
+            self->fail(Status(ErrorCode::kOutOfMemory, "out of memory counting a warning"));
+        }
+    };
+    return sink;
 }
 
 void PageTranslator::fail(Status status) noexcept {

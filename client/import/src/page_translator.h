@@ -3,6 +3,7 @@
 /// The semantics of MuPDF's device calls, expressed as display-list commands.
 
 #include "color_mapper.h"
+#include "icc_space_installer.h"
 #include "image_converter.h"
 #include "mupdf.h"
 #include "path_converter.h"
@@ -71,6 +72,10 @@ class PageTranslator {
     void endGroup();
     void beginTile(fz_rect area, fz_rect view, float xStep, float yStep, fz_matrix ctm);
     void endTile();
+
+    /// Where installIccSpacesNoThrow reports to: installed spaces go to the color mapper,
+    /// skipped ones to the warnings. Call after begin(); the sink points at this translator.
+    IccSpaceSink iccSpaceSink() noexcept;
 
     /// Records the first failure; later calls do nothing and the run is asked to abort.
     void fail(Status status) noexcept;

@@ -75,7 +75,8 @@ flatbuffers::Offset<fb::JobParams> encodeJobParams(flatbuffers::FlatBufferBuilde
     return fb::CreateJobParams(b, &pageBox, p.width, p.height, p.dpi, p.tileSize, &region,
                                castEnum<fb::ColorMode>(p.colorMode), spots, p.antialias,
                                castEnum<fb::BackendKind>(p.backend),
-                               castEnum<fb::PriorityClass>(p.priority), p.deadlineMs, key);
+                               castEnum<fb::PriorityClass>(p.priority), p.deadlineMs, key,
+                               p.allSpots, p.outputProfile);
 }
 
 Status decodeJobParams(const fb::JobParams& in, const JobLimits& limits, DecodeBudget& budget,
@@ -96,6 +97,8 @@ Status decodeJobParams(const fb::JobParams& in, const JobLimits& limits, DecodeB
     out.backend = castEnum<render::BackendKind>(in.backend());
     out.priority = castEnum<PriorityClass>(in.priority());
     out.deadlineMs = in.deadline_ms();
+    out.allSpots = in.all_spots();
+    out.outputProfile = in.output_profile();
     TESSERA_RETURN_IF_ERROR(copyString(in.idempotency_key(), limits.maxIdempotencyKeyBytes,
                                        "maxIdempotencyKeyBytes", "idempotency key", budget,
                                        out.idempotencyKey));
@@ -110,7 +113,7 @@ using detail::invalid;
 using detail::limitExceeded;
 
 Status validateEnums(const JobParams& p) {
-    if (static_cast<uint8_t>(p.colorMode) > static_cast<uint8_t>(ColorMode::kNChannel))
+    if (static_cast<uint8_t>(p.colorMode) > static_cast<uint8_t>(ColorMode::kNChannel16))
         return invalid("color mode out of range: " + std::to_string(unsigned(p.colorMode)));
     if (static_cast<uint8_t>(p.backend) > static_cast<uint8_t>(render::BackendKind::kNull))
         return invalid("backend out of range: " + std::to_string(unsigned(p.backend)));
@@ -150,8 +153,11 @@ Status validateOutput(const JobParams& p, const JobLimits& l) {
 Status validateSpots(const JobParams& p, const JobLimits& l) {
     if (p.spots.size() > l.maxSpots)
         return limitExceeded("maxSpots", l.maxSpots, p.spots.size(), "spots");
-    if (!p.spots.empty() && p.colorMode != ColorMode::kNChannel)
+    if (!isNChannel(p.colorMode) && (!p.spots.empty() || p.allSpots))
         return invalid("spots are only for NChannel output");
+    if (!isNChannel(p.colorMode) && p.outputProfile != dl::kNone)
+        return invalid("an output profile is only for NChannel output");
+    if (p.allSpots && !p.spots.empty()) return invalid("allSpots and a spot list are exclusive");
     std::set<std::string_view> seen;
     for (const std::string& s : p.spots) {
         if (s.empty()) return invalid("a spot colorant has an empty name");

@@ -39,14 +39,15 @@ Status checkTileHeader(const TileHeader& h) {
     if (h.format == render::PixelFormat::kRgba8Premultiplied) {
         if (h.channels != 4)
             return invalid("an RGBA8 tile has 4 channels, not " + std::to_string(h.channels));
-    } else if (h.format == render::PixelFormat::kNChannel8) {
+    } else if (render::isNChannel(h.format)) {
         if (h.channels < 5 || h.channels > kMaxTileChannels)
             return invalid("an NChannel tile has 5.." + std::to_string(kMaxTileChannels) +
                            " channels, not " + std::to_string(h.channels));
     } else {
         return invalid("unknown pixel format " + std::to_string(unsigned(h.format)));
     }
-    const uint64_t rowBytes = uint64_t{h.rect.width} * h.channels;
+    const uint64_t rowBytes =
+        uint64_t{h.rect.width} * h.channels * render::bytesPerChannel(h.format);
     if (h.strideBytes < rowBytes)
         return invalid("stride of " + std::to_string(h.strideBytes) + " bytes is under the " +
                        std::to_string(rowBytes) + " bytes of a row");

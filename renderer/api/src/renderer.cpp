@@ -45,6 +45,10 @@ Status validateOptions(const RenderOptions& o, const RenderTarget& target,
         target.strideBytes < size_t(target.width) * target.bytesPerPixel())
         return invalid("target has no pixels or a stride shorter than a row");
     if (o.tileSize < 16 || o.tileSize > 4096) return invalid("tileSize must be in 16..4096");
+    if (isNChannel(target.format) && target.spots.size() > kMaxTargetSpots)
+        return {ErrorCode::kLimitExceeded, "an NChannel target has at most " +
+                                               std::to_string(kMaxTargetSpots) + " spots, not " +
+                                               std::to_string(target.spots.size())};
     return validateGeometryOptions(o);
 }
 

@@ -16,9 +16,11 @@ void CoverageRasterizer::reset(uint32_t width, uint32_t height) {
     const uint32_t stride = width + 2;
     mWordsPerRow = (width + 63) / 64;
     const size_t cells = size_t(stride) * height;
-    if (stride != mStride || mArea.size() < cells) mArea.assign(std::max(cells, mArea.size()), 0.0f);
+    if (stride != mStride || mArea.size() < cells)
+        mArea.assign(std::max(cells, mArea.size()), 0.0f);
     mStride = stride;
-    if (mTouched.size() < size_t(mWordsPerRow) * height) mTouched.assign(size_t(mWordsPerRow) * height, 0);
+    if (mTouched.size() < size_t(mWordsPerRow) * height)
+        mTouched.assign(size_t(mWordsPerRow) * height, 0);
     if (mRowCoverage.size() < width) mRowCoverage.resize(width);
     mMinRow = int32_t(height);
     mMaxRow = -1;
@@ -79,8 +81,10 @@ void CoverageRasterizer::addClippedLine(float x0, float y0, float x1, float y1) 
     }
     if ((x0 > w) != (x1 > w)) {
         const float ym = y0 + (w - x0) * dydx;
-        if (x0 > w) x0 = w, y0 = ym;
-        else x1 = w, y1 = ym;
+        if (x0 > w)
+            x0 = w, y0 = ym;
+        else
+            x1 = w, y1 = ym;
     } else if (x0 > w) {
         return;
     }
@@ -98,7 +102,8 @@ void CoverageRasterizer::markCells(uint32_t row, uint32_t from, uint32_t to) {
         return;
     }
     bits[wf] |= lo;
-    for (uint32_t i = wf + 1; i < wt; ++i) bits[i] = ~0ull;
+    for (uint32_t i = wf + 1; i < wt; ++i)
+        bits[i] = ~0ull;
     bits[wt] |= hi;
 }
 
@@ -151,7 +156,8 @@ void CoverageRasterizer::accumulate(float x0, float y0, float x1, float y1) {
             const float a1 = s * (1.5f - fa);
             a[ia + 1] += d * (a1 - a0);
             const float ds = d * s;
-            for (int32_t i = ia + 2; i < ib - 1; ++i) a[i] += ds;
+            for (int32_t i = ia + 2; i < ib - 1; ++i)
+                a[i] += ds;
             const float a2 = a1 + float(ib - ia - 3) * s;
             a[ib - 1] += d * (1.0f - a2 - am);
         }
@@ -217,8 +223,10 @@ template <bool kEvenOdd> void CoverageRasterizer::sweepRows(bool antialias, Cove
 
 void CoverageRasterizer::sweep(dl::FillRule rule, bool antialias, CoverageSink& sink) {
     if (isEmpty()) return;
-    if (rule == dl::FillRule::kEvenOdd) sweepRows<true>(antialias, sink);
-    else sweepRows<false>(antialias, sink);
+    if (rule == dl::FillRule::kEvenOdd)
+        sweepRows<true>(antialias, sink);
+    else
+        sweepRows<false>(antialias, sink);
 }
 
 } // namespace tessera::cpu

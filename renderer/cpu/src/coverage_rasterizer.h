@@ -30,7 +30,7 @@ struct CoverageSink {
 
 /// One per thread; reused for every command of every tile.
 class CoverageRasterizer {
-public:
+  public:
     /// Prepares an empty accumulation area of width × height pixels.
     void reset(uint32_t width, uint32_t height);
 
@@ -46,7 +46,7 @@ public:
     /// True when nothing was added since the last sweep.
     bool isEmpty() const { return mMinRow > mMaxRow; }
 
-private:
+  private:
     void addLine(float x0, float y0, float x1, float y1);
     void addClippedLine(float x0, float y0, float x1, float y1);
     void accumulate(float x0, float y0, float x1, float y1);
@@ -54,8 +54,8 @@ private:
     template <bool kEvenOdd> void sweepRows(bool antialias, CoverageSink& sink);
 
     uint32_t mWidth = 0, mHeight = 0;
-    uint32_t mStride = 0;       ///< floats per accumulation row (width + 2)
-    uint32_t mWordsPerRow = 0;  ///< 64-bit words of the touched-cell bitmap per row
+    uint32_t mStride = 0;      ///< floats per accumulation row (width + 2)
+    uint32_t mWordsPerRow = 0; ///< 64-bit words of the touched-cell bitmap per row
     std::vector<float> mArea;
     std::vector<uint64_t> mTouched;
     std::vector<uint8_t> mRowCoverage;

@@ -23,11 +23,14 @@ class CpuRenderer final : public render::Renderer {
     render::Capabilities capabilities() const override {
         render::Capabilities caps;
         using dl::CommandTag;
-        for (CommandTag t : {CommandTag::kFillPath, CommandTag::kStrokePath,
-                             CommandTag::kPushClipPath, CommandTag::kPushClipStroke,
-                             CommandTag::kPopClip, CommandTag::kBeginGroup, CommandTag::kEndGroup})
+        for (CommandTag t :
+             {CommandTag::kFillPath, CommandTag::kStrokePath, CommandTag::kPushClipPath,
+              CommandTag::kPushClipStroke, CommandTag::kPopClip, CommandTag::kBeginGroup,
+              CommandTag::kEndGroup, CommandTag::kFillShading, CommandTag::kDrawImage,
+              CommandTag::kDrawImageMask})
             caps.commands.set(size_t(t));
         caps.rgba8 = true;
+        caps.nchannel = true;
         return caps;
     }
 
@@ -36,9 +39,10 @@ class CpuRenderer final : public render::Renderer {
     }
 
     Result<std::shared_ptr<const render::PreparedList>>
-    prepare(const dl::DisplayList& list, const render::RenderOptions& options) override {
+    prepare(const dl::DisplayList& list, const render::RenderOptions& options,
+            const render::PixelLayout& layout) override {
         TESSERA_RETURN_IF_ERROR(render::validateGeometryOptions(options));
-        auto geometry = SceneGeometry::build(list, options, mPool, mStrokers);
+        auto geometry = SceneGeometry::build(list, options, layout, mPool, mStrokers);
         if (!geometry) return geometry.status();
         return std::shared_ptr<const render::PreparedList>(std::move(geometry).value());
     }
@@ -46,23 +50,21 @@ class CpuRenderer final : public render::Renderer {
     Status render(const dl::DisplayList& list, const render::RenderTarget& target,
                   const render::RenderOptions& options) override {
         TESSERA_RETURN_IF_ERROR(render::validateOptions(options, target));
-        if (target.format != render::PixelFormat::kRgba8Premultiplied)
-            return {ErrorCode::kUnsupported,
-                    "the cpu backend renders RGBA8 only yet (NChannel: TODO(#4))"};
+        const render::PixelLayout layout = render::PixelLayout::of(target);
         const SceneGeometry* geometry = nullptr;
         if (options.prepared != nullptr) {
             geometry = dynamic_cast<const SceneGeometry*>(options.prepared);
-            if (geometry == nullptr || !geometry->matches(list, options))
+            if (geometry == nullptr || !geometry->matches(list, options, layout))
                 return {
                     ErrorCode::kInvalidArgument,
                     "RenderOptions::prepared was not prepared by the cpu backend for this list, "
-                    "transform and tolerance"};
+                    "transform, tolerance, output profile and pixel layout"};
         } else {
             // Rendering the same list with the same transform again (a document region by
             // region) reuses the last geometry.
-            if (mLast == nullptr || !mLast->matches(list, options)) {
+            if (mLast == nullptr || !mLast->matches(list, options, layout)) {
                 mLast.reset();
-                auto built = SceneGeometry::build(list, options, mPool, mStrokers);
+                auto built = SceneGeometry::build(list, options, layout, mPool, mStrokers);
                 if (!built) return built.status();
                 mLast = std::move(built).value();
             }

@@ -1,11 +1,14 @@
 #include "prepared_scene.h"
 
-#include "tessera/render/color_convert.h"
+#include "tessera/render/color_manager.h"
+#include "tessera/render/composite_n.h"
 #include "tessera/render/stroke.h"
 #include "thread_pool.h"
+#include "working_pixel.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace tessera::cpu {
 namespace {
@@ -24,24 +27,24 @@ Status unsupported(uint32_t index, const dl::Command& c, const std::string& what
                                          " is not drawn by the cpu backend yet"};
 }
 
+/// Function-based, axial and radial shadings are drawn (ShadingPaint); meshes are not yet.
+bool isDrawnShading(dl::ShadingKind kind) {
+    return kind == dl::ShadingKind::kFunction || kind == dl::ShadingKind::kAxial ||
+           kind == dl::ShadingKind::kRadial;
+}
+
 Status checkPaint(const dl::DisplayList& list, uint32_t index, const dl::Command& c) {
     const dl::Paint& p = list.paint(c.paint);
-    if (p.kind == dl::PaintKind::kShading) return unsupported(index, c, "shading paint");
+    if (p.kind == dl::PaintKind::kShading) {
+        const dl::ShadingKind kind = list.data().shadings[p.shading].kind;
+        if (!isDrawnShading(kind))
+            return unsupported(index, c,
+                               std::string("shading (") + dl::shadingKindName(kind) + ")");
+    }
     if (p.kind == dl::PaintKind::kPattern) return unsupported(index, c, "tiling pattern paint");
     if (p.blend != dl::BlendMode::kNormal)
         return unsupported(index, c, std::string("blend mode ") + dl::blendModeName(p.blend));
     return Status::ok();
-}
-
-std::array<uint8_t, 4> premultipliedColor(const dl::DisplayList& list, const dl::Paint& paint) {
-    float rgb[3];
-    render::toDeviceRgb(list, paint.space, list.components(paint), rgb);
-    const float a = std::clamp(paint.alpha, 0.0f, 1.0f);
-    std::array<uint8_t, 4> out;
-    for (int i = 0; i < 3; ++i)
-        out[i] = uint8_t(std::lround(rgb[i] * a * 255.0f));
-    out[3] = uint8_t(std::lround(a * 255.0f));
-    return out;
 }
 
 dl::Rect boundsOf(const render::FlatPath& path) {
@@ -76,26 +79,77 @@ Status checkSupported(const dl::DisplayList& list) {
                                    std::string("group blend mode ") + dl::blendModeName(g.blend));
             break;
         }
-        case dl::CommandTag::kDrawImage: return unsupported(index, c, "image");
-        case dl::CommandTag::kDrawImageMask: return unsupported(index, c, "image mask");
+        case dl::CommandTag::kDrawImage:
+            if (c.paint != dl::kNone) TESSERA_RETURN_IF_ERROR(checkPaint(list, index, c));
+            break;
+        case dl::CommandTag::kDrawImageMask:
+            TESSERA_RETURN_IF_ERROR(checkPaint(list, index, c));
+            if (list.paint(c.paint).kind != dl::PaintKind::kSolid)
+                return unsupported(index, c, "an image mask painted with a shading");
+            break;
         case dl::CommandTag::kFillShading:
-            return unsupported(
-                index, c,
-                std::string("shading (") +
-                    dl::shadingKindName(list.data().shadings[list.paint(c.paint).shading].kind) +
-                    ")");
+            TESSERA_RETURN_IF_ERROR(checkPaint(list, index, c));
+            break;
         }
     }
     return Status::ok();
 }
 
-SceneGeometry::SceneGeometry(const dl::DisplayList& list, const render::RenderOptions& options)
-    : mList(list), mTransform(options.pageToDevice), mTolerance(options.flatteningTolerance) {}
+SceneGeometry::SceneGeometry(const dl::DisplayList& list, const render::RenderOptions& options,
+                             const render::PixelLayout& layout)
+    : mList(list), mTransform(options.pageToDevice), mTolerance(options.flatteningTolerance),
+      mLayout(layout), mProfile(options.outputProfile),
+      mPixelBytes(uint32_t(
+          render::RenderTarget{layout.format, 0, 0, 0, nullptr, layout.spots}.bytesPerPixel())) {}
 
-bool SceneGeometry::matches(const dl::DisplayList& list,
-                            const render::RenderOptions& options) const {
+bool SceneGeometry::matches(const dl::DisplayList& list, const render::RenderOptions& options,
+                            const render::PixelLayout& layout) const {
     return &mList.data() == &list.data() && mTolerance == options.flatteningTolerance &&
-           mTransform == options.pageToDevice;
+           mTransform == options.pageToDevice && mProfile == options.outputProfile &&
+           mLayout == layout;
+}
+
+Status SceneGeometry::convertColors() {
+    const dl::DisplayList& list = mList;
+    render::OutputSpace output;
+    output.process = render::isNChannel(mLayout.format) ? render::OutputSpace::Process::kCmyk
+                                                        : render::OutputSpace::Process::kRgb;
+    output.spots = mLayout.spots;
+    output.cmykProfile = mProfile;
+    auto created = render::ColorConverter::create(list, output);
+    if (!created) return created.status();
+    mConverter = std::move(created).value();
+    const render::ColorConverter& colors = *mConverter;
+    const uint32_t inks = output.inks();
+    const auto& paints = list.data().paints;
+    mColors.assign(paints.size() * mPixelBytes, 0);
+    mShadingOf.assign(paints.size(), dl::kNone);
+    mShadings.clear();
+    float values[render::kMaxOutputInks];
+    for (uint32_t i = 0; i < paints.size(); ++i) {
+        const dl::Paint& paint = paints[i];
+        if (paint.kind == dl::PaintKind::kShading) {
+            auto shading =
+                ShadingPaint::build(list, paint, mTransform, colors, mLayout.format, mPixelBytes);
+            if (!shading) return shading.status();
+            mShadingOf[i] = uint32_t(mShadings.size());
+            mShadings.push_back(std::move(shading).value());
+            continue;
+        }
+        // A Separation/DeviceN of "None" colorants never marks (PDF §8.6.6.4): transparent.
+        if (paint.kind != dl::PaintKind::kSolid || !colors.marks(paint.space)) continue;
+        colors.convert(paint.space, list.components(paint), std::span<float>(values, inks));
+        toWorkingPixel(values, inks, std::clamp(paint.alpha, 0.0f, 1.0f), mLayout.format,
+                       mColors.data() + size_t(i) * mPixelBytes);
+    }
+    // One ImagePaint per image command, built with the geometry (in parallel).
+    const auto commands = list.mainCommands();
+    mImages.clear();
+    for (const dl::Command& c : commands)
+        if (c.tag == dl::CommandTag::kDrawImage || c.tag == dl::CommandTag::kDrawImageMask)
+            mImages.emplace_back();
+    mImageErrors.assign(mImages.size(), Status::ok());
+    return Status::ok();
 }
 
 void SceneGeometry::buildCommand(const render::RenderOptions& options, uint32_t index,
@@ -117,6 +171,26 @@ void SceneGeometry::buildCommand(const render::RenderOptions& options, uint32_t 
         out.elided = isTrivialGroup(g);
         out.opacity = uint8_t(std::lround(std::clamp(g.opacity, 0.0f, 1.0f) * 255.0f));
     }
+    if (c.tag == dl::CommandTag::kDrawImage || c.tag == dl::CommandTag::kDrawImageMask) {
+        buildImage(c, out);
+        return;
+    }
+    if (c.tag == dl::CommandTag::kFillShading) {
+        // `sh` paints the whole clip region (PDF §8.7.4.2): the output, cut to the shading's
+        // BBox when it has one; enclosing clips narrow it like any fill.
+        dl::Rect r{0, 0, float(options.width), float(options.height)};
+        if (const ShadingPaint* s = shading(c.paint); s && !s->deviceBounds().isEmpty())
+            r = r.intersect(s->deviceBounds());
+        if (!r.isEmpty()) {
+            out.geometry.points = {{r.x0, r.y0}, {r.x1, r.y0}, {r.x1, r.y1}, {r.x0, r.y1}};
+            out.geometry.contourEnds = {4};
+            out.geometry.contourClosed = {1};
+            out.geometryBounds = r;
+        }
+        out.rule = dl::FillRule::kNonZero;
+        out.paint = c.paint;
+        return;
+    }
     if (!isStroke && !isFill) return;
     const dl::PathRange& path = list.path(c.path);
     const dl::Affine m = list.transform(c.transform).then(options.pageToDevice);
@@ -137,16 +211,61 @@ void SceneGeometry::buildCommand(const render::RenderOptions& options, uint32_t 
         out.rule = dl::FillRule::kNonZero;
     }
     out.geometryBounds = boundsOf(out.geometry);
-    if (c.paint != dl::kNone) out.color = premultipliedColor(list, list.paint(c.paint));
+    out.paint = c.paint;
+}
+
+void SceneGeometry::buildImage(const dl::Command& c, PreparedCommand& out) {
+    // The unit square through the command's transform (PDF §8.3.24): its outline gives the
+    // coverage, the ImagePaint the colors.
+    const dl::DisplayList& list = mList;
+    const dl::Image& image = list.data().images[c.resource];
+    const dl::Affine m = list.transform(c.transform).then(mTransform);
+    out.rule = dl::FillRule::kNonZero;
+    out.paint = c.paint;
+    out.image = out.imageSlot;
+    const bool mask = c.tag == dl::CommandTag::kDrawImageMask;
+    const float alpha = mask || c.paint == dl::kNone ? 1.0f : list.paint(c.paint).alpha;
+    if (mask ? isTransparent(color(c.paint)) : !mConverter->marks(image.space)) {
+        out.image = dl::kNone; // paints nothing: no geometry either
+        return;
+    }
+    auto paint = ImagePaint::build(list, image, m, alpha, mask ? color(c.paint) : nullptr,
+                                   *mConverter, mLayout.format, mPixelBytes);
+    if (!paint) {
+        mImageErrors[out.imageSlot] = paint.status();
+        return;
+    }
+    mImages[out.imageSlot] = std::move(paint).value();
+    const dl::Point corners[4] = {m.apply({0, 0}), m.apply({1, 0}), m.apply({1, 1}),
+                                  m.apply({0, 1})};
+    out.geometry.points.assign(corners, corners + 4);
+    out.geometry.contourEnds = {4};
+    out.geometry.contourClosed = {1};
+    out.geometryBounds = boundsOf(out.geometry);
+}
+
+bool SceneGeometry::isTransparent(const uint8_t* pixel) const {
+    const uint32_t bytesPerSample = render::bytesPerChannel(mLayout.format);
+    for (uint32_t b = 0; b < bytesPerSample; ++b)
+        if (pixel[mPixelBytes - bytesPerSample + b] != 0) return false;
+    return true;
 }
 
 Result<std::shared_ptr<const SceneGeometry>>
 SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& options,
-                     ThreadPool& pool, std::vector<std::unique_ptr<render::Stroker>>& strokers) {
+                     const render::PixelLayout& layout, ThreadPool& pool,
+                     std::vector<std::unique_ptr<render::Stroker>>& strokers) {
     TESSERA_RETURN_IF_ERROR(checkSupported(list));
-    std::shared_ptr<SceneGeometry> geometry(new SceneGeometry(list, options));
+    std::shared_ptr<SceneGeometry> geometry(new SceneGeometry(list, options, layout));
+    TESSERA_RETURN_IF_ERROR(geometry->convertColors());
     const auto count = uint32_t(list.mainCommands().size());
     geometry->mCommands.resize(count);
+    for (uint32_t i = 0, slot = 0; i < count; ++i) {
+        const dl::CommandTag tag = list.mainCommands()[i].tag;
+        geometry->mCommands[i].imageSlot = dl::kNone;
+        if (tag == dl::CommandTag::kDrawImage || tag == dl::CommandTag::kDrawImageMask)
+            geometry->mCommands[i].imageSlot = slot++;
+    }
     while (strokers.size() < pool.threadCount())
         strokers.push_back(std::make_unique<render::Stroker>());
     constexpr uint32_t kChunk = 32;
@@ -156,6 +275,8 @@ SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& o
                          for (uint32_t i = chunk * kChunk; i < end; ++i)
                              geometry->buildCommand(options, i, *strokers[thread]);
                      });
+    for (const Status& status : geometry->mImageErrors)
+        TESSERA_RETURN_IF_ERROR(status);
     // A trivial group's end is drawn in place like its begin (the validator guarantees balance).
     std::vector<uint32_t> open;
     for (uint32_t i = 0; i < count; ++i) {
@@ -191,6 +312,9 @@ void PreparedScene::narrowBounds() {
         switch (c.tag) {
         case dl::CommandTag::kFillPath:
         case dl::CommandTag::kStrokePath:
+        case dl::CommandTag::kFillShading:
+        case dl::CommandTag::kDrawImage:
+        case dl::CommandTag::kDrawImageMask:
             bounds = bounds.intersect(clips.back());
             addToGroup(bounds);
             break;

@@ -4,6 +4,8 @@
 /// and clip command with resolved colors (once per list and transform), then per render the
 /// bounds narrowed by enclosing clips and a bin of commands per tile.
 
+#include "image_paint.h"
+#include "shading_paint.h"
 #include "tessera/dl/display_list.h"
 #include "tessera/render/flatten.h"
 #include "tessera/render/renderer.h"
@@ -29,7 +31,9 @@ struct PreparedCommand {
     uint8_t opacity = 255;          ///< beginGroup: the group's constant opacity
     render::FlatPath geometry;      ///< device pixels; contours implicitly closed
     dl::Rect geometryBounds;        ///< device pixels, of `geometry` alone (empty: none)
-    std::array<uint8_t, 4> color{}; ///< premultiplied RGBA8 (fills and strokes)
+    uint32_t paint = dl::kNone;     ///< fills and strokes: index into SceneGeometry's colors
+    uint32_t image = dl::kNone;     ///< images and image masks: index of its ImagePaint
+    uint32_t imageSlot = dl::kNone; ///< image commands: the ImagePaint slot reserved for it
 };
 
 /// The cpu backend's render::PreparedList: the device-space geometry and colors of every
@@ -40,26 +44,61 @@ class SceneGeometry final : public render::PreparedList {
     /// Flattens and strokes every command on `pool` (`strokers`: one per pool thread, grown
     /// as needed). Errors: kUnsupported naming the first construct the cpu backend does not
     /// draw yet.
+    /// Colors are converted into `layout`'s output (ColorConverter) once, per paint.
     static Result<std::shared_ptr<const SceneGeometry>>
-    build(const dl::DisplayList& list, const render::RenderOptions& options, ThreadPool& pool,
+    build(const dl::DisplayList& list, const render::RenderOptions& options,
+          const render::PixelLayout& layout, ThreadPool& pool,
           std::vector<std::unique_ptr<render::Stroker>>& strokers);
 
     render::BackendKind kind() const override { return render::BackendKind::kCpu; }
-    /// True when this was built from `list` with `options`' transform and tolerance.
-    bool matches(const dl::DisplayList& list, const render::RenderOptions& options) const;
+    /// True when this was built from `list` with `options`' transform, tolerance and output
+    /// profile, for `layout`.
+    bool matches(const dl::DisplayList& list, const render::RenderOptions& options,
+                 const render::PixelLayout& layout) const;
 
     uint32_t size() const { return uint32_t(mCommands.size()); }
     const PreparedCommand& command(uint32_t i) const { return mCommands[i]; }
+    const render::PixelLayout& layout() const { return mLayout; }
+    /// The solid color of paint `paint` as one pixel of the working format: premultiplied
+    /// RGBA8, or premultiplied NChannel samples (8 or 16 bit) with the inks complemented
+    /// (DESIGN: pixel conventions; paper §5.1).
+    const uint8_t* color(uint32_t paint) const {
+        return mColors.data() + size_t(paint) * mPixelBytes;
+    }
+    /// The shading of a kShading paint, or null for other paints.
+    const ShadingPaint* shading(uint32_t paint) const {
+        return paint == dl::kNone || mShadingOf[paint] == dl::kNone ? nullptr
+                                                                    : &mShadings[mShadingOf[paint]];
+    }
+    /// What paints `command` pixel by pixel: its image, or its paint's shading; null for a
+    /// solid color.
+    const RowSource* rowSource(const PreparedCommand& command) const {
+        if (command.image != dl::kNone) return mImages[command.image].get();
+        return shading(command.paint);
+    }
 
   private:
-    SceneGeometry(const dl::DisplayList& list, const render::RenderOptions& options);
+    SceneGeometry(const dl::DisplayList& list, const render::RenderOptions& options,
+                  const render::PixelLayout& layout);
+    Status convertColors();
+    void buildImage(const dl::Command& c, PreparedCommand& out);
+    bool isTransparent(const uint8_t* pixel) const;
     void buildCommand(const render::RenderOptions& options, uint32_t index,
                       render::Stroker& stroker);
 
     const dl::DisplayList mList; ///< keeps the list's data alive for matches()
     const dl::Affine mTransform;
     const float mTolerance;
+    const render::PixelLayout mLayout;
+    const std::shared_ptr<const std::vector<uint8_t>> mProfile;
+    const uint32_t mPixelBytes;
     std::vector<PreparedCommand> mCommands;
+    std::vector<uint8_t> mColors;     ///< one working pixel per paint (solid paints only)
+    std::vector<uint32_t> mShadingOf; ///< per paint: index into mShadings, or kNone
+    std::vector<ShadingPaint> mShadings;
+    std::vector<std::unique_ptr<ImagePaint>> mImages; ///< one per image command
+    std::vector<Status> mImageErrors;                 ///< per slot, from the parallel build
+    std::unique_ptr<render::ColorConverter> mConverter;
 };
 
 /// One render's view of a SceneGeometry: each command's bounds narrowed by its enclosing clips
@@ -70,6 +109,7 @@ class PreparedScene {
     void prepare(const SceneGeometry& geometry, const render::PixelRect& region, uint32_t tileSize);
 
     const PreparedCommand& command(uint32_t i) const { return mGeometry->command(i); }
+    const SceneGeometry& geometry() const { return *mGeometry; }
     uint32_t tileColumns() const { return mTileColumns; }
     uint32_t tileRows() const { return mTileRows; }
     /// Indices of the commands touching tile (column, row), in paint order.

@@ -5,7 +5,8 @@
 namespace tessera::cpu {
 
 ThreadPool::ThreadPool(uint32_t threadCount) {
-    for (uint32_t i = 1; i < threadCount; ++i) mWorkers.emplace_back([this, i] { workerLoop(i); });
+    for (uint32_t i = 1; i < threadCount; ++i)
+        mWorkers.emplace_back([this, i] { workerLoop(i); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -14,7 +15,8 @@ ThreadPool::~ThreadPool() {
         mStopping = true;
     }
     mWake.notify_all();
-    for (auto& t : mWorkers) t.join();
+    for (auto& t : mWorkers)
+        t.join();
 }
 
 void ThreadPool::runShare(uint32_t threadIndex) {
@@ -34,7 +36,9 @@ void ThreadPool::workerLoop(uint32_t threadIndex) {
     for (;;) {
         {
             std::unique_lock lock(mMutex);
-            mWake.wait(lock, [&] { return mStopping || (mGeneration != seen && threadIndex <= mJobWorkers); });
+            mWake.wait(lock, [&] {
+                return mStopping || (mGeneration != seen && threadIndex <= mJobWorkers);
+            });
             if (mStopping) return;
             seen = mGeneration;
             ++mActiveWorkers;
@@ -53,7 +57,8 @@ void ThreadPool::parallelFor(uint32_t count, uint32_t maxThreads,
     if (count == 0) return;
     const uint32_t threads = maxThreads == 0 ? threadCount() : std::min(maxThreads, threadCount());
     if (threads <= 1 || count == 1) {
-        for (uint32_t i = 0; i < count; ++i) fn(i, 0);
+        for (uint32_t i = 0; i < count; ++i)
+            fn(i, 0);
         return;
     }
     {

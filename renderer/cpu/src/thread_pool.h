@@ -15,7 +15,7 @@ namespace tessera::cpu {
 /// workers. One job at a time; parallelFor() blocks until every index has run.
 /// Thread-safety: parallelFor() must not be called concurrently on one pool.
 class ThreadPool {
-public:
+  public:
     explicit ThreadPool(uint32_t threadCount);
     ~ThreadPool();
     ThreadPool(const ThreadPool&) = delete;
@@ -29,7 +29,7 @@ public:
     void parallelFor(uint32_t count, uint32_t maxThreads,
                      const std::function<void(uint32_t index, uint32_t threadIndex)>& fn);
 
-private:
+  private:
     void workerLoop(uint32_t threadIndex);
     void runShare(uint32_t threadIndex);
 
@@ -39,9 +39,9 @@ private:
     std::condition_variable mDone;
     const std::function<void(uint32_t, uint32_t)>* mJob = nullptr;
     uint32_t mCount = 0;
-    uint32_t mNext = 0;        ///< next index to hand out (guarded by mMutex)
+    uint32_t mNext = 0; ///< next index to hand out (guarded by mMutex)
     uint32_t mActiveWorkers = 0;
-    uint32_t mJobWorkers = 0;  ///< workers taking part in the current job
+    uint32_t mJobWorkers = 0; ///< workers taking part in the current job
     uint64_t mGeneration = 0;
     bool mStopping = false;
 };

@@ -1,47 +1,166 @@
 #include "tile_renderer.h"
 
 #include "tessera/render/composite.h"
+#include "tessera/render/composite_n.h"
 
 #include <cstring>
 
 namespace tessera::cpu {
 namespace {
 
+/// How one working pixel format composites: premultiplied RGBA8 (packed 32-bit math), or N
+/// channels of T with `Channels` known at compile time (0 = run time).
+struct Rgba8Pixels {
+    static void span(uint8_t* dst, uint32_t count, const uint8_t* color, uint32_t coverage,
+                     uint32_t) {
+        render::compositeSrcOverSolidSpan(dst, count, color, coverage);
+    }
+    static void mask(uint8_t* dst, const uint8_t* coverage, uint32_t count, const uint8_t* color,
+                     uint32_t) {
+        render::compositeSrcOverSolidMask(dst, coverage, count, color);
+    }
+    static void image(uint8_t* dst, const uint8_t* src, uint32_t count, uint32_t opacity,
+                      uint32_t) {
+        render::compositeSrcOverImage(dst, src, count, opacity);
+    }
+    static void imageMask(uint8_t* dst, const uint8_t* src, const uint8_t* coverage, uint32_t count,
+                          uint32_t) {
+        render::compositeSrcOverImageMaskN<uint8_t, 4>(dst, src, coverage, count, 4);
+    }
+};
+
+template <typename T, int Channels> struct NChannelPixels {
+    static void span(uint8_t* dst, uint32_t count, const uint8_t* color, uint32_t coverage,
+                     uint32_t channels) {
+        render::compositeSrcOverSolidSpanN<T, Channels>(reinterpret_cast<T*>(dst), count, channels,
+                                                        reinterpret_cast<const T*>(color),
+                                                        coverage);
+    }
+    static void mask(uint8_t* dst, const uint8_t* coverage, uint32_t count, const uint8_t* color,
+                     uint32_t channels) {
+        render::compositeSrcOverSolidMaskN<T, Channels>(reinterpret_cast<T*>(dst), coverage, count,
+                                                        channels,
+                                                        reinterpret_cast<const T*>(color));
+    }
+    static void image(uint8_t* dst, const uint8_t* src, uint32_t count, uint32_t opacity,
+                      uint32_t channels) {
+        render::compositeSrcOverImageN<T, Channels>(
+            reinterpret_cast<T*>(dst), reinterpret_cast<const T*>(src), count, channels, opacity);
+    }
+    static void imageMask(uint8_t* dst, const uint8_t* src, const uint8_t* coverage, uint32_t count,
+                          uint32_t channels) {
+        render::compositeSrcOverImageMaskN<T, Channels>(
+            reinterpret_cast<T*>(dst), reinterpret_cast<const T*>(src), coverage, count, channels);
+    }
+};
+
 /// Composites a premultiplied solid color through coverage, and through the clip mask if any.
-class SolidSink final : public CoverageSink {
-public:
-    SolidSink(uint8_t* origin, size_t stride, const uint8_t* color, const uint8_t* clip,
-              uint32_t clipStride)
-        : mOrigin(origin), mStride(stride), mColor(color), mClip(clip), mClipStride(clipStride) {}
+template <typename Pixels> class SolidSink final : public CoverageSink {
+  public:
+    SolidSink(uint8_t* origin, size_t stride, uint32_t pixelBytes, uint32_t channels,
+              const uint8_t* color, const uint8_t* clip, uint32_t clipStride)
+        : mOrigin(origin), mStride(stride), mPixelBytes(pixelBytes), mChannels(channels),
+          mColor(color), mClip(clip), mClipStride(clipStride) {}
 
     void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
-        uint8_t* dst = mOrigin + y * mStride + size_t(x0) * 4;
-        if (mClip == nullptr) return render::compositeSrcOverSolidSpan(dst, x1 - x0, mColor, coverage);
+        uint8_t* dst = mOrigin + y * mStride + size_t(x0) * mPixelBytes;
+        if (mClip == nullptr) return Pixels::span(dst, x1 - x0, mColor, coverage, mChannels);
         const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
-        for (uint32_t i = 0; i < x1 - x0; ++i) mScratch[i] = uint8_t(render::div255(coverage * clip[i]));
-        render::compositeSrcOverSolidMask(dst, mScratch, x1 - x0, mColor);
+        for (uint32_t i = 0; i < x1 - x0; ++i)
+            mScratch[i] = uint8_t(render::div255(coverage * clip[i]));
+        Pixels::mask(dst, mScratch, x1 - x0, mColor, mChannels);
     }
 
     void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
-        uint8_t* dst = mOrigin + y * mStride + size_t(x0) * 4;
-        if (mClip == nullptr) return render::compositeSrcOverSolidMask(dst, coverage, count, mColor);
+        uint8_t* dst = mOrigin + y * mStride + size_t(x0) * mPixelBytes;
+        if (mClip == nullptr) return Pixels::mask(dst, coverage, count, mColor, mChannels);
         const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
-        for (uint32_t i = 0; i < count; ++i) mScratch[i] = uint8_t(render::div255(coverage[i] * clip[i]));
-        render::compositeSrcOverSolidMask(dst, mScratch, count, mColor);
+        for (uint32_t i = 0; i < count; ++i)
+            mScratch[i] = uint8_t(render::div255(coverage[i] * clip[i]));
+        Pixels::mask(dst, mScratch, count, mColor, mChannels);
     }
 
-private:
+  private:
     uint8_t* mOrigin;
     size_t mStride;
+    uint32_t mPixelBytes, mChannels;
     const uint8_t* mColor;
     const uint8_t* mClip;
     uint32_t mClipStride;
     uint8_t mScratch[4096];
 };
 
+/// Composites a shading through coverage (and the clip mask if any): each run of pixels is
+/// shaded at its pixel centres into a scratch row, then composited.
+template <typename Pixels> class ShadedSink final : public CoverageSink {
+  public:
+    ShadedSink(uint8_t* origin, size_t stride, uint32_t pixelBytes, uint32_t channels,
+               const RowSource& shading, float originX, float originY, const uint8_t* clip,
+               uint32_t clipStride, std::vector<uint8_t>& row)
+        : mOrigin(origin), mStride(stride), mPixelBytes(pixelBytes), mChannels(channels),
+          mShading(shading), mOriginX(originX), mOriginY(originY), mClip(clip),
+          mClipStride(clipStride), mRow(row) {}
+
+    void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
+        const uint32_t count = x1 - x0;
+        std::memset(mCoverage, int(coverage), count);
+        cells(y, x0, count, mCoverage);
+    }
+
+    void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
+        if (mRow.size() < size_t(count) * mPixelBytes) mRow.resize(size_t(count) * mPixelBytes);
+        mShading.shadeRow(mOriginX + float(x0), mOriginY + float(y), count, mRow.data());
+        const uint8_t* cov = coverage;
+        if (mClip != nullptr) {
+            const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
+            for (uint32_t i = 0; i < count; ++i)
+                mScratch[i] = uint8_t(render::div255(coverage[i] * clip[i]));
+            cov = mScratch;
+        }
+        Pixels::imageMask(mOrigin + y * mStride + size_t(x0) * mPixelBytes, mRow.data(), cov, count,
+                          mChannels);
+    }
+
+  private:
+    uint8_t* mOrigin;
+    size_t mStride;
+    uint32_t mPixelBytes, mChannels;
+    const RowSource& mShading;
+    float mOriginX, mOriginY;
+    const uint8_t* mClip;
+    uint32_t mClipStride;
+    std::vector<uint8_t>& mRow;
+    uint8_t mCoverage[4096];
+    uint8_t mScratch[4096];
+};
+
+/// Calls f.template operator()<Pixels>() with the Pixels policy of `format` and `channels`.
+template <typename F> void withPixels(render::PixelFormat format, uint32_t channels, F&& f) {
+    switch (format) {
+    case render::PixelFormat::kRgba8Premultiplied: return f.template operator()<Rgba8Pixels>();
+    case render::PixelFormat::kNChannel8:
+        if (channels == 5) return f.template operator()<NChannelPixels<uint8_t, 5>>();
+        return f.template operator()<NChannelPixels<uint8_t, 0>>();
+    case render::PixelFormat::kNChannel16:
+        if (channels == 5) return f.template operator()<NChannelPixels<uint16_t, 5>>();
+        return f.template operator()<NChannelPixels<uint16_t, 0>>();
+    }
+}
+
+/// Readback of one NChannel row (paper §5.1): the complemented working samples P = a·(1 − ink)
+/// become the target's premultiplied ink a·ink = a − P; alpha stays.
+template <typename T> void uncomplementRow(T* row, uint32_t width, uint32_t channels) {
+    for (uint32_t x = 0; x < width; ++x) {
+        T* p = row + size_t(x) * channels;
+        const T alpha = p[channels - 1];
+        for (uint32_t c = 0; c + 1 < channels; ++c)
+            p[c] = T(alpha - p[c]);
+    }
+}
+
 /// Writes coverage × parent clip into a new clip mask and counts full and empty pixels.
 class ClipSink final : public CoverageSink {
-public:
+  public:
     ClipSink(uint8_t* mask, const uint8_t* parent, uint32_t stride)
         : mMask(mask), mParent(parent), mStride(stride) {}
 
@@ -54,7 +173,8 @@ public:
             return;
         }
         const uint8_t* p = mParent + size_t(y) * mStride;
-        for (uint32_t x = x0; x < x1; ++x) record(m[x] = uint8_t(render::div255(coverage * p[x])));
+        for (uint32_t x = x0; x < x1; ++x)
+            record(m[x] = uint8_t(render::div255(coverage * p[x])));
     }
 
     void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
@@ -67,7 +187,7 @@ public:
     uint64_t full() const { return mFull; }
     bool any() const { return mAny; }
 
-private:
+  private:
     void record(uint8_t v) {
         mFull += v == 255;
         mAny |= v != 0;
@@ -96,15 +216,18 @@ void TileRenderer::pushClip(const PreparedCommand& command, uint32_t width, uint
     ClipSink sink(clip.mask.data(), parentMask, width);
     mRaster.addPath(command.geometry, mOriginX, mOriginY);
     mRaster.sweep(command.rule, antialias, sink);
-    if (!sink.any()) clip.kind = Clip::Kind::kNone;
-    else if (parentMask == nullptr && sink.full() == uint64_t(width) * height) clip.kind = Clip::Kind::kAll;
-    else clip.kind = Clip::Kind::kMask;
+    if (!sink.any())
+        clip.kind = Clip::Kind::kNone;
+    else if (parentMask == nullptr && sink.full() == uint64_t(width) * height)
+        clip.kind = Clip::Kind::kAll;
+    else
+        clip.kind = Clip::Kind::kMask;
 }
 
 void TileRenderer::beginGroup(const PreparedCommand& command) {
     if (mLayers.size() <= mLayerDepth) mLayers.resize(mLayerDepth + 1);
     Layer& layer = mLayers[mLayerDepth++];
-    layer.pixels.assign(size_t(mWidth) * mHeight * 4, 0);
+    layer.pixels.assign(size_t(mWidth) * mHeight * mPixelBytes, 0);
     layer.opacity = command.opacity;
 }
 
@@ -115,31 +238,61 @@ void TileRenderer::endGroup() {
     const Layer& layer = mLayers[--mLayerDepth];
     uint8_t* dst = surface();
     const size_t stride = surfaceStride();
-    for (uint32_t y = 0; y < mHeight; ++y)
-        render::compositeSrcOverImage(dst + y * stride, layer.pixels.data() + size_t(y) * mWidth * 4,
-                                      mWidth, layer.opacity);
+    withPixels(mFormat, mChannels, [&]<typename Pixels>() {
+        for (uint32_t y = 0; y < mHeight; ++y)
+            Pixels::image(dst + y * stride, layer.pixels.data() + size_t(y) * mWidth * mPixelBytes,
+                          mWidth, layer.opacity, mChannels);
+    });
 }
 
-void TileRenderer::paint(const PreparedCommand& command, bool antialias) {
+void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& command,
+                         bool antialias) {
     const Clip& clip = top();
-    if (clip.kind == Clip::Kind::kNone || command.color[3] == 0) return;
-    SolidSink sink(surface(), surfaceStride(), command.color.data(),
-                   clip.kind == Clip::Kind::kMask ? clip.mask.data() : nullptr, mWidth);
+    if (clip.kind == Clip::Kind::kNone || command.geometry.points.empty()) return;
+    const uint8_t* clipMask = clip.kind == Clip::Kind::kMask ? clip.mask.data() : nullptr;
+    if (const RowSource* shading = geometry.rowSource(command)) {
+        mRaster.addPath(command.geometry, mOriginX, mOriginY);
+        withPixels(mFormat, mChannels, [&]<typename Pixels>() {
+            ShadedSink<Pixels> sink(surface(), surfaceStride(), mPixelBytes, mChannels, *shading,
+                                    mOriginX, mOriginY, clipMask, mWidth, mShadeRow);
+            mRaster.sweep(command.rule, antialias, sink);
+        });
+        return;
+    }
+    if (command.paint == dl::kNone) return; // an image that paints nothing
+    const uint8_t* color = geometry.color(command.paint);
+    if (isTransparent(color)) return;
     mRaster.addPath(command.geometry, mOriginX, mOriginY);
-    mRaster.sweep(command.rule, antialias, sink);
+    withPixels(mFormat, mChannels, [&]<typename Pixels>() {
+        SolidSink<Pixels> sink(surface(), surfaceStride(), mPixelBytes, mChannels, color,
+                               clip.kind == Clip::Kind::kMask ? clip.mask.data() : nullptr, mWidth);
+        mRaster.sweep(command.rule, antialias, sink);
+    });
 }
 
-void TileRenderer::render(const PreparedScene& scene, uint32_t tile, const render::RenderTarget& target,
-                          uint32_t tileSize, bool antialias) {
+bool TileRenderer::isTransparent(const uint8_t* pixel) const {
+    // Premultiplied: alpha 0 means every sample is 0 (alpha is the last channel).
+    const uint8_t* alpha = pixel + mPixelBytes - bytesPerChannel(mFormat);
+    return alpha[0] == 0 && (mFormat != render::PixelFormat::kNChannel16 || alpha[1] == 0);
+}
+
+void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
+                          const render::RenderTarget& target, uint32_t tileSize, bool antialias) {
     const uint32_t column = tile % scene.tileColumns(), row = tile / scene.tileColumns();
     const uint32_t x0 = column * tileSize, y0 = row * tileSize;
     mWidth = std::min(tileSize, target.width - x0);
     mHeight = std::min(tileSize, target.height - y0);
     mOriginX = float(scene.regionX() + int32_t(x0));
     mOriginY = float(scene.regionY() + int32_t(y0));
-    mBaseOrigin = target.row(y0) + size_t(x0) * 4;
+    mFormat = target.format;
+    mChannels = target.channels();
+    mPixelBytes = uint32_t(target.bytesPerPixel());
+    mBaseOrigin = target.row(y0) + size_t(x0) * mPixelBytes;
     mBaseStride = target.strideBytes;
-    for (uint32_t y = 0; y < mHeight; ++y) std::memset(mBaseOrigin + y * mBaseStride, 0, size_t(mWidth) * 4);
+    // Transparent: all zeros, in RGBA and in complemented NChannel alike (color 1 — no ink — at
+    // alpha 0, premultiplied).
+    for (uint32_t y = 0; y < mHeight; ++y)
+        std::memset(mBaseOrigin + y * mBaseStride, 0, size_t(mWidth) * mPixelBytes);
     mLayerDepth = 0;
     mRaster.reset(mWidth, mHeight);
     if (mClips.empty()) mClips.resize(1);
@@ -149,7 +302,10 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile, const rende
         const PreparedCommand& command = scene.command(index);
         switch (command.tag) {
         case dl::CommandTag::kFillPath:
-        case dl::CommandTag::kStrokePath: paint(command, antialias); break;
+        case dl::CommandTag::kStrokePath:
+        case dl::CommandTag::kFillShading:
+        case dl::CommandTag::kDrawImage:
+        case dl::CommandTag::kDrawImageMask: paint(scene.geometry(), command, antialias); break;
         case dl::CommandTag::kBeginGroup: beginGroup(command); break;
         case dl::CommandTag::kEndGroup: endGroup(); break;
         case dl::CommandTag::kPushClipPath:
@@ -157,6 +313,12 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile, const rende
         case dl::CommandTag::kPopClip: --mDepth; break;
         default: break; // checkSupported() rejects the rest
         }
+    }
+    for (uint32_t y = 0; y < mHeight; ++y) {
+        uint8_t* row = mBaseOrigin + y * mBaseStride;
+        if (mFormat == render::PixelFormat::kNChannel8) uncomplementRow(row, mWidth, mChannels);
+        if (mFormat == render::PixelFormat::kNChannel16)
+            uncomplementRow(reinterpret_cast<uint16_t*>(row), mWidth, mChannels);
     }
 }
 

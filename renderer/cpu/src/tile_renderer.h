@@ -1,11 +1,11 @@
 #pragma once
 /// \file
 /// Renders one tile of a PreparedScene into the target: clears it, then rasterizes the tile's
-/// bin in paint order with a stack of clip masks.
+/// bin in paint order with a stack of clip masks. NChannel tiles are composited in the target
+/// in the complemented working form and uncomplemented at the end (paper §5.1).
 
 #include "coverage_rasterizer.h"
 #include "prepared_scene.h"
-
 #include "tessera/render/render_target.h"
 
 #include <vector>
@@ -14,7 +14,7 @@ namespace tessera::cpu {
 
 /// Per-thread tile state: the rasterizer and the clip-mask stack, reused across tiles.
 class TileRenderer {
-public:
+  public:
     /// Renders tile `tile` of `scene`. `target` pixel (0, 0) is the region's top-left.
     void render(const PreparedScene& scene, uint32_t tile, const render::RenderTarget& target,
                 uint32_t tileSize, bool antialias);
@@ -25,20 +25,25 @@ public:
         std::vector<uint8_t> mask; ///< tile-sized coverage when kind == kMask
     };
 
-    /// An open transparency group's pixels in this tile (PDF §11.4): premultiplied RGBA8,
-    /// tile-sized, starting transparent.
+    /// An open transparency group's pixels in this tile (PDF §11.4): the working format
+    /// (premultiplied; NChannel complemented), tile-sized, starting transparent.
     struct Layer {
         std::vector<uint8_t> pixels;
         uint8_t opacity = 255;
     };
 
-private:
+  private:
     void beginGroup(const PreparedCommand& command);
     void endGroup();
     void pushClip(const PreparedCommand& command, uint32_t width, uint32_t height, bool antialias);
-    void paint(const PreparedCommand& command, bool antialias);
-    uint8_t* surface() { return mLayerDepth == 0 ? mBaseOrigin : mLayers[mLayerDepth - 1].pixels.data(); }
-    size_t surfaceStride() const { return mLayerDepth == 0 ? mBaseStride : size_t(mWidth) * 4; }
+    void paint(const SceneGeometry& geometry, const PreparedCommand& command, bool antialias);
+    bool isTransparent(const uint8_t* pixel) const;
+    uint8_t* surface() {
+        return mLayerDepth == 0 ? mBaseOrigin : mLayers[mLayerDepth - 1].pixels.data();
+    }
+    size_t surfaceStride() const {
+        return mLayerDepth == 0 ? mBaseStride : size_t(mWidth) * mPixelBytes;
+    }
     const Clip& top() const { return mClips[mDepth]; }
 
     CoverageRasterizer mRaster;
@@ -46,10 +51,13 @@ private:
     uint32_t mDepth = 0;
     std::vector<Layer> mLayers; ///< open groups, innermost last (entries are reused)
     uint32_t mLayerDepth = 0;
-    uint8_t* mBaseOrigin = nullptr; ///< the target's pixel at the tile's top-left
+    render::PixelFormat mFormat = render::PixelFormat::kRgba8Premultiplied;
+    uint32_t mChannels = 4, mPixelBytes = 4; ///< of the working format (= the target's)
+    uint8_t* mBaseOrigin = nullptr;          ///< the target's pixel at the tile's top-left
     size_t mBaseStride = 0;
     uint32_t mWidth = 0, mHeight = 0;
     float mOriginX = 0, mOriginY = 0; ///< device position of the tile's top-left corner
+    std::vector<uint8_t> mShadeRow;   ///< shaded pixels of one run (ShadedSink)
 };
 
 } // namespace tessera::cpu

@@ -1,5 +1,7 @@
 #include "tessera/server/job_plan.h"
 
+#include "tessera/render/color_manager.h"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -24,7 +26,7 @@ Status checkSchedulingFields(const JobParams& p, const JobLimits& limits) {
         return invalid("priority " + std::to_string(int(p.priority)) + " is not a priority class");
     if (uint32_t(p.backend) > uint32_t(render::BackendKind::kNull))
         return invalid("backend " + std::to_string(int(p.backend)) + " is not a backend kind");
-    if (uint32_t(p.colorMode) > uint32_t(wire::ColorMode::kNChannel))
+    if (uint32_t(p.colorMode) > uint32_t(wire::ColorMode::kNChannel16))
         return invalid("colorMode " + std::to_string(int(p.colorMode)) + " is not a color mode");
     if (p.deadlineMs > limits.maxDeadlineMs)
         return overLimit("deadlineMs " + std::to_string(p.deadlineMs) + " exceeds maxDeadlineMs " +
@@ -120,22 +122,45 @@ Status planRegionAndTiles(const JobParams& p, const JobLimits& limits, JobPlan& 
     return Status::ok();
 }
 
-Status planColor(const JobParams& p, const JobLimits& limits, JobPlan& plan) {
+Status planColor(const JobParams& p, const dl::DisplayList& list, const JobLimits& limits,
+                 JobPlan& plan) {
     if (p.colorMode == wire::ColorMode::kRgba8) {
-        if (!p.spots.empty()) return invalid("spots must be empty for RGBA output");
+        if (!p.spots.empty() || p.allSpots) return invalid("spots must be empty for RGBA output");
+        if (p.outputProfile != dl::kNone)
+            return invalid("an output profile is only for NChannel output");
         plan.format = render::PixelFormat::kRgba8Premultiplied;
         return Status::ok();
     }
-    if (p.spots.size() > limits.maxSpots)
-        return overLimit("spots: " + std::to_string(p.spots.size()) +
-                         " colorants exceed maxSpots " + std::to_string(limits.maxSpots));
+    plan.format = p.colorMode == wire::ColorMode::kNChannel16 ? render::PixelFormat::kNChannel16
+                                                              : render::PixelFormat::kNChannel8;
+    if (p.allSpots && !p.spots.empty()) return invalid("allSpots and a spot list are exclusive");
+    plan.spots = p.allSpots ? render::collectSpots(list) : p.spots;
+    if (plan.spots.size() > limits.maxSpots)
+        return overLimit("spots: " + std::to_string(plan.spots.size()) + " colorants" +
+                         (p.allSpots ? " used by the document" : "") + " exceed maxSpots " +
+                         std::to_string(limits.maxSpots));
     std::set<std::string> seen;
-    for (const std::string& spot : p.spots) {
+    for (const std::string& spot : plan.spots) {
         if (spot.empty()) return invalid("spots: a colorant name is empty");
         if (!seen.insert(spot).second)
             return invalid("spots: colorant '" + spot + "' appears twice");
+        for (const char* process : render::kProcessInkNames)
+            if (spot == process)
+                return invalid("spots: '" + spot + "' is a process ink, always in the output");
     }
-    return {ErrorCode::kUnsupported, "NChannel output (issue #4)"};
+    if (p.outputProfile != dl::kNone) {
+        const auto& profiles = list.data().iccProfiles;
+        if (p.outputProfile >= profiles.size())
+            return invalid("outputProfile " + std::to_string(p.outputProfile) +
+                           " is not an ICC profile of the display list (it has " +
+                           std::to_string(profiles.size()) + ")");
+        const dl::IccProfile& profile = profiles[p.outputProfile];
+        if (profile.components != 4)
+            return invalid("outputProfile " + std::to_string(p.outputProfile) + " has " +
+                           std::to_string(profile.components) + " components, not CMYK's 4");
+        plan.outputProfile = std::make_shared<const std::vector<uint8_t>>(profile.bytes);
+    }
+    return Status::ok();
 }
 
 } // namespace
@@ -157,11 +182,12 @@ render::RenderOptions JobPlan::tileOptions(uint32_t index) const {
     // them unless the job limits allow tiles outside that range.
     options.tileSize = std::clamp(tileSize, 16u, 4096u);
     options.antialias = antialias;
+    options.outputProfile = outputProfile;
     return options;
 }
 
 uint32_t JobPlan::bytesPerPixel() const {
-    return format == render::PixelFormat::kRgba8Premultiplied ? 4u : 5u + uint32_t(spots.size());
+    return uint32_t(render::RenderTarget{format, 0, 0, 0, nullptr, spots}.bytesPerPixel());
 }
 
 Result<JobPlan> planJob(const JobParams& params, const dl::DisplayList& list,
@@ -173,8 +199,7 @@ Result<JobPlan> planJob(const JobParams& params, const dl::DisplayList& list,
     plan.pageBox = *pageBox;
     TESSERA_RETURN_IF_ERROR(planOutput(params, limits, plan));
     TESSERA_RETURN_IF_ERROR(planRegionAndTiles(params, limits, plan));
-    TESSERA_RETURN_IF_ERROR(planColor(params, limits, plan));
-    plan.spots = params.spots;
+    TESSERA_RETURN_IF_ERROR(planColor(params, list, limits, plan));
     plan.antialias = params.antialias;
     return plan;
 }

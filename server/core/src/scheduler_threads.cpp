@@ -39,7 +39,7 @@ Status renderWith(ScheduledJob& job, render::Renderer& renderer, const render::R
         std::lock_guard<std::mutex> lock(job.prepareMutex);
         ScheduledJob::Prepared& slot = job.prepared[size_t(renderer.kind())];
         if (!slot.done) {
-            auto prepared = renderer.prepare(job.list, options);
+            auto prepared = renderer.prepare(job.list, options, render::PixelLayout::of(target));
             if (!prepared) return prepared.status();
             slot.list = std::move(prepared).value();
             slot.done = true;

@@ -105,7 +105,10 @@ void Session::onTile(const std::shared_ptr<SessionJob>& job, TileResult&& tile) 
     header.tileIndex = tile.tile;
     header.rect = tile.rect;
     header.format = tile.format;
-    header.channels = tile.rect.width == 0 ? 4 : uint32_t(tile.strideBytes / tile.rect.width);
+    header.channels =
+        tile.rect.width == 0
+            ? 4
+            : uint32_t(tile.strideBytes / tile.rect.width / render::bytesPerChannel(tile.format));
     header.backend = tile.backendName;
     header.strideBytes = tile.strideBytes;
     Result<std::vector<uint8_t>> prefix =

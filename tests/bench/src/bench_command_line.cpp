@@ -3,7 +3,6 @@
 #include "tessera/bench/scene_bench.h"
 
 #include <CLI/CLI.hpp>
-
 #include <ostream>
 #include <sstream>
 #include <vector>
@@ -13,7 +12,7 @@ namespace {
 
 struct RawBenchArgs {
     uint32_t width = 0, height = 0;
-    std::string engine = "tessera", backend = "cpu";
+    std::string engine = "tessera", backend = "cpu", color = "rgb", spots;
     CLI::Option *widthOption = nullptr, *heightOption = nullptr;
 };
 
@@ -32,6 +31,11 @@ void addOptions(CLI::App& app, SceneBenchConfig& config, RawBenchArgs& raw) {
     app.add_option("--backend", raw.backend, "Tessera backend: cpu, gpu or auto")
         ->capture_default_str();
     app.add_flag("--json", config.json, "print one JSON object per run");
+    app.add_option("--color", raw.color, "rgb, or cmyk (NChannel: CMYK + spots + alpha)")
+        ->capture_default_str();
+    app.add_option("--spots", raw.spots, "with --color cmyk: spot channels NAME,NAME,…");
+    app.add_option("--depth", config.depth, "with --color cmyk: 8 or 16 bits per channel")
+        ->capture_default_str();
 }
 
 Result<SceneBenchConfig> finish(SceneBenchConfig config, const RawBenchArgs& raw) {
@@ -46,6 +50,24 @@ Result<SceneBenchConfig> finish(SceneBenchConfig config, const RawBenchArgs& raw
     auto backend = render::parseBackendKind(raw.backend);
     if (!backend) return backend.status();
     config.backend = *backend;
+    if (raw.color != "rgb" && raw.color != "cmyk")
+        return Status(ErrorCode::kInvalidArgument,
+                      "--color must be rgb or cmyk, not '" + raw.color + "'");
+    config.cmyk = raw.color == "cmyk";
+    if (config.depth != 8 && config.depth != 16)
+        return Status(ErrorCode::kInvalidArgument, "--depth must be 8 or 16");
+    if (!config.cmyk && (!raw.spots.empty() || config.depth != 8))
+        return Status(ErrorCode::kInvalidArgument, "--spots and --depth need --color cmyk");
+    if (config.cmyk && config.engine == Engine::kCairo)
+        return Status(ErrorCode::kInvalidArgument, "Cairo renders RGB only: --color cmyk needs "
+                                                   "--engine tessera");
+    for (size_t start = 0; !raw.spots.empty() && start <= raw.spots.size();) {
+        const size_t comma = raw.spots.find(',', start);
+        const size_t end = comma == std::string::npos ? raw.spots.size() : comma;
+        config.spots.push_back(raw.spots.substr(start, end - start));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
     return config;
 }
 

@@ -1,7 +1,6 @@
 #include "tessera/bench/cairo_replay.h"
 
 #include <cairo.h>
-
 #include <cstring>
 #include <vector>
 
@@ -66,11 +65,11 @@ void buildPath(cairo_t* cr, const dl::DisplayList& list, uint32_t pathId) {
 /// PDF 32000-1 §11.3.5 blend modes onto Cairo's operators (Cairo has all sixteen).
 cairo_operator_t toCairo(dl::BlendMode mode) {
     static constexpr cairo_operator_t kOperators[dl::kBlendModeCount] = {
-        CAIRO_OPERATOR_OVER,        CAIRO_OPERATOR_MULTIPLY,       CAIRO_OPERATOR_SCREEN,
-        CAIRO_OPERATOR_OVERLAY,     CAIRO_OPERATOR_DARKEN,         CAIRO_OPERATOR_LIGHTEN,
-        CAIRO_OPERATOR_COLOR_DODGE, CAIRO_OPERATOR_COLOR_BURN,     CAIRO_OPERATOR_HARD_LIGHT,
-        CAIRO_OPERATOR_SOFT_LIGHT,  CAIRO_OPERATOR_DIFFERENCE,     CAIRO_OPERATOR_EXCLUSION,
-        CAIRO_OPERATOR_HSL_HUE,     CAIRO_OPERATOR_HSL_SATURATION, CAIRO_OPERATOR_HSL_COLOR,
+        CAIRO_OPERATOR_OVER,           CAIRO_OPERATOR_MULTIPLY,       CAIRO_OPERATOR_SCREEN,
+        CAIRO_OPERATOR_OVERLAY,        CAIRO_OPERATOR_DARKEN,         CAIRO_OPERATOR_LIGHTEN,
+        CAIRO_OPERATOR_COLOR_DODGE,    CAIRO_OPERATOR_COLOR_BURN,     CAIRO_OPERATOR_HARD_LIGHT,
+        CAIRO_OPERATOR_SOFT_LIGHT,     CAIRO_OPERATOR_DIFFERENCE,     CAIRO_OPERATOR_EXCLUSION,
+        CAIRO_OPERATOR_HSL_HUE,        CAIRO_OPERATOR_HSL_SATURATION, CAIRO_OPERATOR_HSL_COLOR,
         CAIRO_OPERATOR_HSL_LUMINOSITY,
     };
     return kOperators[static_cast<int>(mode)];
@@ -78,16 +77,17 @@ cairo_operator_t toCairo(dl::BlendMode mode) {
 
 /// The replay's state across one list: Cairo context, the page matrix and what was left out.
 class Replayer {
-public:
+  public:
     Replayer(cairo_t* cr, const dl::DisplayList& list, const dl::Affine& pageToDevice)
         : mCr(cr), mList(list), mPageToDevice(toCairo(pageToDevice)) {}
 
     void run() {
-        for (const dl::Command& command : mList.mainCommands()) draw(command);
+        for (const dl::Command& command : mList.mainCommands())
+            draw(command);
     }
     const CairoReplayStats& stats() const { return mStats; }
 
-private:
+  private:
     void draw(const dl::Command& command);
     bool setSource(uint32_t paintId);
     void fill(const dl::Command& command);
@@ -151,7 +151,7 @@ void Replayer::fill(const dl::Command& command) {
     setUserToDevice(mCr, mList.transform(command.transform), mPageToDevice);
     buildPath(mCr, mList, command.path);
     cairo_set_fill_rule(mCr, command.fillRule == dl::FillRule::kEvenOdd ? CAIRO_FILL_RULE_EVEN_ODD
-                                                                         : CAIRO_FILL_RULE_WINDING);
+                                                                        : CAIRO_FILL_RULE_WINDING);
     cairo_fill(mCr);
 }
 
@@ -196,7 +196,7 @@ void Replayer::pushClip(const dl::Command& command) {
     setUserToDevice(mCr, mList.transform(command.transform), mPageToDevice);
     buildPath(mCr, mList, command.path);
     cairo_set_fill_rule(mCr, command.fillRule == dl::FillRule::kEvenOdd ? CAIRO_FILL_RULE_EVEN_ODD
-                                                                         : CAIRO_FILL_RULE_WINDING);
+                                                                        : CAIRO_FILL_RULE_WINDING);
     cairo_clip(mCr);
 }
 

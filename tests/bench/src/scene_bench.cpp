@@ -45,9 +45,16 @@ Status runTessera(const dl::DisplayList& list, const cli::OutputGeometry& geomet
     options.height = geometry.height;
     options.pageToDevice = geometry.pageToDevice;
     options.threads = result.threads;
-    render::RgbaImage image(geometry.width, geometry.height);
-    auto timed = timeFrames(config.iterations,
-                            [&] { return (*renderer)->render(list, image.target(), options); });
+    render::RgbaImage image;
+    render::NChannelImage nchannel;
+    if (config.cmyk)
+        nchannel =
+            render::NChannelImage(geometry.width, geometry.height, config.spots, config.depth);
+    else
+        image = render::RgbaImage(geometry.width, geometry.height);
+    const render::RenderTarget target = config.cmyk ? nchannel.target() : image.target();
+    auto timed =
+        timeFrames(config.iterations, [&] { return (*renderer)->render(list, target, options); });
     if (!timed) return timed.status();
     times = std::move(timed).value();
     return Status::ok();
@@ -87,9 +94,12 @@ Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config) {
     SceneBenchResult result;
     result.scene = std::filesystem::path(config.scene).filename().string();
     result.engine = config.engine == Engine::kCairo ? "cairo" : "tessera";
+    if (config.cmyk)
+        result.color =
+            "cmyk+" + std::to_string(config.spots.size()) + (config.depth == 16 ? "/16" : "");
     result.iterations = config.iterations;
-    result.threads = config.threads > 0 ? config.threads
-                                        : std::max(1u, std::thread::hardware_concurrency());
+    result.threads =
+        config.threads > 0 ? config.threads : std::max(1u, std::thread::hardware_concurrency());
 
     const auto importStart = Clock::now();
     auto document = cli::loadDocument(config.scene, 1);
@@ -97,9 +107,9 @@ Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config) {
     result.importMs = msSince(importStart);
 
     const bool defaultSize = !config.width && !config.height;
-    auto geometry = cli::computeOutputGeometry(document->list.page(),
-                                               defaultSize ? 1920u : config.width,
-                                               defaultSize ? 1080u : config.height, std::nullopt);
+    auto geometry =
+        cli::computeOutputGeometry(document->list.page(), defaultSize ? 1920u : config.width,
+                                   defaultSize ? 1080u : config.height, std::nullopt);
     if (!geometry) return geometry.status();
     result.width = geometry->width;
     result.height = geometry->height;
@@ -124,7 +134,8 @@ std::string formatJson(const SceneBenchResult& r) {
                   r.width, r.height, r.threads, r.iterations, r.importMs, r.medianMs, r.minMs,
                   r.maxMs, r.madMs);
     std::string json = "{\"scene\":\"" + jsonEscape(r.scene) + "\",\"engine\":\"" + r.engine +
-                       "\",\"backend\":\"" + r.backend + "\"," + numbers;
+                       "\",\"backend\":\"" + r.backend + "\",\"color\":\"" + r.color + "\"," +
+                       numbers;
     if (r.cairoSkipped) json += ",\"cairo_skipped\":" + std::to_string(*r.cairoSkipped);
     return json + "}";
 }
@@ -132,10 +143,11 @@ std::string formatJson(const SceneBenchResult& r) {
 std::string formatHuman(const SceneBenchResult& r) {
     char line[400];
     std::snprintf(line, sizeof line,
-                  "%s  %s/%s  %ux%u  %uT: median %.2f ms (min %.2f, max %.2f, mad %.2f) over %u,"
+                  "%s  %s/%s %s  %ux%u  %uT: median %.2f ms (min %.2f, max %.2f, mad %.2f) over %u,"
                   " import %.1f ms",
-                  r.scene.c_str(), r.engine.c_str(), r.backend.c_str(), r.width, r.height,
-                  r.threads, r.medianMs, r.minMs, r.maxMs, r.madMs, r.iterations, r.importMs);
+                  r.scene.c_str(), r.engine.c_str(), r.backend.c_str(), r.color.c_str(), r.width,
+                  r.height, r.threads, r.medianMs, r.minMs, r.maxMs, r.madMs, r.iterations,
+                  r.importMs);
     std::string text = line;
     if (r.cairoSkipped) text += ", cairo skipped " + std::to_string(*r.cairoSkipped) + " commands";
     return text;

@@ -23,7 +23,8 @@ TimingStats summarize(std::span<const double> milliseconds) {
     const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
     stats.min = *lo;
     stats.max = *hi;
-    for (double& v : values) v = std::abs(v - stats.median);
+    for (double& v : values)
+        v = std::abs(v - stats.median);
     stats.mad = medianOf(std::move(values));
     return stats;
 }

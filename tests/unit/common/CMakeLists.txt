@@ -1,14 +1,18 @@
-# Unit tests for tessera::render_common: flattening, stroking, dashing, compositing math.
+# Unit tests for tessera::render_common: flattening, stroking, dashing, compositing math, color.
 add_executable(tessera_common_tests
   flatten_test.cpp
   stroke_test.cpp
   stroke_shapes_test.cpp
   dash_test.cpp
   composite_test.cpp
+  composite_n_test.cpp
   stroke_bench_test.cpp
+  color_manager_test.cpp
 )
+# lcms2 directly: color_manager_test checks ColorConverter against transforms it builds itself.
+pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
 target_link_libraries(tessera_common_tests PRIVATE tessera::render_common tessera::options
-  GTest::gtest_main)
+  PkgConfig::LCMS2 GTest::gtest_main)
 target_compile_definitions(tessera_common_tests PRIVATE
   TESSERA_SCENES_DIR="${TESSERA_SCENES_DIR}")
 gtest_discover_tests(tessera_common_tests)

@@ -88,7 +88,8 @@ TEST(Coverage, NestedClipsIntersect) {
     const float black[3] = {0, 0, 0};
     builder.pushClipPath(builder.addPath(a), 0, FillRule::kNonZero);
     builder.pushClipPath(builder.addPath(b), 0, FillRule::kNonZero);
-    builder.fillPath(builder.addPath(fill), 0, FillRule::kNonZero, builder.addSolidPaint(dl::kDeviceRGB, black));
+    builder.fillPath(builder.addPath(fill), 0, FillRule::kNonZero,
+                     builder.addSolidPaint(dl::kDeviceRGB, black));
     builder.popClip();
     builder.popClip();
     auto list = builder.build();
@@ -144,7 +145,8 @@ TEST(Groups, TrivialGroupIsDrawnInPlace) {
     a.rect(2, 2, 6, 6);
     const float black[3] = {0, 0, 0};
     builder.beginGroup(builder.addGroup(dl::Group{}));
-    builder.fillPath(builder.addPath(a), 0, FillRule::kNonZero, builder.addSolidPaint(dl::kDeviceRGB, black, 0.5f));
+    builder.fillPath(builder.addPath(a), 0, FillRule::kNonZero,
+                     builder.addSolidPaint(dl::kDeviceRGB, black, 0.5f));
     builder.endGroup();
     auto list = builder.build();
     ASSERT_TRUE(list.isOk());

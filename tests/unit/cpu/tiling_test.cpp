@@ -142,7 +142,7 @@ TEST(Tiling, PreparedListIsSharedByRenderersAndTiles) {
     options.height = 200;
     options.pageToDevice = scaled;
     auto preparer = cpu::createCpuRenderer(1);
-    auto prepared = preparer->prepare(stars, options);
+    auto prepared = preparer->prepare(stars, options, {});
     ASSERT_TRUE(prepared.isOk()) << prepared.status().toString();
     ASSERT_NE(prepared->get(), nullptr);
     EXPECT_EQ((*prepared)->kind(), render::BackendKind::kCpu);
@@ -168,7 +168,7 @@ TEST(Tiling, PreparedListOfAnotherTransformOrListIsRejected) {
     options.width = 300;
     options.height = 200;
     auto renderer = cpu::createCpuRenderer(1);
-    auto prepared = renderer->prepare(stars, options);
+    auto prepared = renderer->prepare(stars, options, {});
     ASSERT_TRUE(prepared.isOk()) << prepared.status().toString();
     render::RgbaImage image(300, 200);
     render::RenderOptions moved = options;
@@ -182,7 +182,7 @@ TEST(Tiling, PreparedListOfAnotherTransformOrListIsRejected) {
     EXPECT_EQ(renderer->render(other, image.target(), options).code(), ErrorCode::kInvalidArgument);
     render::RenderOptions bad = options;
     bad.pageToDevice = {0, 0, 0, 0, 0, 0};
-    EXPECT_EQ(renderer->prepare(stars, bad).status().code(), ErrorCode::kInvalidArgument);
+    EXPECT_EQ(renderer->prepare(stars, bad, {}).status().code(), ErrorCode::kInvalidArgument);
 }
 
 TEST(Tiling, CancelledRenderReportsCancelled) {

@@ -155,14 +155,26 @@ TEST(JobPlan, PageBoxMustBeFiniteAndNonEmpty) {
     expectError(params, ErrorCode::kInvalidArgument, "pageBox");
 }
 
-TEST(JobPlan, NChannelIsUnsupportedForNow) {
+TEST(JobPlan, NChannelFormatsSpotsAndProfile) {
     wire::JobParams params = sizedParams(100, 100, 32);
     params.colorMode = wire::ColorMode::kNChannel;
     params.spots = {"PANTONE 185 C"};
     Result<JobPlan> p = plan(params);
-    ASSERT_FALSE(p.isOk());
-    EXPECT_EQ(p.status().code(), ErrorCode::kUnsupported);
-    EXPECT_EQ(p.status().message(), "NChannel output (issue #4)");
+    ASSERT_TRUE(p.isOk()) << p.status().toString();
+    EXPECT_EQ(p->format, render::PixelFormat::kNChannel8);
+    EXPECT_EQ(p->spots, std::vector<std::string>{"PANTONE 185 C"});
+    EXPECT_EQ(p->bytesPerPixel(), 6u);
+    EXPECT_EQ(p->outputProfile, nullptr);
+    params.colorMode = wire::ColorMode::kNChannel16;
+    p = plan(params);
+    ASSERT_TRUE(p.isOk()) << p.status().toString();
+    EXPECT_EQ(p->format, render::PixelFormat::kNChannel16);
+    EXPECT_EQ(p->bytesPerPixel(), 12u);
+    params.spots = {"Cyan"};
+    expectError(params, ErrorCode::kInvalidArgument, "process ink");
+    params.spots = {};
+    params.outputProfile = 0; // the test list has no ICC profiles
+    expectError(params, ErrorCode::kInvalidArgument, "not an ICC profile of the display list");
 }
 
 TEST(JobPlan, SpotFields) {

@@ -14,15 +14,18 @@ namespace tessera::cli {
 
 /// A page rendered remotely.
 struct RemoteRenderedPage {
-    render::RgbaImage image;
-    std::string backendNames; ///< the tiles' backends, comma-separated ("cpu", "cpu,gpu")
-    double milliseconds = 0;  ///< submit → JobDone
+    render::RgbaImage image;        ///< RGB jobs
+    render::NChannelImage nchannel; ///< --color cmyk jobs
+    std::string backendNames;       ///< the tiles' backends, comma-separated ("cpu", "cpu,gpu")
+    double milliseconds = 0;        ///< submit → JobDone
 };
 
 /// Job parameters equivalent to the request's local options for `list`'s page: an explicit
 /// size is sent fitted exactly as computeOutputGeometry() fits it, a dpi (or none: 72) as dpi,
 /// so the daemon uses the same page → pixel transform. Errors: computeOutputGeometry()'s.
-Result<wire::JobParams> jobParamsFor(const RenderRequest& request, const dl::DisplayList& list);
+/// `spots` are the NChannel job's spot channels (resolveSpots()), sent as an explicit list.
+Result<wire::JobParams> jobParamsFor(const RenderRequest& request, const dl::DisplayList& list,
+                                     const std::vector<std::string>& spots = {});
 
 /// Submits `list` to `request.server` and assembles the tiles. With `progress` non-null, a
 /// progress bar is drawn on it (the caller passes stderr only when it is a terminal).
@@ -30,6 +33,7 @@ Result<wire::JobParams> jobParamsFor(const RenderRequest& request, const dl::Dis
 /// failure status (kBusy, validation codes naming the command, kUnavailable when draining),
 /// kProtocol when the tiles do not cover the output exactly.
 Result<RemoteRenderedPage> renderRemotely(const RenderRequest& request, const dl::DisplayList& list,
+                                          const std::vector<std::string>& spots,
                                           std::ostream* progress);
 
 } // namespace tessera::cli

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace tessera::cli {
 
@@ -29,11 +30,22 @@ struct RenderRequest {
     std::string server;
     std::string token;  ///< --token: shared secret for the daemon's hello
     bool batch = false; ///< --priority batch: schedule as print work, not as a preview
+    /// --color cmyk: render NChannel (CMYK + `spots`) instead of RGB.
+    bool cmyk = false;
+    std::vector<std::string> spots; ///< --spots NAME,…: spot channels after CMYK
+    bool allSpots = false;          ///< --spots all: every spot the document uses
+    uint32_t depth = 8;             ///< --depth 8|16: bits per NChannel sample
+    std::string profile;            ///< --profile FILE: CMYK output ICC profile; empty = default
+    std::string separations;        ///< --separations PREFIX: one gray TIFF per ink
 };
 
 /// Checks combinations the parser cannot: --dpi with --width/--height, zero sizes, no output at
-/// all, page 0. Errors: kInvalidArgument (a usage error).
+/// all, page 0, NChannel options without --color cmyk, an output extension the color mode has
+/// no writer for. Errors: kInvalidArgument (a usage error).
 Status validateRequest(const RenderRequest& request);
+
+/// The lower-case extension of `path` with its dot (".tif"), or "" when it has none.
+std::string extensionOf(const std::string& path);
 
 /// An output raster: its size in pixels and the page → pixel transform.
 struct OutputGeometry {

@@ -20,9 +20,14 @@ inline constexpr uint32_t kPriorityClassCount = 2;
 
 /// Output pixels of the tiles.
 enum class ColorMode : uint8_t {
-    kRgba8 = 0,    ///< render::PixelFormat::kRgba8Premultiplied
-    kNChannel = 1, ///< render::PixelFormat::kNChannel8: CMYK + `spots` + alpha (not drawn yet: #4)
+    kRgba8 = 0,      ///< render::PixelFormat::kRgba8Premultiplied
+    kNChannel = 1,   ///< render::PixelFormat::kNChannel8: CMYK + `spots` + alpha
+    kNChannel16 = 2, ///< render::PixelFormat::kNChannel16: the same, 16 bits per channel
 };
+
+inline bool isNChannel(ColorMode m) {
+    return m == ColorMode::kNChannel || m == ColorMode::kNChannel16;
+}
 
 /// Named limits on job parameters (the display list has its own, dl::Limits).
 struct JobLimits {
@@ -46,7 +51,13 @@ struct JobParams {
     /// Output pixels to render; empty = the whole output. Tiles cover only this region.
     render::PixelRect region = {};
     ColorMode colorMode = ColorMode::kRgba8;
-    std::vector<std::string> spots; ///< kNChannel: spot colorants after CMYK, in channel order
+    std::vector<std::string> spots; ///< NChannel: spot colorants after CMYK, in channel order
+    /// NChannel: the spots are every spot colorant the display list uses (render::collectSpots),
+    /// in order of first use; `spots` must then be empty.
+    bool allSpots = false;
+    /// NChannel: index of the display list's ICC profile (4 components) to convert into, the
+    /// output intent; dl::kNone = the server's default CMYK profile.
+    uint32_t outputProfile = dl::kNone;
     bool antialias = true;
     render::BackendKind backend = render::BackendKind::kAuto;
     PriorityClass priority = PriorityClass::kInteractive;

@@ -11,6 +11,7 @@
 #include <bitset>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace tessera::render {
 
@@ -51,13 +52,24 @@ struct RenderOptions {
     /// tolerance, or null. render() then reuses it instead of preparing the list again; a
     /// prepared list of another backend, list, transform or tolerance is kInvalidArgument.
     const PreparedList* prepared = nullptr;
+    /// NChannel targets: the CMYK output (output-intent) ICC profile; null = the default CMYK
+    /// profile (render_common's ColorConverter).
+    std::shared_ptr<const std::vector<uint8_t>> outputProfile;
 };
 
-/// What a backend derives from one display list for one page → device transform and one
-/// flattening tolerance before it draws any part of it (device-space geometry, resolved colors).
-/// It does not depend on the region, so a job split into tiles prepares once and every tile —
-/// on any thread, through any instance of the same backend — renders from it. Immutable once
-/// built; keeps the list's data alive.
+/// What a target's pixels are, without the memory: its format and spot channels.
+struct PixelLayout {
+    PixelFormat format = PixelFormat::kRgba8Premultiplied;
+    std::vector<std::string> spots; ///< NChannel only
+    static PixelLayout of(const RenderTarget& t) { return {t.format, t.spots}; }
+    bool operator==(const PixelLayout&) const = default;
+};
+
+/// What a backend derives from one display list for one page → device transform, one
+/// flattening tolerance and one output (pixel layout and profile) before it draws any part of it
+/// (device-space geometry, resolved colors). It does not depend on the region, so a job split into
+/// tiles prepares once and every tile — on any thread, through any instance of the same backend —
+/// renders from it. Immutable once built; keeps the list's data alive.
 class PreparedList {
   public:
     virtual ~PreparedList() = default;
@@ -96,13 +108,15 @@ class Renderer {
     virtual Status render(const dl::DisplayList& list, const RenderTarget& target,
                           const RenderOptions& options) = 0;
 
-    /// Prepares `list` for every later render() with the same transform and tolerance (pass the
-    /// result in RenderOptions::prepared). Null when the backend has nothing worth sharing.
-    /// Uses options.pageToDevice, flatteningTolerance and threads only. Errors as render().
-    virtual Result<std::shared_ptr<const PreparedList>> prepare(const dl::DisplayList& list,
-                                                                const RenderOptions& options) {
+    /// Prepares `list` for every later render() with the same transform, tolerance, output
+    /// profile and target layout (pass the result in RenderOptions::prepared). Null when the
+    /// backend has nothing worth sharing. Uses options.pageToDevice, flatteningTolerance,
+    /// outputProfile and threads only. Errors as render().
+    virtual Result<std::shared_ptr<const PreparedList>>
+    prepare(const dl::DisplayList& list, const RenderOptions& options, const PixelLayout& layout) {
         (void)list;
         (void)options;
+        (void)layout;
         return std::shared_ptr<const PreparedList>();
     }
 };

@@ -9,6 +9,7 @@
 #include "tessera/wire/job_params.h"
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,9 @@ struct JobPlan {
     uint32_t tileColumns = 0; ///< tiles across the region
     uint32_t tileRows = 0;    ///< tiles down the region
     render::PixelFormat format = render::PixelFormat::kRgba8Premultiplied;
-    std::vector<std::string> spots; ///< kNChannel8 only (not rendered yet, issue #4)
+    std::vector<std::string> spots; ///< NChannel only: the spot channels after CMYK
+    /// NChannel: the output-intent profile; null = the default CMYK profile.
+    std::shared_ptr<const std::vector<uint8_t>> outputProfile;
     bool antialias = true;
 
     /// Tiles in the job, tileColumns × tileRows.

@@ -22,7 +22,7 @@ struct CairoReplayStats {
 
 /// A Cairo ARGB32 image surface (premultiplied, native-endian), owned. Not thread-safe.
 class CairoCanvas {
-public:
+  public:
     /// Errors: kOutOfMemory / kInternal when Cairo cannot make the surface.
     static Result<CairoCanvas> create(uint32_t width, uint32_t height);
 
@@ -38,7 +38,7 @@ public:
     /// Reads pixel (x, y) as premultiplied R, G, B, A (for tests).
     void readPixel(uint32_t x, uint32_t y, uint8_t rgba[4]) const;
 
-private:
+  private:
     struct SurfaceDeleter {
         void operator()(cairo_surface_t* surface) const;
     };

@@ -11,6 +11,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace tessera::bench {
 
@@ -18,21 +19,26 @@ enum class Engine : uint8_t { kTessera = 0, kCairo = 1 };
 
 /// One benchmark run, as given on the command line.
 struct SceneBenchConfig {
-    std::string scene;               ///< document or .json display list
-    std::optional<uint32_t> width;   ///< both unset: 1920 × 1080
+    std::string scene;             ///< document or .json display list
+    std::optional<uint32_t> width; ///< both unset: 1920 × 1080
     std::optional<uint32_t> height;
-    uint32_t threads = 0;            ///< 0 = one per hardware thread (Cairo: always 1)
-    uint32_t iterations = 20;        ///< timed renders after one warm-up
+    uint32_t threads = 0;     ///< 0 = one per hardware thread (Cairo: always 1)
+    uint32_t iterations = 20; ///< timed renders after one warm-up
     Engine engine = Engine::kTessera;
     render::BackendKind backend = render::BackendKind::kCpu;
-    bool json = false;               ///< one JSON object per run instead of a human line
+    bool json = false; ///< one JSON object per run instead of a human line
+    /// Tessera only: render NChannel (CMYK + `spots` + alpha, `depth` bits) instead of RGBA8.
+    bool cmyk = false;
+    std::vector<std::string> spots;
+    uint32_t depth = 8;
 };
 
 /// The measurements of one run.
 struct SceneBenchResult {
-    std::string scene;        ///< file name only
-    std::string engine;       ///< "tessera" or "cairo"
-    std::string backend;      ///< the backend's name ("cpu", "gpu"); "cpu" for Cairo's image surface
+    std::string scene;   ///< file name only
+    std::string engine;  ///< "tessera" or "cairo"
+    std::string backend; ///< the backend's name ("cpu", "gpu"); "cpu" for Cairo's image surface
+    std::string color = "rgb"; ///< "rgb", or "cmyk+N" (N spots), with "/16" at 16 bits
     uint32_t width = 0, height = 0, threads = 0, iterations = 0;
     double importMs = 0;
     double medianMs = 0, minMs = 0, maxMs = 0, madMs = 0;

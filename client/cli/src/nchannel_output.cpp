@@ -1,0 +1,111 @@
+#include "tessera/cli/nchannel_output.h"
+
+#include "tessera/imageio/image_io.h"
+#include "tessera/imageio/nchannel_io.h"
+#include "tessera/render/color_manager.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <set>
+
+namespace tessera::cli {
+namespace {
+
+Status usage(std::string message) { return {ErrorCode::kInvalidArgument, std::move(message)}; }
+
+/// The proof (paper §5: the CMYK result converted for the screen), row by row.
+Result<render::RgbaImage> proofImage(const dl::DisplayList& list,
+                                     const render::NChannelImage& image,
+                                     const std::shared_ptr<const std::vector<uint8_t>>& profile) {
+    render::OutputSpace output;
+    output.process = render::OutputSpace::Process::kCmyk;
+    output.spots = image.spots();
+    output.cmykProfile = profile;
+    auto converter = render::ColorConverter::create(list, output);
+    if (!converter) return converter.status();
+    render::RgbaImage proof(image.width(), image.height());
+    const uint32_t channels = image.channels();
+    std::vector<float> inks(size_t(image.width()) * channels);
+    std::vector<float> rgba(size_t(image.width()) * 4);
+    for (uint32_t y = 0; y < image.height(); ++y) {
+        for (uint32_t x = 0; x < image.width(); ++x)
+            for (uint32_t c = 0; c < channels; ++c)
+                inks[size_t(x) * channels + c] = image.sample(x, y, c);
+        (*converter)->proofToRgb(inks.data(), image.width(), rgba.data());
+        uint8_t* row = proof.data() + size_t(y) * image.width() * 4;
+        for (size_t i = 0; i < rgba.size(); ++i)
+            row[i] = uint8_t(std::lround(std::clamp(rgba[i], 0.0f, 1.0f) * 255.0f));
+    }
+    return proof;
+}
+
+/// The profile embedded in a TIFF: --profile's bytes, else the default CMYK profile's.
+std::vector<uint8_t> embeddedProfile(const std::shared_ptr<const std::vector<uint8_t>>& profile) {
+    if (profile) return *profile;
+    std::ifstream in(render::defaultCmykProfilePath(), std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+} // namespace
+
+Result<std::vector<std::string>> resolveSpots(const RenderRequest& request,
+                                              const dl::DisplayList& list) {
+    std::vector<std::string> spots = request.allSpots ? render::collectSpots(list) : request.spots;
+    if (spots.size() > render::kMaxTargetSpots)
+        return Status(ErrorCode::kLimitExceeded,
+                      std::to_string(spots.size()) + " spots" +
+                          (request.allSpots ? " used by the document" : "") + " exceed the " +
+                          std::to_string(render::kMaxTargetSpots) + " an output can hold");
+    std::set<std::string> seen;
+    for (const std::string& spot : spots) {
+        if (spot.empty()) return usage("--spots: a name is empty");
+        if (!seen.insert(spot).second) return usage("--spots: '" + spot + "' is given twice");
+        for (const char* process : render::kProcessInkNames)
+            if (spot == process)
+                return usage("--spots: '" + spot + "' is a process ink, always in the output");
+    }
+    return spots;
+}
+
+Result<std::shared_ptr<const std::vector<uint8_t>>>
+loadOutputProfile(const RenderRequest& request) {
+    if (request.profile.empty()) return std::shared_ptr<const std::vector<uint8_t>>();
+    std::ifstream in(request.profile, std::ios::binary);
+    if (!in) return Status(ErrorCode::kIo, "cannot read --profile " + request.profile);
+    auto bytes = std::make_shared<std::vector<uint8_t>>(std::istreambuf_iterator<char>(in),
+                                                        std::istreambuf_iterator<char>());
+    if (bytes->empty()) return Status(ErrorCode::kIo, "--profile " + request.profile + " is empty");
+    return std::shared_ptr<const std::vector<uint8_t>>(std::move(bytes));
+}
+
+Result<std::vector<std::string>>
+writeNChannelOutputs(const RenderRequest& request, const dl::DisplayList& list,
+                     const render::NChannelImage& image,
+                     const std::shared_ptr<const std::vector<uint8_t>>& profile) {
+    std::vector<std::string> written;
+    if (!request.output.empty()) {
+        const std::string ext = extensionOf(request.output);
+        if (ext == ".png") {
+            auto proof = proofImage(list, image, profile);
+            if (!proof) return proof.status();
+            TESSERA_RETURN_IF_ERROR(imageio::writeImage(request.output, *proof));
+        } else if (ext == ".pam") {
+            TESSERA_RETURN_IF_ERROR(imageio::writeNChannelPam(request.output, image));
+        } else if (ext == ".tif" || ext == ".tiff") {
+            TESSERA_RETURN_IF_ERROR(
+                imageio::writeNChannelTiff(request.output, image, embeddedProfile(profile)));
+        } else {
+            return usage("--color cmyk writes .tif, .pam or .png, not '" + request.output + "'");
+        }
+        written.push_back(request.output);
+    }
+    if (!request.separations.empty()) {
+        TESSERA_RETURN_IF_ERROR(imageio::writeSeparations(request.separations, image));
+        written.push_back(request.separations + "(…).tif × " + std::to_string(image.inks()));
+    }
+    return written;
+}
+
+} // namespace tessera::cli

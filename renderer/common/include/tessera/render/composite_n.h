@@ -1,0 +1,142 @@
+#pragma once
+/// \file
+/// Normal (source-over) compositing of N-channel pixels, 8 or 16 bits per channel: the NChannel
+/// working format (CMYK + spots + alpha, subtractive channels complemented) of the CPU backend.
+///
+/// The same math as composite.h (PDF 32000-1 §11.3.3, B(cb, cs) = cs, premultiplied): the source
+/// is scaled by the coverage (shape), s' = s·cov, then r = s' + (1 − s'.a)·d for every channel,
+/// alpha (the last channel) included. Because subtractive channels are stored complemented
+/// (paper §5.1), additive and subtractive pixels composite alike. With 8-bit samples every step
+/// rounds as div255 does, so a 4-channel 8-bit pixel gives the bytes of composite.h exactly.
+/// 16-bit: coverage 0..255 is widened to 0..65535 (×257) and products round as div65535.
+///
+/// `Channels` is the channel count when known at compile time (the common CMYK+A = 5), or 0 for
+/// a run-time `channels`. Precondition: the source is valid premultiplied (each color sample <=
+/// its alpha). Reentrant; no state.
+
+#include "tessera/render/composite.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace tessera::render {
+
+/// round(x / 65535) for 0 <= x <= 65535².
+inline uint32_t div65535(uint64_t x) { return uint32_t((x + 32768 + ((x + 32768) >> 16)) >> 16); }
+
+template <typename T> struct SampleTraits;
+template <> struct SampleTraits<uint8_t> {
+    static constexpr uint32_t kMax = 255;
+    static uint32_t widenCoverage(uint32_t c) { return c; }
+    static uint32_t mul(uint32_t a, uint32_t b) { return div255(a * b); }
+};
+template <> struct SampleTraits<uint16_t> {
+    static constexpr uint32_t kMax = 65535;
+    static uint32_t widenCoverage(uint32_t c) { return c * 257; }
+    static uint32_t mul(uint32_t a, uint32_t b) { return div65535(uint64_t(a) * b); }
+};
+
+namespace detail {
+
+template <int Channels> struct ChannelCount {
+    explicit ChannelCount(uint32_t) {}
+    static constexpr uint32_t value() { return uint32_t(Channels); }
+};
+template <> struct ChannelCount<0> {
+    explicit ChannelCount(uint32_t n) : n(n) {}
+    uint32_t value() const { return n; }
+    uint32_t n;
+};
+
+} // namespace detail
+
+/// `count` pixels of `channels` samples at `dst`, each composited with `src` (premultiplied,
+/// alpha last) at constant `coverage` (0..255).
+template <typename T, int Channels = 0>
+inline void compositeSrcOverSolidSpanN(T* dst, uint32_t count, uint32_t channels, const T* src,
+                                       uint32_t coverage) {
+    using S = SampleTraits<T>;
+    const uint32_t n = detail::ChannelCount<Channels>(channels).value();
+    const uint32_t cov = S::widenCoverage(coverage);
+    T scaled[64] = {};
+    for (uint32_t c = 0; c < n; ++c)
+        scaled[c] = T(S::mul(src[c], cov));
+    const uint32_t inverse = S::kMax - scaled[n - 1];
+    if (inverse == 0) {
+        for (uint32_t i = 0; i < count; ++i)
+            for (uint32_t c = 0; c < n; ++c)
+                dst[size_t(i) * n + c] = scaled[c];
+        return;
+    }
+    if (scaled[n - 1] == 0) {
+        bool any = false;
+        for (uint32_t c = 0; c < n; ++c)
+            any |= scaled[c] != 0;
+        if (!any) return;
+    }
+    for (uint32_t i = 0; i < count; ++i) {
+        T* p = dst + size_t(i) * n;
+        for (uint32_t c = 0; c < n; ++c)
+            p[c] = T(scaled[c] + S::mul(p[c], inverse));
+    }
+}
+
+/// As compositeSrcOverSolidSpanN with pixel i at coverage[i] (0..255).
+template <typename T, int Channels = 0>
+inline void compositeSrcOverSolidMaskN(T* dst, const uint8_t* coverage, uint32_t count,
+                                       uint32_t channels, const T* src) {
+    using S = SampleTraits<T>;
+    const uint32_t n = detail::ChannelCount<Channels>(channels).value();
+    for (uint32_t i = 0; i < count; ++i) {
+        const uint32_t cov = S::widenCoverage(coverage[i]);
+        if (cov == 0) continue;
+        T* p = dst + size_t(i) * n;
+        const uint32_t inverse = S::kMax - S::mul(src[n - 1], cov);
+        for (uint32_t c = 0; c < n; ++c)
+            p[c] = T(S::mul(src[c], cov) + S::mul(p[c], inverse));
+    }
+}
+
+/// `count` premultiplied source pixels composited over `dst`, each scaled by `opacity`
+/// (0..255): a transparency group's result with its constant opacity.
+template <typename T, int Channels = 0>
+inline void compositeSrcOverImageN(T* dst, const T* src, uint32_t count, uint32_t channels,
+                                   uint32_t opacity) {
+    using S = SampleTraits<T>;
+    const uint32_t n = detail::ChannelCount<Channels>(channels).value();
+    const uint32_t o = S::widenCoverage(opacity);
+    for (uint32_t i = 0; i < count; ++i) {
+        const T* s = src + size_t(i) * n;
+        T* p = dst + size_t(i) * n;
+        const uint32_t alpha = S::mul(s[n - 1], o);
+        if (alpha == 0) {
+            bool any = false;
+            for (uint32_t c = 0; c + 1 < n; ++c)
+                any |= s[c] != 0;
+            if (!any) continue;
+        }
+        const uint32_t inverse = S::kMax - alpha;
+        for (uint32_t c = 0; c < n; ++c)
+            p[c] = T(S::mul(s[c], o) + S::mul(p[c], inverse));
+    }
+}
+
+/// `count` premultiplied source pixels composited over `dst`, pixel i scaled by coverage[i]
+/// (0..255): a shaded fill through its coverage.
+template <typename T, int Channels = 0>
+inline void compositeSrcOverImageMaskN(T* dst, const T* src, const uint8_t* coverage,
+                                       uint32_t count, uint32_t channels) {
+    using S = SampleTraits<T>;
+    const uint32_t n = detail::ChannelCount<Channels>(channels).value();
+    for (uint32_t i = 0; i < count; ++i) {
+        const uint32_t cov = S::widenCoverage(coverage[i]);
+        if (cov == 0) continue;
+        const T* s = src + size_t(i) * n;
+        T* p = dst + size_t(i) * n;
+        const uint32_t inverse = S::kMax - S::mul(s[n - 1], cov);
+        for (uint32_t c = 0; c < n; ++c)
+            p[c] = T(S::mul(s[c], cov) + S::mul(p[c], inverse));
+    }
+}
+
+} // namespace tessera::render

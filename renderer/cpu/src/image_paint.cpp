@@ -1,0 +1,215 @@
+#include "image_paint.h"
+
+#include "working_pixel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace tessera::cpu {
+namespace {
+
+/// Catmull-Rom weights for the four taps around a sample at fraction t of the way from tap 1
+/// to tap 2 (Keys' cubic with a = −0.5).
+void cubicWeights(float t, float w[4]) {
+    const float t2 = t * t, t3 = t2 * t;
+    w[0] = -0.5f * t3 + t2 - 0.5f * t;
+    w[1] = 1.5f * t3 - 2.5f * t2 + 1.0f;
+    w[2] = -1.5f * t3 + 2.0f * t2 + 0.5f * t;
+    w[3] = 0.5f * t3 - 0.5f * t2;
+}
+
+/// Converts one image row into premultiplied working values (floats in the sample type's
+/// range) at `alpha`, `inks` + 1 per texel.
+void convertRow(const dl::DisplayList& list, const dl::Image& image, uint32_t row, float alpha,
+                const render::ColorConverter& converter, bool complement, float max,
+                std::vector<float>& components, std::vector<float>& inks, float* out) {
+    const uint32_t n = list.colorSpace(image.space).components;
+    const uint32_t stride = n + (image.hasAlpha ? 1u : 0u);
+    const uint8_t* src = image.pixels.data() + size_t(row) * image.width * stride;
+    const uint32_t outInks = converter.output().inks();
+    components.resize(size_t(image.width) * n);
+    inks.resize(size_t(image.width) * outInks);
+    for (uint32_t x = 0; x < image.width; ++x)
+        for (uint32_t c = 0; c < n; ++c)
+            components[size_t(x) * n + c] = float(src[size_t(x) * stride + c]) / 255.0f;
+    converter.convertMany(image.space, components.data(), image.width, inks.data());
+    for (uint32_t x = 0; x < image.width; ++x) {
+        const float a =
+            alpha * (image.hasAlpha ? float(src[size_t(x) * stride + n]) / 255.0f : 1.0f);
+        float* o = out + size_t(x) * (outInks + 1);
+        for (uint32_t c = 0; c < outInks; ++c) {
+            const float v = std::clamp(inks[size_t(x) * outInks + c], 0.0f, 1.0f);
+            o[c] = (complement ? 1.0f - v : v) * a * max;
+        }
+        o[outInks] = a * max;
+    }
+}
+
+template <typename T> void storeSamples(const float* values, uint32_t count, uint8_t* out) {
+    T* o = reinterpret_cast<T*>(out);
+    for (uint32_t i = 0; i < count; ++i)
+        o[i] = T(std::lround(values[i]));
+}
+
+} // namespace
+
+Result<std::unique_ptr<ImagePaint>>
+ImagePaint::build(const dl::DisplayList& list, const dl::Image& image,
+                  const dl::Affine& imageToDevice, float alpha, const uint8_t* maskColor,
+                  const render::ColorConverter& converter, render::PixelFormat format,
+                  uint32_t pixelBytes) {
+    if (!imageToDevice.isFinite() || imageToDevice.determinant() == 0.0f)
+        return Status(ErrorCode::kInvalidArgument, "an image transform is degenerate");
+    auto paint = std::make_unique<ImagePaint>();
+    paint->mFormat = format;
+    paint->mPixelBytes = pixelBytes;
+    paint->mIsMask = image.isMask;
+    // Device pixels per image pixel: the square root of one texel's area on the device.
+    const double area = std::fabs(double(imageToDevice.determinant())) /
+                        (double(image.width) * double(image.height));
+    const double scale = std::sqrt(area);
+    uint32_t factor = 1;
+    while (scale * factor < 0.5 && factor < 1u << 15 &&
+           (image.width / (factor * 2) >= 1 || image.height / (factor * 2) >= 1))
+        factor *= 2;
+    const uint32_t width = (image.width + factor - 1) / factor;
+    const uint32_t height = (image.height + factor - 1) / factor;
+    paint->mWidth = width;
+    paint->mHeight = height;
+    // unit square → texel: column = x·width, row = (1 − y)·height (row 0 is the top, §8.3.24).
+    const dl::Affine unitToTexel{float(width), 0, 0, -float(height), 0, float(height)};
+    paint->mDeviceToTexel = imageToDevice.inverse().then(unitToTexel);
+    const double texelScale = scale * factor;
+    if (texelScale >= 0.999)
+        paint->mFilter = image.interpolate ? Filter::kBicubic : Filter::kNearest;
+    else
+        paint->mFilter = Filter::kBilinear;
+
+    const bool wide = format == render::PixelFormat::kNChannel16;
+    if (image.isMask) {
+        paint->mSamples = 1;
+        paint->mMaskColor.assign(maskColor, maskColor + pixelBytes);
+        paint->mTexels.assign(size_t(width) * height, 0);
+        std::vector<uint32_t> sums(width);
+        for (uint32_t ty = 0; ty < height; ++ty) {
+            std::fill(sums.begin(), sums.end(), 0u);
+            const uint32_t y0 = ty * factor, y1 = std::min(image.height, y0 + factor);
+            for (uint32_t y = y0; y < y1; ++y)
+                for (uint32_t x = 0; x < image.width; ++x)
+                    sums[x / factor] += image.pixels[size_t(y) * image.width + x];
+            for (uint32_t tx = 0; tx < width; ++tx) {
+                const uint32_t x0 = tx * factor, x1 = std::min(image.width, x0 + factor);
+                paint->mTexels[size_t(ty) * width + tx] =
+                    uint8_t((sums[tx] + (x1 - x0) * (y1 - y0) / 2) / ((x1 - x0) * (y1 - y0)));
+            }
+        }
+        return paint;
+    }
+    const uint32_t inks = converter.output().inks();
+    const uint32_t channels = inks + 1;
+    paint->mSamples = channels;
+    const float max = wide ? 65535.0f : 255.0f;
+    const bool complement = render::isNChannel(format);
+    paint->mTexels.assign(size_t(width) * height * pixelBytes, 0);
+    std::vector<float> components, converted, row(size_t(image.width) * channels),
+        sums(size_t(width) * channels);
+    for (uint32_t ty = 0; ty < height; ++ty) {
+        std::fill(sums.begin(), sums.end(), 0.0f);
+        const uint32_t y0 = ty * factor, y1 = std::min(image.height, y0 + factor);
+        for (uint32_t y = y0; y < y1; ++y) {
+            convertRow(list, image, y, std::clamp(alpha, 0.0f, 1.0f), converter, complement, max,
+                       components, converted, row.data());
+            for (uint32_t x = 0; x < image.width; ++x)
+                for (uint32_t c = 0; c < channels; ++c)
+                    sums[size_t(x / factor) * channels + c] += row[size_t(x) * channels + c];
+        }
+        for (uint32_t tx = 0; tx < width; ++tx) {
+            const uint32_t x0 = tx * factor, x1 = std::min(image.width, x0 + factor);
+            const float inv = 1.0f / float((x1 - x0) * (y1 - y0));
+            float* texel = &sums[size_t(tx) * channels];
+            for (uint32_t c = 0; c < channels; ++c)
+                texel[c] *= inv;
+            uint8_t* out = paint->mTexels.data() + (size_t(ty) * width + tx) * pixelBytes;
+            if (wide)
+                storeSamples<uint16_t>(texel, channels, out);
+            else
+                storeSamples<uint8_t>(texel, channels, out);
+        }
+    }
+    return paint;
+}
+
+template <typename T>
+void ImagePaint::shadeRowAs(float x, float y, uint32_t count, uint8_t* out) const {
+    const uint32_t n = mIsMask ? mPixelBytes / sizeof(T) : mSamples;
+    const float max = float(render::SampleTraits<T>::kMax);
+    dl::Point p = mDeviceToTexel.apply({x + 0.5f, y + 0.5f});
+    const dl::Point step = mDeviceToTexel.applyLinear({1, 0});
+    const T* texels = reinterpret_cast<const T*>(mTexels.data());
+    const T* maskColor = reinterpret_cast<const T*>(mMaskColor.data());
+    const int32_t w = int32_t(mWidth), h = int32_t(mHeight);
+    auto clampX = [w](int32_t i) { return std::clamp(i, 0, w - 1); };
+    auto clampY = [h](int32_t j) { return std::clamp(j, 0, h - 1); };
+    float acc[64];
+    for (uint32_t i = 0; i < count; ++i, p.x += step.x, p.y += step.y) {
+        T* dst = reinterpret_cast<T*>(out) + size_t(i) * n;
+        const uint32_t taps = mIsMask ? 1 : n;
+        std::fill_n(acc, taps, 0.0f);
+        auto add = [&](int32_t tx, int32_t ty, float weight) {
+            if (mIsMask) {
+                acc[0] += weight * float(mTexels[size_t(clampY(ty)) * mWidth + clampX(tx)]);
+                return;
+            }
+            const T* t = texels + (size_t(clampY(ty)) * mWidth + clampX(tx)) * n;
+            for (uint32_t c = 0; c < n; ++c)
+                acc[c] += weight * float(t[c]);
+        };
+        switch (mFilter) {
+        case Filter::kNearest: add(int32_t(std::floor(p.x)), int32_t(std::floor(p.y)), 1.0f); break;
+        case Filter::kBilinear: {
+            const float fx = p.x - 0.5f, fy = p.y - 0.5f;
+            const float x0 = std::floor(fx), y0 = std::floor(fy);
+            const float ax = fx - x0, ay = fy - y0;
+            const auto ix = int32_t(x0), iy = int32_t(y0);
+            add(ix, iy, (1 - ax) * (1 - ay));
+            add(ix + 1, iy, ax * (1 - ay));
+            add(ix, iy + 1, (1 - ax) * ay);
+            add(ix + 1, iy + 1, ax * ay);
+            break;
+        }
+        case Filter::kBicubic: {
+            const float fx = p.x - 0.5f, fy = p.y - 0.5f;
+            const float x0 = std::floor(fx), y0 = std::floor(fy);
+            float wx[4], wy[4];
+            cubicWeights(fx - x0, wx);
+            cubicWeights(fy - y0, wy);
+            const auto ix = int32_t(x0), iy = int32_t(y0);
+            for (int32_t j = 0; j < 4; ++j)
+                for (int32_t k = 0; k < 4; ++k)
+                    add(ix - 1 + k, iy - 1 + j, wx[k] * wy[j]);
+            break;
+        }
+        }
+        if (mIsMask) {
+            const float m = std::clamp(acc[0] / 255.0f, 0.0f, 1.0f);
+            for (uint32_t c = 0; c < n; ++c)
+                dst[c] = T(std::lround(float(maskColor[c]) * m));
+            continue;
+        }
+        // Bicubic overshoots: keep the result valid premultiplied (each sample <= alpha).
+        const float alpha = std::clamp(acc[n - 1], 0.0f, max);
+        dst[n - 1] = T(std::lround(alpha));
+        for (uint32_t c = 0; c + 1 < n; ++c)
+            dst[c] = T(std::lround(std::clamp(acc[c], 0.0f, alpha)));
+    }
+}
+
+void ImagePaint::shadeRow(float x, float y, uint32_t count, uint8_t* out) const {
+    if (mFormat == render::PixelFormat::kNChannel16)
+        shadeRowAs<uint16_t>(x, y, count, out);
+    else
+        shadeRowAs<uint8_t>(x, y, count, out);
+}
+
+} // namespace tessera::cpu

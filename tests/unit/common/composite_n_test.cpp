@@ -1,0 +1,119 @@
+// N-channel Normal compositing: bit-exact with the RGBA8 path at 4 channels, exact formulas at
+// 8 and 16 bits, and the complemented-storage equivalence of paper §5.1.
+#include "tessera/render/composite.h"
+#include "tessera/render/composite_n.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <random>
+#include <vector>
+
+namespace tessera::render {
+namespace {
+
+/// A random valid premultiplied pixel of `channels` samples (alpha last) of max value `max`.
+template <typename T>
+std::vector<T> randomPixel(std::mt19937& rng, uint32_t channels, uint32_t max) {
+    std::vector<T> p(channels);
+    const uint32_t alpha = rng() % (max + 1);
+    p[channels - 1] = T(alpha);
+    for (uint32_t c = 0; c + 1 < channels; ++c)
+        p[c] = T(alpha == 0 ? 0 : rng() % (alpha + 1));
+    return p;
+}
+
+TEST(CompositeN, FourChannels8BitEqualTheRgbaPathExactly) {
+    std::mt19937 rng(7);
+    for (int trial = 0; trial < 20000; ++trial) {
+        const auto src = randomPixel<uint8_t>(rng, 4, 255);
+        const auto dst = randomPixel<uint8_t>(rng, 4, 255);
+        const uint32_t coverage = rng() % 256;
+        std::vector<uint8_t> a = dst, b = dst, c = dst, d = dst;
+        compositeSrcOverSolidSpan(a.data(), 1, src.data(), coverage);
+        compositeSrcOverSolidSpanN<uint8_t>(b.data(), 1, 4, src.data(), coverage);
+        ASSERT_EQ(a, b) << "span, trial " << trial;
+        const uint8_t cov = uint8_t(coverage);
+        compositeSrcOverSolidMask(c.data(), &cov, 1, src.data());
+        compositeSrcOverSolidMaskN<uint8_t, 4>(d.data(), &cov, 1, 4, src.data());
+        ASSERT_EQ(c, d) << "mask, trial " << trial;
+        std::vector<uint8_t> e = dst, f = dst;
+        compositeSrcOverImage(e.data(), src.data(), 1, coverage);
+        compositeSrcOverImageN<uint8_t>(f.data(), src.data(), 1, 4, coverage);
+        ASSERT_EQ(e, f) << "image, trial " << trial;
+    }
+}
+
+TEST(CompositeN, SixteenBitFollowsTheFormulaToRounding) {
+    // r = s·cov + (1 − a_s·cov)·d, in [0, 1], for every channel.
+    std::mt19937 rng(11);
+    for (int trial = 0; trial < 20000; ++trial) {
+        const uint32_t channels = 5 + rng() % 4;
+        const auto src = randomPixel<uint16_t>(rng, channels, 65535);
+        const auto dst = randomPixel<uint16_t>(rng, channels, 65535);
+        const uint32_t coverage = rng() % 256;
+        std::vector<uint16_t> out = dst;
+        compositeSrcOverSolidSpanN<uint16_t>(out.data(), 1, channels, src.data(), coverage);
+        const double cov = coverage / 255.0, as = src[channels - 1] / 65535.0;
+        for (uint32_t c = 0; c < channels; ++c) {
+            const double expected = src[c] / 65535.0 * cov + (1 - as * cov) * dst[c] / 65535.0;
+            ASSERT_NEAR(out[c] / 65535.0, expected, 2.5 / 65535.0) << "trial " << trial;
+        }
+        // Valid premultiplied in, valid premultiplied out.
+        for (uint32_t c = 0; c + 1 < channels; ++c)
+            ASSERT_LE(out[c], out[channels - 1]);
+    }
+}
+
+TEST(CompositeN, CompileTimeAndRunTimeChannelCountsAgree) {
+    std::mt19937 rng(3);
+    for (int trial = 0; trial < 2000; ++trial) {
+        const auto src = randomPixel<uint8_t>(rng, 5, 255);
+        std::vector<uint8_t> coverage(8), a(40), b(40);
+        for (auto& v : coverage)
+            v = uint8_t(rng());
+        for (uint32_t i = 0; i < 8; ++i) {
+            const auto d = randomPixel<uint8_t>(rng, 5, 255);
+            std::copy(d.begin(), d.end(), a.begin() + i * 5);
+        }
+        b = a;
+        compositeSrcOverSolidMaskN<uint8_t, 5>(a.data(), coverage.data(), 8, 5, src.data());
+        compositeSrcOverSolidMaskN<uint8_t, 0>(b.data(), coverage.data(), 8, 5, src.data());
+        ASSERT_EQ(a, b);
+    }
+}
+
+TEST(CompositeN, ComplementedStorageEqualsCompositingInk) {
+    // Paper §5.1: storing P = a·(1 − ink) and compositing with the additive formula, then
+    // reading back a − P, gives what compositing premultiplied ink a·ink directly gives.
+    std::mt19937 rng(5);
+    for (int trial = 0; trial < 5000; ++trial) {
+        const double inkS = (rng() % 1001) / 1000.0, inkD = (rng() % 1001) / 1000.0;
+        const uint32_t aS = rng() % 65536, aD = rng() % 65536, coverage = rng() % 256;
+        auto q = [](double v) { return uint16_t(std::lround(v * 65535.0)); };
+        const double as = aS / 65535.0, ad = aD / 65535.0;
+        const uint16_t srcP[2] = {q(as * (1 - inkS)), uint16_t(aS)};
+        uint16_t dstP[2] = {q(ad * (1 - inkD)), uint16_t(aD)};
+        compositeSrcOverSolidSpanN<uint16_t>(dstP, 1, 2, srcP, coverage);
+        const double cov = coverage / 255.0;
+        const double inkOut = as * cov * inkS + (1 - as * cov) * ad * inkD; // premultiplied ink
+        const double readBack = (dstP[1] - dstP[0]) / 65535.0;
+        ASSERT_NEAR(readBack, inkOut, 4.0 / 65535.0) << "trial " << trial;
+    }
+}
+
+TEST(CompositeN, TransparentSourceLeavesDestinationAlone) {
+    const uint8_t clear[6] = {0, 0, 0, 0, 0, 0};
+    uint8_t dst[12] = {10, 20, 30, 40, 50, 60, 1, 2, 3, 4, 5, 60};
+    const std::vector<uint8_t> before(dst, dst + 12);
+    compositeSrcOverSolidSpanN<uint8_t>(dst, 2, 6, clear, 255);
+    EXPECT_EQ(std::vector<uint8_t>(dst, dst + 12), before);
+    const uint16_t opaque[3] = {65535, 0, 65535};
+    uint16_t d16[3] = {100, 200, 300};
+    compositeSrcOverSolidSpanN<uint16_t>(d16, 1, 3, opaque, 255);
+    EXPECT_EQ(d16[0], 65535);
+    EXPECT_EQ(d16[1], 0);
+    EXPECT_EQ(d16[2], 65535);
+}
+
+} // namespace
+} // namespace tessera::render

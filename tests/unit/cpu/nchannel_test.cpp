@@ -1,0 +1,215 @@
+// NChannel (CMYK + spots) rendering on the CPU backend: channel routing, premultiplied ink at
+// readback, complemented working storage, 8 vs 16 bit, groups, tiling, and the RGB path intact.
+#include "render_helpers.h"
+#include "tessera/render/color_manager.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace tessera::testing {
+namespace {
+
+constexpr uint32_t kSize = 64;
+
+render::RenderOptions optionsFor(uint32_t width, uint32_t height) {
+    render::RenderOptions options;
+    options.width = width;
+    options.height = height;
+    options.threads = 1;
+    return options;
+}
+
+render::NChannelImage renderN(const dl::DisplayList& list, std::vector<std::string> spots,
+                              uint32_t depth = 8, uint32_t tileSize = 256, uint32_t threads = 1) {
+    render::NChannelImage image(kSize, kSize, std::move(spots), depth);
+    auto renderer = cpu::createCpuRenderer(threads);
+    render::RenderOptions options = optionsFor(kSize, kSize);
+    options.tileSize = tileSize;
+    options.threads = threads;
+    const Status status = renderer->render(list, image.target(), options);
+    EXPECT_TRUE(status.isOk()) << status.toString();
+    return image;
+}
+
+uint32_t addSeparation(dl::DisplayListBuilder& b, const std::string& name,
+                       std::vector<float> cmykAtFullTint) {
+    dl::SampledFunction tint;
+    tint.inputs = 1;
+    tint.outputs = 4;
+    tint.domain = {0, 1};
+    tint.size = {2};
+    tint.samples = {0, 0, 0, 0};
+    tint.samples.insert(tint.samples.end(), cmykAtFullTint.begin(), cmykAtFullTint.end());
+    dl::ColorSpace cs;
+    cs.kind = dl::ColorSpaceKind::kSeparation;
+    cs.components = 1;
+    cs.colorants = {name};
+    cs.alternate = dl::kDeviceCMYK;
+    cs.tintTransform = b.addFunction(std::move(tint));
+    return b.addColorSpace(std::move(cs));
+}
+
+/// Left half: DeviceCMYK (0.2, 0.4, 0.6, 0.1); right half: spot "Orange" at tint 0.75.
+dl::DisplayList cmykAndSpotScene(float alpha = 1.0f) {
+    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
+    dl::PathBuilder left, right;
+    left.rect(0, 0, kSize / 2, kSize);
+    right.rect(kSize / 2, 0, kSize / 2, kSize);
+    const float cmyk[4] = {0.2f, 0.4f, 0.6f, 0.1f};
+    b.fillPath(b.addPath(left), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceCMYK, cmyk, alpha));
+    const uint32_t orange = addSeparation(b, "Orange", {0, 0.5f, 1, 0});
+    const float tint[1] = {0.75f};
+    b.fillPath(b.addPath(right), 0, dl::FillRule::kNonZero, b.addSolidPaint(orange, tint, alpha));
+    auto list = b.build();
+    EXPECT_TRUE(list.isOk()) << list.status().toString();
+    return std::move(list).value();
+}
+
+std::vector<float> pixel(const render::NChannelImage& image, uint32_t x, uint32_t y) {
+    std::vector<float> out;
+    for (uint32_t c = 0; c < image.channels(); ++c)
+        out.push_back(image.sample(x, y, c));
+    return out;
+}
+
+void expectPixel(const render::NChannelImage& image, uint32_t x, uint32_t y,
+                 const std::vector<float>& expected, float tolerance) {
+    const auto got = pixel(image, x, y);
+    ASSERT_EQ(got.size(), expected.size());
+    for (size_t c = 0; c < got.size(); ++c)
+        EXPECT_NEAR(got[c], expected[c], tolerance)
+            << image.channelName(uint32_t(c)) << " at " << x << "," << y;
+}
+
+TEST(NChannel, ProcessColorsPassThroughAndSpotsGoToTheirChannel) {
+    const auto image = renderN(cmykAndSpotScene(), {"Orange"});
+    ASSERT_EQ(image.channels(), 6u);
+    EXPECT_EQ(image.channelName(4), "Orange");
+    expectPixel(image, 10, 10, {0.2f, 0.4f, 0.6f, 0.1f, 0, 1}, 0.5f / 255);
+    expectPixel(image, 50, 10, {0, 0, 0, 0, 0.75f, 1}, 0.5f / 255);
+}
+
+TEST(NChannel, ASpotWithoutAChannelGoesThroughItsAlternate) {
+    const auto image = renderN(cmykAndSpotScene(), {});
+    ASSERT_EQ(image.channels(), 5u);
+    expectPixel(image, 50, 10, {0, 0.375f, 0.75f, 0, 1}, 0.5f / 255);
+}
+
+TEST(NChannel, ReadbackIsPremultipliedInkAndTransparentIsZero) {
+    // Alpha 0.5: each channel holds alpha × ink (ink over white paper); alpha stays.
+    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
+    dl::PathBuilder square;
+    square.rect(8, 8, 16, 16);
+    const float cmyk[4] = {1, 0.5f, 0, 0.2f};
+    b.fillPath(b.addPath(square), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceCMYK, cmyk, 0.5f));
+    const auto list = std::move(b.build()).value();
+    const auto image = renderN(list, {"Unused"});
+    expectPixel(image, 12, 12, {0.5f, 0.25f, 0, 0.1f, 0, 0.5f}, 1.0f / 255);
+    expectPixel(image, 40, 40, {0, 0, 0, 0, 0, 0}, 0);
+}
+
+TEST(NChannel, OverlappingTransparentInksCompositeAsInkOverInk) {
+    // Cyan 1 at alpha 0.6 over magenta 1 at alpha 1: C = 0.6, M = (1 − 0.6)·1 = 0.4, A = 1.
+    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
+    dl::PathBuilder all;
+    all.rect(0, 0, kSize, kSize);
+    const float magenta[4] = {0, 1, 0, 0}, cyan[4] = {1, 0, 0, 0};
+    b.fillPath(b.addPath(all), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceCMYK, magenta));
+    b.fillPath(b.addPath(all), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceCMYK, cyan, 0.6f));
+    const auto list = std::move(b.build()).value();
+    expectPixel(renderN(list, {}), 5, 5, {0.6f, 0.4f, 0, 0, 1}, 1.0f / 255);
+    expectPixel(renderN(list, {}, 16), 5, 5, {0.6f, 0.4f, 0, 0, 1}, 2.0f / 65535);
+}
+
+TEST(NChannel, GrayGoesToBlackOnly) {
+    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
+    dl::PathBuilder all;
+    all.rect(0, 0, kSize, kSize);
+    const float gray[1] = {0.25f};
+    b.fillPath(b.addPath(all), 0, dl::FillRule::kNonZero, b.addSolidPaint(dl::kDeviceGray, gray));
+    const auto list = std::move(b.build()).value();
+    expectPixel(renderN(list, {}), 5, 5, {0, 0, 0, 0.75f, 1}, 0.5f / 255);
+}
+
+TEST(NChannel, SixteenBitAgreesWithEightBitAndEdgesAreAntialiased) {
+    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
+    dl::PathBuilder disc;
+    disc.ellipse(32, 32, 20.3f, 17.7f);
+    const float cmyk[4] = {0.1f, 0.9f, 0.3f, 0.05f};
+    b.fillPath(b.addPath(disc), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceCMYK, cmyk, 0.8f));
+    const auto list = std::move(b.build()).value();
+    const auto n8 = renderN(list, {}), n16 = renderN(list, {}, 16);
+    uint32_t partial = 0;
+    for (uint32_t y = 0; y < kSize; ++y)
+        for (uint32_t x = 0; x < kSize; ++x) {
+            const float a = n16.sample(x, y, 4);
+            partial += a > 0.01f && a < 0.79f;
+            for (uint32_t c = 0; c < 5; ++c)
+                ASSERT_NEAR(n8.sample(x, y, c), n16.sample(x, y, c), 1.5f / 255) << x << "," << y;
+        }
+    EXPECT_GT(partial, 50u); // coverage reaches NChannel pixels as it does RGB ones
+}
+
+TEST(NChannel, TilesAndThreadsGiveIdenticalSamples) {
+    const auto list = cmykAndSpotScene(0.7f);
+    const auto reference = renderN(list, {"Orange"}, 16, 4096, 1);
+    for (uint32_t tile : {16u, 40u})
+        for (uint32_t threads : {1u, 2u}) {
+            const auto image = renderN(list, {"Orange"}, 16, tile, threads);
+            EXPECT_EQ(std::memcmp(image.data(), reference.data(), image.sizeBytes()), 0)
+                << "tile " << tile << " threads " << threads;
+        }
+}
+
+TEST(NChannel, GroupOpacityComposesInNChannel) {
+    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
+    dl::Group group;
+    group.opacity = 0.5f;
+    b.beginGroup(b.addGroup(group));
+    dl::PathBuilder all;
+    all.rect(0, 0, kSize, kSize);
+    const float yellow[4] = {0, 0, 1, 0};
+    b.fillPath(b.addPath(all), 0, dl::FillRule::kNonZero, b.addSolidPaint(dl::kDeviceCMYK, yellow));
+    b.endGroup();
+    const auto list = std::move(b.build()).value();
+    expectPixel(renderN(list, {}), 5, 5, {0, 0, 0.5f, 0, 0.5f}, 1.0f / 255);
+}
+
+TEST(NChannel, PreparedListIsForOneLayout) {
+    const auto list = cmykAndSpotScene();
+    auto renderer = cpu::createCpuRenderer(1);
+    render::RenderOptions options = optionsFor(kSize, kSize);
+    auto prepared = renderer->prepare(list, options, {render::PixelFormat::kNChannel8, {"Orange"}});
+    ASSERT_TRUE(prepared.isOk()) << prepared.status().toString();
+    options.prepared = prepared->get();
+    render::NChannelImage ok(kSize, kSize, {"Orange"}, 8), other(kSize, kSize, {}, 8);
+    EXPECT_TRUE(renderer->render(list, ok.target(), options).isOk());
+    EXPECT_EQ(renderer->render(list, other.target(), options).code(), ErrorCode::kInvalidArgument);
+}
+
+TEST(NChannel, TooManySpotsIsALimit) {
+    const auto list = cmykAndSpotScene();
+    std::vector<std::string> spots;
+    for (size_t i = 0; i <= render::kMaxTargetSpots; ++i) {
+        std::string name(1, 'S');
+        name += std::to_string(i);
+        spots.push_back(std::move(name));
+    }
+    render::NChannelImage image(8, 8, spots, 8);
+    auto renderer = cpu::createCpuRenderer(1);
+    EXPECT_EQ(renderer->render(list, image.target(), optionsFor(8, 8)).code(),
+              ErrorCode::kLimitExceeded);
+}
+
+TEST(NChannel, RgbOutputOfTheSameSceneStillRenders) {
+    const auto image = renderCpu(cmykAndSpotScene(), kSize, kSize);
+    EXPECT_GT(coveredArea(image), kSize * kSize * 0.99);
+}
+
+} // namespace
+} // namespace tessera::testing
