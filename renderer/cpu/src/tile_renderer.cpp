@@ -27,6 +27,11 @@ struct Rgba8Pixels {
                           uint32_t) {
         render::compositeSrcOverImageMaskN<uint8_t, 4>(dst, src, coverage, count, 4);
     }
+    /// A group's layer (the working format) over its backdrop.
+    static void layer(uint8_t* dst, const uint8_t* src, uint32_t count, uint32_t opacity,
+                      uint32_t) {
+        render::compositeSrcOverImage(dst, src, count, opacity);
+    }
 };
 
 template <typename T, int Channels> struct NChannelPixels {
@@ -51,6 +56,12 @@ template <typename T, int Channels> struct NChannelPixels {
                           uint32_t channels) {
         render::compositeSrcOverImageMaskN<T, Channels>(
             reinterpret_cast<T*>(dst), reinterpret_cast<const T*>(src), coverage, count, channels);
+    }
+    /// A group's layer, stored complemented like the backdrop, over the backdrop.
+    static void layer(uint8_t* dst, const uint8_t* src, uint32_t count, uint32_t opacity,
+                      uint32_t channels) {
+        render::compositeComplementedLayerN<T, Channels>(
+            reinterpret_cast<T*>(dst), reinterpret_cast<const T*>(src), count, channels, opacity);
     }
 };
 
@@ -134,28 +145,33 @@ template <typename Pixels> class ShadedSink final : public CoverageSink {
     uint8_t mScratch[4096];
 };
 
+/// NChannel policies with the channel count fixed at compile time for CMYK and up to four spots
+/// (the compositing loops then unroll), run time beyond.
+template <typename T, typename F> void withChannels(uint32_t channels, F&& f) {
+    switch (channels) {
+    case 5: return f.template operator()<NChannelPixels<T, 5>>();
+    case 6: return f.template operator()<NChannelPixels<T, 6>>();
+    case 7: return f.template operator()<NChannelPixels<T, 7>>();
+    case 8: return f.template operator()<NChannelPixels<T, 8>>();
+    case 9: return f.template operator()<NChannelPixels<T, 9>>();
+    default: return f.template operator()<NChannelPixels<T, 0>>();
+    }
+}
+
 /// Calls f.template operator()<Pixels>() with the Pixels policy of `format` and `channels`.
 template <typename F> void withPixels(render::PixelFormat format, uint32_t channels, F&& f) {
     switch (format) {
     case render::PixelFormat::kRgba8Premultiplied: return f.template operator()<Rgba8Pixels>();
-    case render::PixelFormat::kNChannel8:
-        if (channels == 5) return f.template operator()<NChannelPixels<uint8_t, 5>>();
-        return f.template operator()<NChannelPixels<uint8_t, 0>>();
-    case render::PixelFormat::kNChannel16:
-        if (channels == 5) return f.template operator()<NChannelPixels<uint16_t, 5>>();
-        return f.template operator()<NChannelPixels<uint16_t, 0>>();
+    case render::PixelFormat::kNChannel8: return withChannels<uint8_t>(channels, f);
+    case render::PixelFormat::kNChannel16: return withChannels<uint16_t>(channels, f);
     }
 }
 
-/// Readback of one NChannel row (paper §5.1): the complemented working samples P = a·(1 − ink)
-/// become the target's premultiplied ink a·ink = a − P; alpha stays.
-template <typename T> void uncomplementRow(T* row, uint32_t width, uint32_t channels) {
-    for (uint32_t x = 0; x < width; ++x) {
-        T* p = row + size_t(x) * channels;
-        const T alpha = p[channels - 1];
-        for (uint32_t c = 0; c + 1 < channels; ++c)
-            p[c] = T(alpha - p[c]);
-    }
+/// XORs `bytes` bytes of `row` with `mask`: with the ink mask (every ink sample all ones, alpha
+/// zero) it is the NChannel readback max − Y = α·ink (paper §5.1, the complement undone).
+void xorRow(uint8_t* row, const uint8_t* mask, size_t bytes) {
+    for (size_t i = 0; i < bytes; ++i)
+        row[i] ^= mask[i];
 }
 
 /// Writes coverage × parent clip into a new clip mask and counts full and empty pixels.
@@ -227,7 +243,8 @@ void TileRenderer::pushClip(const PreparedCommand& command, uint32_t width, uint
 void TileRenderer::beginGroup(const PreparedCommand& command) {
     if (mLayers.size() <= mLayerDepth) mLayers.resize(mLayerDepth + 1);
     Layer& layer = mLayers[mLayerDepth++];
-    layer.pixels.assign(size_t(mWidth) * mHeight * mPixelBytes, 0);
+    layer.pixels.resize(size_t(mWidth) * mHeight * mPixelBytes);
+    clearRows(layer.pixels.data(), size_t(mWidth) * mPixelBytes);
     layer.opacity = command.opacity;
 }
 
@@ -240,9 +257,30 @@ void TileRenderer::endGroup() {
     const size_t stride = surfaceStride();
     withPixels(mFormat, mChannels, [&]<typename Pixels>() {
         for (uint32_t y = 0; y < mHeight; ++y)
-            Pixels::image(dst + y * stride, layer.pixels.data() + size_t(y) * mWidth * mPixelBytes,
+            Pixels::layer(dst + y * stride, layer.pixels.data() + size_t(y) * mWidth * mPixelBytes,
                           mWidth, layer.opacity, mChannels);
     });
+}
+
+void TileRenderer::clearRows(uint8_t* origin, size_t stride) {
+    // Transparent (DESIGN: pixel conventions): RGBA all zero; NChannel inks at 1 — no ink — and
+    // alpha 0, the paper's complemented clear (§5.1), which is the ink mask's bytes.
+    const size_t rowBytes = size_t(mWidth) * mPixelBytes;
+    for (uint32_t y = 0; y < mHeight; ++y) {
+        if (render::isNChannel(mFormat))
+            std::memcpy(origin + y * stride, mInkMask.data(), rowBytes);
+        else
+            std::memset(origin + y * stride, 0, rowBytes);
+    }
+}
+
+void TileRenderer::prepareInkMask() {
+    const size_t rowBytes = size_t(mWidth) * mPixelBytes;
+    if (!render::isNChannel(mFormat) || mInkMask.size() == rowBytes) return;
+    mInkMask.assign(rowBytes, 0xFF);
+    const uint32_t alphaBytes = render::bytesPerChannel(mFormat);
+    for (size_t p = 0; p < mWidth; ++p)
+        std::memset(mInkMask.data() + p * mPixelBytes + mPixelBytes - alphaBytes, 0, alphaBytes);
 }
 
 void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& command,
@@ -289,10 +327,9 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
     mPixelBytes = uint32_t(target.bytesPerPixel());
     mBaseOrigin = target.row(y0) + size_t(x0) * mPixelBytes;
     mBaseStride = target.strideBytes;
-    // Transparent: all zeros, in RGBA and in complemented NChannel alike (color 1 — no ink — at
-    // alpha 0, premultiplied).
-    for (uint32_t y = 0; y < mHeight; ++y)
-        std::memset(mBaseOrigin + y * mBaseStride, 0, size_t(mWidth) * mPixelBytes);
+    if (mInkMask.size() != size_t(mWidth) * mPixelBytes) mInkMask.clear();
+    prepareInkMask();
+    clearRows(mBaseOrigin, mBaseStride);
     mLayerDepth = 0;
     mRaster.reset(mWidth, mHeight);
     if (mClips.empty()) mClips.resize(1);
@@ -314,12 +351,9 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
         default: break; // checkSupported() rejects the rest
         }
     }
-    for (uint32_t y = 0; y < mHeight; ++y) {
-        uint8_t* row = mBaseOrigin + y * mBaseStride;
-        if (mFormat == render::PixelFormat::kNChannel8) uncomplementRow(row, mWidth, mChannels);
-        if (mFormat == render::PixelFormat::kNChannel16)
-            uncomplementRow(reinterpret_cast<uint16_t*>(row), mWidth, mChannels);
-    }
+    if (render::isNChannel(mFormat))
+        for (uint32_t y = 0; y < mHeight; ++y)
+            xorRow(mBaseOrigin + y * mBaseStride, mInkMask.data(), size_t(mWidth) * mPixelBytes);
 }
 
 } // namespace tessera::cpu

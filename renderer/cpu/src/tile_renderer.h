@@ -2,7 +2,8 @@
 /// \file
 /// Renders one tile of a PreparedScene into the target: clears it, then rasterizes the tile's
 /// bin in paint order with a stack of clip masks. NChannel tiles are composited in the target
-/// in the complemented working form and uncomplemented at the end (paper §5.1).
+/// in the complemented working form, Y = 1 − α·ink per ink (paper §5.1: cleared to color 1,
+/// alpha 0), and uncomplemented at the end.
 
 #include "coverage_rasterizer.h"
 #include "prepared_scene.h"
@@ -38,6 +39,9 @@ class TileRenderer {
     void pushClip(const PreparedCommand& command, uint32_t width, uint32_t height, bool antialias);
     void paint(const SceneGeometry& geometry, const PreparedCommand& command, bool antialias);
     bool isTransparent(const uint8_t* pixel) const;
+    /// Clears the tile's rows at `origin` (`stride` apart) to transparent.
+    void clearRows(uint8_t* origin, size_t stride);
+    void prepareInkMask();
     uint8_t* surface() {
         return mLayerDepth == 0 ? mBaseOrigin : mLayers[mLayerDepth - 1].pixels.data();
     }
@@ -58,6 +62,9 @@ class TileRenderer {
     uint32_t mWidth = 0, mHeight = 0;
     float mOriginX = 0, mOriginY = 0; ///< device position of the tile's top-left corner
     std::vector<uint8_t> mShadeRow;   ///< shaded pixels of one run (ShadedSink)
+    /// NChannel: one tile row of the transparent working pixel — every ink sample all ones,
+    /// alpha zero. It is the clear pattern and, XORed in, the readback.
+    std::vector<uint8_t> mInkMask;
 };
 
 } // namespace tessera::cpu

@@ -83,22 +83,47 @@ TEST(CompositeN, CompileTimeAndRunTimeChannelCountsAgree) {
 }
 
 TEST(CompositeN, ComplementedStorageEqualsCompositingInk) {
-    // Paper §5.1: storing P = a·(1 − ink) and compositing with the additive formula, then
-    // reading back a − P, gives what compositing premultiplied ink a·ink directly gives.
+    // Paper §5.1: the destination stores Y = 1 − a·ink, the source comes as S = a·(1 − ink);
+    // compositing with the additive formula and reading back 1 − Y gives what compositing
+    // premultiplied ink a·ink directly gives.
     std::mt19937 rng(5);
+    auto q = [](double v) { return uint16_t(std::lround(v * 65535.0)); };
     for (int trial = 0; trial < 5000; ++trial) {
         const double inkS = (rng() % 1001) / 1000.0, inkD = (rng() % 1001) / 1000.0;
         const uint32_t aS = rng() % 65536, aD = rng() % 65536, coverage = rng() % 256;
-        auto q = [](double v) { return uint16_t(std::lround(v * 65535.0)); };
         const double as = aS / 65535.0, ad = aD / 65535.0;
-        const uint16_t srcP[2] = {q(as * (1 - inkS)), uint16_t(aS)};
-        uint16_t dstP[2] = {q(ad * (1 - inkD)), uint16_t(aD)};
-        compositeSrcOverSolidSpanN<uint16_t>(dstP, 1, 2, srcP, coverage);
+        const uint16_t src[2] = {q(as * (1 - inkS)), uint16_t(aS)};
+        uint16_t dst[2] = {q(1 - ad * inkD), uint16_t(aD)};
+        compositeSrcOverSolidSpanN<uint16_t>(dst, 1, 2, src, coverage);
         const double cov = coverage / 255.0;
         const double inkOut = as * cov * inkS + (1 - as * cov) * ad * inkD; // premultiplied ink
-        const double readBack = (dstP[1] - dstP[0]) / 65535.0;
-        ASSERT_NEAR(readBack, inkOut, 4.0 / 65535.0) << "trial " << trial;
+        ASSERT_NEAR((65535 - dst[0]) / 65535.0, inkOut, 4.0 / 65535.0) << "trial " << trial;
+        ASSERT_NEAR(dst[1] / 65535.0, as * cov + (1 - as * cov) * ad, 3.0 / 65535.0);
     }
+}
+
+TEST(CompositeN, ComplementedLayerCompositesAsItsInk) {
+    // A layer holding Y_L = 1 − a_L·ink_L over a backdrop Y_d, at opacity o: the readback is
+    // o·a_L·ink_L + (1 − o·a_L)·a_d·ink_d.
+    std::mt19937 rng(9);
+    auto q = [](double v) { return uint8_t(std::lround(v * 255.0)); };
+    for (int trial = 0; trial < 5000; ++trial) {
+        const double inkL = (rng() % 256) / 255.0, inkD = (rng() % 256) / 255.0;
+        const uint32_t aL = rng() % 256, aD = rng() % 256, opacity = rng() % 256;
+        const double al = aL / 255.0, ad = aD / 255.0, o = opacity / 255.0;
+        const uint8_t layer[2] = {q(1 - al * inkL), uint8_t(aL)};
+        uint8_t dst[2] = {q(1 - ad * inkD), uint8_t(aD)};
+        compositeComplementedLayerN<uint8_t>(dst, layer, 1, 2, opacity);
+        const double inkOut = o * al * inkL + (1 - o * al) * ad * inkD;
+        ASSERT_NEAR((255 - dst[0]) / 255.0, inkOut, 2.5 / 255.0) << "trial " << trial;
+    }
+    // An untouched layer pixel (Y = 1, α = 0) leaves the backdrop exactly.
+    const uint8_t clear[3] = {255, 255, 0};
+    uint8_t dst[3] = {100, 30, 200};
+    compositeComplementedLayerN<uint8_t>(dst, clear, 1, 3, 255);
+    EXPECT_EQ(dst[0], 100);
+    EXPECT_EQ(dst[1], 30);
+    EXPECT_EQ(dst[2], 200);
 }
 
 TEST(CompositeN, TransparentSourceLeavesDestinationAlone) {

@@ -5,10 +5,16 @@
 ///
 /// The same math as composite.h (PDF 32000-1 §11.3.3, B(cb, cs) = cs, premultiplied): the source
 /// is scaled by the coverage (shape), s' = s·cov, then r = s' + (1 − s'.a)·d for every channel,
-/// alpha (the last channel) included. Because subtractive channels are stored complemented
-/// (paper §5.1), additive and subtractive pixels composite alike. With 8-bit samples every step
-/// rounds as div255 does, so a 4-channel 8-bit pixel gives the bytes of composite.h exactly.
-/// 16-bit: coverage 0..255 is widened to 0..65535 (×257) and products round as div65535.
+/// alpha (the last channel) included. With 8-bit samples every step rounds as div255 does, so a
+/// 4-channel 8-bit pixel gives the bytes of composite.h exactly. 16-bit: coverage 0..255 is
+/// widened to 0..65535 (×257) and products round as div65535.
+///
+/// Subtractive pixels (paper §5.1): the destination stores each ink complemented as
+/// Y = 1 − α·ink (cleared to 1 with alpha 0: "color 1, alpha 0"), the source is given as the
+/// premultiplied complement S = α·(1 − ink). Then r = S + (1 − α)·Y is exactly
+/// 1 − (α·ink + (1 − α)·α_d·ink_d): the additive formula composites subtractive ink unchanged,
+/// and the readback is 1 − Y. A layer stored as Y composites through S = Y − (1 − α)
+/// (compositeComplementedLayerN).
 ///
 /// `Channels` is the channel count when known at compile time (the common CMYK+A = 5), or 0 for
 /// a run-time `channels`. Precondition: the source is valid premultiplied (each color sample <=
@@ -18,11 +24,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 namespace tessera::render {
 
-/// round(x / 65535) for 0 <= x <= 65535².
-inline uint32_t div65535(uint64_t x) { return uint32_t((x + 32768 + ((x + 32768) >> 16)) >> 16); }
+/// round(x / 65535) for 0 <= x <= 65535² (every intermediate stays under 2^32).
+inline uint32_t div65535(uint32_t x) { return (x + 32768 + ((x + 32768) >> 16)) >> 16; }
 
 template <typename T> struct SampleTraits;
 template <> struct SampleTraits<uint8_t> {
@@ -33,7 +40,7 @@ template <> struct SampleTraits<uint8_t> {
 template <> struct SampleTraits<uint16_t> {
     static constexpr uint32_t kMax = 65535;
     static uint32_t widenCoverage(uint32_t c) { return c * 257; }
-    static uint32_t mul(uint32_t a, uint32_t b) { return div65535(uint64_t(a) * b); }
+    static uint32_t mul(uint32_t a, uint32_t b) { return div65535(a * b); }
 };
 
 namespace detail {
@@ -62,22 +69,30 @@ inline void compositeSrcOverSolidSpanN(T* dst, uint32_t count, uint32_t channels
     for (uint32_t c = 0; c < n; ++c)
         scaled[c] = T(S::mul(src[c], cov));
     const uint32_t inverse = S::kMax - scaled[n - 1];
-    if (inverse == 0) {
-        for (uint32_t i = 0; i < count; ++i)
-            for (uint32_t c = 0; c < n; ++c)
-                dst[size_t(i) * n + c] = scaled[c];
-        return;
-    }
-    if (scaled[n - 1] == 0) {
+    if (inverse != 0 && scaled[n - 1] == 0) {
         bool any = false;
         for (uint32_t c = 0; c < n; ++c)
             any |= scaled[c] != 0;
         if (!any) return;
     }
-    for (uint32_t i = 0; i < count; ++i) {
-        T* p = dst + size_t(i) * n;
+    // The span is one flat run of samples: with the source repeated into a pattern of up to
+    // kChunk pixels, every sample is pattern[i] + inverse·p[i] (or pattern[i] when opaque), a
+    // loop the compiler vectorizes whatever the channel count.
+    constexpr uint32_t kChunk = 32;
+    T pattern[kChunk * 64];
+    const uint32_t chunk = count < kChunk ? count : kChunk;
+    for (uint32_t i = 0; i < chunk; ++i)
         for (uint32_t c = 0; c < n; ++c)
-            p[c] = T(scaled[c] + S::mul(p[c], inverse));
+            pattern[size_t(i) * n + c] = scaled[c];
+    for (uint32_t done = 0; done < count; done += chunk) {
+        const size_t samples = size_t(count - done < chunk ? count - done : chunk) * n;
+        T* p = dst + size_t(done) * n;
+        if (inverse == 0) {
+            std::memcpy(p, pattern, samples * sizeof(T));
+            continue;
+        }
+        for (size_t i = 0; i < samples; ++i)
+            p[i] = T(pattern[i] + S::mul(p[i], inverse));
     }
 }
 
@@ -118,6 +133,31 @@ inline void compositeSrcOverImageN(T* dst, const T* src, uint32_t count, uint32_
         const uint32_t inverse = S::kMax - alpha;
         for (uint32_t c = 0; c < n; ++c)
             p[c] = T(S::mul(s[c], o) + S::mul(p[c], inverse));
+    }
+}
+
+/// A complemented layer (inks stored Y = 1 − α·ink, alpha last) over a complemented `dst`, each
+/// pixel scaled by `opacity` (0..255): the layer's S = Y − (1 − α) is the source (see the file
+/// comment), so the result stays in the complemented form.
+template <typename T, int Channels = 0>
+inline void compositeComplementedLayerN(T* dst, const T* src, uint32_t count, uint32_t channels,
+                                        uint32_t opacity) {
+    using S = SampleTraits<T>;
+    const uint32_t n = detail::ChannelCount<Channels>(channels).value();
+    const uint32_t o = S::widenCoverage(opacity);
+    for (uint32_t i = 0; i < count; ++i) {
+        const T* s = src + size_t(i) * n;
+        T* p = dst + size_t(i) * n;
+        const uint32_t layerAlpha = s[n - 1];
+        if (layerAlpha == 0) continue; // nothing painted here (Y = 1, α = 0)
+        const uint32_t alpha = S::mul(layerAlpha, o);
+        const uint32_t inverse = S::kMax - alpha;
+        const uint32_t offset = S::kMax - layerAlpha; // 1 − α
+        for (uint32_t c = 0; c + 1 < n; ++c) {
+            const uint32_t premultiplied = s[c] >= offset ? s[c] - offset : 0;
+            p[c] = T(S::mul(premultiplied, o) + S::mul(p[c], inverse));
+        }
+        p[n - 1] = T(alpha + S::mul(p[n - 1], inverse));
     }
 }
 
