@@ -3,6 +3,7 @@
 #include "tessera/dl/builder.h"
 #include "tessera/dl/json.h"
 #include "tessera/imageio/image_io.h"
+#include "tessera/imageio/nchannel_io.h"
 
 #include <gtest/gtest.h>
 
@@ -130,6 +131,68 @@ TEST_F(TesseraBinaryTest, BadFlagExitsTwo) {
     EXPECT_EQ(o.exitStatus, 2);
     EXPECT_EQ(lineCount(o.err), 1) << o.err;
     EXPECT_EQ(o.err.rfind("tessera: error: InvalidArgument: ", 0), 0u) << o.err;
+}
+
+TEST_F(TesseraBinaryTest, CmykRenderWritesSeparationsTiffPamAndProof) {
+    // Left half DeviceCMYK cyan 0.6 + black 0.2, right half the spot "Gold" at tint 0.5.
+    dl::DisplayListBuilder builder({0, 0, 100, 100});
+    dl::PathBuilder left, right;
+    left.rect(0, 0, 50, 100);
+    right.rect(50, 0, 50, 100);
+    const float cmyk[4] = {0.6f, 0, 0, 0.2f};
+    builder.fillPath(builder.addPath(left), 0, dl::FillRule::kNonZero,
+                     builder.addSolidPaint(dl::kDeviceCMYK, cmyk));
+    dl::SampledFunction tint;
+    tint.domain = {0, 1};
+    tint.size = {2};
+    tint.outputs = 4;
+    tint.samples = {0, 0, 0, 0, 0, 0.2f, 0.9f, 0};
+    dl::ColorSpace gold;
+    gold.kind = dl::ColorSpaceKind::kSeparation;
+    gold.components = 1;
+    gold.colorants = {"Gold"};
+    gold.alternate = dl::kDeviceCMYK;
+    gold.tintTransform = builder.addFunction(tint);
+    const float half[1] = {0.5f};
+    builder.fillPath(builder.addPath(right), 0, dl::FillRule::kNonZero,
+                     builder.addSolidPaint(builder.addColorSpace(gold), half));
+    auto list = builder.build();
+    ASSERT_TRUE(list.isOk()) << list.status().toString();
+    const fs::path input = file("cmyk.json");
+    std::ofstream(input) << dl::writeJson(*list);
+
+    const std::string prefix = file("sep").string();
+    Outcome o = run("render '" + input.string() + "' --color cmyk --spots all -o '" +
+                    file("out.tif").string() + "' --separations '" + prefix + "' --threads 1");
+    ASSERT_EQ(o.exitStatus, 0) << o.err;
+    for (const char* ink : {"Cyan", "Magenta", "Yellow", "Black", "Gold"})
+        EXPECT_TRUE(fs::exists(prefix + "(" + ink + ").tif")) << ink;
+    EXPECT_TRUE(fs::exists(file("out.tif")));
+    auto cyan = imageio::readGrayPlane(prefix + "(Cyan).tif");
+    auto goldPlane = imageio::readGrayPlane(prefix + "(Gold).tif");
+    ASSERT_TRUE(cyan.isOk() && goldPlane.isOk());
+    EXPECT_NEAR(cyan->at(10, 10), 1 - 0.6, 1.0 / 255); // tiffsep: white = no ink
+    EXPECT_NEAR(cyan->at(80, 10), 1.0, 1e-6);
+    EXPECT_NEAR(goldPlane->at(80, 10), 0.5, 1.0 / 255);
+
+    o = run("render '" + input.string() + "' --color cmyk --depth 16 -o '" +
+            file("out.pam").string() + "'");
+    ASSERT_EQ(o.exitStatus, 0) << o.err;
+    EXPECT_EQ(slurp(file("out.pam")).rfind("P7\nWIDTH 100\nHEIGHT 100\nDEPTH 5\nMAXVAL 65535\n", 0), 0u);
+
+    o = run("render '" + input.string() + "' --color cmyk --spots Gold -o '" +
+            file("proof.png").string() + "'");
+    ASSERT_EQ(o.exitStatus, 0) << o.err;
+    auto proof = imageio::readImage(file("proof.png").string());
+    ASSERT_TRUE(proof.isOk()) << proof.status().toString();
+    const uint8_t* cyanish = proof->pixel(10, 10);
+    EXPECT_LT(cyanish[0], cyanish[2]); // cyan ink proofs blue-green, not red
+    EXPECT_EQ(cyanish[3], 255);
+
+    o = run("render '" + input.string() + "' --color cmyk -o '" + file("x.jpg").string() + "'");
+    EXPECT_EQ(o.exitStatus, 2) << o.err;
+    o = run("render '" + input.string() + "' --spots Gold -o '" + file("x.png").string() + "'");
+    EXPECT_EQ(o.exitStatus, 2) << o.err;
 }
 
 TEST_F(TesseraBinaryTest, VersionPrintsAndExitsZero) {

@@ -116,6 +116,46 @@ TEST_F(DaemonTest, TilesAssembleToTheDirectCpuRender) {
     EXPECT_EQ(0, std::memcmp(assembled.data(), expected.data(), expected.sizeBytes()));
 }
 
+TEST_F(DaemonTest, NChannelTilesAssembleToTheDirectCpuRender) {
+    // CMYK + one spot at 16 bits: the tiles carry the NChannel layout (channels, 2-byte samples)
+    // and assemble to the bytes of a direct render.
+    startDaemon();
+    auto client = welcomed();
+    wire::JobParams params = sizedParams(70, 50, 32);
+    params.colorMode = wire::ColorMode::kNChannel16;
+    params.spots = {"Gold"};
+    const wire::SubmitJob job = sampleJob(params);
+    ASSERT_TRUE(client->send(job, 101));
+    JobReplies replies = collect(*client, 101);
+    ASSERT_TRUE(replies.done.has_value());
+    ASSERT_EQ(replies.done->code, ErrorCode::kOk) << replies.done->message;
+    render::NChannelImage assembled(70, 50, {"Gold"}, 16);
+    for (const wire::Frame& frame : replies.tiles) {
+        Result<wire::TileView> tile = wire::decodeTile(frame.payload);
+        ASSERT_TRUE(tile.isOk()) << tile.status().toString();
+        EXPECT_EQ(tile->header.format, render::PixelFormat::kNChannel16);
+        EXPECT_EQ(tile->header.channels, 6u);
+        const render::PixelRect& rect = tile->header.rect;
+        for (uint32_t y = 0; y < rect.height; ++y)
+            std::memcpy(assembled.data() + (size_t(rect.y + y) * 70 + rect.x) * 12,
+                        tile->pixels.data() + y * tile->header.strideBytes, rect.width * 12);
+    }
+    Result<JobPlan> plan = planJob(job.params, job.displayList);
+    ASSERT_TRUE(plan.isOk());
+    auto cpu = render::createRenderer(render::BackendKind::kCpu, {1});
+    ASSERT_TRUE(cpu.isOk());
+    render::NChannelImage expected(70, 50, {"Gold"}, 16);
+    render::RenderOptions options;
+    options.width = 70, options.height = 50, options.pageToDevice = plan->pageToDevice;
+    options.tileSize = 32, options.threads = 1;
+    ASSERT_TRUE((*cpu)->render(job.displayList, expected.target(), options).isOk());
+    EXPECT_EQ(0, std::memcmp(assembled.data(), expected.data(), expected.sizeBytes()));
+    uint32_t inked = 0;
+    for (uint32_t y = 0; y < 50; ++y)
+        for (uint32_t x = 0; x < 70; ++x) inked += expected.sample(x, y, 5) > 0;
+    EXPECT_GT(inked, 0u); // the sample job paints something
+}
+
 TEST_F(DaemonTest, CancelStopsAJobMidway) {
     mTuning.rendererFactory = slowCpuFactory(std::chrono::milliseconds(2));
     startDaemon();
