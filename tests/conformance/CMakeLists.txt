@@ -36,6 +36,54 @@ target_compile_definitions(tessera-conformance-tests PRIVATE
   TESSERA_TEST_CORPUS="${TESSERA_CORPUS_DIR}")
 gtest_discover_tests(tessera-conformance-tests TEST_PREFIX "unit.conformance.")
 
+# tessera-separations: CMYK + spot separations (NChannel output of the CPU backend) against
+# Ghostscript's tiffsep, per separation_cases.tsv, known failures in separation_known_failures.tsv.
+if(TARGET tessera::cli AND TARGET tessera::render_common)
+  add_library(tessera_separations STATIC separation_compare.cpp separation_run.cpp)
+  target_link_libraries(tessera_separations
+    PUBLIC tessera_conformance tessera::imageio
+    PRIVATE tessera::cli tessera::render_common tessera::render_backends
+      nlohmann_json::nlohmann_json)
+  target_compile_definitions(tessera_separations PRIVATE
+    TESSERA_SEPARATIONS_DEFAULT_CORPUS="${TESSERA_CORPUS_DIR}"
+    TESSERA_SEPARATIONS_DEFAULT_CASES="${CMAKE_CURRENT_SOURCE_DIR}/separation_cases.tsv"
+    TESSERA_SEPARATIONS_DEFAULT_KNOWN_FAILURES="${CMAKE_CURRENT_SOURCE_DIR}/separation_known_failures.tsv"
+    TESSERA_SEPARATIONS_DEFAULT_WORK="${CMAKE_CURRENT_BINARY_DIR}/separations-work")
+
+  add_executable(tessera-separations separations_main.cpp)
+  target_link_libraries(tessera-separations PRIVATE tessera_separations)
+
+  add_executable(tessera-separations-tests separation_compare_test.cpp)
+  target_link_libraries(tessera-separations-tests PRIVATE tessera_separations GTest::gtest_main)
+  target_compile_definitions(tessera-separations-tests PRIVATE
+    TESSERA_TEST_CORPUS="${TESSERA_CORPUS_DIR}"
+    TESSERA_SEPARATION_CASES="${CMAKE_CURRENT_SOURCE_DIR}/separation_cases.tsv")
+  gtest_discover_tests(tessera-separations-tests TEST_PREFIX "unit.conformance.separations.")
+
+  find_program(TESSERA_GS_EXECUTABLE gs DOC "Ghostscript, the reference of conformance.separations")
+  if(NOT TESSERA_GS_EXECUTABLE)
+    message(WARNING "conformance.separations skipped: no gs (Ghostscript) on PATH")
+    tessera_add_skipped_test(conformance.separations
+      "no gs (Ghostscript, Debian package ghostscript) found at configure time")
+  elseif(NOT EXISTS "${TESSERA_CORPUS_DIR}/ghostscript-examples" OR
+         NOT EXISTS "${TESSERA_CORPUS_DIR}/pdfjs/pdfs")
+    message(WARNING "conformance.separations skipped: no corpus at TESSERA_CORPUS_DIR=${TESSERA_CORPUS_DIR}")
+    tessera_add_skipped_test(conformance.separations
+      "no corpus (ghostscript-examples/, pdfjs/pdfs/) at ${TESSERA_CORPUS_DIR}")
+  else()
+    add_test(NAME conformance.separations
+      COMMAND tessera-separations --corpus ${TESSERA_CORPUS_DIR} --gs ${TESSERA_GS_EXECUTABLE}
+        --cases ${CMAKE_CURRENT_SOURCE_DIR}/separation_cases.tsv
+        --known-failures ${CMAKE_CURRENT_SOURCE_DIR}/separation_known_failures.tsv
+        --work ${CMAKE_CURRENT_BINARY_DIR}/separations-work
+        --json ${CMAKE_CURRENT_BINARY_DIR}/conformance-separations.json
+        --jobs 2 --strict)
+  endif()
+  set_tests_properties(conformance.separations PROPERTIES LABELS "conformance" TIMEOUT 300)
+else()
+  message(STATUS "tessera-separations not built: needs tessera::cli and tessera::render_common")
+endif()
+
 set(tessera_conformance_args
   --corpus ${TESSERA_CORPUS_DIR}
   --tolerances ${CMAKE_CURRENT_SOURCE_DIR}/tolerances.tsv
