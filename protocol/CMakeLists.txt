@@ -9,6 +9,7 @@ add_library(tessera_dl
   src/validate_color.cpp
   src/validate_resources.cpp
   src/validate_shading.cpp
+  src/encoded_image_header.cpp
   src/validate_commands.cpp
   src/base64.cpp
   src/json_text_writer.cpp
@@ -21,4 +22,8 @@ add_library(tessera_dl
 add_library(tessera::dl ALIAS tessera_dl)
 target_include_directories(tessera_dl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tessera_dl PUBLIC tessera::options PRIVATE nlohmann_json::nlohmann_json)
+# OpenImageIO reads the headers of encoded images (encoded_image_header.cpp) so the validator
+# checks their sizes before anything decodes them; private: no OIIO type is in a public header.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+target_link_libraries(tessera_dl PRIVATE PkgConfig::OIIO)
 add_subdirectory(wire)

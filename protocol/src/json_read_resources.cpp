@@ -78,7 +78,9 @@ Status readPixels(const ReadContext& ctx, ObjectReader& r, Image& im) {
     const Json* base64 = r.get("base64");
     const Json* pixels = r.get("pixels");
     if (base64 && pixels) return parseError(r.path(), "give either base64 or pixels, not both");
-    if (base64) return toBytes(*base64, r.pathOf("base64"), im.pixels, ctx.limits.maxImageBytes, "maxImageBytes");
+    if (base64)
+        return toBytes(*base64, r.pathOf("base64"), im.pixels, ctx.limits.maxImageBytes,
+                       "maxImageBytes");
     if (!pixels) return Status::ok();
     const std::string path = r.pathOf("pixels");
     TESSERA_RETURN_IF_ERROR(checkArray(*pixels, path, ctx.limits.maxImageBytes, "maxImageBytes"));
@@ -96,7 +98,10 @@ Status readImage(const ReadContext& ctx, const Json& j, const std::string& path,
     ObjectReader r(j, path);
     r.count("width", im.width).count("height", im.height).index("space", im.space);
     r.boolean("hasAlpha", im.hasAlpha).boolean("isMask", im.isMask);
-    r.boolean("interpolate", im.interpolate);
+    r.boolean("interpolate", im.interpolate).count("bitsPerComponent", im.bitsPerComponent);
+    r.floats("decode", im.decode, 2 * size_t{ctx.limits.maxColorants}, "maxColorants");
+    r.name("encoding", im.encoding, 0, kImageEncodingCount - 1, imageEncodingName);
+    r.index("softMask", im.softMask);
     if (r.ok()) r.fail(readPixels(ctx, r, im));
     return r.finish();
 }
@@ -115,18 +120,21 @@ Status readPrefix(const Json& j, const std::string& path, std::array<float, N>& 
 
 Status readExtend(const Json& j, const std::string& path, std::array<bool, 2>& out) {
     if (!j.is_array() || j.size() != 2) return parseError(path, "expected [bool, bool]");
-    for (size_t i = 0; i < 2; ++i) TESSERA_RETURN_IF_ERROR(toBool(j[i], elementPath(path, i), out[i]));
+    for (size_t i = 0; i < 2; ++i)
+        TESSERA_RETURN_IF_ERROR(toBool(j[i], elementPath(path, i), out[i]));
     return Status::ok();
 }
 
 Status readMeshPoints(const ReadContext& ctx, const Json& j, const std::string& path,
                       std::vector<Point>& out) {
-    TESSERA_RETURN_IF_ERROR(checkArray(j, path, 2 * uint64_t{ctx.limits.maxMeshVertices}, "maxMeshVertices"));
+    TESSERA_RETURN_IF_ERROR(
+        checkArray(j, path, 2 * uint64_t{ctx.limits.maxMeshVertices}, "maxMeshVertices"));
     if (j.size() % 2 != 0) return parseError(path, "expected x, y pairs");
     std::vector<float> xy;
     TESSERA_RETURN_IF_ERROR(toFloats(j, path, xy, j.size()));
     out.reserve(xy.size() / 2);
-    for (size_t i = 0; i < xy.size(); i += 2) out.push_back({xy[i], xy[i + 1]});
+    for (size_t i = 0; i < xy.size(); i += 2)
+        out.push_back({xy[i], xy[i + 1]});
     return Status::ok();
 }
 
@@ -135,7 +143,8 @@ Status readShading(const ReadContext& ctx, const Json& j, const std::string& pat
     const auto kindName = [](ShadingKind k) { return shadingKindName(k); };
     r.name("kind", s.kind, 1, 7, kindName).index("space", s.space).index("function", s.function);
     r.affine("functionMatrix", s.functionMatrix).count("verticesPerRow", s.verticesPerRow);
-    r.rect("bbox", s.bbox).floats("background", s.background, ctx.limits.maxColorants, "maxColorants");
+    r.rect("bbox", s.bbox)
+        .floats("background", s.background, ctx.limits.maxColorants, "maxColorants");
     // Colors: at most maxColorants per mesh point (or corner, 4 per 12 points).
     const size_t maxColors = size_t{ctx.limits.maxMeshVertices} * ctx.limits.maxColorants;
     r.floats("meshColors", s.meshColors, maxColors, "maxMeshVertices × maxColorants");
@@ -155,9 +164,11 @@ Status readPattern(const Json& j, const std::string& path, TilingPattern& p) {
 }
 
 template <typename T, typename Fn>
-Status readResources(ReadContext& ctx, const Json* j, const char* key, std::vector<T>& out, Fn&& fn) {
-    return readArray(j, key, ctx.limits.maxResources, "maxResources", out,
-                     [&](const Json& e, const std::string& path, T& item) { return fn(e, path, item); });
+Status readResources(ReadContext& ctx, const Json* j, const char* key, std::vector<T>& out,
+                     Fn&& fn) {
+    return readArray(
+        j, key, ctx.limits.maxResources, "maxResources", out,
+        [&](const Json& e, const std::string& path, T& item) { return fn(e, path, item); });
 }
 
 } // namespace
@@ -190,17 +201,15 @@ Status readSoftMasks(ReadContext& ctx, const Json* j) {
 }
 
 Status readImages(ReadContext& ctx, const Json* j) {
-    return readResources(ctx, j, "images", ctx.data.images,
-                         [&](const Json& e, const std::string& p, Image& im) {
-                             return readImage(ctx, e, p, im);
-                         });
+    return readResources(
+        ctx, j, "images", ctx.data.images,
+        [&](const Json& e, const std::string& p, Image& im) { return readImage(ctx, e, p, im); });
 }
 
 Status readShadings(ReadContext& ctx, const Json* j) {
-    return readResources(ctx, j, "shadings", ctx.data.shadings,
-                         [&](const Json& e, const std::string& p, Shading& s) {
-                             return readShading(ctx, e, p, s);
-                         });
+    return readResources(
+        ctx, j, "shadings", ctx.data.shadings,
+        [&](const Json& e, const std::string& p, Shading& s) { return readShading(ctx, e, p, s); });
 }
 
 Status readPatterns(ReadContext& ctx, const Json* j) {

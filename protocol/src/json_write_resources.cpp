@@ -47,7 +47,8 @@ void writeArray(JsonTextWriter& w, const char* key, const std::vector<T>& items,
     if (items.empty()) return;
     w.key(key);
     w.beginArray();
-    for (const T& item : items) fn(item);
+    for (const T& item : items)
+        fn(item);
     w.endArray();
 }
 
@@ -74,7 +75,8 @@ void writeColorSpace(JsonTextWriter& w, const DisplayListData& d, const ColorSpa
     if (!cs.colorants.empty()) {
         w.key("colorants");
         w.beginArray(true);
-        for (const std::string& name : cs.colorants) writeColorant(w, name);
+        for (const std::string& name : cs.colorants)
+            writeColorant(w, name);
         w.endArray();
     }
     indexField(w, "alternate", cs.alternate, kNone);
@@ -86,7 +88,8 @@ void writeColorSpace(JsonTextWriter& w, const DisplayListData& d, const ColorSpa
 void writeUints(JsonTextWriter& w, const char* key, const std::vector<uint32_t>& values) {
     w.key(key);
     w.beginArray(true);
-    for (uint32_t v : values) w.value(uint64_t{v});
+    for (uint32_t v : values)
+        w.value(uint64_t{v});
     w.endArray();
 }
 
@@ -135,6 +138,14 @@ void writeImage(JsonTextWriter& w, const Image& im) {
     boolField(w, "hasAlpha", im.hasAlpha, def.hasAlpha);
     boolField(w, "isMask", im.isMask, def.isMask);
     boolField(w, "interpolate", im.interpolate, def.interpolate);
+    if (im.bitsPerComponent != def.bitsPerComponent) {
+        w.key("bitsPerComponent");
+        w.value(uint64_t{im.bitsPerComponent});
+    }
+    floatsField(w, "decode", im.decode);
+    if (im.encoding != def.encoding)
+        nameField(w, "encoding", imageEncodingName(im.encoding), nullptr);
+    indexField(w, "softMask", im.softMask, def.softMask);
     writeBytes(w, "base64", im.pixels);
     w.endObject();
 }
@@ -142,7 +153,8 @@ void writeImage(JsonTextWriter& w, const Image& im) {
 /// Coords without trailing +0 entries (the reader fills missing ones with 0).
 void writeCoords(JsonTextWriter& w, const std::array<float, 6>& coords) {
     size_t n = coords.size();
-    while (n > 0 && sameBits(coords[n - 1], 0.0f)) --n;
+    while (n > 0 && sameBits(coords[n - 1], 0.0f))
+        --n;
     if (n == 0) return;
     w.key("coords");
     writeFloatArray(w, std::span<const float>(coords.data(), n));
@@ -210,7 +222,8 @@ void writeColorSpaces(JsonTextWriter& w, const DisplayListData& d) {
     if (d.colorSpaces.size() <= 3) return;
     w.key("colorSpaces");
     w.beginArray();
-    for (size_t i = 3; i < d.colorSpaces.size(); ++i) writeColorSpace(w, d, d.colorSpaces[i]);
+    for (size_t i = 3; i < d.colorSpaces.size(); ++i)
+        writeColorSpace(w, d, d.colorSpaces[i]);
     w.endArray();
 }
 

@@ -20,9 +20,9 @@ const char* commandTagName(CommandTag tag) {
 
 const char* blendModeName(BlendMode mode) {
     static constexpr const char* kNames[kBlendModeCount] = {
-        "normal",    "multiply",  "screen",     "overlay", "darken",     "lighten",
-        "colorDodge", "colorBurn", "hardLight", "softLight", "difference", "exclusion",
-        "hue",       "saturation", "color",     "luminosity",
+        "normal",     "multiply",   "screen",    "overlay",    "darken",     "lighten",
+        "colorDodge", "colorBurn",  "hardLight", "softLight",  "difference", "exclusion",
+        "hue",        "saturation", "color",     "luminosity",
     };
     const auto i = static_cast<unsigned>(mode);
     return i < kBlendModeCount ? kNames[i] : "unknown";
@@ -49,6 +49,16 @@ const char* shadingKindName(ShadingKind kind) {
     case ShadingKind::kLatticeTriangles: return "latticeTriangles";
     case ShadingKind::kCoonsPatch: return "coonsPatch";
     case ShadingKind::kTensorPatch: return "tensorPatch";
+    }
+    return "unknown";
+}
+
+const char* imageEncodingName(ImageEncoding encoding) {
+    switch (encoding) {
+    case ImageEncoding::kRaw: return "raw";
+    case ImageEncoding::kPng: return "png";
+    case ImageEncoding::kJpeg: return "jpeg";
+    case ImageEncoding::kTiff: return "tiff";
     }
     return "unknown";
 }

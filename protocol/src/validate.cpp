@@ -25,16 +25,23 @@ Status validateCounts(const ValidationContext& ctx) {
     if (d.points.size() > l.maxPoints)
         return limitExceeded("maxPoints", l.maxPoints, d.points.size(), "points");
     const NamedArray arrays[] = {
-        {"sub-lists", d.subLists.size()},     {"paths", d.paths.size()},
-        {"transforms", d.transforms.size()},  {"paints", d.paints.size()},
-        {"strokes", d.strokes.size()},        {"groups", d.groups.size()},
-        {"color spaces", d.colorSpaces.size()}, {"functions", d.functions.size()},
-        {"ICC profiles", d.iccProfiles.size()}, {"soft masks", d.softMasks.size()},
-        {"images", d.images.size()},          {"shadings", d.shadings.size()},
+        {"sub-lists", d.subLists.size()},
+        {"paths", d.paths.size()},
+        {"transforms", d.transforms.size()},
+        {"paints", d.paints.size()},
+        {"strokes", d.strokes.size()},
+        {"groups", d.groups.size()},
+        {"color spaces", d.colorSpaces.size()},
+        {"functions", d.functions.size()},
+        {"ICC profiles", d.iccProfiles.size()},
+        {"soft masks", d.softMasks.size()},
+        {"images", d.images.size()},
+        {"shadings", d.shadings.size()},
         {"patterns", d.patterns.size()},
     };
     for (const NamedArray& a : arrays)
-        if (a.size > l.maxResources) return limitExceeded("maxResources", l.maxResources, a.size, a.what);
+        if (a.size > l.maxResources)
+            return limitExceeded("maxResources", l.maxResources, a.size, a.what);
     if (!finite(d.page) || d.page.isEmpty())
         return invalid("page rectangle must be finite and non-empty");
     return Status::ok();
@@ -44,8 +51,8 @@ Status validateFlatArrays(const ValidationContext& ctx) {
     const DisplayListData& d = ctx.data;
     for (size_t i = 0; i < d.verbs.size(); ++i)
         if (static_cast<uint8_t>(d.verbs[i]) > static_cast<uint8_t>(Verb::kClose))
-            return invalid("verb " + std::to_string(i) + " out of range: " +
-                           std::to_string(static_cast<unsigned>(d.verbs[i])));
+            return invalid("verb " + std::to_string(i) +
+                           " out of range: " + std::to_string(static_cast<unsigned>(d.verbs[i])));
     for (size_t i = 0; i < d.points.size(); ++i)
         if (!finite(d.points[i])) return invalid("point " + std::to_string(i) + " is not finite");
     for (size_t i = 0; i < d.floats.size(); ++i)
@@ -140,15 +147,17 @@ Result<DisplayList> validate(DisplayListData data, const Limits& limits) {
     const ValidationContext ctx{data, limits};
     using Check = Status (*)(const ValidationContext&);
     static constexpr Check kChecks[] = {
-        validateCounts,    validateFlatArrays, validatePaths,     validateStrokes,
+        validateCounts,    validateFlatArrays,  validatePaths,       validateStrokes,
         validateFunctions, validateIccProfiles, validateColorSpaces, validatePaints,
-        validateGroups,    validateSoftMasks,  validatePatterns,  validateImages,
+        validateGroups,    validateSoftMasks,   validatePatterns,    validateImages,
         validateShadings,  validateCommands,
     };
-    for (Check check : kChecks) TESSERA_RETURN_IF_ERROR(check(ctx));
+    for (Check check : kChecks)
+        TESSERA_RETURN_IF_ERROR(check(ctx));
     uint32_t mainNesting = 0;
     TESSERA_RETURN_IF_ERROR(validateCommandLists(ctx, mainNesting));
-    return DisplayList(std::make_shared<const DisplayListData>(std::move(data)), mainNesting);
+    return DisplayList(std::make_shared<const DisplayListData>(std::move(data)), mainNesting,
+                       limits);
 }
 
 } // namespace tessera::dl

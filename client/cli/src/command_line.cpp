@@ -62,6 +62,10 @@ void addRenderOptions(CLI::App& command, RenderRequest& request, RenderOptionVal
     command.add_option("--profile", request.profile,
                        "with --color cmyk: CMYK output ICC profile (default: Ghostscript's "
                        "default_cmyk.icc)");
+    command.add_option("--display-space", request.displaySpace,
+                       "RGB output's display color space: sRGB (default), 'Linear sRGB', "
+                       "'Display P3', 'Rec.709' (OpenColorIO; TESSERA_OCIO_CONFIG replaces the "
+                       "built-in config)");
     command.add_option("--separations", request.separations,
                        "with --color cmyk: write PREFIX(Cyan).tif … PREFIX(Spot).tif, one gray "
                        "TIFF per ink as gs -sDEVICE=tiffsep does");

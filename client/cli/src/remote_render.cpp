@@ -49,6 +49,7 @@ Result<wire::JobParams> jobParamsFor(const RenderRequest& request, const dl::Dis
     }
     params.tileSize = request.tileSize;
     params.backend = request.backend;
+    params.displaySpace = request.displaySpace;
     if (request.cmyk) {
         params.colorMode =
             request.depth == 16 ? wire::ColorMode::kNChannel16 : wire::ColorMode::kNChannel;
@@ -61,11 +62,12 @@ Result<wire::JobParams> jobParamsFor(const RenderRequest& request, const dl::Dis
 
 Result<RemoteRenderedPage> renderRemotely(const RenderRequest& request, const dl::DisplayList& list,
                                           const std::vector<std::string>& spots,
-                                          std::ostream* progress) {
+                                          uint32_t outputProfile, std::ostream* progress) {
     auto geometry = computeOutputGeometry(list.page(), request.width, request.height, request.dpi);
     if (!geometry) return geometry.status();
     auto params = jobParamsFor(request, list, spots);
     if (!params) return params.status();
+    params->outputProfile = outputProfile;
     auto connection = client::Connection::connect(request.server, {request.token, "tessera-cli"});
     if (!connection) return connection.status();
 

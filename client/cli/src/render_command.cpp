@@ -9,11 +9,20 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <ostream>
 #include <unistd.h>
 
 namespace tessera::cli {
 namespace {
+
+/// The resolution the page is rendered at: --dpi, or what the width makes of the page's width
+/// in points (72 per inch).
+float effectiveDpi(const dl::Rect& page, uint32_t width, const RenderRequest& request) {
+    if (request.dpi) return *request.dpi;
+    if (!request.width && !request.height) return 72.0f;
+    return page.width() > 0 ? float(width) * 72.0f / page.width() : 72.0f;
+}
 
 struct RenderedPage {
     render::RgbaImage image;
@@ -44,12 +53,14 @@ Result<RenderedPage> renderPage(const dl::DisplayList& list, const RenderRequest
     options.threads = request.threads;
     options.tileSize = request.tileSize;
     options.outputProfile = color.profile;
+    options.displaySpace = request.displaySpace;
 
     RenderedPage page{render::RgbaImage(), render::NChannelImage(), (*renderer)->name(), 0};
-    if (color.nchannel)
+    if (color.nchannel) {
         page.nchannel =
             render::NChannelImage(geometry->width, geometry->height, color.spots, color.depth);
-    else
+        page.nchannel.setResolution(effectiveDpi(list.page(), geometry->width, request));
+    } else
         page.image = render::RgbaImage(geometry->width, geometry->height);
     const auto start = std::chrono::steady_clock::now();
     TESSERA_RETURN_IF_ERROR((*renderer)->render(
@@ -63,13 +74,23 @@ Result<RenderedPage> renderPage(const dl::DisplayList& list, const RenderRequest
 /// only when `err` is stderr and a terminal, so pipes and logs stay clean.
 Result<RenderedPage> renderOnServer(const dl::DisplayList& list, const RenderRequest& request,
                                     const OutputColor& color, std::ostream& err) {
-    if (color.profile)
-        return Status(ErrorCode::kUnsupported,
-                      "--profile with --server: the output profile travels as a display-list ICC "
-                      "profile, which the CLI does not add yet; render locally");
+    // The output profile travels inside the job: one more ICC profile of the display list,
+    // named by the job's outputProfile.
+    std::optional<dl::DisplayList> withProfile;
+    uint32_t outputProfile = dl::kNone;
+    if (color.profile) {
+        dl::DisplayListData data = list.data();
+        outputProfile = uint32_t(data.iccProfiles.size());
+        data.iccProfiles.push_back(dl::IccProfile{4, *color.profile});
+        auto validated = dl::validate(std::move(data));
+        if (!validated) return validated.status();
+        withProfile.emplace(std::move(validated).value());
+    }
     const bool bar = &err == &std::cerr && ::isatty(STDERR_FILENO) == 1;
-    auto remote = renderRemotely(request, list, color.spots, bar ? &err : nullptr);
+    auto remote = renderRemotely(request, withProfile ? *withProfile : list, color.spots,
+                                 outputProfile, bar ? &err : nullptr);
     if (!remote) return remote.status();
+    remote->nchannel.setResolution(effectiveDpi(list.page(), remote->nchannel.width(), request));
     return RenderedPage{std::move(remote->image), std::move(remote->nchannel), remote->backendNames,
                         remote->milliseconds};
 }

@@ -43,6 +43,8 @@ Status validateRequest(const RenderRequest& request) {
         if (!request.separations.empty()) return usage("--separations needs --color cmyk");
     }
     if (request.depth != 8 && request.depth != 16) return usage("--depth must be 8 or 16");
+    if (request.cmyk && !request.displaySpace.empty())
+        return usage("--display-space is for RGB output, not --color cmyk");
     if (request.allSpots && !request.spots.empty())
         return usage("--spots takes either 'all' or a list of names");
     if (request.cmyk && !request.output.empty()) {

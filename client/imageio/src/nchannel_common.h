@@ -26,4 +26,10 @@ template <typename T> inline T loadSample(const uint8_t* data, size_t index) {
     return value;
 }
 
+/// The resolution written into files: the image's, or 72 dpi when unknown (Ghostscript's
+/// default, so viewers size an unknown page as gs's separations).
+inline float resolutionOf(const render::NChannelImage& image) {
+    return image.resolution() > 0 ? image.resolution() : 72.0f;
+}
+
 } // namespace tessera::imageio::detail

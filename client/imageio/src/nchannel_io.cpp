@@ -165,6 +165,9 @@ Status writeSeparation(const std::string& path, const render::NChannelImage& ima
     if (!out) return nchannelIoError("no image writer for", path, OIIO::geterror());
     ImageSpec spec(int(image.width()), int(image.height()), 1, type);
     spec.attribute("compression", "lzw"); // what tiffsep writes
+    spec.attribute("XResolution", detail::resolutionOf(image));
+    spec.attribute("YResolution", detail::resolutionOf(image));
+    spec.attribute("ResolutionUnit", "in");
     if (!out->open(path, spec))
         return nchannelIoError("cannot open for writing", path, out->geterror());
     std::vector<T> row(image.width());

@@ -103,7 +103,10 @@ bool setSeparatedTags(TIFF* tif, const render::NChannelImage& image,
               TIFFSetField(tif, TIFFTAG_COMPRESSION, int(COMPRESSION_LZW)) &&
               TIFFSetField(tif, TIFFTAG_TILEWIDTH, kNChannelTiffTile) &&
               TIFFSetField(tif, TIFFTAG_TILELENGTH, kNChannelTiffTile) &&
-              TIFFSetField(tif, TIFFTAG_INKSET, int(multiInk ? INKSET_MULTIINK : INKSET_CMYK));
+              TIFFSetField(tif, TIFFTAG_INKSET, int(multiInk ? INKSET_MULTIINK : INKSET_CMYK)) &&
+              TIFFSetField(tif, TIFFTAG_XRESOLUTION, detail::resolutionOf(image)) &&
+              TIFFSetField(tif, TIFFTAG_YRESOLUTION, detail::resolutionOf(image)) &&
+              TIFFSetField(tif, TIFFTAG_RESOLUTIONUNIT, int(RESUNIT_INCH));
     // Setting InkNames also sets NumberOfInks to the number of names (libtiff 4.5).
     if (ok && multiInk)
         ok = TIFFSetField(tif, TIFFTAG_INKNAMES, int(inkNames.size()), inkNames.data());

@@ -160,7 +160,9 @@ void PageTranslator::closeTop() {
         mBuilder.endSubList(); // a cell never filled
         mSpaces.pop_back();
         break;
-    case ContainerKind::kIgnoredClip: break;
+    case ContainerKind::kIgnoredClip:
+    case ContainerKind::kPendingSoftClip: // nothing drawn under it: nothing to mask
+    case ContainerKind::kUsedSoftClip: break;
     }
 }
 
@@ -181,6 +183,7 @@ bool PageTranslator::closeUntil(ContainerKind kind, const char* unbalancedWarnin
 
 void PageTranslator::fillPath(const fz_path* path, bool evenOdd, fz_matrix ctm, fz_colorspace* cs,
                               const float* color, float alpha, fz_color_params params) {
+    settleSoftClip();
     dl::PathBuilder pb;
     if (!PathConverter(pb).append(mCtx, path)) throw std::bad_alloc();
     if (pb.isEmpty()) return;
@@ -194,6 +197,7 @@ void PageTranslator::fillPath(const fz_path* path, bool evenOdd, fz_matrix ctm, 
 void PageTranslator::strokePath(const fz_path* path, const fz_stroke_state* stroke, fz_matrix ctm,
                                 fz_colorspace* cs, const float* color, float alpha,
                                 fz_color_params params) {
+    settleSoftClip();
     if (mSvgSource && stroke && stroke->linewidth == 0) return; // see mSvgSource
     dl::PathBuilder pb;
     if (!PathConverter(pb).append(mCtx, path)) throw std::bad_alloc();
@@ -206,6 +210,7 @@ void PageTranslator::strokePath(const fz_path* path, const fz_stroke_state* stro
 }
 
 void PageTranslator::clipPath(const fz_path* path, bool evenOdd, fz_matrix ctm) {
+    settleSoftClip();
     // An empty path clips everything away, which is what PDF's `W n` on nothing means.
     dl::PathBuilder pb;
     if (!PathConverter(pb).append(mCtx, path)) throw std::bad_alloc();
@@ -217,6 +222,7 @@ void PageTranslator::clipPath(const fz_path* path, bool evenOdd, fz_matrix ctm) 
 
 void PageTranslator::clipStrokePath(const fz_path* path, const fz_stroke_state* stroke,
                                     fz_matrix ctm) {
+    settleSoftClip();
     dl::PathBuilder pb;
     if (!PathConverter(pb).append(mCtx, path)) throw std::bad_alloc();
     const uint32_t strokeStyle = strokeId(stroke);
@@ -234,6 +240,8 @@ void PageTranslator::popClip() {
     case ContainerKind::kClip:
     case ContainerKind::kIgnoredClip:
     case ContainerKind::kSoftClip:
+    case ContainerKind::kPendingSoftClip:
+    case ContainerKind::kUsedSoftClip:
     case ContainerKind::kMaskedGroup: closeTop(); return;
     case ContainerKind::kMaskContent:
     case ContainerKind::kGroup:
@@ -246,6 +254,7 @@ void PageTranslator::popClip() {
 
 void PageTranslator::beginGroup(fz_rect area, fz_colorspace* cs, bool isolated, bool knockout,
                                 int blendmode, float alpha) {
+    settleSoftClip();
     dl::Group g;
     g.isolated = isolated;
     g.knockout = knockout;
@@ -264,6 +273,7 @@ void PageTranslator::endGroup() {
 }
 
 void PageTranslator::beginMask(fz_rect, bool luminosity, fz_colorspace* cs, const float* backdrop) {
+    settleSoftClip();
     Container c{ContainerKind::kMaskContent};
     c.luminosity = luminosity;
     if (luminosity && cs && backdrop) {
@@ -302,6 +312,7 @@ void PageTranslator::endMask() {
 
 void PageTranslator::beginTile(fz_rect area, fz_rect view, float xStep, float yStep,
                                fz_matrix ctm) {
+    settleSoftClip();
     // MuPDF runs the cell once, in page space, between begin_tile and end_tile, and expects the
     // device to repeat it over `area` (pattern space; the shape is already a clip).
     Container c{ContainerKind::kTile};

@@ -94,10 +94,15 @@ class PageTranslator {
         kClip,        ///< kPushClip*; closed by kPopClip
         kIgnoredClip, ///< a clip that could not be translated: its pop emits nothing
         kSoftClip,    ///< clip_image_mask: a group with a soft mask; closed by kEndGroup
-        kMaskContent, ///< between begin_mask and end_mask: a sub-list is open
-        kMaskedGroup, ///< after end_mask: a group with the soft mask; pop_clip ends it
-        kGroup,       ///< begin_group ... end_group
-        kTile,        ///< begin_tile ... end_tile: a sub-list is open
+        /// clip_image_mask not emitted yet: if the next call fills the image whose SMask this
+        /// is (MuPDF's way of drawing /SMask images), the mask becomes the image's softMask;
+        /// any other call first turns it into a kSoftClip (settleSoftClip)
+        kPendingSoftClip,
+        kUsedSoftClip, ///< a kPendingSoftClip that became an image's softMask; pop emits nothing
+        kMaskContent,  ///< between begin_mask and end_mask: a sub-list is open
+        kMaskedGroup,  ///< after end_mask: a group with the soft mask; pop_clip ends it
+        kGroup,        ///< begin_group ... end_group
+        kTile,         ///< begin_tile ... end_tile: a sub-list is open
     };
     struct TileState {
         fz_rect area, view;
@@ -112,6 +117,9 @@ class PageTranslator {
         DlColor backdrop;
         bool hasBackdrop = false;
         TileState tile;
+        fz_image* maskSource = nullptr; ///< kPendingSoftClip: the clip_image_mask image
+        uint32_t maskImage = dl::kNone; ///< its DeviceGray image id
+        fz_matrix maskCtm = {};
     };
     /// A color that replaces the device call's color inside an uncolored Type 3 glyph.
     struct GlyphColor {
@@ -123,7 +131,8 @@ class PageTranslator {
         float alpha;
         bool operator==(const PaintKey& o) const;
     };
-    enum class ImageUse : uint8_t { kColor, kStencil, kGray };
+    /// kSoftMasked: kColor with the image's SMask as its softMask.
+    enum class ImageUse : uint8_t { kColor, kStencil, kGray, kSoftMasked };
 
     // page_translator.cpp: emission helpers and containers.
     const dl::Affine& space() const { return mSpaces.back(); }
@@ -135,12 +144,18 @@ class PageTranslator {
     void closeTop();
     bool closeUntil(ContainerKind kind, const char* unbalancedWarning);
     void noteColorParams(fz_color_params params);
+    /// Emits a pending (or used) soft clip on top of the stack as the masked group it stands
+    /// for; every device call that draws or pushes calls it first.
+    void settleSoftClip();
+    void emitSoftClip(uint32_t maskImage, fz_matrix ctm);
 
     // page_translator_paint.cpp: paints, strokes, images, shadings.
     uint32_t solidPaint(fz_colorspace* cs, const float* color, float alpha);
     uint32_t solidPaint(const DlColor& color, float alpha);
     uint32_t strokeId(const fz_stroke_state* stroke);
     uint32_t imageId(fz_image* image, ImageUse use);
+    /// `image` converted with softMask = `maskImage` (the id of its SMask, ImageUse::kGray).
+    uint32_t softMaskedImageId(fz_image* image, uint32_t maskImage);
     uint32_t shadingId(fz_shade* shade);
     uint32_t imageTransformId(fz_matrix ctm);
 

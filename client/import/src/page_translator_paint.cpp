@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace tessera::import {
 namespace {
@@ -64,6 +65,17 @@ uint32_t PageTranslator::imageId(fz_image* image, ImageUse use) {
     return id;
 }
 
+uint32_t PageTranslator::softMaskedImageId(fz_image* image, uint32_t maskImage) {
+    const auto key = std::make_pair(image, ImageUse::kSoftMasked);
+    if (const auto it = mImageIds.find(key); it != mImageIds.end()) return it->second;
+    std::optional<dl::Image> converted = mImages->color(image);
+    if (converted) converted->softMask = maskImage; // MuPDF has un-blended any /Matte
+    const uint32_t id = converted ? mBuilder.addImage(std::move(*converted)) : dl::kNone;
+    mImageIds.emplace(key, id);
+    fz_keep_image(mCtx, image);
+    return id;
+}
+
 uint32_t PageTranslator::shadingId(fz_shade* shade) {
     if (const auto it = mShadingIds.find(shade); it != mShadingIds.end()) return it->second;
     std::optional<dl::Shading> converted = mShadings->convert(shade);
@@ -76,7 +88,18 @@ uint32_t PageTranslator::shadingId(fz_shade* shade) {
 void PageTranslator::fillImage(fz_image* image, fz_matrix ctm, float alpha,
                                fz_color_params params) {
     noteColorParams(params);
-    const uint32_t id = imageId(image, ImageUse::kColor);
+    uint32_t id = dl::kNone;
+    Container* top = mStack.empty() ? nullptr : &mStack.back();
+    if (top && top->kind == ContainerKind::kPendingSoftClip && image->mask == top->maskSource &&
+        std::memcmp(&ctm, &top->maskCtm, sizeof ctm) == 0) {
+        // MuPDF draws an image with an /SMask as clip_image_mask(SMask), fill_image, pop_clip,
+        // both over the same unit square (pdf-op-run.c): the mask is the image's softMask.
+        top->kind = ContainerKind::kUsedSoftClip;
+        id = softMaskedImageId(image, top->maskImage);
+    } else {
+        settleSoftClip();
+        id = imageId(image, ImageUse::kColor);
+    }
     if (id == dl::kNone) return;
     // The paint of kDrawImage only carries alpha; its color is unused.
     const float a = unitClamp(alpha);
@@ -87,6 +110,7 @@ void PageTranslator::fillImage(fz_image* image, fz_matrix ctm, float alpha,
 
 void PageTranslator::fillImageMask(fz_image* image, fz_matrix ctm, fz_colorspace* cs,
                                    const float* color, float alpha, fz_color_params params) {
+    settleSoftClip();
     noteColorParams(params);
     const uint32_t id = imageId(image, ImageUse::kStencil);
     if (id == dl::kNone) return;
@@ -95,18 +119,40 @@ void PageTranslator::fillImageMask(fz_image* image, fz_matrix ctm, fz_colorspace
 }
 
 void PageTranslator::clipImageMask(fz_image* image, fz_matrix ctm) {
-    // A clip by an image's values (image masks, and the SMask of an image): a group whose soft
-    // mask is the luminosity of that image drawn in gray over a black backdrop, so that
-    // coverage = mask value inside the image and 0 outside (PDF §11.6.5.2).
+    settleSoftClip();
     const uint32_t id = imageId(image, ImageUse::kGray);
     if (id == dl::kNone) {
         push({ContainerKind::kIgnoredClip});
         return;
     }
+    // Held back until the next call says whether it is an image's /SMask (fillImage).
+    Container c{ContainerKind::kPendingSoftClip};
+    c.maskSource = image;
+    c.maskImage = id;
+    c.maskCtm = ctm;
+    push(c);
+}
+
+void PageTranslator::settleSoftClip() {
+    if (mStack.empty()) return;
+    const Container top = mStack.back();
+    if (top.kind != ContainerKind::kPendingSoftClip && top.kind != ContainerKind::kUsedSoftClip)
+        return;
+    // After a used one, what else is drawn before the pop is masked by a group of its own (the
+    // image already carries the mask; two overlapping objects under one mask composite a
+    // little differently than under a shared group, an approximation MuPDF never asks for).
+    mStack.pop_back();
+    emitSoftClip(top.maskImage, top.maskCtm);
+}
+
+void PageTranslator::emitSoftClip(uint32_t maskImage, fz_matrix ctm) {
+    // A clip by an image's values (image masks, and the SMask of an image): a group whose soft
+    // mask is the luminosity of that image drawn in gray over a black backdrop, so that
+    // coverage = mask value inside the image and 0 outside (PDF §11.6.5.2).
     dl::SoftMask mask;
     mask.kind = dl::SoftMaskKind::kLuminosity;
     mask.content = mBuilder.beginSubList();
-    mBuilder.drawImage(id, imageTransformId(ctm));
+    mBuilder.drawImage(maskImage, imageTransformId(ctm));
     noteCommand();
     mBuilder.endSubList();
     mask.backdropSpace = dl::kDeviceGray;
@@ -120,6 +166,7 @@ void PageTranslator::clipImageMask(fz_image* image, fz_matrix ctm) {
 
 void PageTranslator::fillShade(fz_shade* shade, fz_matrix ctm, float alpha,
                                fz_color_params params) {
+    settleSoftClip();
     noteColorParams(params);
     const uint32_t id = shadingId(shade);
     if (id == dl::kNone) return;

@@ -72,6 +72,7 @@ void PageTranslator::runType3Span(const fz_text_span& span, fz_matrix ctm,
 
 void PageTranslator::fillText(const fz_text* text, fz_matrix ctm, fz_colorspace* cs,
                               const float* color, float alpha, fz_color_params params) {
+    settleSoftClip();
     noteColorParams(params);
     // Glyphs of one call are disjoint or overlap with one orientation, so their nonzero union
     // in one path paints what painting them one by one does.
@@ -98,6 +99,7 @@ void PageTranslator::fillText(const fz_text* text, fz_matrix ctm, fz_colorspace*
 void PageTranslator::strokeText(const fz_text* text, const fz_stroke_state* stroke, fz_matrix ctm,
                                 fz_colorspace* cs, const float* color, float alpha,
                                 fz_color_params params) {
+    settleSoftClip();
     if (mSvgSource && stroke && stroke->linewidth == 0) return; // see mSvgSource
     noteColorParams(params);
     dl::PathBuilder path;
@@ -119,6 +121,7 @@ void PageTranslator::strokeText(const fz_text* text, const fz_stroke_state* stro
 }
 
 void PageTranslator::clipText(const fz_text* text, fz_matrix ctm) {
+    settleSoftClip();
     // The clip is the union of the glyph outlines (PDF §9.3.6, modes 4–7); no glyphs → no area.
     dl::PathBuilder path;
     for (const fz_text_span* span = text->head; span; span = span->next) {
@@ -135,6 +138,7 @@ void PageTranslator::clipText(const fz_text* text, fz_matrix ctm) {
 
 void PageTranslator::clipStrokeText(const fz_text* text, const fz_stroke_state* stroke,
                                     fz_matrix ctm) {
+    settleSoftClip();
     dl::PathBuilder path;
     for (const fz_text_span* span = text->head; span; span = span->next) {
         if (isType3(mCtx, span->font)) {

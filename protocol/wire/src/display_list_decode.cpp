@@ -15,6 +15,7 @@ static_assert(uint8_t(fb::BlendMode::MAX) + 1 == dl::kBlendModeCount);
 static_assert(uint8_t(fb::Verb::MAX) == uint8_t(dl::Verb::kClose));
 static_assert(uint8_t(fb::ShadingKind::MAX) == uint8_t(dl::ShadingKind::kTensorPatch));
 static_assert(uint8_t(fb::ColorSpaceKind::MAX) == uint8_t(dl::ColorSpaceKind::kICC));
+static_assert(uint8_t(fb::ImageEncoding::MAX) + 1 == dl::kImageEncodingCount);
 
 dl::Rect unpack(const fb::Rect& r) { return {r.x0(), r.y0(), r.x1(), r.y1()}; }
 dl::Affine unpack(const fb::Affine& m) { return {m.a(), m.b(), m.c(), m.d(), m.e(), m.f()}; }
@@ -136,6 +137,11 @@ struct Reader {
         out.hasAlpha = in->has_alpha();
         out.isMask = in->is_mask();
         out.interpolate = in->interpolate();
+        out.bitsPerComponent = in->bits_per_component();
+        out.encoding = castEnum<dl::ImageEncoding>(in->encoding());
+        out.softMask = in->soft_mask();
+        TESSERA_RETURN_IF_ERROR(floats(in->decode(), 2 * uint64_t{limits.maxColorants},
+                                       "maxColorants", "decode values", out.decode));
         const uint64_t room = limits.maxImageBytes - std::min(imageBytes, limits.maxImageBytes);
         if (in->pixels() != nullptr && in->pixels()->size() > room)
             return limitExceeded("maxImageBytes", limits.maxImageBytes,

@@ -104,8 +104,10 @@ Offset<fb::SoftMask> softMask(FlatBufferBuilder& b, const dl::SoftMask& m) {
 
 Offset<fb::Image> image(FlatBufferBuilder& b, const dl::Image& im, bool omitPixels) {
     const auto pixels = omitPixels ? 0 : vectorOrNone(b, im.pixels);
+    const auto decode = vectorOrNone(b, im.decode);
     return fb::CreateImage(b, im.width, im.height, im.space, im.hasAlpha, im.isMask, im.interpolate,
-                           pixels);
+                           pixels, im.bitsPerComponent, decode,
+                           castEnum<fb::ImageEncoding>(im.encoding), im.softMask);
 }
 
 Offset<fb::Shading> shading(FlatBufferBuilder& b, const dl::Shading& s) {
@@ -183,7 +185,7 @@ uint64_t encodedSizeBound(const dl::DisplayListData& d) {
     for (const dl::SoftMask& m : d.softMasks)
         n += kTable + vectorBound(m.backdrop.size(), 4);
     for (const dl::Image& im : d.images)
-        n += kTable + vectorBound(im.pixels.size(), 1);
+        n += kTable + vectorBound(im.pixels.size(), 1) + vectorBound(im.decode.size(), 4);
     for (const dl::Shading& s : d.shadings)
         n += kTable + sizeof(fb::ShadingGeometry) + vectorBound(s.meshPoints.size(), 8) +
              vectorBound(s.meshColors.size(), 4) + vectorBound(s.background.size(), 4);

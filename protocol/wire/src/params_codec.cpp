@@ -70,13 +70,14 @@ flatbuffers::Offset<fb::JobParams> encodeJobParams(flatbuffers::FlatBufferBuilde
                                                    const JobParams& p) {
     const auto spots = stringsOrNone(b, p.spots);
     const auto key = stringOrNone(b, p.idempotencyKey);
+    const auto display = stringOrNone(b, p.displaySpace);
     const fb::Rect pageBox = toFb(p.pageBox);
     const fb::PixelRect region = toFb(p.region);
     return fb::CreateJobParams(b, &pageBox, p.width, p.height, p.dpi, p.tileSize, &region,
                                castEnum<fb::ColorMode>(p.colorMode), spots, p.antialias,
                                castEnum<fb::BackendKind>(p.backend),
                                castEnum<fb::PriorityClass>(p.priority), p.deadlineMs, key,
-                               p.allSpots, p.outputProfile);
+                               p.allSpots, p.outputProfile, display);
 }
 
 Status decodeJobParams(const fb::JobParams& in, const JobLimits& limits, DecodeBudget& budget,
@@ -99,6 +100,8 @@ Status decodeJobParams(const fb::JobParams& in, const JobLimits& limits, DecodeB
     out.deadlineMs = in.deadline_ms();
     out.allSpots = in.all_spots();
     out.outputProfile = in.output_profile();
+    TESSERA_RETURN_IF_ERROR(copyString(in.display_space(), kMaxNameBytes, "kMaxNameBytes",
+                                       "display space", budget, out.displaySpace));
     TESSERA_RETURN_IF_ERROR(copyString(in.idempotency_key(), limits.maxIdempotencyKeyBytes,
                                        "maxIdempotencyKeyBytes", "idempotency key", budget,
                                        out.idempotencyKey));
@@ -158,6 +161,8 @@ Status validateSpots(const JobParams& p, const JobLimits& l) {
     if (!isNChannel(p.colorMode) && p.outputProfile != dl::kNone)
         return invalid("an output profile is only for NChannel output");
     if (p.allSpots && !p.spots.empty()) return invalid("allSpots and a spot list are exclusive");
+    if (isNChannel(p.colorMode) && !p.displaySpace.empty())
+        return invalid("a display space is only for RGB output");
     std::set<std::string_view> seen;
     for (const std::string& s : p.spots) {
         if (s.empty()) return invalid("a spot colorant has an empty name");

@@ -19,24 +19,28 @@ void cubicWeights(float t, float w[4]) {
     w[3] = 0.5f * t3 - 0.5f * t2;
 }
 
-/// Converts one image row into premultiplied working values (floats in the sample type's
-/// range) at `alpha`, `inks` + 1 per texel.
-void convertRow(const dl::DisplayList& list, const dl::Image& image, uint32_t row, float alpha,
+/// Converts one decoded row (DecodedImage: components, then alpha when it has one) into
+/// premultiplied working values (floats in the sample type's range) at `alpha`, `inks` + 1 per
+/// texel.
+void convertRow(const render::DecodedImage& decoded, uint32_t space, const float* src, float alpha,
                 const render::ColorConverter& converter, bool complement, float max,
                 std::vector<float>& components, std::vector<float>& inks, float* out) {
-    const uint32_t n = list.colorSpace(image.space).components;
-    const uint32_t stride = n + (image.hasAlpha ? 1u : 0u);
-    const uint8_t* src = image.pixels.data() + size_t(row) * image.width * stride;
+    const uint32_t width = decoded.width();
+    const uint32_t n = decoded.components();
+    const uint32_t stride = decoded.channels();
     const uint32_t outInks = converter.output().inks();
-    components.resize(size_t(image.width) * n);
-    inks.resize(size_t(image.width) * outInks);
-    for (uint32_t x = 0; x < image.width; ++x)
-        for (uint32_t c = 0; c < n; ++c)
-            components[size_t(x) * n + c] = float(src[size_t(x) * stride + c]) / 255.0f;
-    converter.convertMany(image.space, components.data(), image.width, inks.data());
-    for (uint32_t x = 0; x < image.width; ++x) {
-        const float a =
-            alpha * (image.hasAlpha ? float(src[size_t(x) * stride + n]) / 255.0f : 1.0f);
+    inks.resize(size_t(width) * outInks);
+    const float* colors = src;
+    if (decoded.hasAlpha()) { // convertMany wants the components alone
+        components.resize(size_t(width) * n);
+        for (uint32_t x = 0; x < width; ++x)
+            std::copy_n(src + size_t(x) * stride, n, &components[size_t(x) * n]);
+        colors = components.data();
+    }
+    converter.convertMany(space, colors, width, inks.data());
+    for (uint32_t x = 0; x < width; ++x) {
+        const float own = decoded.hasAlpha() ? src[size_t(x) * stride + n] : 1.0f;
+        const float a = alpha * std::clamp(own, 0.0f, 1.0f);
         float* o = out + size_t(x) * (outInks + 1);
         for (uint32_t c = 0; c < outInks; ++c) {
             const float v = std::clamp(inks[size_t(x) * outInks + c], 0.0f, 1.0f);
@@ -86,58 +90,77 @@ ImagePaint::build(const dl::DisplayList& list, const dl::Image& image,
     else
         paint->mFilter = Filter::kBilinear;
 
-    const bool wide = format == render::PixelFormat::kNChannel16;
+    Result<render::DecodedImage> decoded = render::decodeImage(list, image, list.limits());
+    if (!decoded) return decoded.status();
     if (image.isMask) {
         paint->mSamples = 1;
         paint->mMaskColor.assign(maskColor, maskColor + pixelBytes);
-        paint->mTexels.assign(size_t(width) * height, 0);
-        std::vector<uint32_t> sums(width);
-        for (uint32_t ty = 0; ty < height; ++ty) {
-            std::fill(sums.begin(), sums.end(), 0u);
-            const uint32_t y0 = ty * factor, y1 = std::min(image.height, y0 + factor);
-            for (uint32_t y = y0; y < y1; ++y)
-                for (uint32_t x = 0; x < image.width; ++x)
-                    sums[x / factor] += image.pixels[size_t(y) * image.width + x];
-            for (uint32_t tx = 0; tx < width; ++tx) {
-                const uint32_t x0 = tx * factor, x1 = std::min(image.width, x0 + factor);
-                paint->mTexels[size_t(ty) * width + tx] =
-                    uint8_t((sums[tx] + (x1 - x0) * (y1 - y0) / 2) / ((x1 - x0) * (y1 - y0)));
-            }
-        }
-        return paint;
+        TESSERA_RETURN_IF_ERROR(paint->reduceMask(*decoded, factor));
+    } else {
+        TESSERA_RETURN_IF_ERROR(
+            paint->reduceColor(*decoded, image.space, factor, alpha, converter));
     }
-    const uint32_t inks = converter.output().inks();
-    const uint32_t channels = inks + 1;
-    paint->mSamples = channels;
-    const float max = wide ? 65535.0f : 255.0f;
-    const bool complement = render::isNChannel(format);
-    paint->mTexels.assign(size_t(width) * height * pixelBytes, 0);
-    std::vector<float> components, converted, row(size_t(image.width) * channels),
-        sums(size_t(width) * channels);
+    return paint;
+}
+
+Status ImagePaint::reduceMask(render::DecodedImage& decoded, uint32_t factor) {
+    // Coverage after the mask's Decode (1 = paint), box-averaged per texel.
+    const uint32_t width = mWidth, height = mHeight;
+    mTexels.assign(size_t(width) * height, 0);
+    std::vector<float> row(decoded.width()), sums(width);
     for (uint32_t ty = 0; ty < height; ++ty) {
         std::fill(sums.begin(), sums.end(), 0.0f);
-        const uint32_t y0 = ty * factor, y1 = std::min(image.height, y0 + factor);
+        const uint32_t y0 = ty * factor, y1 = std::min(decoded.height(), y0 + factor);
         for (uint32_t y = y0; y < y1; ++y) {
-            convertRow(list, image, y, std::clamp(alpha, 0.0f, 1.0f), converter, complement, max,
-                       components, converted, row.data());
-            for (uint32_t x = 0; x < image.width; ++x)
+            TESSERA_RETURN_IF_ERROR(decoded.readRows(y, 1, row.data()));
+            for (uint32_t x = 0; x < decoded.width(); ++x)
+                sums[x / factor] += std::clamp(row[x], 0.0f, 1.0f);
+        }
+        for (uint32_t tx = 0; tx < width; ++tx) {
+            const uint32_t x0 = tx * factor, x1 = std::min(decoded.width(), x0 + factor);
+            const float mean = sums[tx] / float((x1 - x0) * (y1 - y0));
+            mTexels[size_t(ty) * width + tx] = uint8_t(std::lround(mean * 255.0f));
+        }
+    }
+    return Status::ok();
+}
+
+Status ImagePaint::reduceColor(render::DecodedImage& decoded, uint32_t space, uint32_t factor,
+                               float alpha, const render::ColorConverter& converter) {
+    const uint32_t width = mWidth, height = mHeight, pixelBytes = mPixelBytes;
+    const bool wide = mFormat == render::PixelFormat::kNChannel16;
+    const uint32_t channels = converter.output().inks() + 1;
+    mSamples = channels;
+    const float max = wide ? 65535.0f : 255.0f;
+    const bool complement = render::isNChannel(mFormat);
+    mTexels.assign(size_t(width) * height * pixelBytes, 0);
+    std::vector<float> source(size_t(decoded.width()) * decoded.channels()), components, converted,
+        row(size_t(decoded.width()) * channels), sums(size_t(width) * channels);
+    for (uint32_t ty = 0; ty < height; ++ty) {
+        std::fill(sums.begin(), sums.end(), 0.0f);
+        const uint32_t y0 = ty * factor, y1 = std::min(decoded.height(), y0 + factor);
+        for (uint32_t y = y0; y < y1; ++y) {
+            TESSERA_RETURN_IF_ERROR(decoded.readRows(y, 1, source.data()));
+            convertRow(decoded, space, source.data(), std::clamp(alpha, 0.0f, 1.0f), converter,
+                       complement, max, components, converted, row.data());
+            for (uint32_t x = 0; x < decoded.width(); ++x)
                 for (uint32_t c = 0; c < channels; ++c)
                     sums[size_t(x / factor) * channels + c] += row[size_t(x) * channels + c];
         }
         for (uint32_t tx = 0; tx < width; ++tx) {
-            const uint32_t x0 = tx * factor, x1 = std::min(image.width, x0 + factor);
+            const uint32_t x0 = tx * factor, x1 = std::min(decoded.width(), x0 + factor);
             const float inv = 1.0f / float((x1 - x0) * (y1 - y0));
             float* texel = &sums[size_t(tx) * channels];
             for (uint32_t c = 0; c < channels; ++c)
                 texel[c] *= inv;
-            uint8_t* out = paint->mTexels.data() + (size_t(ty) * width + tx) * pixelBytes;
+            uint8_t* out = mTexels.data() + (size_t(ty) * width + tx) * pixelBytes;
             if (wide)
                 storeSamples<uint16_t>(texel, channels, out);
             else
                 storeSamples<uint8_t>(texel, channels, out);
         }
     }
-    return paint;
+    return Status::ok();
 }
 
 template <typename T>

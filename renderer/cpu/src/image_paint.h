@@ -1,7 +1,9 @@
 #pragma once
 /// \file
-/// Images and stencil masks on the CPU backend (PDF 32000-1:2008 §8.9, §8.9.6.2). The image is
-/// converted into the output once, when the job is prepared, into a texture of working pixels
+/// Images and stencil masks on the CPU backend (PDF 32000-1:2008 §8.9, §8.9.6.2). The image's
+/// rows come from render::decodeImage (any bit depth, Decode arrays, PNG/JPEG/TIFF files, the
+/// soft mask multiplied into alpha, §11.6.5.3) and are converted into the output once, when the
+/// job is prepared, into a texture of working pixels
 /// (premultiplied; NChannel complemented), reduced by a box filter to the power-of-two level
 /// nearest above the device resolution when it is drawn smaller than half size. Sampling at
 /// each device pixel centre: nearest when magnified without /Interpolate (PDF shows image
@@ -11,6 +13,7 @@
 #include "row_source.h"
 #include "tessera/dl/display_list.h"
 #include "tessera/render/color_manager.h"
+#include "tessera/render/image_decode.h"
 #include "tessera/render/render_target.h"
 
 #include <cstdint>
@@ -26,7 +29,8 @@ class ImagePaint final : public RowSource {
     /// `imageToDevice` maps the unit square (image space) to device pixels; `alpha` is the
     /// paint's constant opacity. For a stencil mask (`image.isMask`), `maskColor` is the working
     /// pixel of the paint color (its alpha included) and the mask says where it paints.
-    /// Errors: kInvalidArgument for a degenerate transform.
+    /// Errors: kInvalidArgument for a degenerate transform or a file that does not decode;
+    /// decodeImage's others (checked against list.limits()).
     static Result<std::unique_ptr<ImagePaint>>
     build(const dl::DisplayList& list, const dl::Image& image, const dl::Affine& imageToDevice,
           float alpha, const uint8_t* maskColor, const render::ColorConverter& converter,
@@ -39,6 +43,10 @@ class ImagePaint final : public RowSource {
     uint32_t textureHeight() const { return mHeight; }
 
   private:
+    /// Fills mTexels from the decoded rows, box-filtered by `factor` (texture size set).
+    Status reduceMask(render::DecodedImage& decoded, uint32_t factor);
+    Status reduceColor(render::DecodedImage& decoded, uint32_t space, uint32_t factor, float alpha,
+                       const render::ColorConverter& converter);
     template <typename T> void shadeRowAs(float x, float y, uint32_t count, uint8_t* out) const;
 
     uint32_t mWidth = 0, mHeight = 0; ///< texture size (after reduction)

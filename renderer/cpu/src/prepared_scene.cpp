@@ -98,7 +98,7 @@ Status checkSupported(const dl::DisplayList& list) {
 SceneGeometry::SceneGeometry(const dl::DisplayList& list, const render::RenderOptions& options,
                              const render::PixelLayout& layout)
     : mList(list), mTransform(options.pageToDevice), mTolerance(options.flatteningTolerance),
-      mLayout(layout), mProfile(options.outputProfile),
+      mLayout(layout), mProfile(options.outputProfile), mDisplaySpace(options.displaySpace),
       mPixelBytes(uint32_t(
           render::RenderTarget{layout.format, 0, 0, 0, nullptr, layout.spots}.bytesPerPixel())) {}
 
@@ -106,7 +106,7 @@ bool SceneGeometry::matches(const dl::DisplayList& list, const render::RenderOpt
                             const render::PixelLayout& layout) const {
     return &mList.data() == &list.data() && mTolerance == options.flatteningTolerance &&
            mTransform == options.pageToDevice && mProfile == options.outputProfile &&
-           mLayout == layout;
+           mDisplaySpace == options.displaySpace && mLayout == layout;
 }
 
 Status SceneGeometry::convertColors() {
@@ -258,6 +258,14 @@ SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& o
     TESSERA_RETURN_IF_ERROR(checkSupported(list));
     std::shared_ptr<SceneGeometry> geometry(new SceneGeometry(list, options, layout));
     TESSERA_RETURN_IF_ERROR(geometry->convertColors());
+    if (!options.displaySpace.empty()) {
+        if (render::isNChannel(layout.format))
+            return Status(ErrorCode::kInvalidArgument,
+                          "a display space applies to RGB output, not NChannel");
+        auto display = render::DisplayTransform::create(options.displaySpace);
+        if (!display) return display.status();
+        if (!(*display)->isIdentity()) geometry->mDisplay = std::move(display).value();
+    }
     const auto count = uint32_t(list.mainCommands().size());
     geometry->mCommands.resize(count);
     for (uint32_t i = 0, slot = 0; i < count; ++i) {

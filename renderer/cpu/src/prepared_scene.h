@@ -7,6 +7,7 @@
 #include "image_paint.h"
 #include "shading_paint.h"
 #include "tessera/dl/display_list.h"
+#include "tessera/render/display_space.h"
 #include "tessera/render/flatten.h"
 #include "tessera/render/renderer.h"
 
@@ -59,6 +60,8 @@ class SceneGeometry final : public render::PreparedList {
     uint32_t size() const { return uint32_t(mCommands.size()); }
     const PreparedCommand& command(uint32_t i) const { return mCommands[i]; }
     const render::PixelLayout& layout() const { return mLayout; }
+    /// RGB output's display transform (RenderOptions::displaySpace), or null for sRGB.
+    const render::DisplayTransform* display() const { return mDisplay.get(); }
     /// The solid color of paint `paint` as one pixel of the working format: premultiplied
     /// RGBA8, or premultiplied NChannel samples (8 or 16 bit) with the inks complemented
     /// (DESIGN: pixel conventions; paper §5.1).
@@ -91,6 +94,8 @@ class SceneGeometry final : public render::PreparedList {
     const float mTolerance;
     const render::PixelLayout mLayout;
     const std::shared_ptr<const std::vector<uint8_t>> mProfile;
+    const std::string mDisplaySpace;
+    std::shared_ptr<const render::DisplayTransform> mDisplay;
     const uint32_t mPixelBytes;
     std::vector<PreparedCommand> mCommands;
     std::vector<uint8_t> mColors;     ///< one working pixel per paint (solid paints only)

@@ -354,6 +354,10 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
     if (render::isNChannel(mFormat))
         for (uint32_t y = 0; y < mHeight; ++y)
             xorRow(mBaseOrigin + y * mBaseStride, mInkMask.data(), size_t(mWidth) * mPixelBytes);
+    // RGB into its display space, on the final pixels of the tile (paper §5).
+    if (const render::DisplayTransform* display = scene.geometry().display())
+        for (uint32_t y = 0; y < mHeight; ++y)
+            display->apply(mBaseOrigin + y * mBaseStride, mWidth);
 }
 
 } // namespace tessera::cpu

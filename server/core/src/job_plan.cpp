@@ -129,8 +129,10 @@ Status planColor(const JobParams& p, const dl::DisplayList& list, const JobLimit
         if (p.outputProfile != dl::kNone)
             return invalid("an output profile is only for NChannel output");
         plan.format = render::PixelFormat::kRgba8Premultiplied;
+        plan.displaySpace = p.displaySpace;
         return Status::ok();
     }
+    if (!p.displaySpace.empty()) return invalid("a display space is only for RGB output");
     plan.format = p.colorMode == wire::ColorMode::kNChannel16 ? render::PixelFormat::kNChannel16
                                                               : render::PixelFormat::kNChannel8;
     if (p.allSpots && !p.spots.empty()) return invalid("allSpots and a spot list are exclusive");
@@ -183,6 +185,7 @@ render::RenderOptions JobPlan::tileOptions(uint32_t index) const {
     options.tileSize = std::clamp(tileSize, 16u, 4096u);
     options.antialias = antialias;
     options.outputProfile = outputProfile;
+    options.displaySpace = displaySpace;
     return options;
 }
 

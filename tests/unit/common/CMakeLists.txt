@@ -8,6 +8,7 @@ add_executable(tessera_common_tests
   composite_n_test.cpp
   stroke_bench_test.cpp
   color_manager_test.cpp
+  display_space_test.cpp
 )
 # lcms2 directly: color_manager_test checks ColorConverter against transforms it builds itself.
 pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
@@ -16,3 +17,9 @@ target_link_libraries(tessera_common_tests PRIVATE tessera::render_common tesser
 target_compile_definitions(tessera_common_tests PRIVATE
   TESSERA_SCENES_DIR="${TESSERA_SCENES_DIR}")
 gtest_discover_tests(tessera_common_tests)
+# image_decode_test writes PNG/JPEG/TIFF files with the dl tests' helper (OIIO, libjpeg).
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(JPEG REQUIRED IMPORTED_TARGET libjpeg)
+target_sources(tessera_common_tests PRIVATE image_decode_test.cpp ../dl/encoded_images.cpp)
+target_include_directories(tessera_common_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../dl)
+target_link_libraries(tessera_common_tests PRIVATE PkgConfig::OIIO PkgConfig::JPEG)

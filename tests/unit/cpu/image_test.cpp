@@ -1,8 +1,11 @@
 // Images and stencil masks on the CPU backend (PDF 32000-1 §8.9): orientation, nearest and
-// bicubic magnification, box-filtered minification, alpha, masks, NChannel.
+// bicubic magnification, box-filtered minification, alpha, masks, NChannel, bit depths, Decode
+// arrays, soft masks (§11.6.5.3) and encoded files.
+#include "encoded_images.h"
 #include "render_helpers.h"
 
 #include <cmath>
+#include <cstring>
 
 namespace tessera::testing {
 namespace {
@@ -140,6 +143,115 @@ TEST(Image, CmykImageGoesToNChannelInks) {
     EXPECT_NEAR(out.sample(30, 30, 0), 0.2f, 1.0f / 255);
     EXPECT_NEAR(out.sample(30, 30, 3), 0.8f, 1.0f / 255);
     EXPECT_NEAR(out.sample(30, 30, 4), 1.0f, 1.0f / 255);
+}
+
+/// Draws image 0 of `images` (the others are there to be its soft mask) over the page.
+dl::DisplayList imagesList(std::vector<dl::Image> images) {
+    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
+    for (dl::Image& im : images)
+        b.addImage(std::move(im));
+    b.drawImage(0, b.addTransform(kFullPage));
+    auto list = b.build();
+    EXPECT_TRUE(list.isOk()) << list.status().toString();
+    return std::move(list).value();
+}
+
+TEST(Image, OneBitStencilMaskWithInvertedDecodePaintsWhereBitsAreZero) {
+    // PDF's /ImageMask default: 0 bits paint. In the display list, Decode [1 0] says so.
+    dl::Image mask;
+    mask.width = mask.height = 2;
+    mask.isMask = true;
+    mask.bitsPerComponent = 1;
+    mask.decode = {1, 0};
+    mask.pixels = {0b01000000, 0b10000000}; // row 0: paint, leave; row 1: leave, paint
+    const auto out = renderCpu(imageList(mask, kFullPage, 1.0f, true), kSize, kSize);
+    EXPECT_EQ(out.pixel(10, 10)[0], 255);
+    EXPECT_EQ(out.pixel(10, 10)[3], 255);
+    EXPECT_EQ(out.pixel(40, 10)[3], 0);
+    EXPECT_EQ(out.pixel(10, 50)[3], 0);
+    EXPECT_EQ(out.pixel(50, 50)[3], 255);
+}
+
+TEST(Image, SixteenBitSamples) {
+    dl::Image image;
+    image.width = 2;
+    image.height = 1;
+    image.space = dl::kDeviceRGB;
+    image.bitsPerComponent = 16;
+    image.pixels = {0xFF, 0xFF, 0x80, 0x00, 0x00, 0x00, 0x00, 0x00, 0x33, 0x33, 0xFF, 0xFF};
+    const auto out = renderCpu(imageList(image), kSize, kSize);
+    const uint8_t* left = out.pixel(10, 30);
+    EXPECT_EQ(left[0], 255);
+    EXPECT_NEAR(left[1], 128, 1);
+    EXPECT_EQ(left[2], 0);
+    const uint8_t* right = out.pixel(50, 30);
+    EXPECT_EQ(right[0], 0);
+    EXPECT_EQ(right[1], 51);
+    EXPECT_EQ(right[2], 255);
+    EXPECT_EQ(right[3], 255);
+}
+
+TEST(Image, SoftMaskMultipliesAlpha) {
+    dl::Image image;
+    image.width = 2;
+    image.height = 1;
+    image.space = dl::kDeviceRGB;
+    image.hasAlpha = true;
+    image.pixels = {255, 0, 0, 255, 0, 0, 255, 128};
+    image.softMask = 1;
+    dl::Image mask;
+    mask.width = 2;
+    mask.height = 1;
+    mask.space = dl::kDeviceGray;
+    mask.pixels = {255, 128};
+    const auto out = renderCpu(imagesList({image, mask}), kSize, kSize);
+    const uint8_t* left = out.pixel(10, 30);
+    EXPECT_EQ(left[0], 255);
+    EXPECT_EQ(left[3], 255);
+    const uint8_t* right = out.pixel(50, 30); // 128/255 own alpha × 128/255 soft mask
+    const double a = 128.0 / 255 * 128.0 / 255;
+    EXPECT_NEAR(right[3], a * 255, 1.0);
+    EXPECT_NEAR(right[2], a * 255, 1.0); // premultiplied blue
+    EXPECT_EQ(right[0], 0);
+}
+
+TEST(Image, EncodedPngDrawsLikeRaw) {
+    for (const bool alpha : {false, true}) {
+        SCOPED_TRACE(alpha);
+        const uint32_t channels = alpha ? 4 : 3;
+        dl::Image raw;
+        raw.width = 5;
+        raw.height = 3;
+        raw.space = dl::kDeviceRGB;
+        raw.hasAlpha = alpha;
+        raw.interpolate = true;
+        raw.pixels.resize(5 * 3 * channels);
+        for (size_t i = 0; i < raw.pixels.size(); ++i)
+            raw.pixels[i] = uint8_t(i * 53 + 17);
+        dl::Image png = raw;
+        png.encoding = dl::ImageEncoding::kPng;
+        png.pixels = encodeImage("png", 5, 3, channels, raw.pixels, alpha);
+        const auto expected = renderCpu(imageList(raw), kSize, kSize);
+        const auto actual = renderCpu(imageList(png), kSize, kSize);
+        ASSERT_EQ(actual.sizeBytes(), expected.sizeBytes());
+        EXPECT_EQ(std::memcmp(actual.data(), expected.data(), actual.sizeBytes()), 0);
+    }
+}
+
+TEST(Image, CmykJpegGoesToNChannelInks) {
+    const std::vector<uint8_t> inks = {51, 102, 153, 204};
+    dl::Image image;
+    image.width = image.height = 1;
+    image.space = dl::kDeviceCMYK;
+    image.encoding = dl::ImageEncoding::kJpeg;
+    image.pixels = encodeCmykJpeg(1, 1, inks);
+    const auto list = imageList(image);
+    render::NChannelImage out(kSize, kSize, {}, 8);
+    render::RenderOptions options;
+    options.width = options.height = kSize;
+    ASSERT_TRUE(cpu::createCpuRenderer(1)->render(list, out.target(), options).isOk());
+    EXPECT_NEAR(out.sample(30, 30, 0), 0.2f, 3.0f / 255); // JPEG is lossy
+    EXPECT_NEAR(out.sample(30, 30, 3), 0.8f, 3.0f / 255);
 }
 
 } // namespace

@@ -206,6 +206,30 @@ TEST(NChannel, TooManySpotsIsALimit) {
               ErrorCode::kLimitExceeded);
 }
 
+TEST(DisplaySpace, RgbOutputIsConvertedOnTheFinalPixels) {
+    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
+    dl::PathBuilder all;
+    all.rect(0, 0, kSize, kSize);
+    const float gray[1] = {128.0f / 255.0f};
+    b.fillPath(b.addPath(all), 0, dl::FillRule::kNonZero, b.addSolidPaint(dl::kDeviceGray, gray));
+    const auto list = std::move(b.build()).value();
+    auto renderer = cpu::createCpuRenderer(1);
+    render::RgbaImage image(kSize, kSize);
+    render::RenderOptions options = optionsFor(kSize, kSize);
+    options.displaySpace = "Linear sRGB";
+    ASSERT_TRUE(renderer->render(list, image.target(), options).isOk());
+    EXPECT_NEAR(image.pixel(5, 5)[0], 55, 1); // sRGB 128 is 0.2159 linear
+    EXPECT_EQ(image.pixel(5, 5)[3], 255);
+    options.displaySpace = "sRGB";
+    ASSERT_TRUE(renderer->render(list, image.target(), options).isOk());
+    EXPECT_EQ(image.pixel(5, 5)[0], 128);
+    options.displaySpace = "No Such Space";
+    EXPECT_EQ(renderer->render(list, image.target(), options).code(), ErrorCode::kInvalidArgument);
+    render::NChannelImage n(kSize, kSize, {}, 8);
+    options.displaySpace = "Display P3";
+    EXPECT_EQ(renderer->render(list, n.target(), options).code(), ErrorCode::kInvalidArgument);
+}
+
 TEST(NChannel, RgbOutputOfTheSameSceneStillRenders) {
     const auto image = renderCpu(cmykAndSpotScene(), kSize, kSize);
     EXPECT_GT(coveredArea(image), kSize * kSize * 0.99);

@@ -6,7 +6,13 @@ add_executable(tessera_dl_tests
   validate_limits_test.cpp
   json_test.cpp
   json_errors_test.cpp
+  validate_encoded_test.cpp
   sample_lists.cpp
+  encoded_images.cpp
 )
-target_link_libraries(tessera_dl_tests PRIVATE tessera::dl GTest::gtest_main)
+# OpenImageIO and libjpeg directly: encoded_images.cpp writes the files the tests validate.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(JPEG REQUIRED IMPORTED_TARGET libjpeg)
+target_link_libraries(tessera_dl_tests PRIVATE tessera::dl PkgConfig::OIIO PkgConfig::JPEG
+  GTest::gtest_main)
 gtest_discover_tests(tessera_dl_tests)

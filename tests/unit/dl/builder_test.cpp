@@ -112,6 +112,9 @@ TEST(Names, EveryEnumHasItsStableName) {
     EXPECT_STREQ(shadingKindName(ShadingKind::kFreeFormTriangles), "freeFormTriangles");
     EXPECT_STREQ(shadingKindName(ShadingKind::kTensorPatch), "tensorPatch");
     EXPECT_STREQ(shadingKindName(static_cast<ShadingKind>(0)), "unknown");
+    EXPECT_STREQ(imageEncodingName(ImageEncoding::kRaw), "raw");
+    EXPECT_STREQ(imageEncodingName(ImageEncoding::kTiff), "tiff");
+    EXPECT_STREQ(imageEncodingName(static_cast<ImageEncoding>(kImageEncodingCount)), "unknown");
     for (int i = 0; i < kCommandTagCount; ++i)
         EXPECT_STRNE(commandTagName(static_cast<CommandTag>(i)), "unknown") << i;
     for (int i = 0; i < kBlendModeCount; ++i)

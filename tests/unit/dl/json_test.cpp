@@ -52,6 +52,9 @@ TEST(Json, EverythingUsesEveryConstruct) {
           "\"hasAlpha\":true", "\"interpolate\":true", "\"rule\":\"evenodd\"", "\"base64\"",
           "\"iccProfiles\"", "\"functions\"", "\"softMasks\"", "\"subLists\"", "\"dashCount\":3"})
         EXPECT_NE(text.find(fragment), std::string::npos) << fragment;
+    for (const char* fragment : {"\"bitsPerComponent\":1", "\"bitsPerComponent\":16",
+                                 "\"decode\":[1,0]", "\"encoding\":\"png\"", "\"softMask\":7"})
+        EXPECT_NE(text.find(fragment), std::string::npos) << fragment;
     // The builder interleaves dashes and colors, so floats are written explicitly; paths and
     // commands are in the builder's layout, so they are compact.
     EXPECT_NE(text.find("\"floats\":"), std::string::npos);
@@ -171,6 +174,37 @@ TEST(Json, PrettyOutputIsIndentedWithNumberArraysOnOneLine) {
     EXPECT_NE(text.find("\n  \"page\": [0, 0, 100, 100]"), std::string::npos) << text;
     EXPECT_NE(text.find("\n    {\"op\": \"fillPath\", \"path\": 0, \"paint\": 0}"), std::string::npos) << text;
     EXPECT_EQ(text.back(), '\n');
+}
+
+TEST(Json, ImageFieldsReadWithDefaultsOmitted) {
+    // An image written before bitsPerComponent, decode, encoding and softMask existed reads
+    // with their defaults, and writes back without them.
+    const DisplayList old = mustRead(kHandWritten);
+    const Image& im = old.data().images[0];
+    EXPECT_EQ(im.bitsPerComponent, 8u);
+    EXPECT_TRUE(im.decode.empty());
+    EXPECT_EQ(im.encoding, ImageEncoding::kRaw);
+    EXPECT_EQ(im.softMask, kNone);
+    const std::string text = writeJson(old);
+    for (const char* key : {"bitsPerComponent", "decode", "encoding", "softMask"})
+        EXPECT_EQ(text.find(key), std::string::npos) << key;
+
+    const DisplayList list = mustRead(R"({"tessera": 1, "page": [0, 0, 10, 10],
+      "images": [{"width": 3, "height": 1, "isMask": true, "bitsPerComponent": 1,
+                  "decode": [1, 0], "pixels": [160]},
+                 {"width": 1, "height": 1, "space": 0, "bitsPerComponent": 16,
+                  "pixels": [255, 0]},
+                 {"width": 1, "height": 1, "space": 1, "softMask": 1, "pixels": [1, 2, 3]}]})");
+    const DisplayListData& d = list.data();
+    EXPECT_EQ(d.images[0].bitsPerComponent, 1u);
+    EXPECT_EQ(d.images[0].decode, (std::vector<float>{1, 0}));
+    EXPECT_EQ(d.images[1].bitsPerComponent, 16u);
+    EXPECT_EQ(d.images[2].softMask, 1u);
+    expectSameData(d, mustRead(writeJson(list)).data());
+
+    const auto gif = readJson(R"({"tessera": 1, "images": [{"width": 1, "height": 1,
+        "encoding": "gif", "pixels": [0]}]})");
+    EXPECT_FALSE(gif.isOk());
 }
 
 TEST(Json, CompactOutputOfTheSimpleList) {

@@ -73,12 +73,15 @@ TEST(ValidateColorSpace, AlternateMustNotBeSpecialOrChain) {
     auto d = withSeparation();
     d.functions.push_back(linearFunction(1, 1));
     d.colorSpaces.push_back({ColorSpaceKind::kSeparation, 1, {"B"}, 3, 1, kNone});
-    expectInvalid(d, ErrorCode::kInvalidArgument, "color space 4: alternate must be a gray, rgb, cmyk or icc space, not separation");
+    expectInvalid(
+        d, ErrorCode::kInvalidArgument,
+        "color space 4: alternate must be a gray, rgb, cmyk or icc space, not separation");
     d = withSeparation();
     d.iccProfiles.push_back({3, {1, 2, 3}});
     d.colorSpaces.push_back({ColorSpaceKind::kICC, 3, {}, kNone, kNone, 0});
     d.colorSpaces.push_back({ColorSpaceKind::kICC, 3, {}, 4, kNone, 0});
-    expectInvalid(d, ErrorCode::kInvalidArgument, "color space 5: an icc space's alternate must be a device space");
+    expectInvalid(d, ErrorCode::kInvalidArgument,
+                  "color space 5: an icc space's alternate must be a device space");
 }
 
 TEST(ValidateColorSpace, DeviceN) {
@@ -203,12 +206,18 @@ TEST(ValidatePaint, ShadingAndPatternPaints) {
         mutate(copy.paints[paint]);
         expectInvalid(copy, ErrorCode::kInvalidArgument, fragment);
     };
-    bad(1, [](Paint& p) { p.shading = 1; }, "paint 1: shading out of range");
-    bad(1, [](Paint& p) { p.transform = 1; }, "transform out of range");
-    bad(1, [](Paint& p) { p.pattern = 0; }, "shading paints have no pattern");
-    bad(2, [](Paint& p) { p.pattern = 2; }, "paint 2: pattern out of range");
-    bad(2, [](Paint& p) { p.shading = 0; }, "pattern paints have no shading");
-    bad(3, [](Paint& p) { p.firstComponent = 1; }, "paint 3: color components out of bounds");
+    bad(
+        1, [](Paint& p) { p.shading = 1; }, "paint 1: shading out of range");
+    bad(
+        1, [](Paint& p) { p.transform = 1; }, "transform out of range");
+    bad(
+        1, [](Paint& p) { p.pattern = 0; }, "shading paints have no pattern");
+    bad(
+        2, [](Paint& p) { p.pattern = 2; }, "paint 2: pattern out of range");
+    bad(
+        2, [](Paint& p) { p.shading = 0; }, "pattern paints have no shading");
+    bad(
+        3, [](Paint& p) { p.firstComponent = 1; }, "paint 3: color components out of bounds");
 }
 
 TEST(ValidateGroup, Fields) {
@@ -225,7 +234,12 @@ TEST(ValidateGroup, Fields) {
     bad([](Group& g) { g.softMask = 0; }, "softMask out of range");
     bad([](Group& g) { g.colorSpace = 3; }, "colorSpace out of range");
     bad([](Group& g) { g.bounds.x1 = kNaN; }, "bounds are not finite");
-    bad([](Group& g) { const unsigned char two = 2; std::memcpy(&g.isolated, &two, 1); }, "flags corrupt");
+    bad(
+        [](Group& g) {
+            const unsigned char two = 2;
+            std::memcpy(&g.isolated, &two, 1);
+        },
+        "flags corrupt");
 }
 
 TEST(ValidateSoftMask, Fields) {
@@ -238,7 +252,8 @@ TEST(ValidateSoftMask, Fields) {
         mutate(copy.softMasks[0]);
         expectInvalid(copy, ErrorCode::kInvalidArgument, fragment);
     };
-    bad([](SoftMask& m) { m.kind = static_cast<SoftMaskKind>(2); }, "soft mask 0: kind out of range");
+    bad([](SoftMask& m) { m.kind = static_cast<SoftMaskKind>(2); },
+        "soft mask 0: kind out of range");
     bad([](SoftMask& m) { m.content = kNone; }, "content sub-list out of range");
     bad([](SoftMask& m) { m.backdropSpace = 9; }, "backdropSpace out of range");
     bad([](SoftMask& m) { m.backdrop = {0}; }, "backdrop must be empty or have 3 components");
@@ -258,7 +273,8 @@ TEST(ValidatePattern, Fields) {
     bad([](TilingPattern& p) { p.cell = 1; }, "pattern 0: cell sub-list out of range");
     bad([](TilingPattern& p) { p.xStep = 0; }, "xStep and yStep must be finite and nonzero");
     bad([](TilingPattern& p) { p.yStep = kNaN; }, "xStep and yStep");
-    bad([](TilingPattern& p) { p.matrix = {1, 2, 2, 4, 0, 0}; }, "matrix must be finite and invertible");
+    bad([](TilingPattern& p) { p.matrix = {1, 2, 2, 4, 0, 0}; },
+        "matrix must be finite and invertible");
     bad([](TilingPattern& p) { p.matrix.e = kNaN; }, "matrix");
     bad([](TilingPattern& p) { p.bbox.y0 = kNaN; }, "bbox is not finite");
 }
@@ -273,14 +289,129 @@ TEST(ValidateImage, SizesAndSpace) {
         mutate(copy.images[image]);
         expectInvalid(copy, ErrorCode::kInvalidArgument, fragment);
     };
-    bad(0, [](Image& i) { i.width = 0; }, "image 0: width and height must be >= 1");
-    bad(0, [](Image& i) { i.hasAlpha = false; }, "expected 6 pixel bytes, got 8");
-    bad(0, [](Image& i) { i.space = 3; }, "space out of range");
-    bad(1, [](Image& i) { i.pixels.push_back(0); }, "image 1: expected 6 pixel bytes, got 7");
+    bad(
+        0, [](Image& i) { i.width = 0; }, "image 0: width and height must be >= 1");
+    bad(
+        0, [](Image& i) { i.hasAlpha = false; }, "expected 6 pixel bytes, got 8");
+    bad(
+        0, [](Image& i) { i.space = 3; }, "space out of range");
+    bad(
+        1, [](Image& i) { i.pixels.push_back(0); }, "image 1: expected 6 pixel bytes, got 7");
     // A mask ignores its space.
     auto copy = d;
     copy.images[1].space = kNone;
     EXPECT_TRUE(validate(copy).isOk());
+}
+
+Image rawImage(uint32_t w, uint32_t h, uint32_t space, uint32_t bits, size_t bytes,
+               bool alpha = false) {
+    Image im{w, h, space, alpha, false, false, std::vector<uint8_t>(bytes)};
+    im.bitsPerComponent = bits;
+    return im;
+}
+
+TEST(ValidateImage, BitDepthsPackRowsToWholeBytes) {
+    // Rows start on byte boundaries (PDF §8.9.5): ceil(width × samples × bits / 8) bytes each.
+    const struct {
+        Image image;
+        size_t bytes;
+    } cases[] = {
+        {rawImage(3, 2, kDeviceGray, 1, 2), 2},       // 3 bits → 1 byte per row
+        {rawImage(9, 1, kDeviceGray, 1, 2), 2},       // 9 bits → 2 bytes
+        {rawImage(5, 2, kDeviceGray, 2, 4), 4},       // 10 bits → 2 bytes per row
+        {rawImage(3, 1, kDeviceRGB, 4, 5), 5},        // 36 bits → 5 bytes
+        {rawImage(1, 1, kDeviceRGB, 16, 8, true), 8}, // RGBA, 2 bytes a sample
+        {rawImage(2, 3, kDeviceCMYK, 8, 24), 24},
+    };
+    for (const auto& c : cases) {
+        auto d = simpleData();
+        d.images.push_back(c.image);
+        EXPECT_TRUE(validate(d).isOk())
+            << c.image.width << "x" << c.image.height << " @" << c.image.bitsPerComponent;
+        d.images[0].pixels.push_back(0);
+        expectInvalid(d, ErrorCode::kInvalidArgument,
+                      "expected " + std::to_string(c.bytes) + " pixel bytes, got " +
+                          std::to_string(c.bytes + 1));
+    }
+    // A 1-bit stencil mask: one sample per pixel whatever hasAlpha says.
+    auto d = simpleData();
+    Image mask = rawImage(10, 2, kNone, 1, 4);
+    mask.isMask = true;
+    d.images.push_back(mask);
+    EXPECT_TRUE(validate(d).isOk());
+    for (uint32_t bits : {0u, 3u, 5u, 12u, 32u}) {
+        auto bad = simpleData();
+        bad.images.push_back(rawImage(1, 1, kDeviceGray, bits, 1));
+        expectInvalid(bad, ErrorCode::kInvalidArgument,
+                      "bitsPerComponent must be 1, 2, 4, 8 or 16");
+    }
+}
+
+TEST(ValidateImage, DecodeArrayHasTwoValuesPerComponent) {
+    auto d = simpleData();
+    d.images.push_back(rawImage(1, 1, kDeviceRGB, 8, 3));
+    d.images[0].decode = {1, 0, 0, 1, 0.25f, 0.75f};
+    Image mask = rawImage(8, 1, kNone, 1, 1);
+    mask.isMask = true;
+    mask.decode = {1, 0};
+    d.images.push_back(mask);
+    EXPECT_TRUE(validate(d).isOk());
+    auto bad = d;
+    bad.images[0].decode = {1, 0};
+    expectInvalid(bad, ErrorCode::kInvalidArgument,
+                  "image 0: decode must be empty or have 6 values, has 2");
+    bad = d;
+    bad.images[1].decode = {1, 0, 0, 1};
+    expectInvalid(bad, ErrorCode::kInvalidArgument,
+                  "image 1: decode must be empty or have 2 values");
+    bad = d;
+    bad.images[0].decode[3] = kNaN;
+    expectInvalid(bad, ErrorCode::kInvalidArgument, "decode is not finite");
+}
+
+TEST(ValidateImage, SoftMaskIsAPlainGrayImage) {
+    auto d = simpleData();
+    d.images.push_back(rawImage(2, 2, kDeviceRGB, 8, 12));
+    d.images[0].softMask = 1;
+    d.images.push_back(rawImage(5, 3, kDeviceGray, 4, 9)); // any size, any depth
+    d.images[1].decode = {1, 0};
+    EXPECT_TRUE(validate(d).isOk());
+    auto bad = [&](auto mutate, const char* fragment) {
+        auto copy = d;
+        mutate(copy);
+        expectInvalid(copy, ErrorCode::kInvalidArgument, fragment);
+    };
+    bad([](DisplayListData& c) { c.images[0].softMask = 2; }, "image 0: softMask out of range");
+    bad([](DisplayListData& c) { c.images[0].softMask = 0; }, "softMask has a softMask of its own");
+    bad([](DisplayListData& c) { c.images[1].softMask = 0; }, "softMask has a softMask of its own");
+    bad([](DisplayListData& c) { c.images[1] = rawImage(1, 1, kDeviceRGB, 8, 3); },
+        "softMask must be a DeviceGray image");
+    bad([](DisplayListData& c) { c.images[1] = rawImage(1, 1, kDeviceGray, 8, 2, true); },
+        "softMask has an alpha channel");
+    bad([](DisplayListData& c) { c.images[1].isMask = true; }, "softMask is a stencil mask");
+    bad(
+        [](DisplayListData& c) {
+            c.images[0] = rawImage(8, 1, kNone, 1, 1);
+            c.images[0].isMask = true;
+            c.images[0].softMask = 1;
+        },
+        "a stencil mask has no softMask");
+    // A DeviceGray-kind space other than id 0 is gray too; a 1-component separation is not.
+    auto gray = d;
+    gray.colorSpaces.push_back({ColorSpaceKind::kGray, 1});
+    gray.images[1].space = 3;
+    EXPECT_TRUE(validate(gray).isOk());
+    auto spot = withSeparation();
+    spot.images = d.images;
+    spot.images[1].space = 3;
+    expectInvalid(spot, ErrorCode::kInvalidArgument, "softMask must be a DeviceGray image");
+}
+
+TEST(ValidateImage, EncodingInRange) {
+    auto d = simpleData();
+    d.images.push_back(rawImage(1, 1, kDeviceGray, 8, 1));
+    d.images[0].encoding = static_cast<ImageEncoding>(kImageEncodingCount);
+    expectInvalid(d, ErrorCode::kInvalidArgument, "image 0: encoding out of range");
 }
 
 // --- shadings --------------------------------------------------------------------------------
@@ -338,7 +469,8 @@ TEST(ValidateShading, Geometry) {
     expectInvalid(withShading(axial), ErrorCode::kInvalidArgument, "functionMatrix");
     axial = shading(ShadingKind::kAxial, 0);
     axial.background = {1, 1};
-    expectInvalid(withShading(axial), ErrorCode::kInvalidArgument, "background must be empty or have 3");
+    expectInvalid(withShading(axial), ErrorCode::kInvalidArgument,
+                  "background must be empty or have 3");
     axial.background = {1, 1, 1};
     EXPECT_TRUE(validate(withShading(axial)).isOk());
     axial.meshPoints = {{0, 0}};
@@ -352,14 +484,20 @@ std::vector<Point> points(size_t n) { return std::vector<Point>(n, Point{1, 2});
 
 TEST(ValidateShading, Meshes) {
     using K = ShadingKind;
-    EXPECT_TRUE(validate(withShading(shading(K::kFreeFormTriangles, kNone, points(6), std::vector<float>(18)))).isOk());
-    EXPECT_TRUE(validate(withShading(shading(K::kFreeFormTriangles, 0, points(3), std::vector<float>(3)))).isOk());
-    expectInvalid(withShading(shading(K::kFreeFormTriangles, kNone, points(4), std::vector<float>(12))),
-                  ErrorCode::kInvalidArgument, "free-form mesh needs 3");
+    EXPECT_TRUE(validate(withShading(shading(K::kFreeFormTriangles, kNone, points(6),
+                                             std::vector<float>(18))))
+                    .isOk());
+    EXPECT_TRUE(
+        validate(withShading(shading(K::kFreeFormTriangles, 0, points(3), std::vector<float>(3))))
+            .isOk());
+    expectInvalid(
+        withShading(shading(K::kFreeFormTriangles, kNone, points(4), std::vector<float>(12))),
+        ErrorCode::kInvalidArgument, "free-form mesh needs 3");
     expectInvalid(withShading(shading(K::kFreeFormTriangles, kNone)), ErrorCode::kInvalidArgument,
                   "free-form mesh needs 3");
-    expectInvalid(withShading(shading(K::kFreeFormTriangles, kNone, points(3), std::vector<float>(3))),
-                  ErrorCode::kInvalidArgument, "expected 9 mesh colors, got 3");
+    expectInvalid(
+        withShading(shading(K::kFreeFormTriangles, kNone, points(3), std::vector<float>(3))),
+        ErrorCode::kInvalidArgument, "expected 9 mesh colors, got 3");
     Shading lattice = shading(K::kLatticeTriangles, 0, points(6), std::vector<float>(6));
     lattice.verticesPerRow = 3;
     EXPECT_TRUE(validate(withShading(lattice)).isOk());
@@ -375,7 +513,9 @@ TEST(ValidateShading, Meshes) {
     expectInvalid(withShading(coons), ErrorCode::kInvalidArgument, "verticesPerRow is for lattice");
     expectInvalid(withShading(shading(K::kCoonsPatch, kNone, points(16), std::vector<float>(12))),
                   ErrorCode::kInvalidArgument, "patch mesh needs 12");
-    EXPECT_TRUE(validate(withShading(shading(K::kTensorPatch, 0, points(16), std::vector<float>(4)))).isOk());
+    EXPECT_TRUE(
+        validate(withShading(shading(K::kTensorPatch, 0, points(16), std::vector<float>(4))))
+            .isOk());
     expectInvalid(withShading(shading(K::kTensorPatch, 0, points(16), std::vector<float>(12))),
                   ErrorCode::kInvalidArgument, "expected 4 mesh colors, got 12");
     expectInvalid(withShading(shading(K::kTensorPatch, 0, points(12), std::vector<float>(4))),

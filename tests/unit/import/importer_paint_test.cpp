@@ -206,7 +206,7 @@ TEST(ImporterPaint, StencilMaskPaintsWhereSamplesAreZero) {
     EXPECT_EQ(paintColor(r.list, draws[0].paint), (std::vector<float>{0, 1, 0}));
 }
 
-TEST(ImporterPaint, ImageSoftMaskBecomesAMaskedGroup) {
+TEST(ImporterPaint, ImageSoftMaskBecomesTheImagesSoftMask) {
     const std::string smask =
         streamObject("/Type /XObject /Subtype /Image /Width 2 /Height 1 /ColorSpace /DeviceGray "
                      "/BitsPerComponent 8",
@@ -218,20 +218,43 @@ TEST(ImporterPaint, ImageSoftMaskBecomesAMaskedGroup) {
     const ImportResult r = importOrFail(
         makePdf("q 20 0 0 10 0 0 cm /Im0 Do Q\n", "/XObject << /Im0 5 0 R >>", {image, smask}),
         "pdf");
-    EXPECT_EQ(commandsWithTag(r.list, CommandTag::kDrawImage).size(), 1u);
+    // One image drawn, carrying its /SMask (PDF §11.6.5.3): no masked group, no soft mask.
+    const auto draws = commandsWithTag(r.list, CommandTag::kDrawImage);
+    ASSERT_EQ(draws.size(), 1u);
+    EXPECT_TRUE(commandsWithTag(r.list, CommandTag::kBeginGroup).empty());
+    EXPECT_TRUE(r.list.data().softMasks.empty());
+    const dl::Image& im = r.list.data().images[draws[0].resource];
+    EXPECT_EQ(im.pixels, (std::vector<uint8_t>{0x00, 0x80}));
+    EXPECT_FALSE(im.hasAlpha);
+    ASSERT_NE(im.softMask, dl::kNone);
+    const dl::Image& mask = r.list.data().images[im.softMask];
+    EXPECT_EQ(mask.space, dl::kDeviceGray);
+    EXPECT_FALSE(mask.isMask);
+    EXPECT_EQ(mask.pixels, (std::vector<uint8_t>{0x40, 0xFF}));
+}
+
+TEST(ImporterPaint, ImageSoftMaskOfAStencilKeepsTheMaskedGroup) {
+    // An /ImageMask with an /SMask: MuPDF clips with the SMask, then fills the stencil, which
+    // is no image that could carry a softMask: the luminosity-group path stays.
+    const std::string smask =
+        streamObject("/Type /XObject /Subtype /Image /Width 2 /Height 1 /ColorSpace /DeviceGray "
+                     "/BitsPerComponent 8",
+                     std::string("\x40\xFF", 2));
+    const std::string stencil =
+        streamObject("/Type /XObject /Subtype /Image /Width 8 /Height 1 /ImageMask true "
+                     "/BitsPerComponent 1 /SMask 6 0 R",
+                     std::string("\xAA", 1));
+    const ImportResult r = importOrFail(makePdf("0 1 0 rg q 20 0 0 10 0 0 cm /Im0 Do Q\n",
+                                                "/XObject << /Im0 5 0 R >>", {stencil, smask}),
+                                        "pdf");
     EXPECT_TRUE(balanced(r.list, r.list.data().main));
-    // Either MuPDF folds the SMask into the image's alpha, or it clips with it.
-    bool maskFound = false;
+    EXPECT_EQ(commandsWithTag(r.list, CommandTag::kDrawImageMask).size(), 1u);
     for (const dl::Image& im : r.list.data().images)
-        if (im.hasAlpha && im.pixels.size() == 4 && im.pixels[1] == 0x40 && im.pixels[3] == 0xFF)
-            maskFound = true;
-    for (const dl::SoftMask& m : r.list.data().softMasks) {
-        for (const dl::Command& c : r.list.commands(r.list.data().subLists[m.content]))
-            if (c.tag == CommandTag::kDrawImage &&
-                r.list.data().images[c.resource].pixels == std::vector<uint8_t>{0x40, 0xFF})
-                maskFound = true;
-    }
-    EXPECT_TRUE(maskFound);
+        EXPECT_EQ(im.softMask, dl::kNone);
+    ASSERT_EQ(r.list.data().softMasks.size(), 1u);
+    const auto groups = commandsWithTag(r.list, CommandTag::kBeginGroup);
+    ASSERT_EQ(groups.size(), 1u);
+    EXPECT_EQ(r.list.data().groups[groups[0].resource].softMask, 0u);
 }
 
 TEST(ImporterPaint, TextBecomesOneOutlinePathPerShow) {

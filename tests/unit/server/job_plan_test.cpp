@@ -173,6 +173,9 @@ TEST(JobPlan, NChannelFormatsSpotsAndProfile) {
     params.spots = {"Cyan"};
     expectError(params, ErrorCode::kInvalidArgument, "process ink");
     params.spots = {};
+    params.displaySpace = "Display P3";
+    expectError(params, ErrorCode::kInvalidArgument, "display space");
+    params.displaySpace.clear();
     params.outputProfile = 0; // the test list has no ICC profiles
     expectError(params, ErrorCode::kInvalidArgument, "not an ICC profile of the display list");
 }

@@ -52,9 +52,10 @@ TEST(DecodeLimits, EachDisplayListLimitAtLimitAndLimitPlusOne) {
         {"maxMeshVertices", 16,
          [](DecodeLimits& l, uint64_t v) { l.displayList.maxMeshVertices = uint32_t(v); },
          "shadings[6]: maxMeshVertices (15) exceeded: 16 mesh points"},
-        // Images hold 16 + 3 + 3 pixel bytes; the total passes the limit at the third.
-        {"maxImageBytes", 22, [](DecodeLimits& l, uint64_t v) { l.displayList.maxImageBytes = v; },
-         "images[2]: maxImageBytes (21) exceeded: 22 image bytes in total"},
+        // Images hold 16 + 3 + 3 + 1 + 2 + 4 + 2 + 68 (a PNG) + 12 pixel bytes; the total
+        // passes the limit at the last.
+        {"maxImageBytes", 111, [](DecodeLimits& l, uint64_t v) { l.displayList.maxImageBytes = v; },
+         "images[8]: maxImageBytes (110) exceeded: 111 image bytes in total"},
         {"maxIccProfileBytes", 5,
          [](DecodeLimits& l, uint64_t v) { l.maxIccProfileBytes = uint32_t(v); },
          "iccProfiles[0]: maxIccProfileBytes (4) exceeded: 5 profile bytes"},
@@ -132,6 +133,52 @@ TEST(DecodeLimits, RecordsSharingOneVectorAreRefusedBeforeTheyMultiplyMemory) {
     EXPECT_LT(payload.size(), 64u * 1024);
     expectError(decodeDisplayList(payload), ErrorCode::kInvalidArgument,
                 "pixel bytes: the payload's records share data");
+}
+
+TEST(DecodeLimits, ImageTablesWithoutTheNewerFieldsTakeTheirDefaults) {
+    // An Image table as buffers carried it before bits_per_component, decode, encoding and
+    // soft_mask: 8-bit raw samples, no Decode, no soft mask.
+    flatbuffers::FlatBufferBuilder b;
+    const auto pixels = b.CreateVector(std::vector<uint8_t>{10, 20, 30});
+    const auto image = fb::CreateImage(b, 1, 1, dl::kDeviceRGB, false, false, false, pixels);
+    const auto images = b.CreateVector(std::vector<flatbuffers::Offset<fb::Image>>{image});
+    const std::vector<flatbuffers::Offset<fb::ColorSpace>> spaces = {
+        fb::CreateColorSpace(b, fb::ColorSpaceKind::Gray, 1),
+        fb::CreateColorSpace(b, fb::ColorSpaceKind::RGB, 3),
+        fb::CreateColorSpace(b, fb::ColorSpaceKind::CMYK, 4)};
+    const auto spaceVector = b.CreateVector(spaces);
+    const fb::Affine identity(1, 0, 0, 1, 0, 0);
+    const auto transforms = b.CreateVectorOfStructs(&identity, 1);
+    const fb::Rect page(0, 0, 10, 10);
+    fb::DisplayListBuilder list(b);
+    list.add_page(&page);
+    list.add_transforms(transforms);
+    list.add_color_spaces(spaceVector);
+    list.add_images(images);
+    b.Finish(list.Finish());
+    const auto decoded = decodeDisplayList({b.GetBufferPointer(), b.GetSize()});
+    ASSERT_TRUE(decoded.isOk()) << decoded.status().toString();
+    const dl::Image& im = decoded->data().images[0];
+    EXPECT_EQ(im.pixels, (std::vector<uint8_t>{10, 20, 30}));
+    EXPECT_EQ(im.bitsPerComponent, 8u);
+    EXPECT_TRUE(im.decode.empty());
+    EXPECT_EQ(im.encoding, dl::ImageEncoding::kRaw);
+    EXPECT_EQ(im.softMask, dl::kNone);
+}
+
+TEST(DecodeLimits, DecodeArraysAreBoundedByMaxColorants) {
+    dl::DisplayListData d = dl::testing::simpleData();
+    dl::Image im{1, 1, dl::kDeviceGray, false, false, false, {7}};
+    im.decode = {1, 0, 0, 1, 0, 1}; // 6 values: over 2 × maxColorants, refused before copying
+    d.images.push_back(im);
+    DecodeLimits limits;
+    limits.displayList.maxColorants = 2;
+    expectError(decodeDisplayList(mustOk(encodeDisplayList(d)), limits), ErrorCode::kLimitExceeded,
+                "images[0]: maxColorants (4) exceeded: 6 decode values");
+    d.images[0].encoding = static_cast<dl::ImageEncoding>(9);
+    d.images[0].decode.clear();
+    expectError(decodeDisplayList(mustOk(encodeDisplayList(d))), ErrorCode::kInvalidArgument,
+                "image 0: encoding out of range");
 }
 
 TEST(DecodeLimits, JobLimitsApplyBeforeCopying) {

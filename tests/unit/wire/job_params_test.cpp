@@ -102,6 +102,11 @@ TEST(JobParams, ContentRules) {
     p.outputProfile = 0;
     expectError(validateJobParams(p), ErrorCode::kInvalidArgument, "only for NChannel");
     p = {};
+    p.displaySpace = "Display P3";
+    EXPECT_TRUE(validateJobParams(p).isOk());
+    p.colorMode = ColorMode::kNChannel;
+    expectError(validateJobParams(p), ErrorCode::kInvalidArgument, "display space is only for RGB");
+    p = {};
     p.backend = static_cast<render::BackendKind>(4);
     expectError(validateJobParams(p), ErrorCode::kInvalidArgument, "backend out of range: 4");
     p = {};

@@ -19,6 +19,9 @@ void expectSameParams(const JobParams& a, const JobParams& b) {
     EXPECT_EQ(a.priority, b.priority);
     EXPECT_EQ(a.deadlineMs, b.deadlineMs);
     EXPECT_EQ(a.idempotencyKey, b.idempotencyKey);
+    EXPECT_EQ(a.allSpots, b.allSpots);
+    EXPECT_EQ(a.outputProfile, b.outputProfile);
+    EXPECT_EQ(a.displaySpace, b.displaySpace);
 }
 
 JobParams unusualParams() {
@@ -36,6 +39,7 @@ JobParams unusualParams() {
     p.priority = PriorityClass::kBatch;
     p.deadlineMs = 12345;
     p.idempotencyKey = "job-42";
+    p.outputProfile = 3;
     return p;
 }
 

@@ -98,14 +98,19 @@ public:
 
     /// Deepest nesting of clips + groups reached in the main list (computed by validate()).
     uint32_t maxNesting() const { return mMaxNesting; }
+    /// The limits validate() checked the list against. Decoders of encoded images check the
+    /// decoded sizes against the same ones.
+    const Limits& limits() const { return mLimits; }
 
 private:
     friend Result<DisplayList> validate(DisplayListData, const Limits&);
-    DisplayList(std::shared_ptr<const DisplayListData> data, uint32_t maxNesting)
-        : mData(std::move(data)), mMaxNesting(maxNesting) {}
+    DisplayList(std::shared_ptr<const DisplayListData> data, uint32_t maxNesting,
+                const Limits& limits)
+        : mData(std::move(data)), mMaxNesting(maxNesting), mLimits(limits) {}
 
     std::shared_ptr<const DisplayListData> mData;
     uint32_t mMaxNesting = 0;
+    Limits mLimits;
 };
 
 } // namespace tessera::dl

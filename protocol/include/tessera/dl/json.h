@@ -36,7 +36,10 @@
 ///      "softMasks": [{"kind": "luminosity", "content": 1, "backdropSpace": 0,
 ///                     "backdrop": [0], "transfer": 2}],
 ///      "images": [{"width": 2, "height": 2, "space": 1, "hasAlpha": false, "isMask": false,
-///                  "interpolate": false, "base64": "..."}],   or "pixels": [0, 255, ...]
+///                  "interpolate": false, "bitsPerComponent": 8, "decode": [1, 0, ...],
+///                  "encoding": "raw", "softMask": 2, "base64": "..."}],
+///                                                       or "pixels": [0, 255, ...]; encoding
+///                                                       "raw", "png", "jpeg" or "tiff"
 ///      "shadings": [{"kind": "axial", "space": 1, "coords": [x0, y0, x1, y1],
 ///                    "domain": [t0, t1], "extend": [true, true], "function": 0,
 ///                    "functionMatrix": [...], "meshPoints": [x, y, ...], "meshColors": [...],

@@ -99,9 +99,9 @@ struct ColorSpace {
 /// input varying fastest and `outputs` values per sample point.
 struct SampledFunction {
     uint32_t inputs = 1, outputs = 1;
-    std::vector<float> domain;   ///< 2 × inputs
-    std::vector<uint32_t> size;  ///< inputs; each >= 2
-    std::vector<float> samples;  ///< product(size) × outputs
+    std::vector<float> domain;  ///< 2 × inputs
+    std::vector<uint32_t> size; ///< inputs; each >= 2
+    std::vector<float> samples; ///< product(size) × outputs
 };
 
 struct IccProfile {
@@ -114,9 +114,22 @@ struct IccProfile {
 
 /// PDF 32000-1:2008 §11.3.5 blend modes, in the order of Tables 136 and 137.
 enum class BlendMode : uint8_t {
-    kNormal, kMultiply, kScreen, kOverlay, kDarken, kLighten, kColorDodge, kColorBurn,
-    kHardLight, kSoftLight, kDifference, kExclusion,
-    kHue, kSaturation, kColor, kLuminosity, // non-separable (§11.3.5.3)
+    kNormal,
+    kMultiply,
+    kScreen,
+    kOverlay,
+    kDarken,
+    kLighten,
+    kColorDodge,
+    kColorBurn,
+    kHardLight,
+    kSoftLight,
+    kDifference,
+    kExclusion,
+    kHue,
+    kSaturation,
+    kColor,
+    kLuminosity, // non-separable (§11.3.5.3)
 };
 inline constexpr int kBlendModeCount = 16;
 
@@ -157,25 +170,59 @@ enum class SoftMaskKind : uint8_t { kAlpha = 0, kLuminosity = 1 };
 /// The content's commands are in page space.
 struct SoftMask {
     SoftMaskKind kind = SoftMaskKind::kAlpha;
-    uint32_t content = kNone;     ///< sub-list id
+    uint32_t content = kNone; ///< sub-list id
     uint32_t backdropSpace = kDeviceGray;
-    std::vector<float> backdrop;  ///< components of backdropSpace; empty = black
-    uint32_t transfer = kNone;    ///< function id, 1 in → 1 out; kNone = identity
+    std::vector<float> backdrop; ///< components of backdropSpace; empty = black
+    uint32_t transfer = kNone;   ///< function id, 1 in → 1 out; kNone = identity
 };
 
 // ---------------------------------------------------------------------------------------------
 // Images, shadings, patterns
 
-/// A sampled image, 8 bits per component, rows top to bottom, tightly packed, straight alpha.
-/// Image space is the unit square: row 0 maps to y = 1, column 0 to x = 0 (PDF §8.3.24).
-/// A stencil mask (`isMask`) has one component, 255 = paint, 0 = leave, and no color space.
+/// How an image's `pixels` are stored.
+enum class ImageEncoding : uint8_t {
+    kRaw = 0,  ///< packed samples as described on Image
+    kPng = 1,  ///< a PNG file (decoded by OpenImageIO)
+    kJpeg = 2, ///< a JPEG/JFIF file, gray, RGB or CMYK
+    kTiff = 3, ///< a TIFF file, gray, RGB or CMYK (separated), 8 or 16 bit
+};
+inline constexpr int kImageEncodingCount = 4;
+
+/// A sampled image (PDF §8.9). Image space is the unit square: row 0 maps to y = 1, column 0 to
+/// x = 0 (PDF §8.3.24).
+///
+/// Raw samples (`encoding` kRaw): rows top to bottom, each row starting on a byte boundary;
+/// within a row, pixels left to right, each pixel its color components then, when `hasAlpha`,
+/// one straight (not premultiplied) alpha sample, all of `bitsPerComponent` bits (1, 2, 4, 8 or
+/// 16), packed most significant bit first; 16-bit samples are big-endian (PDF §8.9.5). A row
+/// holds ceil(width × samples per pixel × bitsPerComponent / 8) bytes.
+///
+/// Encoded (kPng, kJpeg, kTiff): `pixels` holds the file, `bitsPerComponent` stays 8, and
+/// width, height, the number of color components and hasAlpha must equal what the file decodes
+/// to (gray → 1, RGB → 3, CMYK JPEG/TIFF → 4; an alpha channel → hasAlpha). The validator reads
+/// the file's header only; pixels are decoded when an image is drawn.
+///
+/// A stencil mask (`isMask`) has one component and no color space: the decoded value is the
+/// coverage, 1 = paint with the fill color, 0 = leave (so Decode [1 0] paints where samples are
+/// 0, like a PDF /ImageMask with the default Decode).
 struct Image {
     uint32_t width = 0, height = 0;
     uint32_t space = kDeviceRGB; ///< ignored when isMask
-    bool hasAlpha = false;       ///< one alpha byte follows the color components of each pixel
+    bool hasAlpha = false;       ///< an alpha sample follows the color components of each pixel
     bool isMask = false;
     bool interpolate = false;
     std::vector<uint8_t> pixels;
+    uint32_t bitsPerComponent = 8; ///< raw samples: 1, 2, 4, 8 or 16 bits; alpha has the same
+    /// PDF Decode array (§8.9.5.2): empty = [0 1] for every component, else 2 × components
+    /// values (1 pair for a mask). Sample s of n bits maps to Dmin + s × (Dmax − Dmin) / (2ⁿ − 1);
+    /// encoded images map their normalized samples the same way. Alpha is never decoded.
+    std::vector<float> decode;
+    ImageEncoding encoding = ImageEncoding::kRaw;
+    /// An image id, or kNone: a DeviceGray image of one component (any size, no alpha, no soft
+    /// mask of its own, not a stencil) drawn over the same unit square; its decoded value
+    /// multiplies this image's alpha (PDF /SMask, §11.6.5.3). Its Decode applies; a /Matte
+    /// (pre-blended colors) is not represented and renderers ignore it.
+    uint32_t softMask = kNone;
 };
 
 enum class ShadingKind : uint8_t {
@@ -258,5 +305,6 @@ const char* commandTagName(CommandTag tag);
 const char* blendModeName(BlendMode mode);
 const char* colorSpaceKindName(ColorSpaceKind kind);
 const char* shadingKindName(ShadingKind kind);
+const char* imageEncodingName(ImageEncoding encoding); ///< "raw", "png", "jpeg", "tiff"
 
 } // namespace tessera::dl

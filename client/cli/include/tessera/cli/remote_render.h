@@ -32,8 +32,10 @@ Result<wire::JobParams> jobParamsFor(const RenderRequest& request, const dl::Dis
 /// Errors: Connection::connect()'s (kIo, kUnauthenticated, kProtocol), the job's refusal or
 /// failure status (kBusy, validation codes naming the command, kUnavailable when draining),
 /// kProtocol when the tiles do not cover the output exactly.
+/// `outputProfile`: the index of `list`'s ICC profile that NChannel output converts into, or
+/// dl::kNone for the daemon's default.
 Result<RemoteRenderedPage> renderRemotely(const RenderRequest& request, const dl::DisplayList& list,
                                           const std::vector<std::string>& spots,
-                                          std::ostream* progress);
+                                          uint32_t outputProfile, std::ostream* progress);
 
 } // namespace tessera::cli

@@ -37,6 +37,7 @@ struct RenderRequest {
     uint32_t depth = 8;             ///< --depth 8|16: bits per NChannel sample
     std::string profile;            ///< --profile FILE: CMYK output ICC profile; empty = default
     std::string separations;        ///< --separations PREFIX: one gray TIFF per ink
+    std::string displaySpace;       ///< --display-space NAME: RGB output's OCIO space
 };
 
 /// Checks combinations the parser cannot: --dpi with --width/--height, zero sizes, no output at

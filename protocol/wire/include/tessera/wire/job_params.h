@@ -58,6 +58,9 @@ struct JobParams {
     /// NChannel: index of the display list's ICC profile (4 components) to convert into, the
     /// output intent; dl::kNone = the server's default CMYK profile.
     uint32_t outputProfile = dl::kNone;
+    /// RGB: the display color space of the tiles (render::RenderOptions::displaySpace, at most
+    /// kMaxNameBytes); empty = sRGB.
+    std::string displaySpace;
     bool antialias = true;
     render::BackendKind backend = render::BackendKind::kAuto;
     PriorityClass priority = PriorityClass::kInteractive;

@@ -124,9 +124,14 @@ class NChannelImage {
     RenderTarget target() {
         return {format(), mWidth, mHeight, strideBytes(), mPixels.data(), mSpots};
     }
+    /// Pixels per inch the page was rendered at, for the files written from it; 0 = unknown
+    /// (writers then say 72, as Ghostscript does).
+    float resolution() const { return mResolution; }
+    void setResolution(float dpi) { mResolution = dpi; }
 
   private:
     uint32_t mWidth = 0, mHeight = 0, mDepth = 8;
+    float mResolution = 0;
     std::vector<std::string> mSpots;
     std::vector<uint8_t> mPixels;
 };

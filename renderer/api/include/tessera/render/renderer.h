@@ -55,6 +55,10 @@ struct RenderOptions {
     /// NChannel targets: the CMYK output (output-intent) ICC profile; null = the default CMYK
     /// profile (render_common's ColorConverter).
     std::shared_ptr<const std::vector<uint8_t>> outputProfile;
+    /// RGB targets: the display color space of the output, a name of the OpenColorIO config
+    /// (render_common's displaySpaceNames(): "sRGB", "Linear sRGB", "Display P3", "Rec.709");
+    /// empty = sRGB, the rendering space. Converted on the final pixels (paper §5).
+    std::string displaySpace;
 };
 
 /// What a target's pixels are, without the memory: its format and spot channels.
@@ -111,7 +115,7 @@ class Renderer {
     /// Prepares `list` for every later render() with the same transform, tolerance, output
     /// profile and target layout (pass the result in RenderOptions::prepared). Null when the
     /// backend has nothing worth sharing. Uses options.pageToDevice, flatteningTolerance,
-    /// outputProfile and threads only. Errors as render().
+    /// outputProfile, displaySpace and threads only. Errors as render().
     virtual Result<std::shared_ptr<const PreparedList>>
     prepare(const dl::DisplayList& list, const RenderOptions& options, const PixelLayout& layout) {
         (void)list;

@@ -31,6 +31,7 @@ struct JobPlan {
     std::vector<std::string> spots; ///< NChannel only: the spot channels after CMYK
     /// NChannel: the output-intent profile; null = the default CMYK profile.
     std::shared_ptr<const std::vector<uint8_t>> outputProfile;
+    std::string displaySpace; ///< RGB: the tiles' display space; empty = sRGB
     bool antialias = true;
 
     /// Tiles in the job, tileColumns × tileRows.
