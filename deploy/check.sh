@@ -20,7 +20,10 @@ if [ "$fuzz_seconds" -gt 0 ]; then
     corpus="$TESSERA_ROOT/build/fuzz/corpus"
     rm -rf "$corpus" && mkdir -p "$corpus"
     "$fuzz_bin/tessera_wire_fuzz_seeds" "$corpus"
-    (cd "$TESSERA_ROOT/build/fuzz" && "$fuzz_bin/tessera_wire_fuzz" -max_total_time="$fuzz_seconds" \
+    # Leaks inside OpenImageIO (tests/fuzz/lsan.supp) are not ours to fix; any other leak fails.
+    (cd "$TESSERA_ROOT/build/fuzz" &&
+        LSAN_OPTIONS="suppressions=$TESSERA_ROOT/tests/fuzz/lsan.supp" \
+        "$fuzz_bin/tessera_wire_fuzz" -max_total_time="$fuzz_seconds" \
         -print_final_stats=1 "$corpus" 2>&1 | tail -n 15)
 fi
 tessera_log "all tests passed"
