@@ -5,15 +5,13 @@
 #include "tessera/imageio/image_io.h"
 #include "tessera/imageio/nchannel_io.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 #include <string>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -35,7 +33,7 @@ std::string slurp(const fs::path& path) {
 }
 
 class TesseraBinaryTest : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
         mDir = fs::temp_directory_path() /
@@ -109,8 +107,8 @@ TEST_F(TesseraBinaryTest, DumpJsonWritesAReadableDisplayList) {
 }
 
 TEST_F(TesseraBinaryTest, MissingInputExitsOneWithOneErrorLine) {
-    const Outcome o = run("render '" + file("missing.json").string() + "' -o '" +
-                          file("x.png").string() + "'");
+    const Outcome o =
+        run("render '" + file("missing.json").string() + "' -o '" + file("x.png").string() + "'");
     EXPECT_EQ(o.exitStatus, 1);
     EXPECT_EQ(lineCount(o.err), 1) << o.err;
     EXPECT_EQ(o.err.rfind("tessera: error: NotFound: ", 0), 0u) << o.err;
@@ -119,8 +117,8 @@ TEST_F(TesseraBinaryTest, MissingInputExitsOneWithOneErrorLine) {
 
 TEST_F(TesseraBinaryTest, MalformedJsonExitsOneWithOneErrorLine) {
     std::ofstream(file("bad.json")) << "{ \"page\": [0, 0, 1";
-    const Outcome o = run("render '" + file("bad.json").string() + "' -o '" +
-                          file("x.png").string() + "'");
+    const Outcome o =
+        run("render '" + file("bad.json").string() + "' -o '" + file("x.png").string() + "'");
     EXPECT_EQ(o.exitStatus, 1);
     EXPECT_EQ(lineCount(o.err), 1) << o.err;
     EXPECT_EQ(o.err.rfind("tessera: error: ", 0), 0u) << o.err;
@@ -178,7 +176,8 @@ TEST_F(TesseraBinaryTest, CmykRenderWritesSeparationsTiffPamAndProof) {
     o = run("render '" + input.string() + "' --color cmyk --depth 16 -o '" +
             file("out.pam").string() + "'");
     ASSERT_EQ(o.exitStatus, 0) << o.err;
-    EXPECT_EQ(slurp(file("out.pam")).rfind("P7\nWIDTH 100\nHEIGHT 100\nDEPTH 5\nMAXVAL 65535\n", 0), 0u);
+    EXPECT_EQ(slurp(file("out.pam")).rfind("P7\nWIDTH 100\nHEIGHT 100\nDEPTH 5\nMAXVAL 65535\n", 0),
+              0u);
 
     o = run("render '" + input.string() + "' --color cmyk --spots Gold -o '" +
             file("proof.png").string() + "'");

@@ -152,7 +152,8 @@ TEST_F(DaemonTest, NChannelTilesAssembleToTheDirectCpuRender) {
     EXPECT_EQ(0, std::memcmp(assembled.data(), expected.data(), expected.sizeBytes()));
     uint32_t inked = 0;
     for (uint32_t y = 0; y < 50; ++y)
-        for (uint32_t x = 0; x < 70; ++x) inked += expected.sample(x, y, 5) > 0;
+        for (uint32_t x = 0; x < 70; ++x)
+            inked += expected.sample(x, y, 5) > 0;
     EXPECT_GT(inked, 0u); // the sample job paints something
 }
 

@@ -1,6 +1,5 @@
 // The JSON text form: lossless round trips, compact and explicit layouts, exact floats.
 #include "sample_lists.h"
-
 #include "tessera/dl/json.h"
 
 #include <bit>
@@ -38,19 +37,26 @@ TEST(Json, EverythingRoundTripsCompactAndPretty) {
 TEST(Json, EverythingUsesEveryConstruct) {
     const std::string text = writeJson(mustValidate(testing::everythingData()));
     for (int i = 0; i < kCommandTagCount; ++i) {
-        const std::string op = std::string("\"op\":\"") + commandTagName(static_cast<CommandTag>(i)) + "\"";
+        const std::string op =
+            std::string("\"op\":\"") + commandTagName(static_cast<CommandTag>(i)) + "\"";
         EXPECT_NE(text.find(op), std::string::npos) << op;
     }
     for (int k = 1; k <= 7; ++k) {
-        const std::string kind = std::string("\"kind\":\"") + shadingKindName(static_cast<ShadingKind>(k)) + "\"";
+        const std::string kind =
+            std::string("\"kind\":\"") + shadingKindName(static_cast<ShadingKind>(k)) + "\"";
         EXPECT_NE(text.find(kind), std::string::npos) << kind;
     }
-    for (const char* fragment :
-         {"\"kind\":\"separation\"", "\"kind\":\"deviceN\"", "\"kind\":\"icc\"", "\"kind\":\"solid\"",
-          "\"kind\":\"shading\"", "\"kind\":\"pattern\"", "\"kind\":\"luminosity\"", "\"kind\":\"alpha\"",
-          "\"isolated\":true", "\"knockout\":true", "\"colored\":false", "\"isMask\":true",
-          "\"hasAlpha\":true", "\"interpolate\":true", "\"rule\":\"evenodd\"", "\"base64\"",
-          "\"iccProfiles\"", "\"functions\"", "\"softMasks\"", "\"subLists\"", "\"dashCount\":3"})
+    for (const char* fragment : {"\"kind\":\"separation\"", "\"kind\":\"deviceN\"",
+                                 "\"kind\":\"icc\"",        "\"kind\":\"solid\"",
+                                 "\"kind\":\"shading\"",    "\"kind\":\"pattern\"",
+                                 "\"kind\":\"luminosity\"", "\"kind\":\"alpha\"",
+                                 "\"isolated\":true",       "\"knockout\":true",
+                                 "\"colored\":false",       "\"isMask\":true",
+                                 "\"hasAlpha\":true",       "\"interpolate\":true",
+                                 "\"rule\":\"evenodd\"",    "\"base64\"",
+                                 "\"iccProfiles\"",         "\"functions\"",
+                                 "\"softMasks\"",           "\"subLists\"",
+                                 "\"dashCount\":3"})
         EXPECT_NE(text.find(fragment), std::string::npos) << fragment;
     for (const char* fragment : {"\"bitsPerComponent\":1", "\"bitsPerComponent\":16",
                                  "\"decode\":[1,0]", "\"encoding\":\"png\"", "\"softMask\":7"})
@@ -115,8 +121,8 @@ TEST(Json, HandWrittenCompactForm) {
 
 TEST(Json, SharedPathsAndReorderedListsUseExplicitLayout) {
     DisplayListData d = testing::simpleData();
-    d.paths.push_back(d.paths[0]); // shares the first path's range
-    d.verbs.push_back(Verb::kClose); // an unreferenced verb
+    d.paths.push_back(d.paths[0]);                        // shares the first path's range
+    d.verbs.push_back(Verb::kClose);                      // an unreferenced verb
     d.commands.insert(d.commands.begin(), d.commands[0]); // sub-list first, then main
     d.subLists.push_back({0, 1});
     d.main = {1, 1};
@@ -132,8 +138,8 @@ TEST(Json, SharedPathsAndReorderedListsUseExplicitLayout) {
 TEST(Json, FloatsRoundTripBitExactly) {
     DisplayListData d = testing::simpleData();
     std::mt19937 rng(12345);
-    std::vector<float> values = {-0.0f, 0.0f, FLT_MIN, -FLT_MAX, FLT_MAX, 1e-45f, 0.1f,
-                                 1.0f / 3, 16777217.0f, 123456789.0f, 3.4028233e38f};
+    std::vector<float> values = {-0.0f, 0.0f,     FLT_MIN,     -FLT_MAX,     FLT_MAX,      1e-45f,
+                                 0.1f,  1.0f / 3, 16777217.0f, 123456789.0f, 3.4028233e38f};
     while (values.size() < 4000) {
         const float f = std::bit_cast<float>(static_cast<uint32_t>(rng()));
         if (std::isfinite(f)) values.push_back(f);
@@ -150,12 +156,17 @@ TEST(Json, FloatsRoundTripBitExactly) {
     const DisplayList reread = mustRead(writeJson(mustValidate(d)));
     ASSERT_EQ(reread.data().floats.size(), d.floats.size());
     for (size_t i = 0; i < d.floats.size(); ++i)
-        ASSERT_EQ(std::bit_cast<uint32_t>(reread.data().floats[i]), std::bit_cast<uint32_t>(d.floats[i]))
+        ASSERT_EQ(std::bit_cast<uint32_t>(reread.data().floats[i]),
+                  std::bit_cast<uint32_t>(d.floats[i]))
             << "float " << i << " = " << d.floats[i];
     ASSERT_EQ(reread.data().points.size(), d.points.size());
     for (size_t i = 0; i < d.points.size(); ++i) {
-        ASSERT_EQ(std::bit_cast<uint32_t>(reread.data().points[i].x), std::bit_cast<uint32_t>(d.points[i].x)) << i;
-        ASSERT_EQ(std::bit_cast<uint32_t>(reread.data().points[i].y), std::bit_cast<uint32_t>(d.points[i].y)) << i;
+        ASSERT_EQ(std::bit_cast<uint32_t>(reread.data().points[i].x),
+                  std::bit_cast<uint32_t>(d.points[i].x))
+            << i;
+        ASSERT_EQ(std::bit_cast<uint32_t>(reread.data().points[i].y),
+                  std::bit_cast<uint32_t>(d.points[i].y))
+            << i;
     }
 }
 
@@ -172,7 +183,9 @@ TEST(Json, NegativeZeroSurvives) {
 TEST(Json, PrettyOutputIsIndentedWithNumberArraysOnOneLine) {
     const std::string text = writeJson(mustValidate(testing::simpleData()), true);
     EXPECT_NE(text.find("\n  \"page\": [0, 0, 100, 100]"), std::string::npos) << text;
-    EXPECT_NE(text.find("\n    {\"op\": \"fillPath\", \"path\": 0, \"paint\": 0}"), std::string::npos) << text;
+    EXPECT_NE(text.find("\n    {\"op\": \"fillPath\", \"path\": 0, \"paint\": 0}"),
+              std::string::npos)
+        << text;
     EXPECT_EQ(text.back(), '\n');
 }
 

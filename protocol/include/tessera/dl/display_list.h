@@ -64,15 +64,15 @@ class DisplayList;
 
 /// An immutable, validated display list. Construct only through validate().
 class DisplayList {
-public:
+  public:
     DisplayList() = delete;
 
     const DisplayListData& data() const { return *mData; }
     const Rect& page() const { return mData->page; }
     std::span<const Command> commands() const { return mData->commands; }
     std::span<const Command> commands(const SubList& list) const {
-        return std::span<const Command>(mData->commands).subspan(list.firstCommand,
-                                                                 list.commandCount);
+        return std::span<const Command>(mData->commands)
+            .subspan(list.firstCommand, list.commandCount);
     }
     std::span<const Command> mainCommands() const { return commands(mData->main); }
 
@@ -102,7 +102,7 @@ public:
     /// decoded sizes against the same ones.
     const Limits& limits() const { return mLimits; }
 
-private:
+  private:
     friend Result<DisplayList> validate(DisplayListData, const Limits&);
     DisplayList(std::shared_ptr<const DisplayListData> data, uint32_t maxNesting,
                 const Limits& limits)
