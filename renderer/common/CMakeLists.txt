@@ -5,6 +5,7 @@ add_library(tessera_render_common
   src/stroke.cpp
   src/outline_writer.cpp
   src/color_convert.cpp
+  src/proof_image.cpp
   src/color_manager.cpp
   src/colorant_routing.cpp
   src/icc_transform.cpp
@@ -12,7 +13,7 @@ add_library(tessera_render_common
 )
 add_library(tessera::render_common ALIAS tessera_render_common)
 target_include_directories(tessera_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tessera_render_common PUBLIC tessera::dl tessera::options)
+target_link_libraries(tessera_render_common PUBLIC tessera::dl tessera::render_api tessera::options)
 # lcms2 2.14 (liblcms2-dev) for ICC color management; private: no lcms type is in a public header.
 pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
 target_link_libraries(tessera_render_common PRIVATE PkgConfig::LCMS2)

@@ -124,29 +124,6 @@ Result<std::string> runGs(const SeparationRunConfig& config, const std::string& 
     return log;
 }
 
-/// The NChannel result as an sRGB proof (ColorConverter::proofToRgb), premultiplied RGBA8.
-Result<render::RgbaImage> proofImage(const dl::DisplayList& list,
-                                     const render::NChannelImage& image) {
-    render::OutputSpace output;
-    output.process = render::OutputSpace::Process::kCmyk;
-    output.spots = image.spots();
-    auto converter = render::ColorConverter::create(list, output);
-    if (!converter) return converter.status();
-    render::RgbaImage proof(image.width(), image.height());
-    const uint32_t channels = image.channels();
-    std::vector<float> inks(size_t(image.width()) * channels), rgba(size_t(image.width()) * 4);
-    for (uint32_t y = 0; y < image.height(); ++y) {
-        for (uint32_t x = 0; x < image.width(); ++x)
-            for (uint32_t c = 0; c < channels; ++c)
-                inks[size_t(x) * channels + c] = image.sample(x, y, c);
-        (*converter)->proofToRgb(inks.data(), image.width(), rgba.data());
-        uint8_t* row = proof.data() + size_t(y) * image.width() * 4;
-        for (size_t i = 0; i < rgba.size(); ++i)
-            row[i] = uint8_t(std::lround(std::clamp(rgba[i], 0.0f, 1.0f) * 255.0f));
-    }
-    return proof;
-}
-
 std::string joined(const std::vector<std::string>& names) {
     std::string text;
     for (const std::string& n : names)
@@ -317,7 +294,7 @@ class SeparationCaseRunner {
         if (!log) return void(result.proofNote = log.status().message());
         auto expected = imageio::readImage(dir + "/gs.png");
         if (!expected) return void(result.proofNote = "gs png16m: " + expected.status().toString());
-        auto proof = proofImage(list, image);
+        auto proof = render::proofImage(list, image);
         if (!proof) return void(result.proofNote = "proofToRgb: " + proof.status().toString());
         if (mConfig.keep) (void)imageio::writeImage(dir + "/ts.png", *proof);
         const uint32_t w = std::min(expected->width(), proof->width()),

@@ -15,32 +15,6 @@ namespace {
 
 Status usage(std::string message) { return {ErrorCode::kInvalidArgument, std::move(message)}; }
 
-/// The proof (paper §5: the CMYK result converted for the screen), row by row.
-Result<render::RgbaImage> proofImage(const dl::DisplayList& list,
-                                     const render::NChannelImage& image,
-                                     const std::shared_ptr<const std::vector<uint8_t>>& profile) {
-    render::OutputSpace output;
-    output.process = render::OutputSpace::Process::kCmyk;
-    output.spots = image.spots();
-    output.cmykProfile = profile;
-    auto converter = render::ColorConverter::create(list, output);
-    if (!converter) return converter.status();
-    render::RgbaImage proof(image.width(), image.height());
-    const uint32_t channels = image.channels();
-    std::vector<float> inks(size_t(image.width()) * channels);
-    std::vector<float> rgba(size_t(image.width()) * 4);
-    for (uint32_t y = 0; y < image.height(); ++y) {
-        for (uint32_t x = 0; x < image.width(); ++x)
-            for (uint32_t c = 0; c < channels; ++c)
-                inks[size_t(x) * channels + c] = image.sample(x, y, c);
-        (*converter)->proofToRgb(inks.data(), image.width(), rgba.data());
-        uint8_t* row = proof.data() + size_t(y) * image.width() * 4;
-        for (size_t i = 0; i < rgba.size(); ++i)
-            row[i] = uint8_t(std::lround(std::clamp(rgba[i], 0.0f, 1.0f) * 255.0f));
-    }
-    return proof;
-}
-
 /// The profile embedded in a TIFF: --profile's bytes, else the default CMYK profile's.
 std::vector<uint8_t> embeddedProfile(const std::shared_ptr<const std::vector<uint8_t>>& profile) {
     if (profile) return *profile;
@@ -88,7 +62,7 @@ writeNChannelOutputs(const RenderRequest& request, const dl::DisplayList& list,
     if (!request.output.empty()) {
         const std::string ext = extensionOf(request.output);
         if (ext == ".png") {
-            auto proof = proofImage(list, image, profile);
+            auto proof = render::proofImage(list, image, profile);
             if (!proof) return proof.status();
             TESSERA_RETURN_IF_ERROR(imageio::writeImage(request.output, *proof));
         } else if (ext == ".pam") {

@@ -4,6 +4,7 @@
 /// prepared, never per pixel (PDF 32000-1:2008 §8.6, §10; paper §5). ICC through lcms2.
 
 #include "tessera/dl/display_list.h"
+#include "tessera/render/render_target.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -116,5 +117,11 @@ class ColorConverter {
     explicit ColorConverter(OutputSpace output) : mOutput(std::move(output)) {}
     OutputSpace mOutput;
 };
+
+/// The sRGB proof of a whole NChannel image (ColorConverter::proofToRgb, row by row), as
+/// premultiplied RGBA8. `cmykProfile` as OutputSpace::cmykProfile (null = the default).
+/// Errors: ColorConverter::create()'s.
+Result<RgbaImage> proofImage(const dl::DisplayList& list, const NChannelImage& image,
+                             std::shared_ptr<const std::vector<uint8_t>> cmykProfile = nullptr);
 
 } // namespace tessera::render
