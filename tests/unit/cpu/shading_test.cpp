@@ -3,6 +3,7 @@
 #include "render_helpers.h"
 
 #include <cmath>
+#include <optional>
 
 namespace tessera::testing {
 namespace {
@@ -21,9 +22,12 @@ dl::SampledFunction linearFunction(std::vector<float> from, std::vector<float> t
     return f;
 }
 
-/// One `sh` of `shading` (RGB unless `space` says otherwise), optionally inside a clip.
-dl::DisplayList shadingList(dl::Shading shading, bool clipToLeftHalf = false) {
+/// One `sh` of `shading`, optionally inside a clip to the left half; `function`, when given,
+/// is added to the same list and becomes the shading's function.
+dl::DisplayList shadingList(dl::Shading shading, bool clipToLeftHalf = false,
+                            std::optional<dl::SampledFunction> function = std::nullopt) {
     dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
+    if (function) shading.function = b.addFunction(std::move(*function));
     dl::Paint paint;
     paint.kind = dl::PaintKind::kShading;
     paint.shading = b.addShading(std::move(shading));
@@ -39,8 +43,7 @@ dl::DisplayList shadingList(dl::Shading shading, bool clipToLeftHalf = false) {
     return std::move(list).value();
 }
 
-dl::Shading axial(dl::DisplayListBuilder* b, bool extend) {
-    (void)b;
+dl::Shading axial(bool extend) {
     dl::Shading s;
     s.kind = dl::ShadingKind::kAxial;
     s.space = dl::kDeviceRGB;
@@ -49,31 +52,16 @@ dl::Shading axial(dl::DisplayListBuilder* b, bool extend) {
     return s;
 }
 
-/// Builds a list around a shading whose function is added to the same builder.
+/// shadingList() of the shading `make` returns, with function `f`.
 template <typename MakeShading>
 dl::DisplayList withFunction(dl::SampledFunction f, MakeShading make, bool clip = false) {
-    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
-    dl::Shading s = make();
-    s.function = b.addFunction(std::move(f));
-    dl::Paint paint;
-    paint.kind = dl::PaintKind::kShading;
-    paint.shading = b.addShading(std::move(s));
-    if (clip) {
-        dl::PathBuilder c;
-        c.rect(0, 0, kSize / 2, kSize);
-        b.pushClipPath(b.addPath(c), 0, dl::FillRule::kNonZero);
-    }
-    b.fillShading(b.addPaint(paint));
-    if (clip) b.popClip();
-    auto list = b.build();
-    EXPECT_TRUE(list.isOk()) << list.status().toString();
-    return std::move(list).value();
+    return shadingList(make(), clip, std::move(f));
 }
 
 TEST(Shading, AxialInterpolatesAlongTheAxisAndHonoursExtend) {
     for (bool extend : {false, true}) {
-        const auto list = withFunction(linearFunction({1, 0, 0}, {0, 0, 1}),
-                                       [&] { return axial(nullptr, extend); });
+        const auto list =
+            withFunction(linearFunction({1, 0, 0}, {0, 0, 1}), [&] { return axial(extend); });
         const auto image = renderCpu(list, kSize, kSize);
         for (uint32_t x : {20u, 32u, 44u}) {
             const float s = (float(x) + 0.5f - 16.0f) / 32.0f;
@@ -156,12 +144,12 @@ TEST(Shading, FunctionBasedMapsTheDomainThroughItsMatrix) {
 
 TEST(Shading, ShFillsOnlyTheClipAndTheBBox) {
     const auto clipped = withFunction(
-        linearFunction({1, 0, 0}, {0, 0, 1}), [] { return axial(nullptr, true); }, true);
+        linearFunction({1, 0, 0}, {0, 0, 1}), [] { return axial(true); }, true);
     const auto image = renderCpu(clipped, kSize, kSize);
     EXPECT_EQ(image.pixel(10, 10)[3], 255);
     EXPECT_EQ(image.pixel(40, 10)[3], 0);
     const auto boxed = withFunction(linearFunction({1, 0, 0}, {0, 0, 1}), [] {
-        dl::Shading s = axial(nullptr, true);
+        dl::Shading s = axial(true);
         s.bbox = {8, 8, 24, 24};
         return s;
     });
@@ -173,7 +161,7 @@ TEST(Shading, ShFillsOnlyTheClipAndTheBBox) {
 TEST(Shading, NChannelShadingInterpolatesInkAndSpots) {
     // A CMYK axial from cyan to magenta, rendered CMYK: the inks follow t; alpha 1.
     const auto list = withFunction(linearFunction({1, 0, 0, 0}, {0, 1, 0, 0}), [] {
-        dl::Shading s = axial(nullptr, true);
+        dl::Shading s = axial(true);
         s.space = dl::kDeviceCMYK;
         return s;
     });
