@@ -276,7 +276,12 @@ void TileRenderer::clearRows(uint8_t* origin, size_t stride) {
 
 void TileRenderer::prepareInkMask() {
     const size_t rowBytes = size_t(mWidth) * mPixelBytes;
-    if (!render::isNChannel(mFormat) || mInkMask.size() == rowBytes) return;
+    // Keyed on the layout, not the size alone: 10 channels of 8 bits and 5 of 16 share a size.
+    if (!render::isNChannel(mFormat) || (mInkMask.size() == rowBytes && mInkMaskFormat == mFormat &&
+                                         mInkMaskPixelBytes == mPixelBytes))
+        return;
+    mInkMaskFormat = mFormat;
+    mInkMaskPixelBytes = mPixelBytes;
     mInkMask.assign(rowBytes, 0xFF);
     const uint32_t alphaBytes = render::bytesPerChannel(mFormat);
     for (size_t p = 0; p < mWidth; ++p)
@@ -327,7 +332,6 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
     mPixelBytes = uint32_t(target.bytesPerPixel());
     mBaseOrigin = target.row(y0) + size_t(x0) * mPixelBytes;
     mBaseStride = target.strideBytes;
-    if (mInkMask.size() != size_t(mWidth) * mPixelBytes) mInkMask.clear();
     prepareInkMask();
     clearRows(mBaseOrigin, mBaseStride);
     mLayerDepth = 0;

@@ -65,6 +65,8 @@ class TileRenderer {
     /// NChannel: one tile row of the transparent working pixel — every ink sample all ones,
     /// alpha zero. It is the clear pattern and, XORed in, the readback.
     std::vector<uint8_t> mInkMask;
+    render::PixelFormat mInkMaskFormat = render::PixelFormat::kRgba8Premultiplied;
+    uint32_t mInkMaskPixelBytes = 0; ///< the layout mInkMask was made for
 };
 
 } // namespace tessera::cpu

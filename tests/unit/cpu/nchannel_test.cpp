@@ -180,6 +180,20 @@ TEST(NChannel, GroupOpacityComposesInNChannel) {
     expectPixel(renderN(list, {}), 5, 5, {0, 0, 0.5f, 0, 0.5f}, 1.0f / 255);
 }
 
+TEST(NChannel, OneRendererServesLayoutsOfTheSameRowSize) {
+    // 8 bits × (CMYK + 5 spots + alpha) and 16 bits × (CMYK + alpha) are both 10 bytes a pixel:
+    // the renderer's cleared-pixel pattern must follow the layout, not the size.
+    const auto list = cmykAndSpotScene(0.7f);
+    auto renderer = cpu::createCpuRenderer(1);
+    const std::vector<std::string> five = {"Orange", "S2", "S3", "S4", "S5"};
+    render::NChannelImage wide8(kSize, kSize, five, 8), narrow16(kSize, kSize, {}, 16);
+    ASSERT_TRUE(renderer->render(list, wide8.target(), optionsFor(kSize, kSize)).isOk());
+    ASSERT_TRUE(renderer->render(list, narrow16.target(), optionsFor(kSize, kSize)).isOk());
+    const auto fresh8 = renderN(list, five, 8), fresh16 = renderN(list, {}, 16);
+    EXPECT_EQ(std::memcmp(wide8.data(), fresh8.data(), fresh8.sizeBytes()), 0);
+    EXPECT_EQ(std::memcmp(narrow16.data(), fresh16.data(), fresh16.sizeBytes()), 0);
+}
+
 TEST(NChannel, PreparedListIsForOneLayout) {
     const auto list = cmykAndSpotScene();
     auto renderer = cpu::createCpuRenderer(1);
