@@ -1,4 +1,6 @@
 add_subdirectory(api)
 add_subdirectory(common)
+add_subdirectory(scene)
 add_subdirectory(cpu)
+add_subdirectory(gpu)
 add_subdirectory(backends)

@@ -2,12 +2,9 @@
 add_library(tessera_render_cpu
   src/cpu_renderer.cpp
   src/coverage_rasterizer.cpp
-  src/image_paint.cpp
-  src/prepared_scene.cpp
-  src/shading_paint.cpp
-  src/thread_pool.cpp
   src/tile_renderer.cpp
 )
 add_library(tessera::render_cpu ALIAS tessera_render_cpu)
 target_include_directories(tessera_render_cpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tessera_render_cpu PUBLIC tessera::render_api PRIVATE tessera::render_common)
+target_link_libraries(tessera_render_cpu PUBLIC tessera::render_api PRIVATE tessera::render_scene
+  tessera::render_common)

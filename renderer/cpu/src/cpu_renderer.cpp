@@ -1,8 +1,8 @@
 #include "tessera/cpu/cpu_renderer.h"
 
-#include "prepared_scene.h"
 #include "tessera/render/stroke.h"
-#include "thread_pool.h"
+#include "tessera/scene/prepared_scene.h"
+#include "tessera/scene/thread_pool.h"
 #include "tile_renderer.h"
 
 #include <algorithm>
@@ -10,6 +10,8 @@
 
 namespace tessera::cpu {
 namespace {
+
+using scene::ThreadPool;
 
 class CpuRenderer final : public render::Renderer {
   public:
@@ -35,7 +37,7 @@ class CpuRenderer final : public render::Renderer {
     }
 
     Status supports(const dl::DisplayList& list, const render::RenderOptions&) const override {
-        return checkSupported(list);
+        return scene::checkSupported(list);
     }
 
     Result<std::shared_ptr<const render::PreparedList>>

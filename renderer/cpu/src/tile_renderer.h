@@ -6,12 +6,17 @@
 /// alpha 0), and uncomplemented at the end.
 
 #include "coverage_rasterizer.h"
-#include "prepared_scene.h"
 #include "tessera/render/render_target.h"
+#include "tessera/scene/prepared_scene.h"
 
 #include <vector>
 
 namespace tessera::cpu {
+
+using scene::PreparedCommand;
+using scene::PreparedScene;
+using scene::RowSource;
+using scene::SceneGeometry;
 
 /// Per-thread tile state: the rasterizer and the clip-mask stack, reused across tiles.
 class TileRenderer {

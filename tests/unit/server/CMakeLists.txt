@@ -6,6 +6,7 @@ add_executable(tessera_server_tests
   scheduler_fallback_test.cpp
   scheduler_stress_test.cpp
 )
-target_link_libraries(tessera_server_tests PRIVATE tessera::server_core tessera::render_cpu tessera::dl
+target_link_libraries(tessera_server_tests PRIVATE tessera::server_core tessera::render_cpu
+  tessera::render_gpu tessera::dl
   GTest::gtest_main)
 gtest_discover_tests(tessera_server_tests)

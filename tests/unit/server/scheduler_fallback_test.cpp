@@ -1,5 +1,6 @@
 // Backend selection and GPU → CPU fallback, with a GPU stand-in that fails on purpose.
 
+#include "tessera/gpu/gpu_renderer.h"
 #include "test_renderers.h"
 
 #include <algorithm>
@@ -183,15 +184,67 @@ TEST(SchedulerFallback, BackendFactoryPicksWhatThisMachineHas) {
         EXPECT_TRUE(scheduler.start().isOk());
         return scheduler.workers();
     };
-    // No GPU backend is built yet (issue #5): auto and gpu fall back to CPU-only workers.
-    for (render::BackendKind kind :
-         {render::BackendKind::kAuto, render::BackendKind::kGpu, render::BackendKind::kCpu}) {
+    // No hardware GL device here: auto keeps CPU-only workers (llvmpipe is slower than the
+    // CPU backend); gpu asks for the GPU backend whatever the device, so it gets llvmpipe.
+    for (render::BackendKind kind : {render::BackendKind::kAuto, render::BackendKind::kCpu}) {
         const std::vector<WorkerInfo> workers = workersOf(kind);
         ASSERT_EQ(workers.size(), 2u);
         EXPECT_EQ(workers[0].preferred, "") << render::backendKindName(kind);
         EXPECT_EQ(workers[1].cpu, "cpu");
     }
+    const std::vector<WorkerInfo> gpu = workersOf(render::BackendKind::kGpu);
+    ASSERT_EQ(gpu.size(), 2u);
+    EXPECT_EQ(gpu[0].preferred, "gpu");
+    EXPECT_EQ(gpu[1].preferred, "gpu");
     EXPECT_EQ(workersOf(render::BackendKind::kNull)[0].preferred, "null");
+}
+
+TEST(SchedulerFallback, RealGpuBackendLosesItsContextAndComesBack) {
+    // The GPU backend on llvmpipe: a job on it, then a (simulated) GPU reset — the next job
+    // falls back to the CPU with the CPU's pixels — then the context is back for the third.
+    gpu::GpuRenderer* gpuRenderer = nullptr;
+    auto factory =
+        std::make_shared<LambdaRendererFactory>([&](uint32_t) -> Result<WorkerRenderers> {
+            gpu::GpuConfig config;
+            config.device = gpu::DevicePreference::kSoftware;
+            auto made = gpu::createGpuRenderer(config);
+            if (!made) return made.status();
+            WorkerRenderers r;
+            gpuRenderer = made->get();
+            r.preferred = std::move(made).value();
+            r.cpu = cpu::createCpuRenderer(1);
+            return r;
+        });
+    SchedulerConfig config;
+    config.workers = 1;
+    Scheduler scheduler(config, factory);
+    ASSERT_TRUE(scheduler.start().isOk());
+    ASSERT_NE(gpuRenderer, nullptr);
+    const dl::DisplayList list = sampleList();
+    auto runJob = [&](JobWatcher& watcher) {
+        SubmitOutcome outcome =
+            scheduler.submit(1, sizedParams(64, 64, 32), list, watcher.callbacks());
+        EXPECT_TRUE(outcome.status.isOk()) << outcome.status.toString();
+        EXPECT_TRUE(watcher.waitDone().status.isOk());
+        return outcome.plan;
+    };
+    JobWatcher first, lost, after;
+    runJob(first);
+    for (const TileResult& t : first.tiles())
+        EXPECT_EQ(t.backendName, "gpu");
+    gpuRenderer->simulateContextLoss();
+    const JobPlan plan = runJob(lost);
+    for (const TileResult& t : lost.tiles()) {
+        EXPECT_EQ(t.backendName, "cpu");
+        EXPECT_TRUE(t.fellBack);
+    }
+    EXPECT_EQ(mismatchedTiles(lost.tiles(), directRender(list, plan)), 0u);
+    runJob(after);
+    for (const TileResult& t : after.tiles()) {
+        EXPECT_EQ(t.backendName, "gpu");
+        EXPECT_FALSE(t.fellBack);
+    }
+    EXPECT_EQ(scheduler.metrics().fallbackJobs, 1u);
 }
 
 TEST(SchedulerFallback, JobAskingForAKindTheWorkerLacksGetsTheCpu) {

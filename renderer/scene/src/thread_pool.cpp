@@ -1,8 +1,8 @@
-#include "thread_pool.h"
+#include "tessera/scene/thread_pool.h"
 
 #include <algorithm>
 
-namespace tessera::cpu {
+namespace tessera::scene {
 
 ThreadPool::ThreadPool(uint32_t threadCount) {
     for (uint32_t i = 1; i < threadCount; ++i)
@@ -77,4 +77,4 @@ void ThreadPool::parallelFor(uint32_t count, uint32_t maxThreads,
     mJob = nullptr;
 }
 
-} // namespace tessera::cpu
+} // namespace tessera::scene

@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-namespace tessera::cpu {
+namespace tessera::scene {
 
 class RowSource {
   public:
@@ -15,4 +15,4 @@ class RowSource {
     virtual void shadeRow(float x, float y, uint32_t count, uint8_t* out) const = 0;
 };
 
-} // namespace tessera::cpu
+} // namespace tessera::scene

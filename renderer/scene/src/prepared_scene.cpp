@@ -1,16 +1,17 @@
-#include "prepared_scene.h"
+#include "tessera/scene/prepared_scene.h"
 
 #include "tessera/render/color_manager.h"
 #include "tessera/render/composite_n.h"
 #include "tessera/render/stroke.h"
-#include "thread_pool.h"
-#include "working_pixel.h"
+#include "tessera/scene/thread_pool.h"
+#include "tessera/scene/working_pixel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 
-namespace tessera::cpu {
+namespace tessera::scene {
 namespace {
 
 /// A group the CPU draws in place: Normal, opaque, no mask, no knockout. With Normal blending
@@ -45,6 +46,11 @@ Status checkPaint(const dl::DisplayList& list, uint32_t index, const dl::Command
     if (p.blend != dl::BlendMode::kNormal)
         return unsupported(index, c, std::string("blend mode ") + dl::blendModeName(p.blend));
     return Status::ok();
+}
+
+uint64_t nextSerial() {
+    static std::atomic<uint64_t> serial{0};
+    return ++serial;
 }
 
 dl::Rect boundsOf(const render::FlatPath& path) {
@@ -100,7 +106,8 @@ SceneGeometry::SceneGeometry(const dl::DisplayList& list, const render::RenderOp
     : mList(list), mTransform(options.pageToDevice), mTolerance(options.flatteningTolerance),
       mLayout(layout), mProfile(options.outputProfile), mDisplaySpace(options.displaySpace),
       mPixelBytes(uint32_t(
-          render::RenderTarget{layout.format, 0, 0, 0, nullptr, layout.spots}.bytesPerPixel())) {}
+          render::RenderTarget{layout.format, 0, 0, 0, nullptr, layout.spots}.bytesPerPixel())),
+      mSerial(nextSerial()) {}
 
 bool SceneGeometry::matches(const dl::DisplayList& list, const render::RenderOptions& options,
                             const render::PixelLayout& layout) const {
@@ -254,9 +261,11 @@ bool SceneGeometry::isTransparent(const uint8_t* pixel) const {
 Result<std::shared_ptr<const SceneGeometry>>
 SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& options,
                      const render::PixelLayout& layout, ThreadPool& pool,
-                     std::vector<std::unique_ptr<render::Stroker>>& strokers) {
+                     std::vector<std::unique_ptr<render::Stroker>>& strokers,
+                     render::BackendKind kind) {
     TESSERA_RETURN_IF_ERROR(checkSupported(list));
     std::shared_ptr<SceneGeometry> geometry(new SceneGeometry(list, options, layout));
+    geometry->mKind = kind;
     TESSERA_RETURN_IF_ERROR(geometry->convertColors());
     if (!options.displaySpace.empty()) {
         if (render::isNChannel(layout.format))
@@ -381,4 +390,4 @@ void PreparedScene::prepare(const SceneGeometry& geometry, const render::PixelRe
     binCommands(region, tileSize);
 }
 
-} // namespace tessera::cpu
+} // namespace tessera::scene

@@ -10,17 +10,17 @@
 /// pixels as squares), bicubic (Catmull-Rom) when magnified with /Interpolate, bilinear when
 /// minified. The unit square's outline, rasterized with coverage, antialiases the edges.
 
-#include "row_source.h"
 #include "tessera/dl/display_list.h"
 #include "tessera/render/color_manager.h"
 #include "tessera/render/image_decode.h"
 #include "tessera/render/render_target.h"
+#include "tessera/scene/row_source.h"
 
 #include <cstdint>
 #include <memory>
 #include <vector>
 
-namespace tessera::cpu {
+namespace tessera::scene {
 
 class ImagePaint final : public RowSource {
   public:
@@ -60,4 +60,4 @@ class ImagePaint final : public RowSource {
     Filter mFilter = Filter::kNearest;
 };
 
-} // namespace tessera::cpu
+} // namespace tessera::scene

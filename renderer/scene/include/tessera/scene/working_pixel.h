@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <cstring>
 
-namespace tessera::cpu {
+namespace tessera::scene {
 
 /// `values` (the output's inks() values in [0, 1]: r, g, b, or uncomplemented C, M, Y, K,
 /// spots) at `alpha`, as working samples scaled to T's range: premultiplied, complemented when
@@ -39,4 +39,4 @@ inline void toWorkingPixel(const float* values, uint32_t inks, float alpha,
     }
 }
 
-} // namespace tessera::cpu
+} // namespace tessera::scene

@@ -4,12 +4,12 @@
 /// and clip command with resolved colors (once per list and transform), then per render the
 /// bounds narrowed by enclosing clips and a bin of commands per tile.
 
-#include "image_paint.h"
-#include "shading_paint.h"
 #include "tessera/dl/display_list.h"
 #include "tessera/render/display_space.h"
 #include "tessera/render/flatten.h"
 #include "tessera/render/renderer.h"
+#include "tessera/scene/image_paint.h"
+#include "tessera/scene/shading_paint.h"
 
 #include <array>
 #include <memory>
@@ -20,7 +20,7 @@ namespace tessera::render {
 class Stroker;
 }
 
-namespace tessera::cpu {
+namespace tessera::scene {
 
 class ThreadPool;
 
@@ -49,14 +49,19 @@ class SceneGeometry final : public render::PreparedList {
     static Result<std::shared_ptr<const SceneGeometry>>
     build(const dl::DisplayList& list, const render::RenderOptions& options,
           const render::PixelLayout& layout, ThreadPool& pool,
-          std::vector<std::unique_ptr<render::Stroker>>& strokers);
+          std::vector<std::unique_ptr<render::Stroker>>& strokers,
+          render::BackendKind kind = render::BackendKind::kCpu);
 
-    render::BackendKind kind() const override { return render::BackendKind::kCpu; }
+    /// The backend it was prepared for (both draw from the same preparation).
+    render::BackendKind kind() const override { return mKind; }
     /// True when this was built from `list` with `options`' transform, tolerance and output
     /// profile, for `layout`.
     bool matches(const dl::DisplayList& list, const render::RenderOptions& options,
                  const render::PixelLayout& layout) const;
 
+    /// Unique per SceneGeometry made in this process: what a backend keys its per-geometry GPU
+    /// state on (an address can be reused once the geometry is freed).
+    uint64_t serial() const { return mSerial; }
     uint32_t size() const { return uint32_t(mCommands.size()); }
     const PreparedCommand& command(uint32_t i) const { return mCommands[i]; }
     const render::PixelLayout& layout() const { return mLayout; }
@@ -97,6 +102,8 @@ class SceneGeometry final : public render::PreparedList {
     const std::string mDisplaySpace;
     std::shared_ptr<const render::DisplayTransform> mDisplay;
     const uint32_t mPixelBytes;
+    const uint64_t mSerial;
+    render::BackendKind mKind = render::BackendKind::kCpu;
     std::vector<PreparedCommand> mCommands;
     std::vector<uint8_t> mColors;     ///< one working pixel per paint (solid paints only)
     std::vector<uint32_t> mShadingOf; ///< per paint: index into mShadings, or kNone
@@ -122,6 +129,9 @@ class PreparedScene {
     /// Device position of the region's top-left pixel.
     int32_t regionX() const { return int32_t(mRegionBounds.x0); }
     int32_t regionY() const { return int32_t(mRegionBounds.y0); }
+    /// Command `i`'s device bounds narrowed by its enclosing clips and the region (a group's
+    /// begin and end: the union of its contents; a pop: its clip's); empty = draws nothing.
+    const dl::Rect& bounds(uint32_t i) const { return mBounds[i]; }
 
   private:
     void narrowBounds();
@@ -138,4 +148,4 @@ class PreparedScene {
 /// first one that it does not draw, with its command index.
 Status checkSupported(const dl::DisplayList& list);
 
-} // namespace tessera::cpu
+} // namespace tessera::scene

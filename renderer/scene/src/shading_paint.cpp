@@ -1,13 +1,13 @@
-#include "shading_paint.h"
+#include "tessera/scene/shading_paint.h"
 
 #include "tessera/render/color_convert.h"
-#include "working_pixel.h"
+#include "tessera/scene/working_pixel.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace tessera::cpu {
+namespace tessera::scene {
 namespace {
 
 /// Entries of the 1-D table over s in [0, 1]: a full-range gradient steps by a quarter of an
@@ -192,4 +192,4 @@ void ShadingPaint::shadeRow(float x, float y, uint32_t count, uint8_t* out) cons
     }
 }
 
-} // namespace tessera::cpu
+} // namespace tessera::scene

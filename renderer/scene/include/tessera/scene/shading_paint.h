@@ -7,16 +7,16 @@
 /// pixels (premultiplied; NChannel complemented): a 1-D table over t for axial and radial, a
 /// 2-D table over the domain for function-based shadings.
 
-#include "row_source.h"
 #include "tessera/dl/display_list.h"
 #include "tessera/render/color_manager.h"
 #include "tessera/render/renderer.h"
+#include "tessera/scene/row_source.h"
 
 #include <array>
 #include <cstdint>
 #include <vector>
 
-namespace tessera::cpu {
+namespace tessera::scene {
 
 class ShadingPaint final : public RowSource {
   public:
@@ -60,4 +60,4 @@ class ShadingPaint final : public RowSource {
     std::vector<uint8_t> mTable; ///< working pixels
 };
 
-} // namespace tessera::cpu
+} // namespace tessera::scene

@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-namespace tessera::cpu {
+namespace tessera::scene {
 
 /// Runs `parallelFor` jobs on `threadCount` threads: the calling thread plus threadCount − 1
 /// workers. One job at a time; parallelFor() blocks until every index has run.
@@ -46,4 +46,4 @@ class ThreadPool {
     bool mStopping = false;
 };
 
-} // namespace tessera::cpu
+} // namespace tessera::scene

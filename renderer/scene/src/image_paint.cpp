@@ -1,12 +1,12 @@
-#include "image_paint.h"
+#include "tessera/scene/image_paint.h"
 
-#include "working_pixel.h"
+#include "tessera/scene/working_pixel.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-namespace tessera::cpu {
+namespace tessera::scene {
 namespace {
 
 /// Catmull-Rom weights for the four taps around a sample at fraction t of the way from tap 1
@@ -242,4 +242,4 @@ void ImagePaint::shadeRow(float x, float y, uint32_t count, uint8_t* out) const 
         shadeRowAs<uint8_t>(x, y, count, out);
 }
 
-} // namespace tessera::cpu
+} // namespace tessera::scene

@@ -1,0 +1,2 @@
+// Stencil-only passes: color writes are masked off; the fragment only updates the stencil.
+void main() {}

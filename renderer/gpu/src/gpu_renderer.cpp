@@ -1,0 +1,641 @@
+#include "tessera/gpu/gpu_renderer.h"
+
+#include "egl_context.h"
+#include "framebuffer_pool.h"
+#include "gpu_scene.h"
+#include "programs.h"
+#include "tessera/render/stroke.h"
+#include "tessera/scene/prepared_scene.h"
+#include "tessera/scene/thread_pool.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+
+namespace tessera::gpu {
+namespace {
+
+// Coverage and clips (paper §4.1, §6.3; DESIGN: GPU backend). The stencil holds the winding
+// number of the path being drawn — all 8 bits, counted modulo 256 (INCR/DECR_WRAP for nonzero,
+// INVERT for even-odd) — and is zero between paths. Clips live in the depth buffer that every
+// instance of a size shares with the stencil: a sample's depth is its clip level, level/256 —
+// a sample inside every clip pushed so far holds the current depth k, every other sample less.
+// Fans are stenciled only at level k (a depth test against (k − ½)/256), so "stencil ≠ 0" alone
+// means "inside the path and inside the clip", which is what every cover tests. Moving clips to
+// the depth buffer leaves the stencil's 8 bits to the winding: the stroker's outlines overlap
+// themselves, and 4 bits of winding wrapped to zero inside tight round joins.
+/// The deepest clip nesting the depth levels hold (level 255 is 255/256 < 1).
+constexpr uint32_t kMaxClipDepth = 254;
+
+/// Window depth of clip level `level` (≥ 0: a primitive outside [0, 1] would be clipped away).
+float levelDepth(double level) { return float(std::max(0.0, level) / 256.0); }
+
+Status unsupported(uint32_t index, const dl::Command& c, const std::string& what) {
+    return {ErrorCode::kUnsupported, "command " + std::to_string(index) + " (" +
+                                         dl::commandTagName(c.tag) + "): " + what +
+                                         " is not drawn by the gpu backend yet (issue #5)"};
+}
+
+/// What this backend draws beyond scene::checkSupported(): solid paints only so far.
+Status checkGpuSupported(const dl::DisplayList& list) {
+    const auto commands = list.mainCommands();
+    for (uint32_t i = 0; i < commands.size(); ++i) {
+        const dl::Command& c = commands[i];
+        const uint32_t index = list.data().main.firstCommand + i;
+        switch (c.tag) {
+        case dl::CommandTag::kFillPath:
+        case dl::CommandTag::kStrokePath:
+            if (list.paint(c.paint).kind == dl::PaintKind::kShading)
+                return unsupported(index, c, "a shading paint");
+            break;
+        case dl::CommandTag::kFillShading: return unsupported(index, c, "a shading");
+        case dl::CommandTag::kDrawImage: return unsupported(index, c, "an image");
+        case dl::CommandTag::kDrawImageMask: return unsupported(index, c, "an image mask");
+        default: break;
+        }
+    }
+    return scene::checkSupported(list);
+}
+
+/// RGBA layers of a framebuffer instance for `format`: one for RGB; three inks per layer with
+/// alpha replicated for NChannel (paper §5.2.1).
+uint32_t layersFor(render::PixelFormat format, size_t spots) {
+    return render::isNChannel(format) ? uint32_t((4 + spots + 2) / 3) : 1u;
+}
+
+/// Tile-local integer rectangle [x0, x1) × [y0, y1) covering `r` (device pixels) inside the tile.
+struct IntRect {
+    int32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool isEmpty() const { return x0 >= x1 || y0 >= y1; }
+};
+
+class GpuRendererImpl final : public GpuRenderer {
+  public:
+    explicit GpuRendererImpl(const GpuConfig& config)
+        : mConfig(config), mPrepare(std::max(1u, config.prepareThreads)) {}
+
+    ~GpuRendererImpl() override {
+        if (mContext && mContext->makeCurrent().isOk()) releaseGl(false);
+    }
+
+    Status start() {
+        auto display = EglDisplay::open(mConfig.device);
+        if (!display) return display.status();
+        mDisplay = std::move(display).value();
+        return startContext();
+    }
+
+    const char* name() const override { return "gpu"; }
+    render::BackendKind kind() const override { return render::BackendKind::kGpu; }
+
+    render::Capabilities capabilities() const override {
+        render::Capabilities caps;
+        using dl::CommandTag;
+        for (CommandTag t : {CommandTag::kFillPath, CommandTag::kStrokePath,
+                             CommandTag::kPushClipPath, CommandTag::kPushClipStroke,
+                             CommandTag::kPopClip, CommandTag::kBeginGroup, CommandTag::kEndGroup})
+            caps.commands.set(size_t(t));
+        caps.rgba8 = true;
+        caps.nchannel = true;
+        caps.hardware = mInfo.hardware;
+        caps.maxSamples = mSamples;
+        caps.maxTargetDimension = 1u << 15;
+        return caps;
+    }
+
+    const DeviceInfo& deviceInfo() const override { return mInfo; }
+    PoolStats poolStats() const override { return mPool.stats(); }
+    void simulateContextLoss() override {
+        if (mContext) mContext->simulateLoss();
+    }
+
+    Status supports(const dl::DisplayList& list, const render::RenderOptions&) const override {
+        return checkGpuSupported(list);
+    }
+
+    Result<std::shared_ptr<const render::PreparedList>>
+    prepare(const dl::DisplayList& list, const render::RenderOptions& options,
+            const render::PixelLayout& layout) override {
+        TESSERA_RETURN_IF_ERROR(render::validateGeometryOptions(options));
+        auto geometry = build(list, options, layout);
+        if (!geometry) return geometry.status();
+        return std::shared_ptr<const render::PreparedList>(std::move(geometry).value());
+    }
+
+    Status render(const dl::DisplayList& list, const render::RenderTarget& target,
+                  const render::RenderOptions& options) override;
+
+  private:
+    Result<std::shared_ptr<const scene::SceneGeometry>> build(const dl::DisplayList& list,
+                                                              const render::RenderOptions& options,
+                                                              const render::PixelLayout& layout) {
+        TESSERA_RETURN_IF_ERROR(checkGpuSupported(list));
+        return scene::SceneGeometry::build(list, options, layout, mPrepare, mStrokers,
+                                           render::BackendKind::kGpu);
+    }
+
+    Status startContext();
+    void releaseGl(bool contextLost);
+    /// After a failed health check: the context and everything made on it are dropped and a new
+    /// one made, so the next render runs on it. Returns `lost` (the render's error).
+    Status recover(Status lost);
+
+    Status renderTile(uint32_t tile, const render::RenderTarget& target);
+    Status drawCommand(uint32_t index);
+    void stencilFans(uint32_t index, dl::FillRule rule);
+    void coverSolid(const IntRect& r, const uint8_t* color);
+    void bindInstance(const FramebufferInstance& instance, uint32_t fbo);
+    void setRect(const Program& p, const IntRect& r);
+    IntRect tileRect(const dl::Rect& bounds) const;
+    Status readTile(const render::RenderTarget& target);
+
+    GpuConfig mConfig;
+    std::shared_ptr<EglDisplay> mDisplay;
+    std::unique_ptr<GlContext> mContext;
+    DeviceInfo mInfo;
+    Programs mPrograms;
+    FramebufferPool mPool;
+    GpuScene mScene;
+    uint32_t mSamples = 1;
+    GLuint mPackBuffer = 0;
+    std::vector<uint8_t> mReadback;
+
+    scene::ThreadPool mPrepare;
+    std::vector<std::unique_ptr<render::Stroker>> mStrokers;
+    std::shared_ptr<const scene::SceneGeometry> mLast;
+    scene::PreparedScene mBins;
+
+    // The tile being drawn.
+    const scene::SceneGeometry* mGeometry = nullptr;
+    FramebufferKey mKey;
+    std::vector<FramebufferInstance*> mStack; ///< [0] the tile, then one per open group
+    std::vector<float> mGroupOpacity;         ///< per open group
+    uint32_t mClipDepth = 0;
+    int32_t mTileX = 0, mTileY = 0;     ///< device position of the tile's top-left pixel
+    uint32_t mTileW = 0, mTileH = 0;    ///< the part of the instance this tile uses
+    int32_t mTargetX = 0, mTargetY = 0; ///< target position of the tile's top-left pixel
+    uint32_t mSampleMax = 255;          ///< 255 or 65535: the working samples' range
+};
+
+Status GpuRendererImpl::startContext() {
+    auto context = GlContext::create(mDisplay, mConfig.debug);
+    if (!context) return context.status();
+    mContext = std::move(context).value();
+    mInfo = mContext->info();
+    const GlApi& gl = mContext->gl();
+    mSamples = std::clamp(mConfig.samples, 1u, std::max(1u, mInfo.maxSamples));
+    mPool.init(&gl, mConfig.poolBudgetBytes, mInfo.maxDrawBuffers);
+    TESSERA_RETURN_IF_ERROR(mPrograms.build(
+        gl, mConfig.programCacheDir, mInfo.vendor + "|" + mInfo.renderer + "|" + mInfo.glVersion,
+        mInfo.programBinaryFormats > 0));
+    gl.GenBuffers(1, &mPackBuffer);
+    // Warm state (DESIGN: Server): the instances the first jobs need exist before the daemon
+    // reports ready — RGB and CMYK, antialiased and not, as deep as `warmInstances` groups.
+    if (mConfig.warmTileSize > 0) {
+        const uint32_t size = std::min(mConfig.warmTileSize, mInfo.maxTextureSize);
+        std::vector<FramebufferInstance*> warm;
+        for (uint32_t layers : {1u, 2u})
+            for (uint32_t samples : {mSamples, 1u})
+                for (uint32_t n = 0; n < std::max(1u, mConfig.warmInstances); ++n) {
+                    auto made = mPool.acquire({size, size, samples, layers, false});
+                    if (!made) return made.status();
+                    warm.push_back(*made);
+                }
+        for (FramebufferInstance* i : warm)
+            mPool.release(i);
+    }
+    if (gl.GetError() != GL_NO_ERROR)
+        return {ErrorCode::kInternal, "a GL error while the gpu backend started"};
+    return Status::ok();
+}
+
+void GpuRendererImpl::releaseGl(bool contextLost) {
+    const GlApi* gl = contextLost || !mContext ? nullptr : &mContext->gl();
+    mPool.clear(contextLost);
+    mScene.clear(gl);
+    if (gl != nullptr) {
+        mPrograms.release(*gl);
+        if (mPackBuffer != 0) gl->DeleteBuffers(1, &mPackBuffer);
+    }
+    mPackBuffer = 0;
+}
+
+Status GpuRendererImpl::recover(Status lost) {
+    releaseGl(true);
+    mContext.reset();
+    Status restarted = startContext();
+    if (!restarted.isOk())
+        return {lost.code(), lost.message() + "; a new context failed too: " + restarted.message()};
+    return lost;
+}
+
+Status GpuRendererImpl::render(const dl::DisplayList& list, const render::RenderTarget& target,
+                               const render::RenderOptions& options) {
+    TESSERA_RETURN_IF_ERROR(render::validateOptions(options, target));
+    if (!mContext) {
+        // The last recovery failed: try once more before every render.
+        Status restarted = startContext();
+        if (!restarted.isOk()) return restarted;
+    }
+    const render::PixelLayout layout = render::PixelLayout::of(target);
+    const scene::SceneGeometry* geometry = nullptr;
+    if (options.prepared != nullptr) {
+        geometry = dynamic_cast<const scene::SceneGeometry*>(options.prepared);
+        if (geometry == nullptr || geometry->kind() != render::BackendKind::kGpu ||
+            !geometry->matches(list, options, layout))
+            return {ErrorCode::kInvalidArgument,
+                    "RenderOptions::prepared was not prepared by the gpu backend for this list, "
+                    "transform, tolerance, output profile and pixel layout"};
+    } else {
+        if (mLast == nullptr || !mLast->matches(list, options, layout)) {
+            mLast.reset();
+            auto built = build(list, options, layout);
+            if (!built) return built.status();
+            mLast = std::move(built).value();
+        }
+        geometry = mLast.get();
+    }
+    if (Status current = mContext->makeCurrent(); !current.isOk()) return current;
+    if (Status health = mContext->health(); !health.isOk()) return recover(std::move(health));
+
+    const render::PixelRect region = options.region.isEmpty()
+                                         ? render::PixelRect{0, 0, options.width, options.height}
+                                         : options.region;
+    const uint32_t tileSize = std::min(options.tileSize, mInfo.maxTextureSize);
+    mBins.prepare(*geometry, region, tileSize);
+    mGeometry = geometry;
+    const GlApi& gl = mContext->gl();
+    TESSERA_RETURN_IF_ERROR(mScene.upload(gl, *geometry));
+    mKey = {tileSize, tileSize, options.antialias ? mSamples : 1u,
+            layersFor(target.format, target.spots.size()),
+            target.format == render::PixelFormat::kNChannel16};
+    mSampleMax = target.format == render::PixelFormat::kNChannel16 ? 65535u : 255u;
+
+    const uint32_t tiles = mBins.tileColumns() * mBins.tileRows();
+    Status status = Status::ok();
+    for (uint32_t tile = 0; tile < tiles && status.isOk(); ++tile) {
+        if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed))
+            return {ErrorCode::kCancelled, "render cancelled"};
+        const uint32_t col = tile % mBins.tileColumns(), row = tile / mBins.tileColumns();
+        mTargetX = int32_t(col * tileSize);
+        mTargetY = int32_t(row * tileSize);
+        mTileX = region.x + mTargetX;
+        mTileY = region.y + mTargetY;
+        mTileW = std::min(tileSize, region.width - uint32_t(mTargetX));
+        mTileH = std::min(tileSize, region.height - uint32_t(mTargetY));
+        status = renderTile(tile, target);
+    }
+    for (FramebufferInstance* i : mStack)
+        mPool.release(i);
+    mStack.clear();
+    mGeometry = nullptr;
+    if (Status health = mContext->health(); !health.isOk()) return recover(std::move(health));
+    if (status.isOk() && gl.GetError() == GL_OUT_OF_MEMORY)
+        status = {ErrorCode::kOutOfMemory, "the GPU ran out of memory during the render"};
+    return status;
+}
+
+IntRect GpuRendererImpl::tileRect(const dl::Rect& bounds) const {
+    // Rounded out (and a pixel more against float rounding in the bounds): a cover or reset
+    // reaches every sample its path's fans touched.
+    IntRect r;
+    r.x0 = std::max(0, int32_t(std::floor(bounds.x0)) - 1 - mTileX);
+    r.y0 = std::max(0, int32_t(std::floor(bounds.y0)) - 1 - mTileY);
+    r.x1 = std::min(int32_t(mTileW), int32_t(std::ceil(bounds.x1)) + 1 - mTileX);
+    r.y1 = std::min(int32_t(mTileH), int32_t(std::ceil(bounds.y1)) + 1 - mTileY);
+    return r;
+}
+
+void GpuRendererImpl::bindInstance(const FramebufferInstance& instance, uint32_t fbo) {
+    const GlApi& gl = mContext->gl();
+    gl.BindFramebuffer(GL_FRAMEBUFFER, instance.fbos[fbo]);
+}
+
+void GpuRendererImpl::setRect(const Program& p, const IntRect& r) {
+    const GlApi& gl = mContext->gl();
+    gl.Uniform4f(p.device, 0.0f, 0.0f, 2.0f / float(mTileW), 2.0f / float(mTileH));
+    gl.Uniform4f(p.rect, float(r.x0), float(r.y0), float(r.x1), float(r.y1));
+}
+
+Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& target) {
+    const GlApi& gl = mContext->gl();
+    auto base = mPool.acquire(mKey);
+    if (!base) return base.status();
+    mStack.assign(1, *base);
+    mGroupOpacity.clear();
+    mClipDepth = 0;
+
+    gl.Viewport(0, 0, GLsizei(mTileW), GLsizei(mTileH));
+    gl.Disable(GL_SCISSOR_TEST);
+    gl.Enable(GL_DEPTH_TEST); // the clip levels
+    gl.Disable(GL_CULL_FACE);
+    gl.Enable(GL_STENCIL_TEST);
+    gl.Disable(GL_BLEND);
+    const bool nchannel = mKey.layers > 1 || render::isNChannel(target.format);
+    // Clear = transparent: RGB 0; NChannel color 1, alpha 0 (paper §5.1).
+    const float clear[4] = {nchannel ? 1.0f : 0.0f, nchannel ? 1.0f : 0.0f, nchannel ? 1.0f : 0.0f,
+                            0.0f};
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    for (uint32_t f = 0; f < (*base)->fbos.size(); ++f) {
+        bindInstance(**base, f);
+        for (uint32_t i = 0; i < (*base)->layersOf(f); ++i)
+            gl.ClearBufferfv(GL_COLOR, GLint(i), clear);
+    }
+    // Level 0 and winding 0 everywhere.
+    gl.StencilMask(0xFF);
+    gl.DepthMask(GL_TRUE);
+    gl.ClearBufferfi(GL_DEPTH_STENCIL, 0, 0.0f, 0);
+    gl.DepthMask(GL_FALSE);
+    gl.BindVertexArray(mScene.vertexArray());
+
+    for (uint32_t index : mBins.bin(tile))
+        TESSERA_RETURN_IF_ERROR(drawCommand(index));
+    if (mStack.size() != 1)
+        return {ErrorCode::kInternal, "a group was left open at the end of a gpu tile"};
+    TESSERA_RETURN_IF_ERROR(readTile(target));
+    mPool.release(mStack[0]);
+    mStack.clear();
+    return Status::ok();
+}
+
+void GpuRendererImpl::stencilFans(uint32_t index, dl::FillRule rule) {
+    const GlApi& gl = mContext->gl();
+    const Program& p = mPrograms.path;
+    gl.UseProgram(p.id);
+    gl.Uniform4f(p.device, float(mTileX), float(mTileY), 2.0f / float(mTileW),
+                 2.0f / float(mTileH));
+    gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    gl.Disable(GL_BLEND);
+    // Only samples inside every clip (level k) count the winding: (k − ½)/256 <= stored.
+    gl.Uniform1f(p.depth, levelDepth(double(mClipDepth) - 0.5));
+    gl.DepthFunc(GL_LEQUAL);
+    gl.DepthMask(GL_FALSE);
+    gl.StencilFunc(GL_ALWAYS, 0, 0xFF);
+    gl.StencilMask(0xFF);
+    if (rule == dl::FillRule::kEvenOdd) {
+        gl.StencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
+    } else {
+        gl.StencilOpSeparate(GL_FRONT, GL_KEEP, GL_KEEP, GL_INCR_WRAP);
+        gl.StencilOpSeparate(GL_BACK, GL_KEEP, GL_KEEP, GL_DECR_WRAP);
+    }
+    bindInstance(*mStack.back(), 0);
+    const GpuScene::Range& range = mScene.range(index);
+    gl.DrawArrays(GL_TRIANGLES, GLint(range.first), GLsizei(range.count));
+}
+
+void GpuRendererImpl::coverSolid(const IntRect& r, const uint8_t* color) {
+    const GlApi& gl = mContext->gl();
+    const FramebufferInstance& instance = *mStack.back();
+    const Program& p = mPrograms.solid;
+    gl.UseProgram(p.id);
+    setRect(p, r);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl.Enable(GL_BLEND);
+    gl.BlendEquation(GL_FUNC_ADD);
+    gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA); // premultiplied source-over (PDF §11.3.3)
+    // Passes where the winding is non-zero (so inside the clip), and zeroes it on the last pass.
+    gl.DepthFunc(GL_ALWAYS);
+    gl.DepthMask(GL_FALSE);
+    gl.StencilFunc(GL_NOTEQUAL, 0, 0xFF);
+    gl.StencilMask(0xFF);
+    const bool deep = mKey.deep;
+    auto sample = [&](uint32_t c) {
+        uint32_t v = deep ? uint32_t(reinterpret_cast<const uint16_t*>(color)[c]) : color[c];
+        return float(v) / float(mSampleMax);
+    };
+    // The working pixel: RGB r, g, b, a; NChannel the inks (complemented, premultiplied), then
+    // alpha, which every layer repeats.
+    const bool nchannel = render::isNChannel(mGeometry->layout().format);
+    const uint32_t inks = nchannel ? 4 + uint32_t(mGeometry->layout().spots.size()) : 3u;
+    for (uint32_t f = 0; f < instance.fbos.size(); ++f) {
+        const bool last = f + 1 == instance.fbos.size();
+        gl.StencilOp(GL_KEEP, GL_KEEP, last ? GL_ZERO : GL_KEEP);
+        float colors[8][4] = {};
+        for (uint32_t i = 0; i < instance.layersOf(f); ++i) {
+            const uint32_t layer = f * instance.layersPerFbo + i;
+            for (uint32_t c = 0; c < 3; ++c) {
+                const uint32_t ink = layer * 3 + c;
+                colors[i][c] = ink < inks ? sample(ink) : 0.0f;
+            }
+            colors[i][3] = sample(inks);
+        }
+        gl.Uniform4fv(p.color, 8, &colors[0][0]);
+        bindInstance(instance, f);
+        gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    }
+}
+
+Status GpuRendererImpl::drawCommand(uint32_t index) {
+    const GlApi& gl = mContext->gl();
+    const scene::PreparedCommand& c = mGeometry->command(index);
+    const IntRect r = tileRect(mBins.bounds(index));
+    switch (c.tag) {
+    case dl::CommandTag::kFillPath:
+    case dl::CommandTag::kStrokePath: {
+        if (r.isEmpty() || c.paint == dl::kNone) return Status::ok();
+        const uint8_t* color = mGeometry->color(c.paint);
+        stencilFans(index, c.rule);
+        coverSolid(r, color);
+        return Status::ok();
+    }
+    case dl::CommandTag::kPushClipPath:
+    case dl::CommandTag::kPushClipStroke: {
+        if (mClipDepth == kMaxClipDepth)
+            return {ErrorCode::kUnsupported,
+                    "command " + std::to_string(index) + ": clips nested deeper than " +
+                        std::to_string(kMaxClipDepth) +
+                        " are not drawn by the gpu backend yet (issue #5: clip-mask fallback)"};
+        stencilFans(index, c.rule);
+        // Samples inside the path (winding ≠ 0, so at level k) go up to level k + 1; the rest
+        // of level k stays, now outside the clip. The winding goes back to zero.
+        const Program& p = mPrograms.rectStencil;
+        gl.UseProgram(p.id);
+        setRect(p, r);
+        gl.Uniform1f(p.depth, levelDepth(mClipDepth + 1));
+        gl.DepthFunc(GL_ALWAYS);
+        gl.DepthMask(GL_TRUE);
+        gl.StencilFunc(GL_NOTEQUAL, 0, 0xFF);
+        gl.StencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
+        if (!r.isEmpty()) gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        gl.DepthMask(GL_FALSE);
+        ++mClipDepth;
+        return Status::ok();
+    }
+    case dl::CommandTag::kPopClip: {
+        if (mClipDepth == 0) return {ErrorCode::kInternal, "a clip pop without a push on the gpu"};
+        // Every sample at the popped level k + 1 lies inside that clip's bounds. Two passes over
+        // them: mark the samples above level k + ½ in the stencil, then write level k where
+        // marked (a fragment's depth is both what it tests and what it writes).
+        const Program& p = mPrograms.rectStencil;
+        gl.UseProgram(p.id);
+        gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        gl.Disable(GL_BLEND);
+        setRect(p, r);
+        bindInstance(*mStack.back(), 0);
+        --mClipDepth;
+        if (r.isEmpty()) return Status::ok();
+        gl.Uniform1f(p.depth, levelDepth(double(mClipDepth) + 0.5));
+        gl.DepthFunc(GL_LESS);
+        gl.DepthMask(GL_FALSE);
+        gl.StencilFunc(GL_ALWAYS, 1, 0xFF);
+        gl.StencilMask(0xFF);
+        gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        gl.Uniform1f(p.depth, levelDepth(mClipDepth));
+        gl.DepthFunc(GL_ALWAYS);
+        gl.DepthMask(GL_TRUE);
+        gl.StencilFunc(GL_EQUAL, 1, 0xFF);
+        gl.StencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
+        gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        gl.DepthMask(GL_FALSE);
+        return Status::ok();
+    }
+    case dl::CommandTag::kBeginGroup: {
+        // A non-trivial group (trivial ones are elided from the bins): a layer of its own that
+        // starts transparent (PDF §11.4.7: with Normal blending inside, isolated and
+        // non-isolated groups give the same result), sharing the tile's stencil.
+        auto layer = mPool.acquire(mKey);
+        if (!layer) return layer.status();
+        mStack.push_back(*layer);
+        mGroupOpacity.push_back(float(c.opacity) / 255.0f);
+        const bool nchannel = mKey.layers > 1 || render::isNChannel(mGeometry->layout().format);
+        const float clear[4] = {nchannel ? 1.0f : 0.0f, nchannel ? 1.0f : 0.0f,
+                                nchannel ? 1.0f : 0.0f, 0.0f};
+        gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        for (uint32_t f = 0; f < (*layer)->fbos.size(); ++f) {
+            bindInstance(**layer, f);
+            for (uint32_t i = 0; i < (*layer)->layersOf(f); ++i)
+                gl.ClearBufferfv(GL_COLOR, GLint(i), clear);
+        }
+        return Status::ok();
+    }
+    case dl::CommandTag::kEndGroup: {
+        if (mStack.size() < 2)
+            return {ErrorCode::kInternal, "a group end without a begin on the gpu"};
+        FramebufferInstance* group = mStack.back();
+        mStack.pop_back();
+        const FramebufferInstance& parent = *mStack.back();
+        const float opacity = mGroupOpacity.back();
+        mGroupOpacity.pop_back();
+        const bool multisample = group->key.samples > 1;
+        const Program& p = multisample ? mPrograms.compositeMs : mPrograms.composite;
+        gl.UseProgram(p.id);
+        setRect(p, r);
+        gl.Disable(GL_STENCIL_TEST); // the contents were clipped when drawn
+        gl.DepthFunc(GL_ALWAYS);
+        gl.DepthMask(GL_FALSE);
+        gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        gl.Enable(GL_BLEND);
+        gl.BlendEquation(GL_FUNC_ADD);
+        gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+        gl.ActiveTexture(GL_TEXTURE0);
+        gl.BindTexture(multisample ? GL_TEXTURE_2D_MULTISAMPLE_ARRAY : GL_TEXTURE_2D_ARRAY,
+                       group->texture);
+        gl.Uniform1i(p.layers, 0);
+        gl.Uniform1f(p.opacity, opacity);
+        gl.Uniform1i(p.complemented,
+                     render::isNChannel(mGeometry->layout().format) ? GL_TRUE : GL_FALSE);
+        for (uint32_t f = 0; f < parent.fbos.size() && !r.isEmpty(); ++f) {
+            gl.Uniform1i(p.firstLayer, GLint(f * parent.layersPerFbo));
+            gl.Uniform1i(p.layerCount, GLint(parent.layersOf(f)));
+            bindInstance(parent, f);
+            gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        }
+        gl.BindTexture(multisample ? GL_TEXTURE_2D_MULTISAMPLE_ARRAY : GL_TEXTURE_2D_ARRAY, 0);
+        gl.Enable(GL_STENCIL_TEST);
+        mPool.release(group);
+        return Status::ok();
+    }
+    default:
+        return {ErrorCode::kUnsupported, std::string("command ") + std::to_string(index) + " (" +
+                                             dl::commandTagName(c.tag) +
+                                             ") is not drawn by the gpu backend yet (issue #5)"};
+    }
+}
+
+Status GpuRendererImpl::readTile(const render::RenderTarget& target) {
+    const GlApi& gl = mContext->gl();
+    const FramebufferInstance& base = *mStack[0];
+    const uint32_t layerBytes = mTileW * mTileH * (mKey.deep ? 8u : 4u);
+    const size_t total = size_t(layerBytes) * mKey.layers;
+    gl.BindBuffer(GL_PIXEL_PACK_BUFFER, mPackBuffer);
+    gl.BufferData(GL_PIXEL_PACK_BUFFER, GLsizeiptr(total), nullptr, GL_STREAM_READ);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    const ResolveTarget* resolve = nullptr;
+    if (mKey.samples > 1) {
+        auto made = mPool.resolveTarget(mKey.width, mKey.height, mKey.deep);
+        if (!made) return made.status();
+        resolve = *made;
+    }
+    const GLenum type = mKey.deep ? GL_UNSIGNED_SHORT : GL_UNSIGNED_BYTE;
+    for (uint32_t layer = 0; layer < mKey.layers; ++layer) {
+        const uint32_t f = layer / base.layersPerFbo, attachment = layer % base.layersPerFbo;
+        gl.BindFramebuffer(GL_READ_FRAMEBUFFER, base.fbos[f]);
+        gl.ReadBuffer(GL_COLOR_ATTACHMENT0 + attachment);
+        if (resolve != nullptr) {
+            // MSAA resolve (box filter of the samples) before readback.
+            gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve->fbo);
+            gl.BlitFramebuffer(0, 0, GLint(mTileW), GLint(mTileH), 0, 0, GLint(mTileW),
+                               GLint(mTileH), GL_COLOR_BUFFER_BIT, GL_NEAREST);
+            gl.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve->fbo);
+            gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+        }
+        gl.ReadPixels(0, 0, GLint(mTileW), GLint(mTileH), GL_RGBA, type,
+                      reinterpret_cast<void*>(uintptr_t(layer) * layerBytes));
+    }
+    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    const void* mapped =
+        gl.MapBufferRange(GL_PIXEL_PACK_BUFFER, 0, GLsizeiptr(total), GL_MAP_READ_BIT);
+    if (mapped == nullptr) {
+        gl.BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+        return {ErrorCode::kInternal, "the GPU readback buffer could not be mapped"};
+    }
+    const auto* pixels = static_cast<const uint8_t*>(mapped);
+    if (!render::isNChannel(target.format)) {
+        for (uint32_t y = 0; y < mTileH; ++y) {
+            uint8_t* out = target.row(uint32_t(mTargetY) + y) + size_t(mTargetX) * 4;
+            std::memcpy(out, pixels + size_t(y) * mTileW * 4, size_t(mTileW) * 4);
+            if (const render::DisplayTransform* display = mGeometry->display())
+                display->apply(out, mTileW);
+        }
+    } else {
+        // Layer l holds inks 3l..3l+2 complemented (Y = 1 − α·ink) and alpha: the target's
+        // premultiplied ink is 1 − Y (paper §5.1: the complement undone at readback).
+        const uint32_t inks = 4 + uint32_t(target.spots.size());
+        const uint32_t channels = inks + 1;
+        auto convert = [&](auto sampleType) {
+            using T = decltype(sampleType);
+            const T max = T(mSampleMax);
+            const T* layers = reinterpret_cast<const T*>(pixels);
+            const size_t layerSamples = size_t(mTileW) * mTileH * 4;
+            for (uint32_t y = 0; y < mTileH; ++y) {
+                T* out = reinterpret_cast<T*>(target.row(uint32_t(mTargetY) + y)) +
+                         size_t(mTargetX) * channels;
+                for (uint32_t x = 0; x < mTileW; ++x, out += channels) {
+                    const size_t at = (size_t(y) * mTileW + x) * 4;
+                    for (uint32_t c = 0; c < inks; ++c)
+                        out[c] = T(max - layers[(c / 3) * layerSamples + at + c % 3]);
+                    out[inks] = layers[at + 3];
+                }
+            }
+        };
+        if (mKey.deep)
+            convert(uint16_t{});
+        else
+            convert(uint8_t{});
+    }
+    gl.UnmapBuffer(GL_PIXEL_PACK_BUFFER);
+    gl.BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+    return Status::ok();
+}
+
+} // namespace
+
+Result<std::unique_ptr<GpuRenderer>> createGpuRenderer(const GpuConfig& config) {
+    auto renderer = std::make_unique<GpuRendererImpl>(config);
+    TESSERA_RETURN_IF_ERROR(renderer->start());
+    return std::unique_ptr<GpuRenderer>(std::move(renderer));
+}
+
+} // namespace tessera::gpu

@@ -1,0 +1,40 @@
+#pragma once
+/// \file
+/// One SceneGeometry's paths on the GPU (paper §4.1, stencil pass): every command's device-space
+/// contours as triangle fans in one vertex buffer, uploaded once and drawn by every tile of the
+/// render (and of later renders of the same prepared list).
+
+#include "gl_api.h"
+#include "tessera/dl/status.h"
+#include "tessera/scene/prepared_scene.h"
+
+#include <vector>
+
+namespace tessera::gpu {
+
+class GpuScene {
+  public:
+    struct Range {
+        uint32_t first = 0, count = 0; ///< vertices of the command's fan triangles
+    };
+
+    /// Uploads `geometry`'s fans unless they already are. Errors: kOutOfMemory when the driver
+    /// refuses the buffer, kLimitExceeded past 2^31 vertices.
+    Status upload(const GlApi& gl, const scene::SceneGeometry& geometry);
+    /// Deletes the GL objects (or forgets them after a lost context).
+    void clear(const GlApi* gl);
+
+    const Range& range(uint32_t command) const { return mRanges[command]; }
+    GLuint vertexArray() const { return mVao; }
+    uint64_t bytes() const { return mBytes; }
+
+  private:
+    const scene::SceneGeometry* mGeometry = nullptr;
+    uint64_t mSerial = 0;
+    std::vector<Range> mRanges;
+    std::vector<float> mVertices; ///< staging, kept to reuse its capacity
+    GLuint mVao = 0, mVbo = 0;
+    uint64_t mBytes = 0;
+};
+
+} // namespace tessera::gpu

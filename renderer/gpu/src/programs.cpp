@@ -1,0 +1,169 @@
+#include "programs.h"
+
+#include "shader_sources.h"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+namespace tessera::gpu {
+namespace {
+
+constexpr const char* kVersion = "#version 450 core\n";
+
+uint64_t fnv1a(std::string_view text, uint64_t h = 1469598103934665603ull) {
+    for (unsigned char c : text)
+        h = (h ^ c) * 1099511628211ull;
+    return h;
+}
+
+std::string shaderLog(const GlApi& gl, GLuint shader) {
+    GLint length = 0;
+    gl.GetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+    std::string log(size_t(std::max(length, 1)), '\0');
+    gl.GetShaderInfoLog(shader, length, nullptr, log.data());
+    return log;
+}
+
+std::string programLog(const GlApi& gl, GLuint program) {
+    GLint length = 0;
+    gl.GetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
+    std::string log(size_t(std::max(length, 1)), '\0');
+    gl.GetProgramInfoLog(program, length, nullptr, log.data());
+    return log;
+}
+
+Result<GLuint> compile(const GlApi& gl, GLenum stage, const char* name, const char* defines,
+                       const char* source) {
+    const GLuint shader = gl.CreateShader(stage);
+    const char* parts[] = {kVersion, defines, source};
+    gl.ShaderSource(shader, 3, parts, nullptr);
+    gl.CompileShader(shader);
+    GLint ok = GL_FALSE;
+    gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (ok != GL_TRUE) {
+        std::string log = shaderLog(gl, shader);
+        gl.DeleteShader(shader);
+        return Status(ErrorCode::kInternal,
+                      std::string("GLSL ") + (stage == GL_VERTEX_SHADER ? "vertex" : "fragment") +
+                          " shader of program '" + name + "' did not compile: " + log);
+    }
+    return shader;
+}
+
+void locate(const GlApi& gl, Program& p) {
+    auto at = [&](const char* n) { return gl.GetUniformLocation(p.id, n); };
+    p.device = at("uDevice");
+    p.rect = at("uRect");
+    p.depth = at("uDepth");
+    p.color = at("uColor");
+    p.layers = at("uLayers");
+    p.firstLayer = at("uFirstLayer");
+    p.layerCount = at("uLayerCount");
+    p.opacity = at("uOpacity");
+    p.complemented = at("uComplemented");
+}
+
+} // namespace
+
+Status Programs::build(const GlApi& gl, const std::string& cacheDir, const std::string& driverId,
+                       bool binaries) {
+    mCacheDir = cacheDir;
+    mDriverId = driverId;
+    mBinaries = binaries && !cacheDir.empty();
+    using namespace shaders;
+    TESSERA_RETURN_IF_ERROR(link(gl, path, "path", k_path_vert, k_empty_frag, ""));
+    TESSERA_RETURN_IF_ERROR(link(gl, rectStencil, "rect-stencil", k_rect_vert, k_empty_frag, ""));
+    TESSERA_RETURN_IF_ERROR(link(gl, solid, "solid", k_rect_vert, k_solid_frag, ""));
+    TESSERA_RETURN_IF_ERROR(link(gl, composite, "composite", k_rect_vert, k_composite_frag, ""));
+    TESSERA_RETURN_IF_ERROR(link(gl, compositeMs, "composite-ms", k_rect_vert, k_composite_frag,
+                                 "#define MULTISAMPLE 1\n"));
+    return Status::ok();
+}
+
+Status Programs::link(const GlApi& gl, Program& program, const char* name, const char* vertex,
+                      const char* fragment, const char* defines) {
+    program.id = gl.CreateProgram();
+    // The cache key covers the driver and every byte of the sources: a new driver or an edited
+    // shader never loads a stale binary.
+    std::filesystem::path cached;
+    if (mBinaries) {
+        uint64_t key = fnv1a(mDriverId);
+        for (const char* part : {name, defines, vertex, fragment})
+            key = fnv1a(part, key);
+        char file[64];
+        std::snprintf(file, sizeof file, "%s-%016llx.bin", name, (unsigned long long)key);
+        cached = std::filesystem::path(mCacheDir) / file;
+        std::ifstream in(cached, std::ios::binary);
+        std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+        if (bytes.size() > sizeof(GLenum)) {
+            GLenum format = 0;
+            std::memcpy(&format, bytes.data(), sizeof format);
+            gl.ProgramBinary(program.id, format, bytes.data() + sizeof format,
+                             GLsizei(bytes.size() - sizeof format));
+            GLint ok = GL_FALSE;
+            gl.GetProgramiv(program.id, GL_LINK_STATUS, &ok);
+            if (ok == GL_TRUE) {
+                ++cacheHits;
+                locate(gl, program);
+                return Status::ok();
+            }
+        }
+    }
+    auto vs = compile(gl, GL_VERTEX_SHADER, name, defines, vertex);
+    if (!vs) return vs.status();
+    auto fs = compile(gl, GL_FRAGMENT_SHADER, name, defines, fragment);
+    if (!fs) {
+        gl.DeleteShader(*vs);
+        return fs.status();
+    }
+    gl.AttachShader(program.id, *vs);
+    gl.AttachShader(program.id, *fs);
+    if (mBinaries) gl.ProgramParameteri(program.id, GL_PROGRAM_BINARY_RETRIEVABLE_HINT, GL_TRUE);
+    gl.LinkProgram(program.id);
+    gl.DeleteShader(*vs);
+    gl.DeleteShader(*fs);
+    GLint ok = GL_FALSE;
+    gl.GetProgramiv(program.id, GL_LINK_STATUS, &ok);
+    if (ok != GL_TRUE)
+        return {ErrorCode::kInternal, std::string("GLSL program '") + name +
+                                          "' did not link: " + programLog(gl, program.id)};
+    ++compiled;
+    locate(gl, program);
+    if (mBinaries) {
+        GLint length = 0;
+        gl.GetProgramiv(program.id, GL_PROGRAM_BINARY_LENGTH, &length);
+        if (length > 0) {
+            std::vector<char> bytes(sizeof(GLenum) + size_t(length));
+            GLenum format = 0;
+            gl.GetProgramBinary(program.id, length, nullptr, &format, bytes.data() + sizeof format);
+            std::memcpy(bytes.data(), &format, sizeof format);
+            // Written beside, then renamed: a concurrent start never reads half a file. A cache
+            // that cannot be written only costs the next start a compile.
+            std::error_code ec;
+            std::filesystem::create_directories(mCacheDir, ec);
+            const std::filesystem::path temp =
+                cached.string() + ".tmp." + std::to_string(::getpid()) + "." +
+                std::to_string(std::hash<std::thread::id>()(std::this_thread::get_id()));
+            std::ofstream out(temp, std::ios::binary);
+            out.write(bytes.data(), std::streamsize(bytes.size()));
+            out.close();
+            if (out) std::filesystem::rename(temp, cached, ec);
+        }
+    }
+    return Status::ok();
+}
+
+void Programs::release(const GlApi& gl) {
+    for (Program* p : {&path, &rectStencil, &solid, &composite, &compositeMs}) {
+        if (p->id != 0) gl.DeleteProgram(p->id);
+        *p = Program{};
+    }
+}
+
+} // namespace tessera::gpu

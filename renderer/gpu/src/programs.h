@@ -1,0 +1,46 @@
+#pragma once
+/// \file
+/// The GPU backend's shader programs, compiled and linked when a context starts (warm state:
+/// DESIGN "Server"), from the GLSL under renderer/gpu/shaders embedded at build time. With a
+/// cache directory and a driver that offers program binaries, a linked program is stored and
+/// the next start loads it instead of compiling.
+
+#include "gl_api.h"
+#include "tessera/dl/status.h"
+
+#include <string>
+
+namespace tessera::gpu {
+
+/// One linked program and the uniform locations the backend sets.
+struct Program {
+    GLuint id = 0;
+    GLint device = -1, rect = -1, color = -1, depth = -1; // path, rect, solid
+    GLint layers = -1, firstLayer = -1, layerCount = -1, opacity = -1, complemented = -1;
+};
+
+class Programs {
+  public:
+    /// Builds every program on the current context. Errors: kInternal with the compile or link
+    /// log of the first program that fails.
+    Status build(const GlApi& gl, const std::string& cacheDir, const std::string& driverId,
+                 bool binaries);
+    void release(const GlApi& gl);
+
+    Program path;           ///< path.vert + empty.frag: stencil fans
+    Program rectStencil;    ///< rect.vert + empty.frag: clip covers, stencil resets
+    Program solid;          ///< rect.vert + solid.frag: solid covers
+    Program composite;      ///< rect.vert + composite.frag, single-sample layers
+    Program compositeMs;    ///< the same over multisample layers, sample by sample
+    uint32_t cacheHits = 0; ///< programs loaded from the binary cache
+    uint32_t compiled = 0;  ///< programs compiled from source
+
+  private:
+    Status link(const GlApi& gl, Program& program, const char* name, const char* vertex,
+                const char* fragment, const char* defines);
+
+    std::string mCacheDir, mDriverId;
+    bool mBinaries = false;
+};
+
+} // namespace tessera::gpu

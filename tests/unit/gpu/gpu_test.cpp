@@ -1,0 +1,461 @@
+// The GPU backend on Mesa llvmpipe (EGL surfaceless): start-up and device report, every construct
+// it draws compared with the CPU reference in RGB and NChannel 8/16 (gpu_compare.h tolerances),
+// clips, groups, many spots (several framebuffers per instance), region rendering, the pool
+// staying flat across 1,000 renders, context loss and recovery, and generated lists compared
+// command by command.
+#include "gpu_compare.h"
+#include "tessera/cpu/cpu_renderer.h"
+#include "tessera/dl/builder.h"
+#include "tessera/gpu/gpu_renderer.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <random>
+
+namespace tessera::testing {
+namespace {
+
+constexpr uint32_t kAllowedDelta = 2; // issue #5: 2/255 outside edge pixels
+constexpr double kBudget = 0.005;     // and at most 0.5% of those over it
+
+class GpuTest : public ::testing::Test {
+  protected:
+    static void SetUpTestSuite() {
+        gpu::GpuConfig config;
+        config.device = gpu::DevicePreference::kSoftware;
+        config.samples = 4;
+        config.debug = std::getenv("TESSERA_GL_DEBUG") != nullptr;
+        auto made = gpu::createGpuRenderer(config);
+        ASSERT_TRUE(made.isOk()) << made.status().toString();
+        sGpu = std::move(made).value().release();
+        sCpu = cpu::createCpuRenderer(1).release();
+    }
+    static void TearDownTestSuite() {
+        delete sGpu;
+        delete sCpu;
+        sGpu = nullptr;
+        sCpu = nullptr;
+    }
+
+    struct Frame {
+        render::PixelFormat format = render::PixelFormat::kRgba8Premultiplied;
+        std::vector<std::string> spots;
+        uint32_t width = 64, height = 64;
+        uint32_t tileSize = 256;
+        dl::Affine pageToDevice = {};
+        uint32_t channels() const {
+            return render::isNChannel(format) ? 5 + uint32_t(spots.size()) : 4;
+        }
+        uint32_t bytesPerSample() const { return render::bytesPerChannel(format); }
+        size_t bytes() const { return size_t(width) * height * channels() * bytesPerSample(); }
+    };
+
+    static Status renderInto(render::Renderer& r, const dl::DisplayList& list, const Frame& f,
+                             std::vector<uint8_t>& pixels, bool antialias = true,
+                             render::PixelRect region = {}) {
+        const uint32_t w = region.isEmpty() ? f.width : region.width;
+        const uint32_t h = region.isEmpty() ? f.height : region.height;
+        pixels.assign(size_t(w) * h * f.channels() * f.bytesPerSample(), 0xAB);
+        render::RenderTarget target{
+            f.format, w, h, size_t(w) * f.channels() * f.bytesPerSample(), pixels.data(), f.spots};
+        render::RenderOptions options;
+        options.width = f.width;
+        options.height = f.height;
+        options.tileSize = f.tileSize;
+        options.pageToDevice = f.pageToDevice;
+        options.antialias = antialias;
+        options.region = region;
+        options.threads = 1;
+        return r.render(list, target, options);
+    }
+
+    /// Renders on both backends and compares; the GPU image is left in `gpuPixels`.
+    static GpuCpuDiff compare(const dl::DisplayList& list, const Frame& f,
+                              std::vector<uint8_t>* gpuPixels = nullptr) {
+        std::vector<uint8_t> gpu, aa;
+        Status s = renderInto(*sGpu, list, f, gpu);
+        EXPECT_TRUE(s.isOk()) << s.toString();
+        s = renderInto(*sCpu, list, f, aa);
+        EXPECT_TRUE(s.isOk()) << s.toString();
+        // Edge probes (gpu_compare.h): aliased, and aliased shifted half a pixel four ways.
+        std::vector<std::vector<uint8_t>> probes(5);
+        const float shifts[5][2] = {
+            {0, 0}, {-0.5f, -0.5f}, {0.5f, -0.5f}, {-0.5f, 0.5f}, {0.5f, 0.5f}};
+        std::vector<const uint8_t*> probePointers;
+        for (int i = 0; i < 5; ++i) {
+            Frame shifted = f;
+            shifted.pageToDevice =
+                f.pageToDevice.then(dl::Affine{1, 0, 0, 1, shifts[i][0], shifts[i][1]});
+            s = renderInto(*sCpu, list, shifted, probes[size_t(i)], false);
+            EXPECT_TRUE(s.isOk()) << s.toString();
+            probePointers.push_back(probes[size_t(i)].data());
+        }
+        if (gpuPixels) *gpuPixels = gpu;
+        return compareGpuCpu(gpu.data(), aa.data(), probePointers, f.width, f.height, f.channels(),
+                             f.bytesPerSample(), kAllowedDelta);
+    }
+
+    static gpu::GpuRenderer* sGpu;
+    static render::Renderer* sCpu;
+};
+
+gpu::GpuRenderer* GpuTest::sGpu = nullptr;
+render::Renderer* GpuTest::sCpu = nullptr;
+
+dl::DisplayList finish(dl::DisplayListBuilder& b) {
+    auto list = b.build();
+    EXPECT_TRUE(list.isOk()) << list.status().toString();
+    return std::move(list).value();
+}
+
+uint32_t rgb(dl::DisplayListBuilder& b, float r, float g, float bl, float alpha = 1.0f) {
+    const float c[3] = {r, g, bl};
+    return b.addSolidPaint(dl::kDeviceRGB, c, alpha);
+}
+
+uint32_t cmyk(dl::DisplayListBuilder& b, float c, float m, float y, float k, float alpha = 1.0f) {
+    const float v[4] = {c, m, y, k};
+    return b.addSolidPaint(dl::kDeviceCMYK, v, alpha);
+}
+
+uint32_t separation(dl::DisplayListBuilder& b, const std::string& name) {
+    dl::SampledFunction tint;
+    tint.inputs = 1;
+    tint.outputs = 4;
+    tint.domain = {0, 1};
+    tint.size = {2};
+    tint.samples = {0, 0, 0, 0, 0, 0.5f, 1, 0};
+    dl::ColorSpace cs;
+    cs.kind = dl::ColorSpaceKind::kSeparation;
+    cs.components = 1;
+    cs.colorants = {name};
+    cs.alternate = dl::kDeviceCMYK;
+    cs.tintTransform = b.addFunction(std::move(tint));
+    return b.addColorSpace(std::move(cs));
+}
+
+/// A five-pointed star (self-intersecting: nonzero fills the centre, even-odd does not).
+dl::PathBuilder star(float cx, float cy, float r) {
+    dl::PathBuilder p;
+    for (int i = 0; i < 5; ++i) {
+        const double a = -M_PI / 2 + i * 4 * M_PI / 5;
+        const float x = cx + r * float(std::cos(a)), y = cy + r * float(std::sin(a));
+        if (i == 0)
+            p.moveTo(x, y);
+        else
+            p.lineTo(x, y);
+    }
+    p.close();
+    return p;
+}
+
+/// Fills (both rules, a curve, transparency), a stroke, nested clips, an opacity group.
+dl::DisplayList mixedScene(bool nchannel, const std::vector<std::string>& spots = {}) {
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    auto paint = [&](int i, float alpha) {
+        if (!nchannel) return rgb(b, 0.1f * float(i % 10), 0.9f - 0.07f * float(i), 0.5f, alpha);
+        if (!spots.empty() && i % 2 == 1) {
+            const uint32_t space = separation(b, spots[size_t(i) % spots.size()]);
+            const float tint[1] = {0.3f + 0.1f * float(i % 5)};
+            return b.addSolidPaint(space, tint, alpha);
+        }
+        return cmyk(b, 0.1f * float(i % 7), 0.5f, 0.2f * float(i % 4), 0.1f, alpha);
+    };
+    dl::PathBuilder bg;
+    bg.rect(2, 2, 60, 60);
+    b.fillPath(b.addPath(bg), 0, dl::FillRule::kNonZero, paint(0, 1.0f));
+    b.fillPath(b.addPath(star(20, 22, 18)), 0, dl::FillRule::kNonZero, paint(1, 1.0f));
+    b.fillPath(b.addPath(star(44, 22, 18)), 0, dl::FillRule::kEvenOdd, paint(2, 0.6f));
+    dl::PathBuilder circle;
+    circle.ellipse(32, 44, 16, 12);
+    dl::PathBuilder clip2;
+    clip2.rect(10, 30, 30, 30);
+    b.pushClipPath(b.addPath(circle), 0, dl::FillRule::kNonZero);
+    b.pushClipPath(b.addPath(clip2), 0, dl::FillRule::kNonZero);
+    dl::PathBuilder big;
+    big.rect(0, 0, 64, 64);
+    b.fillPath(b.addPath(big), 0, dl::FillRule::kNonZero, paint(3, 0.8f));
+    b.popClip();
+    dl::Group group;
+    group.opacity = 0.5f;
+    b.beginGroup(b.addGroup(group));
+    dl::PathBuilder a, c;
+    a.rect(24, 36, 20, 20);
+    c.rect(34, 40, 20, 20);
+    b.fillPath(b.addPath(a), 0, dl::FillRule::kNonZero, paint(4, 1.0f));
+    b.fillPath(b.addPath(c), 0, dl::FillRule::kNonZero, paint(5, 1.0f));
+    b.endGroup();
+    b.popClip();
+    dl::StrokeStyle stroke;
+    stroke.width = 3;
+    dl::PathBuilder line;
+    line.moveTo(4, 60).cubicTo(20, 30, 40, 70, 60, 40);
+    b.strokePath(b.addPath(line), 0, b.addStroke(stroke), paint(6, 0.9f));
+    return finish(b);
+}
+
+TEST_F(GpuTest, StartsOnLlvmpipeAndReportsTheDevice) {
+    const gpu::DeviceInfo& info = sGpu->deviceInfo();
+    EXPECT_EQ(info.platform, "surfaceless");
+    EXPECT_NE(info.renderer.find("llvmpipe"), std::string::npos) << info.renderer;
+    EXPECT_FALSE(info.hardware);
+    EXPECT_FALSE(sGpu->capabilities().hardware);
+    EXPECT_GE(info.maxSamples, 4u);
+    EXPECT_GE(info.maxDrawBuffers, 8u);
+    EXPECT_EQ(sGpu->capabilities().maxSamples, 4u);
+    EXPECT_STREQ(sGpu->name(), "gpu");
+    // Warm: RGB and CMYK instances, antialiased and not, made before the first render.
+    EXPECT_GE(sGpu->poolStats().instances, 4u);
+}
+
+TEST_F(GpuTest, HardwareOnlyIsUnsupportedWithoutAGpu) {
+    gpu::GpuConfig config;
+    config.device = gpu::DevicePreference::kHardware;
+    auto made = gpu::createGpuRenderer(config);
+    if (made.isOk()) GTEST_SKIP() << "this machine has a hardware GL device";
+    EXPECT_EQ(made.status().code(), ErrorCode::kUnsupported);
+    EXPECT_NE(made.status().message().find("hardware"), std::string::npos);
+}
+
+TEST_F(GpuTest, FillRulesMatchTheCpu) {
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    b.fillPath(b.addPath(star(20, 32, 18)), 0, dl::FillRule::kNonZero, rgb(b, 1, 0, 0));
+    b.fillPath(b.addPath(star(44, 32, 18)), 0, dl::FillRule::kEvenOdd, rgb(b, 0, 0, 1, 0.7f));
+    const dl::DisplayList list = finish(b);
+    std::vector<uint8_t> gpu;
+    const GpuCpuDiff d = compare(list, Frame{}, &gpu);
+    EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << d.describe();
+    // Nonzero fills the star's centre, even-odd leaves it empty.
+    EXPECT_EQ(gpu[(32 * 64 + 20) * 4 + 0], 255);
+    EXPECT_EQ(gpu[(32 * 64 + 44) * 4 + 3], 0);
+}
+
+TEST_F(GpuTest, MixedSceneMatchesTheCpuInRgb) {
+    const GpuCpuDiff d = compare(mixedScene(false), Frame{});
+    EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << d.describe();
+    EXPECT_GT(d.pixels, 64u * 64u / 3); // not everything is an edge
+}
+
+TEST_F(GpuTest, MixedSceneMatchesTheCpuInCmyk8And16) {
+    for (auto format : {render::PixelFormat::kNChannel8, render::PixelFormat::kNChannel16}) {
+        Frame f;
+        f.format = format;
+        const GpuCpuDiff d = compare(mixedScene(true), f);
+        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << int(format) << ": " << d.describe();
+    }
+}
+
+TEST_F(GpuTest, SpotsSpanSeveralFramebuffersPerInstance) {
+    // 4 + 22 inks = 9 layers: more than the 8 draw buffers, so two FBOs per instance.
+    std::vector<std::string> spots;
+    for (int i = 0; i < 22; ++i)
+        spots.push_back("Spot " + std::to_string(i));
+    Frame f;
+    f.format = render::PixelFormat::kNChannel8;
+    f.spots = spots;
+    std::vector<uint8_t> gpu;
+    const GpuCpuDiff d = compare(mixedScene(true, spots), f, &gpu);
+    EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << d.describe();
+}
+
+TEST_F(GpuTest, AliasedRenderMatchesTheCpuExactlyAlmostEverywhere) {
+    std::vector<uint8_t> gpu, cpu;
+    const dl::DisplayList list = mixedScene(false);
+    ASSERT_TRUE(renderInto(*sGpu, list, Frame{}, gpu, false).isOk());
+    ASSERT_TRUE(renderInto(*sCpu, list, Frame{}, cpu, false).isOk());
+    // Both sample pixel centres; only samples exactly on an edge may fall differently.
+    const GpuCpuDiff d =
+        compareGpuCpu(gpu.data(), cpu.data(), {cpu.data()}, 64, 64, 4, 1, kAllowedDelta);
+    EXPECT_LE(d.over, 64u * 64u / 100) << d.describe();
+}
+
+TEST_F(GpuTest, RegionsAndSmallTilesGiveTheSamePixels) {
+    const dl::DisplayList list = mixedScene(false);
+    Frame whole;
+    whole.width = 80;
+    whole.height = 72;
+    std::vector<uint8_t> full, tiled;
+    ASSERT_TRUE(renderInto(*sGpu, list, whole, full).isOk());
+    Frame small = whole;
+    small.tileSize = 16;
+    const render::PixelRect region{8, 16, 50, 40};
+    ASSERT_TRUE(renderInto(*sGpu, list, small, tiled, true, region).isOk());
+    for (uint32_t y = 0; y < region.height; ++y)
+        for (uint32_t x = 0; x < region.width; ++x)
+            for (uint32_t c = 0; c < 4; ++c)
+                ASSERT_EQ(tiled[(size_t(y) * region.width + x) * 4 + c],
+                          full[((size_t(y) + 16) * 80 + x + 8) * 4 + c])
+                    << x << "," << y;
+}
+
+TEST_F(GpuTest, PoolStaysFlatAcrossAThousandRenders) {
+    const dl::DisplayList list = mixedScene(false);
+    const dl::DisplayList cmykList = mixedScene(true);
+    const uint32_t sizes[] = {16, 32, 64};
+    std::vector<uint8_t> pixels;
+    auto job = [&](int i) {
+        Frame f;
+        f.tileSize = sizes[i % 3];
+        f.width = f.height = 48;
+        if (i % 2) f.format = render::PixelFormat::kNChannel8;
+        ASSERT_TRUE(renderInto(*sGpu, i % 2 ? cmykList : list, f, pixels).isOk());
+    };
+    for (int i = 0; i < 12; ++i)
+        job(i); // warm-up: every size and format
+    const gpu::PoolStats warm = sGpu->poolStats();
+    for (int i = 0; i < 1000; ++i)
+        job(i);
+    const gpu::PoolStats after = sGpu->poolStats();
+    EXPECT_EQ(after.instances, warm.instances);
+    EXPECT_EQ(after.bytes, warm.bytes);
+    EXPECT_EQ(after.misses, warm.misses);
+    EXPECT_GT(after.hits, warm.hits + 1000);
+}
+
+TEST_F(GpuTest, ContextLossFailsTheRenderAndTheNextOneRunsOnANewContext) {
+    const dl::DisplayList list = mixedScene(false);
+    std::vector<uint8_t> before, after;
+    ASSERT_TRUE(renderInto(*sGpu, list, Frame{}, before).isOk());
+    sGpu->simulateContextLoss();
+    std::vector<uint8_t> lost;
+    const Status s = renderInto(*sGpu, list, Frame{}, lost);
+    EXPECT_EQ(s.code(), ErrorCode::kInternal);
+    EXPECT_NE(s.message().find("context lost"), std::string::npos) << s.toString();
+    ASSERT_TRUE(renderInto(*sGpu, list, Frame{}, after).isOk());
+    EXPECT_EQ(before, after);
+}
+
+TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    dl::Shading shading;
+    shading.kind = dl::ShadingKind::kAxial;
+    shading.space = dl::kDeviceRGB;
+    shading.coords = {0, 0, 64, 0};
+    dl::SampledFunction f;
+    f.inputs = 1;
+    f.outputs = 3;
+    f.domain = {0, 1};
+    f.size = {2};
+    f.samples = {1, 0, 0, 0, 0, 1};
+    shading.function = b.addFunction(std::move(f));
+    dl::Paint paint;
+    paint.kind = dl::PaintKind::kShading;
+    paint.shading = b.addShading(std::move(shading));
+    b.fillShading(b.addPaint(paint));
+    const dl::DisplayList list = finish(b);
+    std::vector<uint8_t> pixels;
+    const Status s = renderInto(*sGpu, list, Frame{}, pixels);
+    EXPECT_EQ(s.code(), ErrorCode::kUnsupported);
+    EXPECT_NE(s.message().find("shading"), std::string::npos) << s.toString();
+    EXPECT_NE(s.message().find("gpu backend"), std::string::npos) << s.toString();
+}
+
+// ---- Differential: generated lists, GPU vs CPU, bisected to the first differing command ----
+
+struct Generated {
+    dl::DisplayList list;
+    uint32_t commands = 0;
+};
+
+/// A random list of `count` drawing commands (fills of random polygons and curves with either
+/// rule, strokes, clips, groups, transforms); with `prefix`, only the first `prefix` of them,
+/// with the open clips and groups closed.
+Generated generate(uint32_t seed, uint32_t count, uint32_t prefix, bool nchannel) {
+    std::mt19937 rng(seed);
+    auto uni = [&](float lo, float hi) {
+        return std::uniform_real_distribution<float>(lo, hi)(rng);
+    };
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    int clips = 0, groups = 0;
+    std::vector<char> open; // 'c' clip, 'g' group, innermost last
+    for (uint32_t i = 0; i < std::min(count, prefix); ++i) {
+        const int kind = int(uni(0, 10));
+        dl::PathBuilder p;
+        const int n = 3 + int(uni(0, 6));
+        p.moveTo(uni(-8, 72), uni(-8, 72));
+        for (int k = 0; k < n; ++k) {
+            if (uni(0, 1) < 0.3f)
+                p.cubicTo(uni(-8, 72), uni(-8, 72), uni(-8, 72), uni(-8, 72), uni(-8, 72),
+                          uni(-8, 72));
+            else
+                p.lineTo(uni(-8, 72), uni(-8, 72));
+        }
+        p.close();
+        const dl::FillRule rule =
+            uni(0, 1) < 0.5f ? dl::FillRule::kNonZero : dl::FillRule::kEvenOdd;
+        const float a = uni(0, 6.28f), s = uni(0.6f, 1.3f);
+        const dl::Affine m{s * std::cos(a),
+                           s * std::sin(a),
+                           -s * std::sin(a),
+                           s * std::cos(a),
+                           32 - 32 * s * std::cos(a) + 32 * s * std::sin(a),
+                           32 - 32 * s * std::sin(a) - 32 * s * std::cos(a)};
+        const uint32_t transform = uni(0, 1) < 0.5f ? 0 : b.addTransform(m);
+        const uint32_t paint =
+            nchannel ? cmyk(b, uni(0, 1), uni(0, 1), uni(0, 1), uni(0, 0.5f), uni(0.3f, 1))
+                     : rgb(b, uni(0, 1), uni(0, 1), uni(0, 1), uni(0.3f, 1));
+        if (kind < 5) {
+            b.fillPath(b.addPath(p), transform, rule, paint);
+        } else if (kind < 7) {
+            dl::StrokeStyle stroke;
+            stroke.width = uni(0.5f, 5);
+            stroke.join = dl::LineJoin(int(uni(0, 2.99f)));
+            stroke.cap = dl::LineCap(int(uni(0, 2.99f)));
+            b.strokePath(b.addPath(p), transform, b.addStroke(stroke), paint);
+        } else if (kind == 7 && clips < 4) {
+            b.pushClipPath(b.addPath(p), transform, rule);
+            ++clips;
+            open.push_back('c');
+        } else if (kind == 8 && groups < 3) {
+            dl::Group g;
+            g.opacity = uni(0.2f, 1);
+            g.isolated = uni(0, 1) < 0.5f;
+            b.beginGroup(b.addGroup(g));
+            ++groups;
+            open.push_back('g');
+        } else if (!open.empty()) {
+            if (open.back() == 'c') {
+                b.popClip();
+                --clips;
+            } else {
+                b.endGroup();
+                --groups;
+            }
+            open.pop_back();
+        }
+    }
+    for (; !open.empty(); open.pop_back())
+        if (open.back() == 'c')
+            b.popClip();
+        else
+            b.endGroup();
+    return {finish(b), count};
+}
+
+TEST_F(GpuTest, GeneratedListsMatchTheCpu) {
+    for (bool nchannel : {false, true}) {
+        for (uint32_t seed = 1; seed <= 12; ++seed) {
+            constexpr uint32_t kCommands = 24;
+            Frame f;
+            if (nchannel) f.format = render::PixelFormat::kNChannel8;
+            const GpuCpuDiff d = compare(generate(seed, kCommands, kCommands, nchannel).list, f);
+            if (d.passes(kAllowedDelta, kBudget)) continue;
+            // Bisect: the shortest prefix that differs names the command to look at.
+            uint32_t lo = 0, hi = kCommands;
+            while (lo + 1 < hi) {
+                const uint32_t mid = (lo + hi) / 2;
+                if (compare(generate(seed, kCommands, mid, nchannel).list, f)
+                        .passes(kAllowedDelta, kBudget))
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            ADD_FAILURE() << (nchannel ? "cmyk" : "rgb") << " seed " << seed
+                          << ": generated command " << hi - 1 << " is the first that differs ("
+                          << d.describe() << ")";
+        }
+    }
+}
+
+} // namespace
+} // namespace tessera::testing
