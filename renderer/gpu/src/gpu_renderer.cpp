@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 
 namespace tessera::gpu {
 namespace {
@@ -22,9 +23,10 @@ namespace {
 // instance of a size shares with the stencil: a sample's depth is its clip level, level/256 —
 // a sample inside every clip pushed so far holds the current depth k, every other sample less.
 // Fans are stenciled only at level k (a depth test against (k − ½)/256), so "stencil ≠ 0" alone
-// means "inside the path and inside the clip", which is what every cover tests. Moving clips to
-// the depth buffer leaves the stencil's 8 bits to the winding: the stroker's outlines overlap
-// themselves, and 4 bits of winding wrapped to zero inside tight round joins.
+// means "inside the path and inside the clip", which is what every cover tests. DESIGN put the
+// clips in the stencil's upper bits; that leaves 4 bits of winding, which the stroker's
+// self-overlapping outlines (many pieces at a tight round join) can wrap to zero, and 15 clip
+// levels. The depth buffer is there anyway and gives 254 levels with no clip-mask fallback.
 /// The deepest clip nesting the depth levels hold (level 255 is 255/256 < 1).
 constexpr uint32_t kMaxClipDepth = 254;
 
@@ -104,6 +106,8 @@ class GpuRendererImpl final : public GpuRenderer {
         return caps;
     }
 
+    render::BackendReport report() const override;
+
     const DeviceInfo& deviceInfo() const override { return mInfo; }
     PoolStats poolStats() const override { return mPool.stats(); }
     void simulateContextLoss() override {
@@ -150,6 +154,14 @@ class GpuRendererImpl final : public GpuRenderer {
     IntRect tileRect(const dl::Rect& bounds) const;
     Status readTile(const render::RenderTarget& target);
 
+    /// What report() shows: copied under the mutex after start and after every render.
+    void publish();
+    mutable std::mutex mReportMutex;
+    PoolStats mPublishedPool;
+    uint64_t mContextLosses = 0; ///< renders that found the context lost
+    uint64_t mRenders = 0;
+    uint32_t mProgramsFromCache = 0; ///< of the last start
+
     GpuConfig mConfig;
     std::shared_ptr<EglDisplay> mDisplay;
     std::unique_ptr<GlContext> mContext;
@@ -182,9 +194,12 @@ Status GpuRendererImpl::startContext() {
     auto context = GlContext::create(mDisplay, mConfig.debug);
     if (!context) return context.status();
     mContext = std::move(context).value();
-    mInfo = mContext->info();
+    {
+        std::lock_guard lock(mReportMutex); // report() reads both
+        mInfo = mContext->info();
+        mSamples = std::clamp(mConfig.samples, 1u, std::max(1u, mInfo.maxSamples));
+    }
     const GlApi& gl = mContext->gl();
-    mSamples = std::clamp(mConfig.samples, 1u, std::max(1u, mInfo.maxSamples));
     mPool.init(&gl, mConfig.poolBudgetBytes, mInfo.maxDrawBuffers);
     TESSERA_RETURN_IF_ERROR(mPrograms.build(
         gl, mConfig.programCacheDir, mInfo.vendor + "|" + mInfo.renderer + "|" + mInfo.glVersion,
@@ -207,7 +222,52 @@ Status GpuRendererImpl::startContext() {
     }
     if (gl.GetError() != GL_NO_ERROR)
         return {ErrorCode::kInternal, "a GL error while the gpu backend started"};
+    mProgramsFromCache = mPrograms.cacheHits;
+    publish();
     return Status::ok();
+}
+
+void GpuRendererImpl::publish() {
+    std::lock_guard lock(mReportMutex);
+    mPublishedPool = mPool.stats();
+}
+
+render::BackendReport GpuRendererImpl::report() const {
+    render::BackendReport r;
+    std::lock_guard lock(mReportMutex);
+    // mInfo changes only in startContext(), which publishes under this mutex too.
+    r.info = {{"platform", mInfo.platform},
+              {"vendor", mInfo.vendor},
+              {"renderer", mInfo.renderer},
+              {"gl_version", mInfo.glVersion},
+              {"hardware", mInfo.hardware ? "true" : "false"},
+              {"samples", std::to_string(mSamples)},
+              {"max_samples", std::to_string(mInfo.maxSamples)},
+              {"max_draw_buffers", std::to_string(mInfo.maxDrawBuffers)},
+              {"advanced_blend", mInfo.advancedBlend ? "true" : "false"},
+              {"robustness", mInfo.robustness ? "true" : "false"}};
+    const PoolStats& p = mPublishedPool;
+    const double lookups = double(p.hits + p.misses);
+    r.figures = {
+        {"gpu_pool_instances", "Framebuffer instances the GPU pool holds.", double(p.instances)},
+        {"gpu_pool_bytes", "GPU memory of the framebuffer pool (estimated from formats).",
+         double(p.bytes)},
+        {"gpu_pool_budget_bytes", "The framebuffer pool's memory budget.", double(p.budgetBytes)},
+        {"gpu_pool_hits_total", "Framebuffer acquisitions served by a kept instance.",
+         double(p.hits), true},
+        {"gpu_pool_misses_total", "Framebuffer acquisitions that made an instance.",
+         double(p.misses), true},
+        {"gpu_pool_refusals_total", "Framebuffer acquisitions refused over the budget.",
+         double(p.refusals), true},
+        {"gpu_pool_hit_ratio", "Hits over acquisitions since start.",
+         lookups > 0 ? double(p.hits) / lookups : 0.0},
+        {"gpu_context_losses_total", "Renders that found the GL context lost (reset).",
+         double(mContextLosses), true},
+        {"gpu_renders_total", "Render calls on the GPU backend.", double(mRenders), true},
+        {"gpu_programs_from_cache", "Shader programs the last start loaded from the binary cache.",
+         double(mProgramsFromCache)},
+    };
+    return r;
 }
 
 void GpuRendererImpl::releaseGl(bool contextLost) {
@@ -222,6 +282,10 @@ void GpuRendererImpl::releaseGl(bool contextLost) {
 }
 
 Status GpuRendererImpl::recover(Status lost) {
+    {
+        std::lock_guard lock(mReportMutex);
+        ++mContextLosses;
+    }
     releaseGl(true);
     mContext.reset();
     Status restarted = startContext();
@@ -293,6 +357,11 @@ Status GpuRendererImpl::render(const dl::DisplayList& list, const render::Render
     if (Status health = mContext->health(); !health.isOk()) return recover(std::move(health));
     if (status.isOk() && gl.GetError() == GL_OUT_OF_MEMORY)
         status = {ErrorCode::kOutOfMemory, "the GPU ran out of memory during the render"};
+    {
+        std::lock_guard lock(mReportMutex);
+        ++mRenders;
+        mPublishedPool = mPool.stats();
+    }
     return status;
 }
 

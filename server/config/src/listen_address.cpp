@@ -103,6 +103,15 @@ std::string toToml(const DaemonConfig& c) {
     o << "\n[render]\nworkers = " << c.workers << "\nthreads_per_worker = " << c.threadsPerWorker
       << "\nbackend = \"" << render::backendKindName(c.backend)
       << "\"\ngpu_on_software_gl = " << (c.gpuOnSoftwareGl ? "true" : "false") << "\n";
+    std::string cache;
+    for (char ch : c.gpuProgramCache) {
+        if (ch == '"' || ch == '\\') cache += '\\';
+        cache += ch;
+    }
+    o << "\n[gpu]\ndevice = \"" << c.gpuDevice << "\"\nsamples = " << c.gpuSamples
+      << "\npool_mib = " << c.gpuPoolMiB << "\nwarm_tile_size = " << c.gpuWarmTileSize
+      << "\nwarm_instances = " << c.gpuWarmInstances << "\nprogram_cache = \"" << cache
+      << "\"\ndebug = " << (c.gpuDebug ? "true" : "false") << "\n";
     o << "\n[queue]\ninteractive_jobs = " << c.interactiveQueueJobs
       << "\nbatch_jobs = " << c.batchQueueJobs << "\ninteractive_weight = " << c.interactiveWeight
       << "\nbatch_weight = " << c.batchWeight << "\ntiles_per_claim = " << c.tilesPerClaim << "\n";

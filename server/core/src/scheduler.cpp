@@ -76,6 +76,10 @@ Status Scheduler::Core::start() {
         return valid;
     }
     Startup startup(mConfig.workers);
+    {
+        Lock lock(mMutex);
+        mPreferred.assign(mConfig.workers, nullptr);
+    }
     Status status;
     try {
         mTimer = std::thread([this] { timerLoop(); });
@@ -116,8 +120,16 @@ void Scheduler::Core::workerMain(uint32_t index, Startup& startup) {
     WorkerRenderers renderers = std::move(made).value();
     startup.infos[index] = {renderers.preferred ? renderers.preferred->name() : "",
                             renderers.cpu->name()};
+    {
+        Lock lock(mMutex);
+        mPreferred[index] = renderers.preferred.get();
+    }
     startup.arrived.count_down(); // `startup` may be gone after this
     workerLoop(renderers);
+    {
+        Lock lock(mMutex);
+        mPreferred[index] = nullptr;
+    }
     // The renderers die here, on the thread that made them (GL contexts are per thread).
 }
 
@@ -350,6 +362,9 @@ SchedulerMetricsSnapshot Scheduler::Core::metrics() const {
     out.workers = uint32_t(mWorkerInfo.size());
     out.busyWorkers = mBusyWorkers;
     out.accepting = mState == State::kRunning;
+    for (uint32_t w = 0; w < mPreferred.size(); ++w)
+        if (const render::Renderer* r = mPreferred[w])
+            out.backends.push_back({w, r->name(), r->report()});
     return out;
 }
 

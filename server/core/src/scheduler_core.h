@@ -140,6 +140,9 @@ class Scheduler::Core {
     uint32_t mLiveJobs = 0;                  ///< accepted, onComplete not returned
     uint32_t mBusyWorkers = 0;
     std::vector<WorkerInfo> mWorkerInfo;
+    /// Per worker, its preferred renderer while the worker runs (for metrics(): Renderer::report()
+    /// is thread-safe); null when it has none or has stopped. Guarded by mMutex.
+    std::vector<const render::Renderer*> mPreferred;
     std::vector<std::thread> mWorkers;
     std::thread mTimer;
 };

@@ -68,9 +68,18 @@ Status Daemon::Impl::buildScheduler() {
     config.maxTilesPerClaim = mConfig.tilesPerClaim;
     std::shared_ptr<RendererFactory> factory = mTuning.rendererFactory;
     if (!factory) {
-        render::RendererConfig cpu;
-        cpu.threads = mConfig.threadsPerWorker;
-        factory = createBackendRendererFactory(mConfig.backend, cpu);
+        render::RendererConfig renderers;
+        renderers.threads = mConfig.threadsPerWorker;
+        gpu::GpuConfig& g = renderers.gpu;
+        // The loader allows only the names parseDevicePreference() takes.
+        if (auto device = gpu::parseDevicePreference(mConfig.gpuDevice)) g.device = *device;
+        g.samples = mConfig.gpuSamples;
+        g.poolBudgetBytes = uint64_t(mConfig.gpuPoolMiB) << 20;
+        g.warmTileSize = mConfig.gpuWarmTileSize;
+        g.warmInstances = mConfig.gpuWarmInstances;
+        g.programCacheDir = mConfig.gpuProgramCache;
+        g.debug = mConfig.gpuDebug;
+        factory = createBackendRendererFactory(mConfig.backend, renderers, mConfig.gpuOnSoftwareGl);
     }
     mScheduler = std::make_unique<Scheduler>(config, std::move(factory));
     TESSERA_RETURN_IF_ERROR(mScheduler->start());
@@ -79,6 +88,15 @@ Status Daemon::Impl::buildScheduler() {
             .field("preferred", worker.preferred)
             .field("cpu", worker.cpu)
             .emit();
+    }
+    // The GPU device each worker renders on, once (every worker has the same).
+    for (const auto& backend : mScheduler->metrics().backends) {
+        LogEvent event(spdlog::level::info, "gpu backend warm");
+        event.field("worker", backend.worker);
+        for (const auto& [key, value] : backend.report.info)
+            event.field(key, value);
+        event.emit();
+        break;
     }
     mContext = std::make_unique<SessionContext>(mConfig, mTuning, *mScheduler);
     return Status::ok();

@@ -5,6 +5,7 @@
 
 #include "tessera/server/ops_server.h"
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <prometheus/metric_family.h>
@@ -147,9 +148,40 @@ void addDaemonFamilies(const DaemonCounters& d, std::vector<MetricFamily>& out) 
 
 } // namespace
 
+/// Each worker's preferred backend: `tessera_backend_info{worker, backend, <facts>} 1`, and its
+/// figures as `tessera_<name>{worker, backend}`, one family per figure name across workers.
+static void addBackendFamilies(const SchedulerMetricsSnapshot& s, std::vector<MetricFamily>& out) {
+    if (s.backends.empty()) return;
+    MetricFamily info{"tessera_backend_info",
+                      "The preferred backend of each worker and its device (value 1).",
+                      MetricType::Gauge,
+                      {}};
+    std::vector<MetricFamily> figures;
+    for (const auto& b : s.backends) {
+        const Labels who = {{"worker", std::to_string(b.worker)}, {"backend", b.backend}};
+        Labels labels = who;
+        for (const auto& [key, value] : b.report.info)
+            labels.push_back({key, value});
+        info.metric.push_back(sample(MetricType::Gauge, 1, std::move(labels)));
+        for (const auto& f : b.report.figures) {
+            const std::string name = "tessera_" + f.name;
+            auto family = std::find_if(figures.begin(), figures.end(),
+                                       [&](const MetricFamily& m) { return m.name == name; });
+            const MetricType type = f.counter ? MetricType::Counter : MetricType::Gauge;
+            if (family == figures.end())
+                family = figures.insert(figures.end(), MetricFamily{name, f.help, type, {}});
+            family->metric.push_back(sample(type, f.value, who));
+        }
+    }
+    out.push_back(std::move(info));
+    for (MetricFamily& f : figures)
+        out.push_back(std::move(f));
+}
+
 std::string formatMetrics(const SchedulerMetricsSnapshot& scheduler, const DaemonCounters& daemon) {
     std::vector<MetricFamily> families;
     addSchedulerFamilies(scheduler, families);
+    addBackendFamilies(scheduler, families);
     addDaemonFamilies(daemon, families);
     std::ostringstream text;
     prometheus::TextSerializer().Serialize(text, families);

@@ -346,3 +346,39 @@ TEST_F(DaemonTest, DrainRefusesNewJobsAndEndsUnfinishedOnesUnavailable) {
 
 } // namespace
 } // namespace tessera::server::test
+
+namespace tessera::server::test {
+namespace {
+
+TEST_F(DaemonTest, GpuBackendOnLlvmpipeRendersTilesAndReportsItsDevice) {
+    // backend = gpu takes the GPU backend whatever the device (here llvmpipe); the tiles say
+    // "gpu", and the metrics carry the device and the framebuffer pool.
+    mConfig.backend = render::BackendKind::kGpu;
+    mConfig.gpuDevice = "software";
+    mConfig.workers = 1;
+    startDaemon();
+    auto client = welcomed();
+    wire::JobParams params = sizedParams(100, 80, 32);
+    params.backend = render::BackendKind::kAuto; // the worker's preferred backend
+    ASSERT_TRUE(client->send(sampleJob(params), 7));
+    JobReplies replies = collect(*client, 7);
+    ASSERT_TRUE(replies.done.has_value());
+    EXPECT_EQ(replies.done->code, ErrorCode::kOk) << replies.done->message;
+    ASSERT_EQ(replies.tiles.size(), 12u);
+    for (const wire::Frame& frame : replies.tiles) {
+        Result<wire::TileView> tile = wire::decodeTile(frame.payload);
+        ASSERT_TRUE(tile.isOk());
+        EXPECT_EQ(tile->header.backend, "gpu");
+    }
+    const SchedulerMetricsSnapshot m = mDaemon->scheduler().metrics();
+    ASSERT_EQ(m.backends.size(), 1u);
+    EXPECT_EQ(m.backends[0].backend, "gpu");
+    const std::string text = formatMetrics(m, mDaemon->stats());
+    EXPECT_NE(text.find("tessera_backend_info{"), std::string::npos) << text;
+    EXPECT_NE(text.find("llvmpipe"), std::string::npos);
+    EXPECT_NE(text.find("tessera_gpu_pool_instances{"), std::string::npos);
+    EXPECT_NE(text.find("tessera_gpu_pool_hits_total{"), std::string::npos);
+}
+
+} // namespace
+} // namespace tessera::server::test

@@ -9,6 +9,7 @@
 #include "tessera/gpu/gpu_renderer.h"
 
 #include <cmath>
+#include <cstring>
 #include <gtest/gtest.h>
 #include <random>
 
@@ -286,6 +287,43 @@ TEST_F(GpuTest, RegionsAndSmallTilesGiveTheSamePixels) {
                 ASSERT_EQ(tiled[(size_t(y) * region.width + x) * 4 + c],
                           full[((size_t(y) + 16) * 80 + x + 8) * 4 + c])
                     << x << "," << y;
+}
+
+TEST_F(GpuTest, PreparedListRendersTileByTileAsTheDaemonDoes) {
+    const dl::DisplayList list = mixedScene(false);
+    render::RenderOptions options;
+    options.width = 64;
+    options.height = 64;
+    options.tileSize = 32;
+    options.threads = 1;
+    const render::PixelLayout layout{render::PixelFormat::kRgba8Premultiplied, {}};
+    auto prepared = sGpu->prepare(list, options, layout);
+    ASSERT_TRUE(prepared.isOk()) << prepared.status().toString();
+    EXPECT_EQ((*prepared)->kind(), render::BackendKind::kGpu);
+    std::vector<uint8_t> whole;
+    ASSERT_TRUE(renderInto(*sGpu, list, Frame{}, whole).isOk());
+    for (int32_t ty = 0; ty < 64; ty += 32)
+        for (int32_t tx = 0; tx < 64; tx += 32) {
+            std::vector<uint8_t> tile(32 * 32 * 4);
+            render::RenderTarget target{
+                render::PixelFormat::kRgba8Premultiplied, 32, 32, 32 * 4, tile.data(), {}};
+            options.region = {tx, ty, 32, 32};
+            options.prepared = prepared->get();
+            const Status s = sGpu->render(list, target, options);
+            ASSERT_TRUE(s.isOk()) << s.toString();
+            for (uint32_t y = 0; y < 32; ++y)
+                ASSERT_EQ(0, std::memcmp(tile.data() + y * 32 * 4,
+                                         whole.data() + ((size_t(ty) + y) * 64 + size_t(tx)) * 4,
+                                         32 * 4));
+        }
+    // A list prepared by the CPU backend is not the GPU's.
+    auto cpuPrepared = sCpu->prepare(list, options, layout);
+    ASSERT_TRUE(cpuPrepared.isOk());
+    std::vector<uint8_t> tile(32 * 32 * 4);
+    render::RenderTarget target{
+        render::PixelFormat::kRgba8Premultiplied, 32, 32, 32 * 4, tile.data(), {}};
+    options.prepared = cpuPrepared->get();
+    EXPECT_EQ(sGpu->render(list, target, options).code(), ErrorCode::kInvalidArgument);
 }
 
 TEST_F(GpuTest, PoolStaysFlatAcrossAThousandRenders) {

@@ -196,6 +196,13 @@ TEST(SchedulerFallback, BackendFactoryPicksWhatThisMachineHas) {
     ASSERT_EQ(gpu.size(), 2u);
     EXPECT_EQ(gpu[0].preferred, "gpu");
     EXPECT_EQ(gpu[1].preferred, "gpu");
+    // render.gpu_on_software_gl: auto takes the GPU backend on llvmpipe too.
+    SchedulerConfig config;
+    config.workers = 1;
+    Scheduler onSoftware(config,
+                         createBackendRendererFactory(render::BackendKind::kAuto, {1}, true));
+    ASSERT_TRUE(onSoftware.start().isOk());
+    EXPECT_EQ(onSoftware.workers()[0].preferred, "gpu");
     EXPECT_EQ(workersOf(render::BackendKind::kNull)[0].preferred, "null");
 }
 

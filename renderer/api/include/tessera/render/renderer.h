@@ -11,6 +11,7 @@
 #include <bitset>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tessera::render {
@@ -90,6 +91,19 @@ struct Capabilities {
     uint32_t maxTargetDimension = 1u << 15;     ///< width or height of one target
 };
 
+/// What a backend tells about itself for the log and /metrics: facts (its device and driver) and
+/// figures (pool sizes, hit counts).
+struct BackendReport {
+    std::vector<std::pair<std::string, std::string>> info; ///< e.g. {"renderer", "llvmpipe …"}
+    struct Figure {
+        std::string name; ///< Prometheus name without the "tessera_" prefix
+        std::string help;
+        double value = 0;
+        bool counter = false; ///< else a gauge
+    };
+    std::vector<Figure> figures;
+};
+
 /// A rendering backend. An instance may keep warm state (threads, contexts) between calls.
 /// Thread-safety: render() may be called from one thread at a time per instance.
 class Renderer {
@@ -111,6 +125,10 @@ class Renderer {
     /// kUnsupported (a construct this backend does not draw yet), kCancelled, kOutOfMemory.
     virtual Status render(const dl::DisplayList& list, const RenderTarget& target,
                           const RenderOptions& options) = 0;
+
+    /// The backend's facts and figures. Thread-safe: may be called from any thread while
+    /// render() runs on another (it reports what the last render left).
+    virtual BackendReport report() const { return {}; }
 
     /// Prepares `list` for every later render() with the same transform, tolerance, output
     /// profile and target layout (pass the result in RenderOptions::prepared). Null when the

@@ -39,7 +39,14 @@ struct DaemonConfig {
     uint32_t workers = 0; ///< render workers; 0 = one per hardware thread
     uint32_t threadsPerWorker = 1;
     render::BackendKind backend = render::BackendKind::kAuto;
-    bool gpuOnSoftwareGl = false; ///< let `auto` pick the GPU backend on llvmpipe too
+    bool gpuOnSoftwareGl = false;   ///< let `auto` pick the GPU backend on llvmpipe too
+    std::string gpuDevice = "auto"; ///< auto, hardware, software (gpu::DevicePreference)
+    uint32_t gpuSamples = 4;        ///< MSAA samples, clamped to the device's maximum
+    uint32_t gpuPoolMiB = 1024;     ///< framebuffer-pool budget per worker
+    uint32_t gpuWarmTileSize = 256; ///< framebuffer instances made at start (0 = none)
+    uint32_t gpuWarmInstances = 2;
+    std::string gpuProgramCache; ///< program-binary cache directory; "" = none
+    bool gpuDebug = false;       ///< KHR_debug messages into the log
     uint32_t interactiveQueueJobs = 256, batchQueueJobs = 64;
     uint32_t interactiveWeight = 4, batchWeight = 1;
     uint32_t tilesPerClaim = 4; ///< SchedulerConfig::maxTilesPerClaim

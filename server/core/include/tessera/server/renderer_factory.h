@@ -37,13 +37,16 @@ class RendererFactory {
 };
 
 /// The production factory, through render::createRenderer(). `preferred`:
-/// - kAuto: the GPU backend when a hardware GL device is usable and starts, else none;
+/// - kAuto: the GPU backend when a hardware GL device is usable and starts (any GL device,
+///   llvmpipe included, with `gpuOnSoftwareGl`), else none;
 /// - kGpu: the GPU backend (also on a software GL device, e.g. llvmpipe), else none;
 /// - kNull: the null backend (to measure the server without rendering);
 /// - kCpu: none, the CPU renders everything.
 /// A preferred backend that cannot start is not an error (its workers render on the CPU); a CPU
-/// backend that cannot start is. `cpuConfig` sizes each worker's CPU thread pool.
-std::unique_ptr<RendererFactory>
-createBackendRendererFactory(render::BackendKind preferred, render::RendererConfig cpuConfig = {});
+/// backend that cannot start is. `config` sizes each worker's CPU thread pool and configures
+/// its GPU backend (device, samples, pool budget, program cache).
+std::unique_ptr<RendererFactory> createBackendRendererFactory(render::BackendKind preferred,
+                                                              render::RendererConfig config = {},
+                                                              bool gpuOnSoftwareGl = false);
 
 } // namespace tessera::server

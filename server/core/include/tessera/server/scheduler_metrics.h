@@ -11,6 +11,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace tessera::server {
 
@@ -68,6 +70,14 @@ struct SchedulerMetricsSnapshot {
     uint32_t workers = 0;
     uint32_t busyWorkers = 0; ///< rendering a tile now
     bool accepting = false;   ///< started and neither draining nor stopped
+
+    /// Each worker's preferred renderer's report (Renderer::report()), for workers that have one.
+    struct WorkerBackend {
+        uint32_t worker = 0;
+        std::string backend; ///< the renderer's name
+        render::BackendReport report;
+    };
+    std::vector<WorkerBackend> backends;
 
     // Latency from receipt (JobRequest::receivedAt), per class.
     std::array<LatencyHistogram, wire::kPriorityClassCount> firstTileLatency{};
