@@ -110,3 +110,24 @@ add_test(NAME conformance.pdfium
     --json ${CMAKE_CURRENT_BINARY_DIR}/conformance-pdfium.json)
 
 set_tests_properties(conformance.resvg conformance.pdfium PROPERTIES LABELS "conformance" TIMEOUT 300)
+
+# The GPU backend (llvmpipe here) against the CPU reference, on the same cases and more: every
+# case either matches outside edge pixels or is excluded with the construct the GPU does not
+# draw yet.
+set(tessera_conformance_gpu_args
+  --corpus ${TESSERA_CORPUS_DIR}
+  --tolerances ${CMAKE_CURRENT_SOURCE_DIR}/gpu_tolerances.tsv
+  --known-failures ${CMAKE_CURRENT_SOURCE_DIR}/gpu_known_failures.tsv
+  --backend gpu --against cpu --jobs 2)
+add_test(NAME conformance.gpu.resvg
+  COMMAND tessera-conformance --suite resvg ${tessera_conformance_gpu_args}
+    --include "shapes/*" "painting/*" "structure/*" "masking/*"
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out-gpu-resvg
+    --json ${CMAKE_CURRENT_BINARY_DIR}/conformance-gpu-resvg.json)
+add_test(NAME conformance.gpu.pdfium
+  COMMAND tessera-conformance --suite pdfium ${tessera_conformance_gpu_args}
+    --include-from ${CMAKE_CURRENT_SOURCE_DIR}/pdfium_paths.txt
+    --out ${CMAKE_CURRENT_BINARY_DIR}/out-gpu-pdfium
+    --json ${CMAKE_CURRENT_BINARY_DIR}/conformance-gpu-pdfium.json)
+set_tests_properties(conformance.gpu.resvg conformance.gpu.pdfium PROPERTIES
+  LABELS "conformance;gpu" TIMEOUT 600)

@@ -6,7 +6,6 @@
 #include "case_discovery.h"
 #include "expectation_tables.h"
 #include "image_compare.h"
-
 #include "tessera/import/importer.h"
 #include "tessera/render/renderer.h"
 
@@ -34,8 +33,8 @@ struct CaseResult {
     /// Why it failed or was excluded, in one line: "import: Unsupported: shading",
     /// "max delta 255, 812 px over 24 (budget 450)", ...; for a pass, the measured numbers.
     std::string reason;
-    bool compared = false;   ///< stats and budget are meaningful
-    test::DiffStats stats;   ///< over white, threshold = tolerance.maxDelta
+    bool compared = false; ///< stats and budget are meaningful
+    test::DiffStats stats; ///< over white, threshold = tolerance.maxDelta
     Tolerance tolerance;
     uint64_t pixelBudget = 0;
     std::vector<DroppedConstruct> dropped;
@@ -47,17 +46,23 @@ struct CaseResult {
 /// Runs cases on one renderer. One instance per worker thread (importDocument may run
 /// concurrently: each call has its own MuPDF context).
 class CaseRunner {
-public:
+  public:
     /// `renderThreads`: RenderOptions::threads of each render (0 = one per hardware thread).
-    CaseRunner(std::unique_ptr<render::Renderer> renderer, uint32_t renderThreads);
+    /// With `reference` (the CPU backend), cases compare with its renders instead of their
+    /// expected images (RunConfig::against).
+    CaseRunner(std::unique_ptr<render::Renderer> renderer, uint32_t renderThreads,
+               std::unique_ptr<render::Renderer> reference = nullptr);
 
     CaseResult run(const ConformanceCase& c, const Tolerance& tolerance);
 
-private:
+  private:
     /// Import + render into `result.actual`; false (with result.reason set) on an error.
     bool renderCase(const ConformanceCase& c, CaseResult& result);
+    /// The case against the reference backend: result.expected is its render.
+    void runAgainstReference(const ConformanceCase& c, CaseResult& result);
 
     std::unique_ptr<render::Renderer> mRenderer;
+    std::unique_ptr<render::Renderer> mReference;
     uint32_t mRenderThreads;
 };
 

@@ -2,7 +2,6 @@
 
 #include "expectation_tables.h"
 #include "image_compare.h"
-
 #include "tessera/imageio/image_io.h"
 #include "tessera/render/backends.h"
 
@@ -47,8 +46,9 @@ struct SharedRun {
     std::vector<std::string> imageErrors;
 };
 
-void workerLoop(SharedRun& run, std::unique_ptr<render::Renderer> renderer, uint32_t threads) {
-    CaseRunner runner(std::move(renderer), threads);
+void workerLoop(SharedRun& run, std::unique_ptr<render::Renderer> renderer,
+                std::unique_ptr<render::Renderer> reference, uint32_t threads) {
+    CaseRunner runner(std::move(renderer), threads, std::move(reference));
     for (size_t i = run.next++; i < run.reports.size(); i = run.next++) {
         CaseReport& report = run.reports[i];
         // Before the case, so that the last line names the culprit of a crash or a hang.
@@ -141,18 +141,30 @@ Result<RunReport> runConformance(const RunConfig& config) {
     if (!config.outDir.empty()) {
         std::error_code ec;
         std::filesystem::create_directories(config.outDir, ec);
-        if (ec) return Status(ErrorCode::kIo, "cannot create '" + config.outDir + "': " + ec.message());
+        if (ec)
+            return Status(ErrorCode::kIo, "cannot create '" + config.outDir + "': " + ec.message());
     }
     auto renderers = createRenderers(config);
     if (!renderers) return renderers.status();
     report.backendName = (*renderers)[0]->name();
+    std::vector<std::unique_ptr<render::Renderer>> references(renderers->size());
+    if (config.against != render::BackendKind::kNull) {
+        for (auto& r : references) {
+            auto made = render::createRenderer(config.against, {1});
+            if (!made) return made.status();
+            r = std::move(made).value();
+        }
+        report.backendName += std::string(" against ") + references[0]->name();
+    }
 
     SharedRun shared{config, tolerances, report.cases};
     const uint32_t threadsEach = renderers->size() > 1 ? 1 : 0;
     std::vector<std::thread> workers;
-    for (auto& renderer : *renderers)
-        workers.emplace_back(workerLoop, std::ref(shared), std::move(renderer), threadsEach);
-    for (std::thread& worker : workers) worker.join();
+    for (size_t i = 0; i < renderers->size(); ++i)
+        workers.emplace_back(workerLoop, std::ref(shared), std::move((*renderers)[i]),
+                             std::move(references[i]), threadsEach);
+    for (std::thread& worker : workers)
+        worker.join();
     report.imageErrors = std::move(shared.imageErrors);
 
     for (CaseReport& c : report.cases) {

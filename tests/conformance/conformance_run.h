@@ -5,7 +5,6 @@
 
 #include "case_discovery.h"
 #include "case_runner.h"
-
 #include "tessera/render/renderer.h"
 
 #include <string>
@@ -17,24 +16,28 @@ namespace tessera::conformance {
 struct RunConfig {
     Suite suite = Suite::kResvg;
     std::string corpusDir;
-    std::vector<std::string> includes;  ///< globs over case ids; empty = every case
+    std::vector<std::string> includes; ///< globs over case ids; empty = every case
     std::string tolerancesPath;
-    std::string knownFailuresPath;      ///< empty = no known failures
-    std::string outDir;                 ///< actual/expected/diff PNGs of failures; empty = none
-    std::string jsonPath;               ///< machine-readable report; empty = none
+    std::string knownFailuresPath; ///< empty = no known failures
+    std::string outDir;            ///< actual/expected/diff PNGs of failures; empty = none
+    std::string jsonPath;          ///< machine-readable report; empty = none
     render::BackendKind backend = render::BackendKind::kCpu;
-    uint32_t jobs = 1;                  ///< worker threads, each with its own renderer
-    bool strict = false;                ///< unexpected passes fail the run
-    bool verbose = false;               ///< print each case to stderr as it starts and ends
+    /// kNull: compare with the case's expected image. kCpu: compare `backend` with the CPU
+    /// reference backend instead, outside edge pixels (gpu_compare.h); a case the backend does
+    /// not draw yet (kUnsupported) is excluded with its reason.
+    render::BackendKind against = render::BackendKind::kNull;
+    uint32_t jobs = 1;    ///< worker threads, each with its own renderer
+    bool strict = false;  ///< unexpected passes fail the run
+    bool verbose = false; ///< print each case to stderr as it starts and ends
 };
 
 /// A case's result, judged against the known-failure list.
 enum class Outcome {
-    kPassed,          ///< passed and not listed
-    kFailed,          ///< failed and not listed: a CI failure
-    kKnownFailure,    ///< failed and listed (counted as skipped)
-    kUnexpectedPass,  ///< listed but passed: the entry should go (a failure with --strict)
-    kExcluded,        ///< not run, for the stated reason (counted as skipped)
+    kPassed,         ///< passed and not listed
+    kFailed,         ///< failed and not listed: a CI failure
+    kKnownFailure,   ///< failed and listed (counted as skipped)
+    kUnexpectedPass, ///< listed but passed: the entry should go (a failure with --strict)
+    kExcluded,       ///< not run, for the stated reason (counted as skipped)
 };
 
 const char* outcomeName(Outcome outcome);
@@ -47,7 +50,7 @@ struct CaseReport {
 };
 
 struct RunSummary {
-    uint32_t passed = 0, failed = 0, skipped = 0;   ///< the summary line's three numbers
+    uint32_t passed = 0, failed = 0, skipped = 0; ///< the summary line's three numbers
     uint32_t knownFailures = 0, excluded = 0, unexpectedPasses = 0;
 };
 

@@ -34,6 +34,10 @@ Status applyValue(const std::string& flag, const std::string& value, RunConfig& 
         auto kind = render::parseBackendKind(value);
         if (!kind) return kind.status();
         config.backend = *kind;
+    } else if (flag == "--against") {
+        if (value != "cpu" && value != "expected")
+            return usageError("--against wants cpu or expected, got '" + value + "'");
+        config.against = value == "cpu" ? render::BackendKind::kCpu : render::BackendKind::kNull;
     } else if (flag == "--jobs") {
         return parseJobs(value, config.jobs);
     } else if (flag == "--include-from") {
@@ -51,7 +55,8 @@ Status applyValue(const std::string& flag, const std::string& value, RunConfig& 
 const char* runnerUsage() {
     return "usage: tessera-conformance [--corpus DIR] --suite resvg|pdfium [--include GLOB...]\n"
            "         [--include-from FILE] [--tolerances FILE] [--known-failures FILE]\n"
-           "         [--out DIR] [--backend cpu] [--json FILE] [--jobs N] [--strict] [--verbose]\n";
+           "         [--out DIR] [--backend cpu|gpu] [--against expected|cpu] [--json FILE]\n"
+           "         [--jobs N] [--strict] [--verbose]\n";
 }
 
 Result<RunConfig> parseRunnerOptions(const std::vector<std::string>& args) {

@@ -255,6 +255,11 @@ Status GlContext::makeCurrent() {
     return Status::ok();
 }
 
+void GlContext::release() {
+    if (eglGetCurrentContext() == mContext)
+        eglMakeCurrent(mDisplay->handle(), EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+}
+
 Status GlContext::health() {
     if (mSimulatedLoss) return {ErrorCode::kInternal, "GPU context lost (simulated reset)"};
     if (!mRobust) return Status::ok();

@@ -57,6 +57,8 @@ class GlContext {
 
     /// Makes this context current on the calling thread (a no-op when it already is).
     Status makeCurrent();
+    /// Releases it from the calling thread, so that another thread can make it current.
+    void release();
     /// Ok while the context works; kInternal "GPU context lost …" after a reset
     /// (glGetGraphicsResetStatus) or after simulateLoss().
     Status health();

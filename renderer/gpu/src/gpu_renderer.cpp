@@ -85,7 +85,9 @@ class GpuRendererImpl final : public GpuRenderer {
         auto display = EglDisplay::open(mConfig.device);
         if (!display) return display.status();
         mDisplay = std::move(display).value();
-        return startContext();
+        Status started = startContext();
+        if (mContext) mContext->release();
+        return started;
     }
 
     const char* name() const override { return "gpu"; }
@@ -127,8 +129,15 @@ class GpuRendererImpl final : public GpuRenderer {
         return std::shared_ptr<const render::PreparedList>(std::move(geometry).value());
     }
 
+    /// Renders with the context current on the calling thread, then releases it: the
+    /// Renderer contract lets consecutive calls come from different threads (the conformance
+    /// runner makes renderers on one thread and renders on others).
     Status render(const dl::DisplayList& list, const render::RenderTarget& target,
-                  const render::RenderOptions& options) override;
+                  const render::RenderOptions& options) override {
+        Status status = renderCurrent(list, target, options);
+        if (mContext) mContext->release();
+        return status;
+    }
 
   private:
     Result<std::shared_ptr<const scene::SceneGeometry>> build(const dl::DisplayList& list,
@@ -139,6 +148,8 @@ class GpuRendererImpl final : public GpuRenderer {
                                            render::BackendKind::kGpu);
     }
 
+    Status renderCurrent(const dl::DisplayList& list, const render::RenderTarget& target,
+                         const render::RenderOptions& options);
     Status startContext();
     void releaseGl(bool contextLost);
     /// After a failed health check: the context and everything made on it are dropped and a new
@@ -294,8 +305,9 @@ Status GpuRendererImpl::recover(Status lost) {
     return lost;
 }
 
-Status GpuRendererImpl::render(const dl::DisplayList& list, const render::RenderTarget& target,
-                               const render::RenderOptions& options) {
+Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
+                                      const render::RenderTarget& target,
+                                      const render::RenderOptions& options) {
     TESSERA_RETURN_IF_ERROR(render::validateOptions(options, target));
     if (!mContext) {
         // The last recovery failed: try once more before every render.
