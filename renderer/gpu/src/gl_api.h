@@ -83,6 +83,11 @@ namespace tessera::gpu {
     X(PFNGLTEXSTORAGE3DPROC, TexStorage3D)                                                         \
     X(PFNGLTEXSTORAGE3DMULTISAMPLEPROC, TexStorage3DMultisample)                                   \
     X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                                       \
+    X(PFNGLTEXSUBIMAGE3DPROC, TexSubImage3D)                                                       \
+    X(PFNGLUNIFORM1FVPROC, Uniform1fv)                                                             \
+    X(PFNGLUNIFORM2FPROC, Uniform2f)                                                               \
+    X(PFNGLUNIFORM2IPROC, Uniform2i)                                                               \
+    X(PFNGLUNIFORM3FPROC, Uniform3f)                                                               \
     X(PFNGLUNIFORM1FPROC, Uniform1f)                                                               \
     X(PFNGLUNIFORM1IPROC, Uniform1i)                                                               \
     X(PFNGLUNIFORM4FPROC, Uniform4f)                                                               \

@@ -5,7 +5,9 @@
 #include "gpu_scene.h"
 #include "programs.h"
 #include "tessera/render/stroke.h"
+#include "tessera/scene/image_paint.h"
 #include "tessera/scene/prepared_scene.h"
+#include "tessera/scene/shading_paint.h"
 #include "tessera/scene/thread_pool.h"
 
 #include <algorithm>
@@ -33,32 +35,11 @@ constexpr uint32_t kMaxClipDepth = 254;
 /// Window depth of clip level `level` (≥ 0: a primitive outside [0, 1] would be clipped away).
 float levelDepth(double level) { return float(std::max(0.0, level) / 256.0); }
 
-Status unsupported(uint32_t index, const dl::Command& c, const std::string& what) {
-    return {ErrorCode::kUnsupported, "command " + std::to_string(index) + " (" +
-                                         dl::commandTagName(c.tag) + "): " + what +
-                                         " is not drawn by the gpu backend yet (issue #5)"};
-}
+/// What this backend draws: everything the scene prepares (scene::checkSupported()).
+Status checkGpuSupported(const dl::DisplayList& list) { return scene::checkSupported(list); }
 
-/// What this backend draws beyond scene::checkSupported(): solid paints only so far.
-Status checkGpuSupported(const dl::DisplayList& list) {
-    const auto commands = list.mainCommands();
-    for (uint32_t i = 0; i < commands.size(); ++i) {
-        const dl::Command& c = commands[i];
-        const uint32_t index = list.data().main.firstCommand + i;
-        switch (c.tag) {
-        case dl::CommandTag::kFillPath:
-        case dl::CommandTag::kStrokePath:
-            if (list.paint(c.paint).kind == dl::PaintKind::kShading)
-                return unsupported(index, c, "a shading paint");
-            break;
-        case dl::CommandTag::kFillShading: return unsupported(index, c, "a shading");
-        case dl::CommandTag::kDrawImage: return unsupported(index, c, "an image");
-        case dl::CommandTag::kDrawImageMask: return unsupported(index, c, "an image mask");
-        default: break;
-        }
-    }
-    return scene::checkSupported(list);
-}
+/// paint.frag's uPaint values.
+constexpr GLint kPaintSolid = 0, kPaintImage = 1, kPaintImageMask = 2, kPaintShading = 3;
 
 /// RGBA layers of a framebuffer instance for `format`: one for RGB; three inks per layer with
 /// alpha replicated for NChannel (paper §5.2.1).
@@ -96,9 +77,11 @@ class GpuRendererImpl final : public GpuRenderer {
     render::Capabilities capabilities() const override {
         render::Capabilities caps;
         using dl::CommandTag;
-        for (CommandTag t : {CommandTag::kFillPath, CommandTag::kStrokePath,
-                             CommandTag::kPushClipPath, CommandTag::kPushClipStroke,
-                             CommandTag::kPopClip, CommandTag::kBeginGroup, CommandTag::kEndGroup})
+        for (CommandTag t :
+             {CommandTag::kFillPath, CommandTag::kStrokePath, CommandTag::kPushClipPath,
+              CommandTag::kPushClipStroke, CommandTag::kPopClip, CommandTag::kBeginGroup,
+              CommandTag::kEndGroup, CommandTag::kFillShading, CommandTag::kDrawImage,
+              CommandTag::kDrawImageMask})
             caps.commands.set(size_t(t));
         caps.rgba8 = true;
         caps.nchannel = true;
@@ -159,7 +142,10 @@ class GpuRendererImpl final : public GpuRenderer {
     Status renderTile(uint32_t tile, const render::RenderTarget& target);
     Status drawCommand(uint32_t index);
     void stencilFans(uint32_t index, dl::FillRule rule);
-    void coverSolid(const IntRect& r, const uint8_t* color);
+    /// The cover pass of `command` over `r`: its paint where the stencil is non-zero.
+    Status cover(const IntRect& r, const scene::PreparedCommand& command);
+    /// The paint program's uniforms and texture for `command`'s paint.
+    Status setPaint(const Program& p, const scene::PreparedCommand& command);
     void bindInstance(const FramebufferInstance& instance, uint32_t fbo);
     void setRect(const Program& p, const IntRect& r);
     IntRect tileRect(const dl::Rect& bounds) const;
@@ -395,8 +381,8 @@ void GpuRendererImpl::bindInstance(const FramebufferInstance& instance, uint32_t
 
 void GpuRendererImpl::setRect(const Program& p, const IntRect& r) {
     const GlApi& gl = mContext->gl();
-    gl.Uniform4f(p.device, 0.0f, 0.0f, 2.0f / float(mTileW), 2.0f / float(mTileH));
-    gl.Uniform4f(p.rect, float(r.x0), float(r.y0), float(r.x1), float(r.y1));
+    gl.Uniform4f(p[U::kDevice], 0.0f, 0.0f, 2.0f / float(mTileW), 2.0f / float(mTileH));
+    gl.Uniform4f(p[U::kRect], float(r.x0), float(r.y0), float(r.x1), float(r.y1));
 }
 
 Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& target) {
@@ -444,12 +430,12 @@ void GpuRendererImpl::stencilFans(uint32_t index, dl::FillRule rule) {
     const GlApi& gl = mContext->gl();
     const Program& p = mPrograms.path;
     gl.UseProgram(p.id);
-    gl.Uniform4f(p.device, float(mTileX), float(mTileY), 2.0f / float(mTileW),
+    gl.Uniform4f(p[U::kDevice], float(mTileX), float(mTileY), 2.0f / float(mTileW),
                  2.0f / float(mTileH));
     gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     gl.Disable(GL_BLEND);
     // Only samples inside every clip (level k) count the winding: (k − ½)/256 <= stored.
-    gl.Uniform1f(p.depth, levelDepth(double(mClipDepth) - 0.5));
+    gl.Uniform1f(p[U::kDepth], levelDepth(double(mClipDepth) - 0.5));
     gl.DepthFunc(GL_LEQUAL);
     gl.DepthMask(GL_FALSE);
     gl.StencilFunc(GL_ALWAYS, 0, 0xFF);
@@ -465,12 +451,15 @@ void GpuRendererImpl::stencilFans(uint32_t index, dl::FillRule rule) {
     gl.DrawArrays(GL_TRIANGLES, GLint(range.first), GLsizei(range.count));
 }
 
-void GpuRendererImpl::coverSolid(const IntRect& r, const uint8_t* color) {
+Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& command) {
     const GlApi& gl = mContext->gl();
     const FramebufferInstance& instance = *mStack.back();
-    const Program& p = mPrograms.solid;
+    const Program& p = mPrograms.paint;
     gl.UseProgram(p.id);
     setRect(p, r);
+    gl.Uniform2f(p[U::kOrigin], float(mTileX), float(mTileY));
+    gl.Uniform1f(p[U::kMax], float(mSampleMax));
+    TESSERA_RETURN_IF_ERROR(setPaint(p, command));
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     gl.Enable(GL_BLEND);
     gl.BlendEquation(GL_FUNC_ADD);
@@ -480,6 +469,14 @@ void GpuRendererImpl::coverSolid(const IntRect& r, const uint8_t* color) {
     gl.DepthMask(GL_FALSE);
     gl.StencilFunc(GL_NOTEQUAL, 0, 0xFF);
     gl.StencilMask(0xFF);
+    // A solid paint's working pixel, or an image mask's color, as layer colors.
+    const scene::ImagePaint* image =
+        command.image != dl::kNone
+            ? static_cast<const scene::ImagePaint*>(mGeometry->rowSource(command))
+            : nullptr;
+    const uint8_t* color = image ? (image->isMask() ? image->maskColor().data() : nullptr)
+                           : mGeometry->shading(command.paint) ? nullptr
+                                                               : mGeometry->color(command.paint);
     const bool deep = mKey.deep;
     auto sample = [&](uint32_t c) {
         uint32_t v = deep ? uint32_t(reinterpret_cast<const uint16_t*>(color)[c]) : color[c];
@@ -492,19 +489,75 @@ void GpuRendererImpl::coverSolid(const IntRect& r, const uint8_t* color) {
     for (uint32_t f = 0; f < instance.fbos.size(); ++f) {
         const bool last = f + 1 == instance.fbos.size();
         gl.StencilOp(GL_KEEP, GL_KEEP, last ? GL_ZERO : GL_KEEP);
-        float colors[8][4] = {};
-        for (uint32_t i = 0; i < instance.layersOf(f); ++i) {
-            const uint32_t layer = f * instance.layersPerFbo + i;
-            for (uint32_t c = 0; c < 3; ++c) {
-                const uint32_t ink = layer * 3 + c;
-                colors[i][c] = ink < inks ? sample(ink) : 0.0f;
+        gl.Uniform1i(p[U::kFirstLayer], GLint(f * instance.layersPerFbo));
+        gl.Uniform1i(p[U::kLayerCount], GLint(instance.layersOf(f)));
+        if (color != nullptr) {
+            float colors[8][4] = {};
+            for (uint32_t i = 0; i < instance.layersOf(f); ++i) {
+                const uint32_t layer = f * instance.layersPerFbo + i;
+                for (uint32_t c = 0; c < 3; ++c) {
+                    const uint32_t ink = layer * 3 + c;
+                    colors[i][c] = ink < inks ? sample(ink) : 0.0f;
+                }
+                colors[i][3] = sample(inks);
             }
-            colors[i][3] = sample(inks);
+            gl.Uniform4fv(p[U::kColor], 8, &colors[0][0]);
         }
-        gl.Uniform4fv(p.color, 8, &colors[0][0]);
         bindInstance(instance, f);
         gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     }
+    gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    return Status::ok();
+}
+
+Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand& command) {
+    const GlApi& gl = mContext->gl();
+    auto rows = [&](U x, U y, const dl::Affine& m) {
+        gl.Uniform3f(p[x], m.a, m.c, m.e);
+        gl.Uniform3f(p[y], m.b, m.d, m.f);
+    };
+    auto bind = [&](const void* source, const std::vector<uint8_t>& texels, uint32_t width,
+                    uint32_t height, uint32_t pixelBytes, bool mask) -> Status {
+        auto t = mScene.texture(gl, source, texels.data(), width, height, pixelBytes, mask,
+                                mKey.layers, mKey.deep, mInfo.maxTextureSize);
+        if (!t) return t.status();
+        gl.ActiveTexture(GL_TEXTURE0);
+        gl.BindTexture(GL_TEXTURE_2D_ARRAY, t->id);
+        gl.Uniform1i(p[U::kTexels], 0);
+        gl.Uniform2i(p[U::kTexSize], GLint(t->width), GLint(t->height));
+        return Status::ok();
+    };
+    if (command.image != dl::kNone) {
+        const auto* image = static_cast<const scene::ImagePaint*>(mGeometry->rowSource(command));
+        gl.Uniform1i(p[U::kPaint], image->isMask() ? kPaintImageMask : kPaintImage);
+        rows(U::kToTexelX, U::kToTexelY, image->deviceToTexel());
+        gl.Uniform1i(p[U::kFilter], GLint(image->filter()));
+        return bind(image, image->texels(), image->textureWidth(), image->textureHeight(),
+                    image->pixelBytes(), image->isMask());
+    }
+    if (const scene::ShadingPaint* shading = mGeometry->shading(command.paint)) {
+        using Kind = scene::ShadingPaint::Kind;
+        gl.Uniform1i(p[U::kPaint], kPaintShading);
+        gl.Uniform1i(p[U::kShadingKind], shading->kind() == Kind::kFunction ? 0
+                                         : shading->kind() == Kind::kAxial  ? 1
+                                                                            : 2);
+        rows(U::kToShadingX, U::kToShadingY, shading->deviceToShading());
+        const auto& k = shading->coords();
+        gl.Uniform3f(p[U::kCoords0], k[0], k[1], k[2]);
+        gl.Uniform3f(p[U::kCoords1], k[3], k[4], k[5]);
+        gl.Uniform2i(p[U::kExtend], shading->extend()[0], shading->extend()[1]);
+        gl.Uniform1i(p[U::kHasBBox], shading->hasBBox());
+        const dl::Rect& b = shading->bbox();
+        gl.Uniform4f(p[U::kBBox], b.x0, b.y0, b.x1, b.y1);
+        rows(U::kToDomainX, U::kToDomainY, shading->shadingToDomain());
+        const auto& d = shading->domain();
+        gl.Uniform4f(p[U::kDomain], d[0], d[1], d[2], d[3]);
+        const uint32_t n = shading->tableSize();
+        const bool function = shading->kind() == Kind::kFunction;
+        return bind(shading, shading->table(), n, function ? n : 1, shading->pixelBytes(), false);
+    }
+    gl.Uniform1i(p[U::kPaint], kPaintSolid);
+    return Status::ok();
 }
 
 Status GpuRendererImpl::drawCommand(uint32_t index) {
@@ -513,12 +566,18 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
     const IntRect r = tileRect(mBins.bounds(index));
     switch (c.tag) {
     case dl::CommandTag::kFillPath:
-    case dl::CommandTag::kStrokePath: {
-        if (r.isEmpty() || c.paint == dl::kNone) return Status::ok();
-        const uint8_t* color = mGeometry->color(c.paint);
+    case dl::CommandTag::kStrokePath:
+    case dl::CommandTag::kFillShading:
+    case dl::CommandTag::kDrawImage:
+    case dl::CommandTag::kDrawImageMask: {
+        // An image command without an ImagePaint paints nothing (nothing marks, e.g. a
+        // Separation "None"); so does a fill without a paint.
+        const bool isImage =
+            c.tag == dl::CommandTag::kDrawImage || c.tag == dl::CommandTag::kDrawImageMask;
+        if (r.isEmpty() || (isImage ? c.image == dl::kNone : c.paint == dl::kNone))
+            return Status::ok();
         stencilFans(index, c.rule);
-        coverSolid(r, color);
-        return Status::ok();
+        return cover(r, c);
     }
     case dl::CommandTag::kPushClipPath:
     case dl::CommandTag::kPushClipStroke: {
@@ -533,7 +592,7 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
         const Program& p = mPrograms.rectStencil;
         gl.UseProgram(p.id);
         setRect(p, r);
-        gl.Uniform1f(p.depth, levelDepth(mClipDepth + 1));
+        gl.Uniform1f(p[U::kDepth], levelDepth(mClipDepth + 1));
         gl.DepthFunc(GL_ALWAYS);
         gl.DepthMask(GL_TRUE);
         gl.StencilFunc(GL_NOTEQUAL, 0, 0xFF);
@@ -556,14 +615,14 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
         bindInstance(*mStack.back(), 0);
         --mClipDepth;
         if (r.isEmpty()) return Status::ok();
-        gl.Uniform1f(p.depth, levelDepth(double(mClipDepth) + 0.5));
+        gl.Uniform1f(p[U::kDepth], levelDepth(double(mClipDepth) + 0.5));
         gl.DepthFunc(GL_LESS);
         gl.DepthMask(GL_FALSE);
         gl.StencilFunc(GL_ALWAYS, 1, 0xFF);
         gl.StencilMask(0xFF);
         gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
         gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-        gl.Uniform1f(p.depth, levelDepth(mClipDepth));
+        gl.Uniform1f(p[U::kDepth], levelDepth(mClipDepth));
         gl.DepthFunc(GL_ALWAYS);
         gl.DepthMask(GL_TRUE);
         gl.StencilFunc(GL_EQUAL, 1, 0xFF);
@@ -613,13 +672,13 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
         gl.ActiveTexture(GL_TEXTURE0);
         gl.BindTexture(multisample ? GL_TEXTURE_2D_MULTISAMPLE_ARRAY : GL_TEXTURE_2D_ARRAY,
                        group->texture);
-        gl.Uniform1i(p.layers, 0);
-        gl.Uniform1f(p.opacity, opacity);
-        gl.Uniform1i(p.complemented,
+        gl.Uniform1i(p[U::kLayers], 0);
+        gl.Uniform1f(p[U::kOpacity], opacity);
+        gl.Uniform1i(p[U::kComplemented],
                      render::isNChannel(mGeometry->layout().format) ? GL_TRUE : GL_FALSE);
         for (uint32_t f = 0; f < parent.fbos.size() && !r.isEmpty(); ++f) {
-            gl.Uniform1i(p.firstLayer, GLint(f * parent.layersPerFbo));
-            gl.Uniform1i(p.layerCount, GLint(parent.layersOf(f)));
+            gl.Uniform1i(p[U::kFirstLayer], GLint(f * parent.layersPerFbo));
+            gl.Uniform1i(p[U::kLayerCount], GLint(parent.layersOf(f)));
             bindInstance(parent, f);
             gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
         }

@@ -1,5 +1,6 @@
 #include "gpu_scene.h"
 
+#include <cstring>
 #include <limits>
 
 namespace tessera::gpu {
@@ -7,6 +8,7 @@ namespace tessera::gpu {
 Status GpuScene::upload(const GlApi& gl, const scene::SceneGeometry& geometry) {
     if (mGeometry == &geometry && mSerial == geometry.serial()) return Status::ok();
     mGeometry = nullptr;
+    clearTextures(&gl);
     mVertices.clear();
     mRanges.assign(geometry.size(), Range{});
     for (uint32_t i = 0; i < geometry.size(); ++i) {
@@ -53,7 +55,74 @@ Status GpuScene::upload(const GlApi& gl, const scene::SceneGeometry& geometry) {
     return Status::ok();
 }
 
+void GpuScene::clearTextures(const GlApi* gl) {
+    if (gl != nullptr)
+        for (auto& [source, t] : mTextures)
+            gl->DeleteTextures(1, &t.id);
+    mTextures.clear();
+}
+
+Result<GpuScene::Texture> GpuScene::texture(const GlApi& gl, const void* source,
+                                            const uint8_t* texels, uint32_t width, uint32_t height,
+                                            uint32_t pixelBytes, bool mask, uint32_t layers,
+                                            bool deep, uint32_t maxSize) {
+    if (auto found = mTextures.find(source); found != mTextures.end()) return found->second;
+    if (width > maxSize || height > maxSize)
+        return Status(ErrorCode::kUnsupported,
+                      "a " + std::to_string(width) + "x" + std::to_string(height) +
+                          " texture is over the GPU's " + std::to_string(maxSize) +
+                          " texels a side (not drawn by the gpu backend yet, issue #5)");
+    Texture t{0, width, height};
+    const uint32_t count = mask ? 1 : layers;
+    const size_t texelsPerLayer = size_t(width) * height;
+    const uint32_t sampleBytes = deep ? 2 : 1;
+    gl.GenTextures(1, &t.id);
+    gl.BindTexture(GL_TEXTURE_2D_ARRAY, t.id);
+    gl.TexStorage3D(GL_TEXTURE_2D_ARRAY, 1,
+                    mask   ? GL_R8
+                    : deep ? GL_RGBA16
+                           : GL_RGBA8,
+                    GLsizei(width), GLsizei(height), GLsizei(count));
+    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    if (mask) {
+        gl.TexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, 0, GLsizei(width), GLsizei(height), 1,
+                         GL_RED, GL_UNSIGNED_BYTE, texels);
+    } else {
+        // Working pixel (samples s[0..n−1], alpha last) → layer l: s[3l], s[3l+1], s[3l+2], alpha.
+        const uint32_t samples = pixelBytes / sampleBytes;
+        const uint32_t inks = samples - 1;
+        mStaging.resize(texelsPerLayer * 4 * sampleBytes);
+        for (uint32_t l = 0; l < count; ++l) {
+            for (size_t i = 0; i < texelsPerLayer; ++i) {
+                const uint8_t* px = texels + i * pixelBytes;
+                uint8_t* out = mStaging.data() + i * 4 * sampleBytes;
+                for (uint32_t c = 0; c < 4; ++c) {
+                    const uint32_t at = c == 3 ? inks : (samples == 4 ? c : 3 * l + c);
+                    if (c < 3 && samples != 4 && at >= inks)
+                        std::memset(out + c * sampleBytes, 0, sampleBytes);
+                    else
+                        std::memcpy(out + c * sampleBytes, px + at * sampleBytes, sampleBytes);
+                }
+            }
+            gl.TexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(l), GLsizei(width),
+                             GLsizei(height), 1, GL_RGBA,
+                             deep ? GL_UNSIGNED_SHORT : GL_UNSIGNED_BYTE, mStaging.data());
+        }
+    }
+    gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    if (gl.GetError() == GL_OUT_OF_MEMORY) {
+        gl.DeleteTextures(1, &t.id);
+        return Status(ErrorCode::kOutOfMemory, "the GPU refused a " + std::to_string(width) + "x" +
+                                                   std::to_string(height) + " texture");
+    }
+    mTextures.emplace(source, t);
+    return t;
+}
+
 void GpuScene::clear(const GlApi* gl) {
+    clearTextures(gl);
     if (gl != nullptr && mVao != 0) {
         gl->DeleteVertexArrays(1, &mVao);
         gl->DeleteBuffers(1, &mVbo);

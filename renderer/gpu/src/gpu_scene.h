@@ -8,6 +8,7 @@
 #include "tessera/dl/status.h"
 #include "tessera/scene/prepared_scene.h"
 
+#include <unordered_map>
 #include <vector>
 
 namespace tessera::gpu {
@@ -24,6 +25,20 @@ class GpuScene {
     /// Deletes the GL objects (or forgets them after a lost context).
     void clear(const GlApi* gl);
 
+    /// A texture of an image's texels or a shading's table (renderer/scene's ImagePaint,
+    /// ShadingPaint), laid out as the framebuffer's layers: RGB one RGBA layer; NChannel inks
+    /// 3l..3l+2 and alpha in layer l; a stencil mask one R8 layer.
+    struct Texture {
+        GLuint id = 0;
+        uint32_t width = 0, height = 0;
+    };
+    /// The texture of `source` (an ImagePaint or ShadingPaint of the uploaded geometry), made on
+    /// first use. `layers` and `deep` describe the working pixels. Errors: kUnsupported past
+    /// `maxSize` texels a side, kOutOfMemory when the driver refuses it.
+    Result<Texture> texture(const GlApi& gl, const void* source, const uint8_t* texels,
+                            uint32_t width, uint32_t height, uint32_t pixelBytes, bool mask,
+                            uint32_t layers, bool deep, uint32_t maxSize);
+
     const Range& range(uint32_t command) const { return mRanges[command]; }
     GLuint vertexArray() const { return mVao; }
     uint64_t bytes() const { return mBytes; }
@@ -32,7 +47,10 @@ class GpuScene {
     const scene::SceneGeometry* mGeometry = nullptr;
     uint64_t mSerial = 0;
     std::vector<Range> mRanges;
-    std::vector<float> mVertices; ///< staging, kept to reuse its capacity
+    std::vector<float> mVertices;                       ///< staging, kept to reuse its capacity
+    std::unordered_map<const void*, Texture> mTextures; ///< of the uploaded geometry
+    std::vector<uint8_t> mStaging;
+    void clearTextures(const GlApi* gl);
     GLuint mVao = 0, mVbo = 0;
     uint64_t mBytes = 0;
 };

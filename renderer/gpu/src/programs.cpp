@@ -57,16 +57,14 @@ Result<GLuint> compile(const GlApi& gl, GLenum stage, const char* name, const ch
 }
 
 void locate(const GlApi& gl, Program& p) {
-    auto at = [&](const char* n) { return gl.GetUniformLocation(p.id, n); };
-    p.device = at("uDevice");
-    p.rect = at("uRect");
-    p.depth = at("uDepth");
-    p.color = at("uColor");
-    p.layers = at("uLayers");
-    p.firstLayer = at("uFirstLayer");
-    p.layerCount = at("uLayerCount");
-    p.opacity = at("uOpacity");
-    p.complemented = at("uComplemented");
+    static constexpr const char* kNames[size_t(U::kCount)] = {
+        "uDevice",     "uRect",       "uDepth",        "uColor",    "uLayers", "uFirstLayer",
+        "uLayerCount", "uOpacity",    "uComplemented", "uPaint",    "uOrigin", "uMax",
+        "uTexels",     "uTexSize",    "uToTexelX",     "uToTexelY", "uFilter", "uShadingKind",
+        "uToShadingX", "uToShadingY", "uCoords0",      "uCoords1",  "uExtend", "uHasBBox",
+        "uBBox",       "uToDomainX",  "uToDomainY",    "uDomain"};
+    for (size_t i = 0; i < size_t(U::kCount); ++i)
+        p.at[i] = gl.GetUniformLocation(p.id, kNames[i]);
 }
 
 } // namespace
@@ -79,7 +77,7 @@ Status Programs::build(const GlApi& gl, const std::string& cacheDir, const std::
     using namespace shaders;
     TESSERA_RETURN_IF_ERROR(link(gl, path, "path", k_path_vert, k_empty_frag, ""));
     TESSERA_RETURN_IF_ERROR(link(gl, rectStencil, "rect-stencil", k_rect_vert, k_empty_frag, ""));
-    TESSERA_RETURN_IF_ERROR(link(gl, solid, "solid", k_rect_vert, k_solid_frag, ""));
+    TESSERA_RETURN_IF_ERROR(link(gl, paint, "paint", k_rect_vert, k_paint_frag, ""));
     TESSERA_RETURN_IF_ERROR(link(gl, composite, "composite", k_rect_vert, k_composite_frag, ""));
     TESSERA_RETURN_IF_ERROR(link(gl, compositeMs, "composite-ms", k_rect_vert, k_composite_frag,
                                  "#define MULTISAMPLE 1\n"));
@@ -160,7 +158,7 @@ Status Programs::link(const GlApi& gl, Program& program, const char* name, const
 }
 
 void Programs::release(const GlApi& gl) {
-    for (Program* p : {&path, &rectStencil, &solid, &composite, &compositeMs}) {
+    for (Program* p : {&path, &rectStencil, &paint, &composite, &compositeMs}) {
         if (p->id != 0) gl.DeleteProgram(p->id);
         *p = Program{};
     }

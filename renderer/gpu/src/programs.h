@@ -8,15 +8,50 @@
 #include "gl_api.h"
 #include "tessera/dl/status.h"
 
+#include <array>
 #include <string>
 
 namespace tessera::gpu {
 
-/// One linked program and the uniform locations the backend sets.
+/// The uniforms the backend sets, by name (programs that lack one report location −1, which GL
+/// ignores).
+enum class U : uint8_t {
+    kDevice,
+    kRect,
+    kDepth,
+    kColor,
+    kLayers,
+    kFirstLayer,
+    kLayerCount,
+    kOpacity,
+    kComplemented,
+    kPaint,
+    kOrigin,
+    kMax,
+    kTexels,
+    kTexSize,
+    kToTexelX,
+    kToTexelY,
+    kFilter,
+    kShadingKind,
+    kToShadingX,
+    kToShadingY,
+    kCoords0,
+    kCoords1,
+    kExtend,
+    kHasBBox,
+    kBBox,
+    kToDomainX,
+    kToDomainY,
+    kDomain,
+    kCount
+};
+
+/// One linked program and its uniform locations.
 struct Program {
     GLuint id = 0;
-    GLint device = -1, rect = -1, color = -1, depth = -1; // path, rect, solid
-    GLint layers = -1, firstLayer = -1, layerCount = -1, opacity = -1, complemented = -1;
+    std::array<GLint, size_t(U::kCount)> at{};
+    GLint operator[](U u) const { return at[size_t(u)]; }
 };
 
 class Programs {
@@ -29,7 +64,7 @@ class Programs {
 
     Program path;           ///< path.vert + empty.frag: stencil fans
     Program rectStencil;    ///< rect.vert + empty.frag: clip covers, stencil resets
-    Program solid;          ///< rect.vert + solid.frag: solid covers
+    Program paint;          ///< rect.vert + paint.frag: covers (solid, image, shading)
     Program composite;      ///< rect.vert + composite.frag, single-sample layers
     Program compositeMs;    ///< the same over multisample layers, sample by sample
     uint32_t cacheHits = 0; ///< programs loaded from the binary cache

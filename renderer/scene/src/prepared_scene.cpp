@@ -25,7 +25,7 @@ bool isTrivialGroup(const dl::Group& g) {
 Status unsupported(uint32_t index, const dl::Command& c, const std::string& what) {
     return {ErrorCode::kUnsupported, "command " + std::to_string(index) + " (" +
                                          dl::commandTagName(c.tag) + "): " + what +
-                                         " is not drawn by the cpu backend yet"};
+                                         " is not drawn by the cpu or gpu backend yet (issue #6)"};
 }
 
 /// Function-based, axial and radial shadings are drawn (ShadingPaint); meshes are not yet.

@@ -18,7 +18,7 @@ constexpr uint32_t kFunctionEntries = 128;
 
 Status unsupportedShading(const dl::Shading& s) {
     return {ErrorCode::kUnsupported, std::string("shading (") + dl::shadingKindName(s.kind) +
-                                         ") is not drawn by the cpu backend yet (issue #6)"};
+                                         ") is not drawn by the cpu or gpu backend yet (issue #6)"};
 }
 
 /// Shading color at function input(s) `in` as a working pixel.

@@ -363,28 +363,100 @@ TEST_F(GpuTest, ContextLossFailsTheRenderAndTheNextOneRunsOnANewContext) {
     EXPECT_EQ(before, after);
 }
 
-TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
+dl::DisplayList axialScene(bool radial, bool extend) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     dl::Shading shading;
-    shading.kind = dl::ShadingKind::kAxial;
+    shading.kind = radial ? dl::ShadingKind::kRadial : dl::ShadingKind::kAxial;
     shading.space = dl::kDeviceRGB;
-    shading.coords = {0, 0, 64, 0};
+    shading.coords = radial ? std::array<float, 6>{24, 28, 4, 36, 34, 26}
+                            : std::array<float, 6>{12, 8, 52, 50, 0, 0};
+    shading.extend = {extend, extend};
     dl::SampledFunction f;
     f.inputs = 1;
     f.outputs = 3;
     f.domain = {0, 1};
-    f.size = {2};
-    f.samples = {1, 0, 0, 0, 0, 1};
+    f.size = {3};
+    f.samples = {1, 0, 0, 0, 1, 0.2f, 0.1f, 0.2f, 1};
     shading.function = b.addFunction(std::move(f));
     dl::Paint paint;
     paint.kind = dl::PaintKind::kShading;
     paint.shading = b.addShading(std::move(shading));
-    b.fillShading(b.addPaint(paint));
+    paint.alpha = 0.8f;
+    const uint32_t shade = b.addPaint(paint);
+    dl::PathBuilder backdrop;
+    backdrop.rect(0, 0, 64, 64);
+    b.fillPath(b.addPath(backdrop), 0, dl::FillRule::kNonZero, rgb(b, 0.9f, 0.9f, 0.3f));
+    b.fillPath(b.addPath(star(32, 32, 30)), 0, dl::FillRule::kNonZero, shade);
+    dl::PathBuilder clip;
+    clip.ellipse(44, 48, 14, 12);
+    b.pushClipPath(b.addPath(clip), 0, dl::FillRule::kNonZero);
+    b.fillShading(shade);
+    b.popClip();
+    return finish(b);
+}
+
+TEST_F(GpuTest, AxialAndRadialShadingsMatchTheCpu) {
+    for (bool radial : {false, true})
+        for (bool extend : {false, true})
+            for (auto format :
+                 {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8,
+                  render::PixelFormat::kNChannel16}) {
+                Frame f;
+                f.format = format;
+                const GpuCpuDiff d = compare(axialScene(radial, extend), f);
+                EXPECT_TRUE(d.passes(kAllowedDelta, kBudget))
+                    << "radial " << radial << " extend " << extend << " format " << int(format)
+                    << ": " << d.describe();
+            }
+}
+
+TEST_F(GpuTest, ImagesAndImageMasksMatchTheCpu) {
+    // An 8×6 RGB image drawn magnified (nearest, and bicubic with /Interpolate), rotated and
+    // minified (bilinear), and a 1-bit stencil mask painted with a CMYK-convertible color.
+    for (auto format : {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8,
+                        render::PixelFormat::kNChannel16}) {
+        dl::DisplayListBuilder b({0, 0, 64, 64});
+        dl::Image image;
+        image.width = 8;
+        image.height = 6;
+        image.space = dl::kDeviceRGB;
+        image.bitsPerComponent = 8;
+        for (uint32_t i = 0; i < 8 * 6; ++i)
+            for (uint32_t c = 0; c < 3; ++c)
+                image.pixels.push_back(uint8_t((i * 37 + c * 91) % 256));
+        dl::Image smooth = image;
+        smooth.interpolate = true;
+        const uint32_t nearest = b.addImage(image), bicubic = b.addImage(smooth);
+        b.drawImage(nearest, b.addTransform({30, 0, 0, 24, 2, 2}));
+        b.drawImage(bicubic, b.addTransform({0, 26, -28, 0, 62, 30}));
+        b.drawImage(nearest, b.addTransform({5, 2, -2, 4, 10, 40}));
+        dl::Image mask;
+        mask.width = 4;
+        mask.height = 4;
+        mask.isMask = true;
+        mask.bitsPerComponent = 1;
+        mask.pixels = {0x50, 0xA0, 0x50, 0xA0};
+        b.drawImageMask(b.addImage(mask), b.addTransform({24, 0, 0, 24, 36, 36}),
+                        rgb(b, 0.2f, 0.3f, 0.9f, 0.9f));
+        Frame f;
+        f.format = format;
+        const GpuCpuDiff d = compare(finish(b), f);
+        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << int(format) << ": " << d.describe();
+    }
+}
+
+TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    dl::PathBuilder p;
+    p.rect(4, 4, 40, 40);
+    const float c[3] = {1, 0, 0};
+    b.fillPath(b.addPath(p), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceRGB, c, 1.0f, dl::BlendMode::kMultiply));
     const dl::DisplayList list = finish(b);
     std::vector<uint8_t> pixels;
     const Status s = renderInto(*sGpu, list, Frame{}, pixels);
     EXPECT_EQ(s.code(), ErrorCode::kUnsupported);
-    EXPECT_NE(s.message().find("shading"), std::string::npos) << s.toString();
+    EXPECT_NE(s.message().find("multiply"), std::string::npos) << s.toString();
     EXPECT_NE(s.message().find("gpu backend"), std::string::npos) << s.toString();
 }
 

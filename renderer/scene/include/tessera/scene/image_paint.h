@@ -41,6 +41,16 @@ class ImagePaint final : public RowSource {
     Filter filter() const { return mFilter; }
     uint32_t textureWidth() const { return mWidth; }
     uint32_t textureHeight() const { return mHeight; }
+    // What shadeRow() samples, for the GPU backend's textures (the same texels, the same math):
+    bool isMask() const { return mIsMask; }
+    /// Working pixels (pixelBytes() each), or one byte per texel for a mask; rows of
+    /// textureWidth(), textureHeight() rows.
+    const std::vector<uint8_t>& texels() const { return mTexels; }
+    uint32_t pixelBytes() const { return mPixelBytes; }
+    /// A mask's paint color as one working pixel.
+    const std::vector<uint8_t>& maskColor() const { return mMaskColor; }
+    /// Device → texel coordinates (texel centres at +0.5).
+    const dl::Affine& deviceToTexel() const { return mDeviceToTexel; }
 
   private:
     /// Fills mTexels from the decoded rows, box-filtered by `factor` (texture size set).

@@ -36,8 +36,23 @@ class ShadingPaint final : public RowSource {
     /// Device-space bounds of what it paints (its BBox, else unbounded: empty = none known).
     const dl::Rect& deviceBounds() const { return mDeviceBounds; }
 
-  private:
     enum class Kind : uint8_t { kFunction, kAxial, kRadial };
+    // What shadeRow() evaluates, for the GPU backend's shader (the same table, the same math):
+    Kind kind() const { return mKind; }
+    const dl::Affine& deviceToShading() const { return mDeviceToShading; }
+    const std::array<float, 6>& coords() const { return mCoords; }
+    const std::array<bool, 2>& extend() const { return mExtend; }
+    bool hasBBox() const { return mHasBBox; }
+    const dl::Rect& bbox() const { return mBBox; }
+    const dl::Affine& shadingToDomain() const { return mShadingToDomain; }
+    const std::array<float, 4>& domain() const { return mDomain; }
+    /// Entries per side (function: tableSize² entries) or in all (axial, radial).
+    uint32_t tableSize() const { return mTableSize; }
+    /// Working pixels (pixelBytes() each), row by row for function shadings.
+    const std::vector<uint8_t>& table() const { return mTable; }
+    uint32_t pixelBytes() const { return mPixelBytes; }
+
+  private:
     /// Table entry for parameter position `u` in [0, 1] (axial/radial), or none.
     const uint8_t* entry1d(float s) const;
     /// s of the radial shading at shading-space point (px, py) (§8.7.4.5.4), or NaN when no
