@@ -149,7 +149,20 @@ class GpuRendererImpl final : public GpuRenderer {
     void bindInstance(const FramebufferInstance& instance, uint32_t fbo);
     void setRect(const Program& p, const IntRect& r);
     IntRect tileRect(const dl::Rect& bounds) const;
-    Status readTile(const render::RenderTarget& target);
+    /// Readback (paper: PBOs with fences): issueRead() resolves the tile's layers and queues
+    /// their copy into a pixel-pack buffer with a fence, then finishes the previous tile's read,
+    /// so the GPU renders tile t + 1 while tile t's pixels travel; finishReads() drains.
+    struct PendingRead {
+        GLuint buffer = 0;
+        GLsync fence = nullptr;
+        bool active = false;
+        int32_t targetX = 0, targetY = 0;
+        uint32_t width = 0, height = 0;
+    };
+    Status issueRead(const render::RenderTarget& target);
+    Status finishRead(PendingRead& read, const render::RenderTarget& target);
+    Status finishReads(const render::RenderTarget& target);
+    void dropReads();
 
     /// What report() shows: copied under the mutex after start and after every render.
     void publish();
@@ -167,7 +180,8 @@ class GpuRendererImpl final : public GpuRenderer {
     FramebufferPool mPool;
     GpuScene mScene;
     uint32_t mSamples = 1;
-    GLuint mPackBuffer = 0;
+    std::array<PendingRead, 2> mReads; ///< alternate: one being filled, one being copied
+    uint32_t mNextRead = 0;
     std::vector<uint8_t> mReadback;
 
     scene::ThreadPool mPrepare;
@@ -201,7 +215,8 @@ Status GpuRendererImpl::startContext() {
     TESSERA_RETURN_IF_ERROR(mPrograms.build(
         gl, mConfig.programCacheDir, mInfo.vendor + "|" + mInfo.renderer + "|" + mInfo.glVersion,
         mInfo.programBinaryFormats > 0));
-    gl.GenBuffers(1, &mPackBuffer);
+    for (PendingRead& read : mReads)
+        gl.GenBuffers(1, &read.buffer);
     // Warm state (DESIGN: Server): the instances the first jobs need exist before the daemon
     // reports ready — RGB and CMYK, antialiased and not, as deep as `warmInstances` groups.
     if (mConfig.warmTileSize > 0) {
@@ -273,9 +288,12 @@ void GpuRendererImpl::releaseGl(bool contextLost) {
     mScene.clear(gl);
     if (gl != nullptr) {
         mPrograms.release(*gl);
-        if (mPackBuffer != 0) gl->DeleteBuffers(1, &mPackBuffer);
+        dropReads();
+        for (PendingRead& read : mReads)
+            if (read.buffer != 0) gl->DeleteBuffers(1, &read.buffer);
     }
-    mPackBuffer = 0;
+    for (PendingRead& read : mReads)
+        read = PendingRead{};
 }
 
 Status GpuRendererImpl::recover(Status lost) {
@@ -337,8 +355,10 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
     const uint32_t tiles = mBins.tileColumns() * mBins.tileRows();
     Status status = Status::ok();
     for (uint32_t tile = 0; tile < tiles && status.isOk(); ++tile) {
-        if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed))
-            return {ErrorCode::kCancelled, "render cancelled"};
+        if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) {
+            status = {ErrorCode::kCancelled, "render cancelled"};
+            break;
+        }
         const uint32_t col = tile % mBins.tileColumns(), row = tile / mBins.tileColumns();
         mTargetX = int32_t(col * tileSize);
         mTargetY = int32_t(row * tileSize);
@@ -348,6 +368,8 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
         mTileH = std::min(tileSize, region.height - uint32_t(mTargetY));
         status = renderTile(tile, target);
     }
+    if (status.isOk()) status = finishReads(target);
+    dropReads();
     for (FramebufferInstance* i : mStack)
         mPool.release(i);
     mStack.clear();
@@ -420,7 +442,7 @@ Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& ta
         TESSERA_RETURN_IF_ERROR(drawCommand(index));
     if (mStack.size() != 1)
         return {ErrorCode::kInternal, "a group was left open at the end of a gpu tile"};
-    TESSERA_RETURN_IF_ERROR(readTile(target));
+    TESSERA_RETURN_IF_ERROR(issueRead(target));
     mPool.release(mStack[0]);
     mStack.clear();
     return Status::ok();
@@ -694,12 +716,15 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
     }
 }
 
-Status GpuRendererImpl::readTile(const render::RenderTarget& target) {
+Status GpuRendererImpl::issueRead(const render::RenderTarget& target) {
     const GlApi& gl = mContext->gl();
     const FramebufferInstance& base = *mStack[0];
     const uint32_t layerBytes = mTileW * mTileH * (mKey.deep ? 8u : 4u);
     const size_t total = size_t(layerBytes) * mKey.layers;
-    gl.BindBuffer(GL_PIXEL_PACK_BUFFER, mPackBuffer);
+    PendingRead& read = mReads[mNextRead];
+    mNextRead = (mNextRead + 1) % uint32_t(mReads.size());
+    if (read.active) TESSERA_RETURN_IF_ERROR(finishRead(read, target));
+    gl.BindBuffer(GL_PIXEL_PACK_BUFFER, read.buffer);
     gl.BufferData(GL_PIXEL_PACK_BUFFER, GLsizeiptr(total), nullptr, GL_STREAM_READ);
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
     const ResolveTarget* resolve = nullptr;
@@ -725,6 +750,49 @@ Status GpuRendererImpl::readTile(const render::RenderTarget& target) {
                       reinterpret_cast<void*>(uintptr_t(layer) * layerBytes));
     }
     gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl.BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+    read.fence = gl.FenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+    gl.Flush(); // the fence must reach the GPU before a wait on it can end
+    read.active = true;
+    read.targetX = mTargetX;
+    read.targetY = mTargetY;
+    read.width = mTileW;
+    read.height = mTileH;
+    return Status::ok();
+}
+
+Status GpuRendererImpl::finishReads(const render::RenderTarget& target) {
+    // In issue order: the older read first.
+    for (uint32_t i = 0; i < mReads.size(); ++i) {
+        PendingRead& read = mReads[(mNextRead + i) % mReads.size()];
+        if (read.active) TESSERA_RETURN_IF_ERROR(finishRead(read, target));
+    }
+    return Status::ok();
+}
+
+void GpuRendererImpl::dropReads() {
+    for (PendingRead& read : mReads) {
+        if (read.fence != nullptr && mContext) mContext->gl().DeleteSync(read.fence);
+        read.fence = nullptr;
+        read.active = false;
+    }
+}
+
+Status GpuRendererImpl::finishRead(PendingRead& read, const render::RenderTarget& target) {
+    const GlApi& gl = mContext->gl();
+    read.active = false;
+    if (read.fence != nullptr) {
+        // A lost context never signals: the wait is bounded, and health() says why.
+        const GLenum waited = gl.ClientWaitSync(read.fence, GL_SYNC_FLUSH_COMMANDS_BIT,
+                                                GLuint64(10) * 1000 * 1000 * 1000);
+        gl.DeleteSync(read.fence);
+        read.fence = nullptr;
+        if (waited == GL_TIMEOUT_EXPIRED || waited == GL_WAIT_FAILED)
+            return {ErrorCode::kInternal, "a GPU tile readback did not complete in 10 s"};
+    }
+    const uint32_t w = read.width, h = read.height;
+    const size_t total = size_t(w) * h * (mKey.deep ? 8u : 4u) * mKey.layers;
+    gl.BindBuffer(GL_PIXEL_PACK_BUFFER, read.buffer);
     const void* mapped =
         gl.MapBufferRange(GL_PIXEL_PACK_BUFFER, 0, GLsizeiptr(total), GL_MAP_READ_BIT);
     if (mapped == nullptr) {
@@ -733,11 +801,11 @@ Status GpuRendererImpl::readTile(const render::RenderTarget& target) {
     }
     const auto* pixels = static_cast<const uint8_t*>(mapped);
     if (!render::isNChannel(target.format)) {
-        for (uint32_t y = 0; y < mTileH; ++y) {
-            uint8_t* out = target.row(uint32_t(mTargetY) + y) + size_t(mTargetX) * 4;
-            std::memcpy(out, pixels + size_t(y) * mTileW * 4, size_t(mTileW) * 4);
+        for (uint32_t y = 0; y < h; ++y) {
+            uint8_t* out = target.row(uint32_t(read.targetY) + y) + size_t(read.targetX) * 4;
+            std::memcpy(out, pixels + size_t(y) * w * 4, size_t(w) * 4);
             if (const render::DisplayTransform* display = mGeometry->display())
-                display->apply(out, mTileW);
+                display->apply(out, w);
         }
     } else {
         // Layer l holds inks 3l..3l+2 complemented (Y = 1 − α·ink) and alpha: the target's
@@ -748,12 +816,12 @@ Status GpuRendererImpl::readTile(const render::RenderTarget& target) {
             using T = decltype(sampleType);
             const T max = T(mSampleMax);
             const T* layers = reinterpret_cast<const T*>(pixels);
-            const size_t layerSamples = size_t(mTileW) * mTileH * 4;
-            for (uint32_t y = 0; y < mTileH; ++y) {
-                T* out = reinterpret_cast<T*>(target.row(uint32_t(mTargetY) + y)) +
-                         size_t(mTargetX) * channels;
-                for (uint32_t x = 0; x < mTileW; ++x, out += channels) {
-                    const size_t at = (size_t(y) * mTileW + x) * 4;
+            const size_t layerSamples = size_t(w) * h * 4;
+            for (uint32_t y = 0; y < h; ++y) {
+                T* out = reinterpret_cast<T*>(target.row(uint32_t(read.targetY) + y)) +
+                         size_t(read.targetX) * channels;
+                for (uint32_t x = 0; x < w; ++x, out += channels) {
+                    const size_t at = (size_t(y) * w + x) * 4;
                     for (uint32_t c = 0; c < inks; ++c)
                         out[c] = T(max - layers[(c / 3) * layerSamples + at + c % 3]);
                     out[inks] = layers[at + 3];

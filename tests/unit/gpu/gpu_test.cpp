@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <gtest/gtest.h>
 #include <random>
 
@@ -209,6 +210,57 @@ TEST_F(GpuTest, StartsOnLlvmpipeAndReportsTheDevice) {
     EXPECT_GE(sGpu->poolStats().instances, 4u);
 }
 
+TEST_F(GpuTest, ProgramBinaryCacheServesTheSecondStart) {
+    if (sGpu->deviceInfo().programBinaryFormats == 0)
+        GTEST_SKIP() << "the driver offers no program binary formats";
+    char dir[] = "/tmp/tessera-gpu-cache-XXXXXX";
+    ASSERT_NE(::mkdtemp(dir), nullptr);
+    gpu::GpuConfig config;
+    config.device = gpu::DevicePreference::kSoftware;
+    config.programCacheDir = dir;
+    config.warmTileSize = 0;
+    auto figure = [](const render::Renderer& r, const std::string& name) {
+        for (const auto& f : r.report().figures)
+            if (f.name == name) return f.value;
+        return -1.0;
+    };
+    {
+        auto first = gpu::createGpuRenderer(config);
+        ASSERT_TRUE(first.isOk()) << first.status().toString();
+        EXPECT_EQ(figure(**first, "gpu_programs_from_cache"), 0.0);
+    }
+    auto second = gpu::createGpuRenderer(config);
+    ASSERT_TRUE(second.isOk()) << second.status().toString();
+    EXPECT_GT(figure(**second, "gpu_programs_from_cache"), 0.0);
+    // And it renders with them.
+    std::vector<uint8_t> a, b;
+    ASSERT_TRUE(renderInto(**second, mixedScene(false), Frame{}, a).isOk());
+    ASSERT_TRUE(renderInto(*sGpu, mixedScene(false), Frame{}, b).isOk());
+    EXPECT_EQ(a, b);
+    std::filesystem::remove_all(dir);
+}
+
+TEST_F(GpuTest, OverThePoolBudgetIsOutOfMemoryNotACrash) {
+    gpu::GpuConfig config;
+    config.device = gpu::DevicePreference::kSoftware;
+    config.warmTileSize = 0;
+    config.poolBudgetBytes = 64 * 64 * 4 * 4 * 2; // stencil + one 64² RGBA instance at 4×
+    auto made = gpu::createGpuRenderer(config);
+    ASSERT_TRUE(made.isOk()) << made.status().toString();
+    std::vector<uint8_t> pixels;
+    Frame f;
+    f.tileSize = 64;
+    // The scene's opacity group needs a second instance: over the budget.
+    const Status s = renderInto(**made, mixedScene(false), f, pixels);
+    EXPECT_EQ(s.code(), ErrorCode::kOutOfMemory) << s.toString();
+    EXPECT_NE(s.message().find("budget"), std::string::npos) << s.toString();
+    EXPECT_GT((*made)->poolStats().refusals, 0u);
+    // A list without groups still fits.
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    b.fillPath(b.addPath(star(32, 32, 20)), 0, dl::FillRule::kNonZero, rgb(b, 1, 0, 0));
+    EXPECT_TRUE(renderInto(**made, finish(b), f, pixels).isOk());
+}
+
 TEST_F(GpuTest, HardwareOnlyIsUnsupportedWithoutAGpu) {
     gpu::GpuConfig config;
     config.device = gpu::DevicePreference::kHardware;
@@ -324,6 +376,25 @@ TEST_F(GpuTest, PreparedListRendersTileByTileAsTheDaemonDoes) {
         render::PixelFormat::kRgba8Premultiplied, 32, 32, 32 * 4, tile.data(), {}};
     options.prepared = cpuPrepared->get();
     EXPECT_EQ(sGpu->render(list, target, options).code(), ErrorCode::kInvalidArgument);
+}
+
+TEST_F(GpuTest, CancelStopsAtATileAndTheNextRenderIsWhole) {
+    const dl::DisplayList list = mixedScene(false);
+    std::vector<uint8_t> pixels(64 * 64 * 4);
+    render::RenderTarget target{
+        render::PixelFormat::kRgba8Premultiplied, 64, 64, 64 * 4, pixels.data(), {}};
+    render::RenderOptions options;
+    options.width = options.height = 64;
+    options.tileSize = 16;
+    const std::atomic<bool> cancel{true};
+    options.cancel = &cancel;
+    EXPECT_EQ(sGpu->render(list, target, options).code(), ErrorCode::kCancelled);
+    const gpu::PoolStats after = sGpu->poolStats();
+    std::vector<uint8_t> whole, again;
+    ASSERT_TRUE(renderInto(*sGpu, list, Frame{}, whole).isOk());
+    ASSERT_TRUE(renderInto(*sGpu, list, Frame{}, again).isOk());
+    EXPECT_EQ(whole, again);
+    EXPECT_EQ(sGpu->poolStats().refusals, after.refusals);
 }
 
 TEST_F(GpuTest, PoolStaysFlatAcrossAThousandRenders) {
