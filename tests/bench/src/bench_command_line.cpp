@@ -38,6 +38,14 @@ void addOptions(CLI::App& app, SceneBenchConfig& config, RawBenchArgs& raw) {
     app.add_option("--spots", raw.spots, "with --color cmyk: spot channels NAME,NAME,…");
     app.add_option("--depth", config.depth, "with --color cmyk: 8 or 16 bits per channel")
         ->capture_default_str();
+    app.add_option("--samples", config.samples, "GPU backend: MSAA samples (1..32)")
+        ->check(CLI::Range(1u, 32u))
+        ->capture_default_str();
+    app.add_option("--gpu-device", config.gpuDevice, "GPU backend: auto, hardware or software")
+        ->capture_default_str();
+    app.add_option("--tile", config.tileSize, "tile side in pixels (16..4096)")
+        ->check(CLI::Range(16u, 4096u))
+        ->capture_default_str();
 }
 
 Result<SceneBenchConfig> finish(SceneBenchConfig config, const RawBenchArgs& raw) {

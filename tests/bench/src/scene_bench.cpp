@@ -37,14 +37,25 @@ Result<std::vector<double>> timeFrames(uint32_t iterations, Frame&& frame) {
 Status runTessera(const dl::DisplayList& list, const cli::OutputGeometry& geometry,
                   const SceneBenchConfig& config, SceneBenchResult& result,
                   std::vector<double>& times) {
-    auto renderer = render::createRenderer(config.backend, {result.threads});
+    render::RendererConfig rendererConfig;
+    rendererConfig.threads = result.threads;
+    rendererConfig.gpu.samples = config.samples;
+    auto device = gpu::parseDevicePreference(config.gpuDevice);
+    if (!device) return device.status();
+    rendererConfig.gpu.device = *device;
+    auto renderer = render::createRenderer(config.backend, rendererConfig);
     if (!renderer) return renderer.status();
     result.backend = (*renderer)->name();
+    for (const auto& [key, value] : (*renderer)->report().info) {
+        if (key == "renderer") result.device = value + result.device;
+        if (key == "samples") result.device += " (" + value + "x MSAA)";
+    }
     render::RenderOptions options;
     options.width = geometry.width;
     options.height = geometry.height;
     options.pageToDevice = geometry.pageToDevice;
     options.threads = result.threads;
+    options.tileSize = config.tileSize;
     render::RgbaImage image;
     render::NChannelImage nchannel;
     if (config.cmyk)
@@ -144,6 +155,7 @@ std::string formatJson(const SceneBenchResult& r) {
                        "\",\"backend\":\"" + r.backend + "\",\"color\":\"" + r.color + "\"," +
                        numbers;
     if (r.prepareEach) json += ",\"prepare_each\":true";
+    if (!r.device.empty()) json += ",\"device\":\"" + jsonEscape(r.device) + "\"";
     if (r.cairoSkipped) json += ",\"cairo_skipped\":" + std::to_string(*r.cairoSkipped);
     return json + "}";
 }
@@ -158,6 +170,7 @@ std::string formatHuman(const SceneBenchResult& r) {
                   r.importMs);
     std::string text = line;
     if (r.prepareEach) text += ", prepared each render";
+    if (!r.device.empty()) text += ", on " + r.device;
     if (r.cairoSkipped) text += ", cairo skipped " + std::to_string(*r.cairoSkipped) + " commands";
     return text;
 }

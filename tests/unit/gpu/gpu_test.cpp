@@ -18,13 +18,22 @@ namespace tessera::testing {
 namespace {
 
 constexpr uint32_t kAllowedDelta = 2; // issue #5: 2/255 outside edge pixels
-constexpr double kBudget = 0.005;     // and at most 0.5% of those over it
+
+/// llvmpipe, unless TESSERA_GPU_TEST_DEVICE says otherwise (tests/bench/gpu-check.sh runs these
+/// tests on a real GPU with "hardware").
+gpu::DevicePreference testDevice() {
+    const char* name = std::getenv("TESSERA_GPU_TEST_DEVICE");
+    auto parsed = gpu::parseDevicePreference(name ? name : "software");
+    return parsed ? *parsed : gpu::DevicePreference::kSoftware;
+}
+bool onLlvmpipe() { return testDevice() == gpu::DevicePreference::kSoftware; }
+constexpr double kBudget = 0.005; // and at most 0.5% of those over it
 
 class GpuTest : public ::testing::Test {
   protected:
     static void SetUpTestSuite() {
         gpu::GpuConfig config;
-        config.device = gpu::DevicePreference::kSoftware;
+        config.device = testDevice();
         config.samples = 4;
         config.debug = std::getenv("TESSERA_GL_DEBUG") != nullptr;
         auto made = gpu::createGpuRenderer(config);
@@ -198,6 +207,11 @@ dl::DisplayList mixedScene(bool nchannel, const std::vector<std::string>& spots 
 
 TEST_F(GpuTest, StartsOnLlvmpipeAndReportsTheDevice) {
     const gpu::DeviceInfo& info = sGpu->deviceInfo();
+    if (!onLlvmpipe()) {
+        EXPECT_TRUE(info.hardware) << info.renderer;
+        EXPECT_EQ(info.platform, "device");
+        GTEST_SKIP() << "on " << info.renderer;
+    }
     EXPECT_EQ(info.platform, "surfaceless");
     EXPECT_NE(info.renderer.find("llvmpipe"), std::string::npos) << info.renderer;
     EXPECT_FALSE(info.hardware);
@@ -205,6 +219,7 @@ TEST_F(GpuTest, StartsOnLlvmpipeAndReportsTheDevice) {
     EXPECT_GE(info.maxSamples, 4u);
     EXPECT_GE(info.maxDrawBuffers, 8u);
     EXPECT_EQ(sGpu->capabilities().maxSamples, 4u);
+    EXPECT_TRUE(info.robustness) << "reset notification";
     EXPECT_STREQ(sGpu->name(), "gpu");
     // Warm: RGB and CMYK instances, antialiased and not, made before the first render.
     EXPECT_GE(sGpu->poolStats().instances, 4u);
@@ -216,7 +231,7 @@ TEST_F(GpuTest, ProgramBinaryCacheServesTheSecondStart) {
     char dir[] = "/tmp/tessera-gpu-cache-XXXXXX";
     ASSERT_NE(::mkdtemp(dir), nullptr);
     gpu::GpuConfig config;
-    config.device = gpu::DevicePreference::kSoftware;
+    config.device = testDevice();
     config.programCacheDir = dir;
     config.warmTileSize = 0;
     auto figure = [](const render::Renderer& r, const std::string& name) {
@@ -242,8 +257,9 @@ TEST_F(GpuTest, ProgramBinaryCacheServesTheSecondStart) {
 
 TEST_F(GpuTest, OverThePoolBudgetIsOutOfMemoryNotACrash) {
     gpu::GpuConfig config;
-    config.device = gpu::DevicePreference::kSoftware;
+    config.device = testDevice();
     config.warmTileSize = 0;
+    config.samples = 4;
     config.poolBudgetBytes = 64 * 64 * 4 * 4 * 2; // stencil + one 64² RGBA instance at 4×
     auto made = gpu::createGpuRenderer(config);
     ASSERT_TRUE(made.isOk()) << made.status().toString();

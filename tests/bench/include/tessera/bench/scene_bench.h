@@ -34,6 +34,10 @@ struct SceneBenchConfig {
     bool cmyk = false;
     std::vector<std::string> spots;
     uint32_t depth = 8;
+    /// GPU backend: MSAA samples (clamped to the device's maximum) and the device.
+    uint32_t samples = 4;
+    std::string gpuDevice = "auto";
+    uint32_t tileSize = 256; ///< RenderOptions::tileSize
 };
 
 /// The measurements of one run.
@@ -41,6 +45,7 @@ struct SceneBenchResult {
     std::string scene;   ///< file name only
     std::string engine;  ///< "tessera" or "cairo"
     std::string backend; ///< the backend's name ("cpu", "gpu"); "cpu" for Cairo's image surface
+    std::string device;  ///< GPU backend: its GL_RENDERER and samples; empty otherwise
     std::string color = "rgb"; ///< "rgb", or "cmyk+N" (N spots), with "/16" at 16 bits
     uint32_t width = 0, height = 0, threads = 0, iterations = 0;
     double importMs = 0;
