@@ -13,6 +13,16 @@ endif()
 
 option(TESSERA_WERROR "Treat warnings as errors" OFF)
 option(TESSERA_BUILD_TESTS "Build tests, conformance runner and benchmarks" ON)
+# The GPU device check (tests/bench/gpu-check.sh): only the display list, the renderers, the GPU
+# unit tests and tessera-gpu-check, without OpenImageIO (its dependencies are ~400 MB that the
+# device machine lacks and the bundle cannot carry). Encoded (PNG/JPEG/TIFF) images answer
+# Unsupported in this build; everything else renders as in the full one.
+option(TESSERA_DEVICE_CHECK "Build only what the GPU device check runs" OFF)
+if(TESSERA_DEVICE_CHECK)
+  set(TESSERA_WITH_OIIO OFF)
+else()
+  set(TESSERA_WITH_OIIO ON)
+endif()
 set(TESSERA_SANITIZE "" CACHE STRING "Sanitizers, e.g. address;undefined")
 # Test data lives in ../shared beside the checkout (or where TESSERA_SHARED_DIR points); tests
 # whose data is missing are reported as skipped.
@@ -45,6 +55,15 @@ target_link_libraries(tessera_options INTERFACE Threads::Threads)
 
 add_subdirectory(protocol)
 add_subdirectory(renderer)
+if(TESSERA_DEVICE_CHECK)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests/reference/device tests/reference)
+  add_subdirectory(tests/unit/gpu)
+  add_subdirectory(tests/bench/device tests/bench)
+  return()
+endif()
 add_subdirectory(client)
 add_subdirectory(server)
 if(TESSERA_BUILD_TESTS)

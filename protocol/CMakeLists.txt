@@ -9,7 +9,6 @@ add_library(tessera_dl
   src/validate_color.cpp
   src/validate_resources.cpp
   src/validate_shading.cpp
-  src/encoded_image_header.cpp
   src/validate_commands.cpp
   src/base64.cpp
   src/json_text_writer.cpp
@@ -24,6 +23,14 @@ target_include_directories(tessera_dl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(tessera_dl PUBLIC tessera::options PRIVATE nlohmann_json::nlohmann_json)
 # OpenImageIO reads the headers of encoded images (encoded_image_header.cpp) so the validator
 # checks their sizes before anything decodes them; private: no OIIO type is in a public header.
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-target_link_libraries(tessera_dl PRIVATE PkgConfig::OIIO)
-add_subdirectory(wire)
+# Without it (TESSERA_DEVICE_CHECK) encoded images are kUnsupported.
+if(TESSERA_WITH_OIIO)
+  pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+  target_sources(tessera_dl PRIVATE src/encoded_image_header.cpp)
+  target_link_libraries(tessera_dl PRIVATE PkgConfig::OIIO)
+else()
+  target_sources(tessera_dl PRIVATE src/encoded_image_header_without_oiio.cpp)
+endif()
+if(NOT TESSERA_DEVICE_CHECK)
+  add_subdirectory(wire)
+endif()
