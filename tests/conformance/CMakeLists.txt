@@ -111,14 +111,14 @@ add_test(NAME conformance.pdfium
 
 set_tests_properties(conformance.resvg conformance.pdfium PROPERTIES LABELS "conformance" TIMEOUT 300)
 
-# The GPU backend (llvmpipe here) against the CPU reference, on the same cases and more: every
-# case either matches outside edge pixels or is excluded with the construct the GPU does not
-# draw yet.
+# The GPU backend (llvmpipe here) against the CPU reference, on the same cases and more, in RGB
+# and CMYK: every case either matches outside edge pixels or is excluded with the construct the
+# GPU does not draw yet.
 set(tessera_conformance_gpu_args
   --corpus ${TESSERA_CORPUS_DIR}
   --tolerances ${CMAKE_CURRENT_SOURCE_DIR}/gpu_tolerances.tsv
   --known-failures ${CMAKE_CURRENT_SOURCE_DIR}/gpu_known_failures.tsv
-  --backend gpu --against cpu --jobs 2)
+  --backend gpu --against cpu --nchannel --jobs 2)
 add_test(NAME conformance.gpu.resvg
   COMMAND tessera-conformance --suite resvg ${tessera_conformance_gpu_args}
     --include "shapes/*" "painting/*" "structure/*" "masking/*"

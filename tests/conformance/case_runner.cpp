@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 
 namespace tessera::conformance {
 namespace {
@@ -43,9 +44,9 @@ std::string describeDropped(const std::vector<DroppedConstruct>& dropped) {
 }
 
 CaseRunner::CaseRunner(std::unique_ptr<render::Renderer> renderer, uint32_t renderThreads,
-                       std::unique_ptr<render::Renderer> reference)
+                       std::unique_ptr<render::Renderer> reference, bool nchannel)
     : mRenderer(std::move(renderer)), mReference(std::move(reference)),
-      mRenderThreads(renderThreads) {}
+      mRenderThreads(renderThreads), mNChannel(nchannel) {}
 
 namespace {
 
@@ -81,6 +82,51 @@ bool CaseRunner::renderCase(const ConformanceCase& c, CaseResult& result) {
     return true;
 }
 
+namespace {
+
+/// One output format of a case on the backend and on the reference, compared outside edges.
+struct FormatDiff {
+    Status backend, reference; ///< a failed render leaves the rest unset
+    testing::GpuCpuDiff diff;
+    std::vector<uint8_t> actual, expected;
+};
+
+FormatDiff diffFormat(render::Renderer& backend, render::Renderer& reference,
+                      const dl::DisplayList& list, const render::RenderOptions& options,
+                      render::PixelFormat format, uint32_t maxDelta) {
+    FormatDiff out;
+    const uint32_t channels = render::isNChannel(format) ? 5 : 4; // CMYK + alpha, no spots
+    const uint32_t width = options.width, height = options.height;
+    auto renderInto = [&](render::Renderer& r, const render::RenderOptions& o,
+                          std::vector<uint8_t>& pixels) {
+        pixels.assign(size_t(width) * height * channels, 0);
+        return r.render(list, {format, width, height, size_t(width) * channels, pixels.data(), {}},
+                        o);
+    };
+    out.backend = renderInto(backend, options, out.actual);
+    if (!out.backend) return out;
+    out.reference = renderInto(reference, options, out.expected);
+    if (!out.reference) return out;
+    // Edge probes: aliased, and aliased with the page shifted half a pixel four ways.
+    std::vector<std::vector<uint8_t>> probes(5);
+    std::vector<const uint8_t*> probePixels;
+    const float shifts[5][2] = {{0, 0}, {-0.5f, -0.5f}, {0.5f, -0.5f}, {-0.5f, 0.5f}, {0.5f, 0.5f}};
+    for (size_t i = 0; i < 5; ++i) {
+        render::RenderOptions probe = options;
+        probe.antialias = false;
+        probe.pageToDevice =
+            options.pageToDevice.then(dl::Affine{1, 0, 0, 1, shifts[i][0], shifts[i][1]});
+        out.reference = renderInto(reference, probe, probes[i]);
+        if (!out.reference) return out;
+        probePixels.push_back(probes[i].data());
+    }
+    out.diff = testing::compareGpuCpu(out.actual.data(), out.expected.data(), probePixels, width,
+                                      height, channels, 1, maxDelta);
+    return out;
+}
+
+} // namespace
+
 void CaseRunner::runAgainstReference(const ConformanceCase& c, CaseResult& result) {
     // The expected image gives only the size, as in the normal run.
     Result<import::ImportResult> imported = import::importDocument(c.documentPath, {});
@@ -91,48 +137,53 @@ void CaseRunner::runAgainstReference(const ConformanceCase& c, CaseResult& resul
     }
     const dl::DisplayList& list = imported->list;
     const uint32_t width = result.expected.width(), height = result.expected.height();
-    render::RenderOptions options = caseOptions(list, width, height, mRenderThreads);
-    result.actual = render::RgbaImage(width, height);
-    if (const Status s = mRenderer->render(list, result.actual.target(), options); !s) {
-        // A construct the backend does not draw yet is not a difference from the reference.
-        result.verdict = s.code() == ErrorCode::kUnsupported ? Verdict::kExcluded : Verdict::kFail;
-        result.reason = std::string(mRenderer->name()) + ": " + s.toString();
-        return;
-    }
-    render::RgbaImage reference(width, height);
-    if (const Status s = mReference->render(list, reference.target(), options); !s) {
-        result.verdict = Verdict::kExcluded;
-        result.reason = std::string("reference ") + mReference->name() + ": " + s.toString();
-        return;
-    }
-    // Edge probes: aliased, and aliased with the page shifted half a pixel four ways.
-    std::vector<render::RgbaImage> probes;
-    std::vector<const uint8_t*> probePixels;
-    const float shifts[5][2] = {{0, 0}, {-0.5f, -0.5f}, {0.5f, -0.5f}, {-0.5f, 0.5f}, {0.5f, 0.5f}};
-    for (const auto& shift : shifts) {
-        render::RenderOptions probe = options;
-        probe.antialias = false;
-        probe.pageToDevice = options.pageToDevice.then(dl::Affine{1, 0, 0, 1, shift[0], shift[1]});
-        probes.emplace_back(width, height);
-        if (const Status s = mReference->render(list, probes.back().target(), probe); !s) {
-            result.verdict = Verdict::kExcluded;
-            result.reason = std::string("reference ") + mReference->name() + ": " + s.toString();
+    const render::RenderOptions options = caseOptions(list, width, height, mRenderThreads);
+    std::vector<render::PixelFormat> formats = {render::PixelFormat::kRgba8Premultiplied};
+    if (mNChannel) formats.push_back(render::PixelFormat::kNChannel8);
+    result.verdict = Verdict::kPass;
+    result.reason.clear();
+    for (render::PixelFormat format : formats) {
+        const bool rgb = !render::isNChannel(format);
+        FormatDiff f =
+            diffFormat(*mRenderer, *mReference, list, options, format, result.tolerance.maxDelta);
+        const std::string label = rgb ? "rgb" : "cmyk";
+        if (!f.backend) {
+            // A construct the backend does not draw yet is not a difference from the reference.
+            result.verdict =
+                f.backend.code() == ErrorCode::kUnsupported ? Verdict::kExcluded : Verdict::kFail;
+            result.reason = label + ": " + mRenderer->name() + ": " + f.backend.toString();
             return;
         }
-        probePixels.push_back(probes.back().data());
+        if (!f.reference) {
+            result.verdict = Verdict::kExcluded;
+            result.reason =
+                label + ": reference " + mReference->name() + ": " + f.reference.toString();
+            return;
+        }
+        CaseResult part;
+        part.tolerance = result.tolerance;
+        part.stats.pixels = f.diff.pixels;
+        part.stats.pixelsOver = f.diff.over;
+        part.stats.maxDelta = f.diff.maxDelta;
+        part.pixelBudget = result.tolerance.pixelBudget(f.diff.pixels);
+        const bool passes = withinTolerance(part);
+        if (!result.reason.empty()) result.reason += "; ";
+        result.reason += label + ": " + describeStats(part) + ", " +
+                         std::to_string(f.diff.edgePixels) + " edge px not compared";
+        // The report's numbers and images: the RGB comparison, or the first that fails.
+        if (rgb || (!passes && result.verdict == Verdict::kPass)) {
+            result.compared = true;
+            result.stats = part.stats;
+            result.pixelBudget = part.pixelBudget;
+        }
+        if (rgb) {
+            result.actual = render::RgbaImage(width, height);
+            std::memcpy(result.actual.data(), f.actual.data(), f.actual.size());
+            result.expected = render::RgbaImage(width, height);
+            std::memcpy(result.expected.data(), f.expected.data(), f.expected.size());
+        }
+        if (!passes) result.verdict = Verdict::kFail;
     }
-    const testing::GpuCpuDiff d =
-        testing::compareGpuCpu(result.actual.data(), reference.data(), probePixels, width, height,
-                               4, 1, result.tolerance.maxDelta);
-    result.expected = std::move(reference);
-    result.compared = true;
-    result.stats.pixels = d.pixels;
-    result.stats.pixelsOver = d.over;
-    result.stats.maxDelta = d.maxDelta;
-    result.pixelBudget = result.tolerance.pixelBudget(d.pixels);
-    result.verdict = withinTolerance(result) ? Verdict::kPass : Verdict::kFail;
-    result.reason =
-        describeStats(result) + "; " + std::to_string(d.edgePixels) + " edge px not compared";
 }
 
 CaseResult CaseRunner::run(const ConformanceCase& c, const Tolerance& tolerance) {

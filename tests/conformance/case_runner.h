@@ -49,9 +49,9 @@ class CaseRunner {
   public:
     /// `renderThreads`: RenderOptions::threads of each render (0 = one per hardware thread).
     /// With `reference` (the CPU backend), cases compare with its renders instead of their
-    /// expected images (RunConfig::against).
+    /// expected images (RunConfig::against), in RGB and, with `nchannel`, in CMYK too.
     CaseRunner(std::unique_ptr<render::Renderer> renderer, uint32_t renderThreads,
-               std::unique_ptr<render::Renderer> reference = nullptr);
+               std::unique_ptr<render::Renderer> reference = nullptr, bool nchannel = false);
 
     CaseResult run(const ConformanceCase& c, const Tolerance& tolerance);
 
@@ -64,6 +64,7 @@ class CaseRunner {
     std::unique_ptr<render::Renderer> mRenderer;
     std::unique_ptr<render::Renderer> mReference;
     uint32_t mRenderThreads;
+    bool mNChannel = false;
 };
 
 /// "clipPath×2, linearGradient×1"; empty when nothing was dropped.

@@ -48,7 +48,7 @@ struct SharedRun {
 
 void workerLoop(SharedRun& run, std::unique_ptr<render::Renderer> renderer,
                 std::unique_ptr<render::Renderer> reference, uint32_t threads) {
-    CaseRunner runner(std::move(renderer), threads, std::move(reference));
+    CaseRunner runner(std::move(renderer), threads, std::move(reference), run.config.nchannel);
     for (size_t i = run.next++; i < run.reports.size(); i = run.next++) {
         CaseReport& report = run.reports[i];
         // Before the case, so that the last line names the culprit of a crash or a hang.

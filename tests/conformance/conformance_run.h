@@ -26,6 +26,8 @@ struct RunConfig {
     /// reference backend instead, outside edge pixels (gpu_compare.h); a case the backend does
     /// not draw yet (kUnsupported) is excluded with its reason.
     render::BackendKind against = render::BackendKind::kNull;
+    /// With `against`: compare CMYK (NChannel 8-bit) output as well as RGB.
+    bool nchannel = false;
     uint32_t jobs = 1;    ///< worker threads, each with its own renderer
     bool strict = false;  ///< unexpected passes fail the run
     bool verbose = false; ///< print each case to stderr as it starts and ends

@@ -55,7 +55,8 @@ Status applyValue(const std::string& flag, const std::string& value, RunConfig& 
 const char* runnerUsage() {
     return "usage: tessera-conformance [--corpus DIR] --suite resvg|pdfium [--include GLOB...]\n"
            "         [--include-from FILE] [--tolerances FILE] [--known-failures FILE]\n"
-           "         [--out DIR] [--backend cpu|gpu] [--against expected|cpu] [--json FILE]\n"
+           "         [--out DIR] [--backend cpu|gpu] [--against expected|cpu [--nchannel]]\n"
+           "         [--json FILE]\n"
            "         [--jobs N] [--strict] [--verbose]\n";
 }
 
@@ -71,6 +72,8 @@ Result<RunConfig> parseRunnerOptions(const std::vector<std::string>& args) {
             config.strict = true;
         } else if (flag == "--verbose") {
             config.verbose = true;
+        } else if (flag == "--nchannel") {
+            config.nchannel = true;
         } else if (flag == "--include") {
             size_t first = i + 1;
             while (i + 1 < args.size() && !args[i + 1].starts_with("--"))
@@ -84,6 +87,8 @@ Result<RunConfig> parseRunnerOptions(const std::vector<std::string>& args) {
         }
     }
     if (!haveSuite) return usageError("--suite is required");
+    if (config.nchannel && config.against == render::BackendKind::kNull)
+        return usageError("--nchannel compares with --against cpu: the corpus images are RGB");
     return config;
 }
 

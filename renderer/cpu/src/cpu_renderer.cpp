@@ -24,13 +24,7 @@ class CpuRenderer final : public render::Renderer {
 
     render::Capabilities capabilities() const override {
         render::Capabilities caps;
-        using dl::CommandTag;
-        for (CommandTag t :
-             {CommandTag::kFillPath, CommandTag::kStrokePath, CommandTag::kPushClipPath,
-              CommandTag::kPushClipStroke, CommandTag::kPopClip, CommandTag::kBeginGroup,
-              CommandTag::kEndGroup, CommandTag::kFillShading, CommandTag::kDrawImage,
-              CommandTag::kDrawImageMask})
-            caps.commands.set(size_t(t));
+        caps.commands = scene::drawnCommands();
         caps.rgba8 = true;
         caps.nchannel = true;
         return caps;

@@ -76,18 +76,17 @@ class GpuRendererImpl final : public GpuRenderer {
 
     render::Capabilities capabilities() const override {
         render::Capabilities caps;
-        using dl::CommandTag;
-        for (CommandTag t :
-             {CommandTag::kFillPath, CommandTag::kStrokePath, CommandTag::kPushClipPath,
-              CommandTag::kPushClipStroke, CommandTag::kPopClip, CommandTag::kBeginGroup,
-              CommandTag::kEndGroup, CommandTag::kFillShading, CommandTag::kDrawImage,
-              CommandTag::kDrawImageMask})
-            caps.commands.set(size_t(t));
+        caps.commands = scene::drawnCommands();
         caps.rgba8 = true;
         caps.nchannel = true;
         caps.hardware = mInfo.hardware;
         caps.maxSamples = mSamples;
         caps.maxTargetDimension = 1u << 15;
+        caps.device = mInfo.renderer + ", OpenGL " + mInfo.glVersion;
+        caps.extensions = mInfo.extensionCount;
+        caps.maxTextureSize = mInfo.maxTextureSize;
+        caps.maxColorAttachments = mInfo.maxColorAttachments;
+        caps.maxDrawBuffers = mInfo.maxDrawBuffers;
         return caps;
     }
 
@@ -256,6 +255,11 @@ render::BackendReport GpuRendererImpl::report() const {
               {"samples", std::to_string(mSamples)},
               {"max_samples", std::to_string(mInfo.maxSamples)},
               {"max_draw_buffers", std::to_string(mInfo.maxDrawBuffers)},
+              {"max_color_attachments", std::to_string(mInfo.maxColorAttachments)},
+              {"max_texture_size", std::to_string(mInfo.maxTextureSize)},
+              {"max_array_layers", std::to_string(mInfo.maxArrayLayers)},
+              {"extensions", std::to_string(mInfo.extensionCount)},
+              {"glsl_version", mInfo.glslVersion},
               {"advanced_blend", mInfo.advancedBlend ? "true" : "false"},
               {"robustness", mInfo.robustness ? "true" : "false"}};
     const PoolStats& p = mPublishedPool;

@@ -22,20 +22,20 @@ uint64_t fnv1a(std::string_view text, uint64_t h = 1469598103934665603ull) {
     return h;
 }
 
-std::string shaderLog(const GlApi& gl, GLuint shader) {
+/// The info log of a shader (GetShaderiv, GetShaderInfoLog) or a program (the Program pair).
+template <typename Query, typename Read>
+std::string infoLog(Query query, Read read, GLuint object) {
     GLint length = 0;
-    gl.GetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+    query(object, GL_INFO_LOG_LENGTH, &length);
     std::string log(size_t(std::max(length, 1)), '\0');
-    gl.GetShaderInfoLog(shader, length, nullptr, log.data());
+    read(object, length, nullptr, log.data());
     return log;
 }
-
+std::string shaderLog(const GlApi& gl, GLuint shader) {
+    return infoLog(gl.GetShaderiv, gl.GetShaderInfoLog, shader);
+}
 std::string programLog(const GlApi& gl, GLuint program) {
-    GLint length = 0;
-    gl.GetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
-    std::string log(size_t(std::max(length, 1)), '\0');
-    gl.GetProgramInfoLog(program, length, nullptr, log.data());
-    return log;
+    return infoLog(gl.GetProgramiv, gl.GetProgramInfoLog, program);
 }
 
 Result<GLuint> compile(const GlApi& gl, GLenum stage, const char* name, const char* defines,

@@ -62,6 +62,17 @@ dl::Rect boundsOf(const render::FlatPath& path) {
 
 } // namespace
 
+std::bitset<dl::kCommandTagCount> drawnCommands() {
+    std::bitset<dl::kCommandTagCount> tags;
+    using dl::CommandTag;
+    for (CommandTag t : {CommandTag::kFillPath, CommandTag::kStrokePath, CommandTag::kPushClipPath,
+                         CommandTag::kPushClipStroke, CommandTag::kPopClip, CommandTag::kBeginGroup,
+                         CommandTag::kEndGroup, CommandTag::kFillShading, CommandTag::kDrawImage,
+                         CommandTag::kDrawImageMask})
+        tags.set(size_t(t));
+    return tags;
+}
+
 Status checkSupported(const dl::DisplayList& list) {
     const auto commands = list.mainCommands();
     for (uint32_t i = 0; i < commands.size(); ++i) {

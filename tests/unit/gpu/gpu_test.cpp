@@ -221,6 +221,12 @@ TEST_F(GpuTest, StartsOnLlvmpipeAndReportsTheDevice) {
     EXPECT_EQ(sGpu->capabilities().maxSamples, 4u);
     EXPECT_TRUE(info.robustness) << "reset notification";
     EXPECT_STREQ(sGpu->name(), "gpu");
+    const render::Capabilities caps = sGpu->capabilities();
+    EXPECT_NE(caps.device.find("llvmpipe"), std::string::npos) << caps.device;
+    EXPECT_NE(caps.device.find("4.5"), std::string::npos) << caps.device;
+    EXPECT_GT(caps.extensions, 50u);
+    EXPECT_EQ(caps.maxTextureSize, info.maxTextureSize);
+    EXPECT_GE(caps.maxDrawBuffers, 8u);
     // Warm: RGB and CMYK instances, antialiased and not, made before the first render.
     EXPECT_GE(sGpu->poolStats().instances, 4u);
 }

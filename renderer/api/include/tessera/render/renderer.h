@@ -89,6 +89,12 @@ struct Capabilities {
     bool hardware = false;                      ///< runs on a real GPU
     uint32_t maxSamples = 0;                    ///< MSAA samples (0 = analytic coverage)
     uint32_t maxTargetDimension = 1u << 15;     ///< width or height of one target
+    /// GPU backends: the device ("llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core Profile)
+    /// Mesa 22.3.6"), its extension count and the limits the backend plans with; empty and 0
+    /// otherwise. Backend::report() has them too, for /metrics.
+    std::string device;
+    uint32_t extensions = 0;
+    uint32_t maxTextureSize = 0, maxColorAttachments = 0, maxDrawBuffers = 0;
 };
 
 /// What a backend tells about itself for the log and /metrics: facts (its device and driver) and

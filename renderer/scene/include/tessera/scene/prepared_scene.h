@@ -12,6 +12,7 @@
 #include "tessera/scene/shading_paint.h"
 
 #include <array>
+#include <bitset>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -143,6 +144,11 @@ class PreparedScene {
     uint32_t mTileColumns = 0, mTileRows = 0;
     dl::Rect mRegionBounds;
 };
+
+/// The command tags a prepared scene draws (what both backends report in
+/// Capabilities::commands); the constructs checkSupported() refuses are per resource, not per
+/// tag.
+std::bitset<dl::kCommandTagCount> drawnCommands();
 
 /// Ok if the CPU backend draws every construct of the main list; else kUnsupported naming the
 /// first one that it does not draw, with its command index.
