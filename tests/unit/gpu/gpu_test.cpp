@@ -400,6 +400,48 @@ TEST_F(GpuTest, PreparedListRendersTileByTileAsTheDaemonDoes) {
     EXPECT_EQ(sGpu->render(list, target, options).code(), ErrorCode::kInvalidArgument);
 }
 
+TEST_F(GpuTest, NestedGroupsAndADisplaySpaceMatchTheCpu) {
+    // Five groups deep (the pool grows past its warm instances), each with its own opacity,
+    // inside a clip; then the same list into Display P3 (OpenColorIO on the final pixels).
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    dl::PathBuilder clip;
+    clip.ellipse(32, 32, 30, 26);
+    b.pushClipPath(b.addPath(clip), 0, dl::FillRule::kNonZero);
+    for (int depth = 0; depth < 5; ++depth) {
+        dl::Group g;
+        g.opacity = 0.9f - 0.1f * float(depth);
+        g.isolated = depth % 2 == 0;
+        b.beginGroup(b.addGroup(g));
+        dl::PathBuilder square;
+        square.rect(4.0f + 6.0f * float(depth), 6.0f + 5.0f * float(depth), 30, 28);
+        b.fillPath(b.addPath(square), 0, dl::FillRule::kNonZero,
+                   rgb(b, 0.2f * float(depth), 0.9f - 0.15f * float(depth), 0.4f, 0.8f));
+    }
+    for (int depth = 0; depth < 5; ++depth)
+        b.endGroup();
+    b.popClip();
+    const dl::DisplayList list = finish(b);
+    const GpuCpuDiff d = compare(list, Frame{});
+    EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << d.describe();
+
+    std::vector<uint8_t> gpu(64 * 64 * 4), cpu(64 * 64 * 4);
+    render::RenderOptions options;
+    options.width = options.height = 64;
+    options.displaySpace = "Display P3";
+    const render::RenderTarget gpuTarget{
+        render::PixelFormat::kRgba8Premultiplied, 64, 64, 256, gpu.data(), {}};
+    const render::RenderTarget cpuTarget{
+        render::PixelFormat::kRgba8Premultiplied, 64, 64, 256, cpu.data(), {}};
+    ASSERT_TRUE(sGpu->render(list, gpuTarget, options).isOk());
+    ASSERT_TRUE(sCpu->render(list, cpuTarget, options).isOk());
+    // Interior pixels of the innermost square: the same display-space color on both.
+    for (uint32_t y = 30; y < 34; ++y)
+        for (uint32_t x = 30; x < 34; ++x)
+            for (uint32_t c = 0; c < 4; ++c)
+                EXPECT_NEAR(int(gpu[(y * 64 + x) * 4 + c]), int(cpu[(y * 64 + x) * 4 + c]), 2)
+                    << x << "," << y << " channel " << c;
+}
+
 TEST_F(GpuTest, CancelStopsAtATileAndTheNextRenderIsWhole) {
     const dl::DisplayList list = mixedScene(false);
     std::vector<uint8_t> pixels(64 * 64 * 4);
