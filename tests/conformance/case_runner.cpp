@@ -107,16 +107,11 @@ FormatDiff diffFormat(render::Renderer& backend, render::Renderer& reference,
     if (!out.backend) return out;
     out.reference = renderInto(reference, options, out.expected);
     if (!out.reference) return out;
-    // Edge probes: aliased, and aliased with the page shifted half a pixel four ways.
-    std::vector<std::vector<uint8_t>> probes(5);
+    const std::vector<render::RenderOptions> probeOptions = testing::edgeProbeOptions(options);
+    std::vector<std::vector<uint8_t>> probes(probeOptions.size());
     std::vector<const uint8_t*> probePixels;
-    const float shifts[5][2] = {{0, 0}, {-0.5f, -0.5f}, {0.5f, -0.5f}, {-0.5f, 0.5f}, {0.5f, 0.5f}};
-    for (size_t i = 0; i < 5; ++i) {
-        render::RenderOptions probe = options;
-        probe.antialias = false;
-        probe.pageToDevice =
-            options.pageToDevice.then(dl::Affine{1, 0, 0, 1, shifts[i][0], shifts[i][1]});
-        out.reference = renderInto(reference, probe, probes[i]);
+    for (size_t i = 0; i < probes.size(); ++i) {
+        out.reference = renderInto(reference, probeOptions[i], probes[i]);
         if (!out.reference) return out;
         probePixels.push_back(probes[i].data());
     }

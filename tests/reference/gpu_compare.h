@@ -9,6 +9,7 @@
 // channel must agree within `maxDelta`, except a budget (fraction) of those pixels.
 
 #include "tessera/render/render_target.h"
+#include "tessera/render/renderer.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -18,6 +19,20 @@
 #include <vector>
 
 namespace tessera::testing {
+
+/// The CPU renders whose differences from its antialiased render mark the edge pixels: aliased,
+/// and aliased with the page shifted by half a pixel four ways.
+inline std::vector<render::RenderOptions> edgeProbeOptions(const render::RenderOptions& options) {
+    const float shifts[5][2] = {{0, 0}, {-0.5f, -0.5f}, {0.5f, -0.5f}, {-0.5f, 0.5f}, {0.5f, 0.5f}};
+    std::vector<render::RenderOptions> probes;
+    for (const auto& shift : shifts) {
+        render::RenderOptions probe = options;
+        probe.antialias = false;
+        probe.pageToDevice = options.pageToDevice.then(dl::Affine{1, 0, 0, 1, shift[0], shift[1]});
+        probes.push_back(probe);
+    }
+    return probes;
+}
 
 struct GpuCpuDiff {
     uint64_t pixels = 0;     ///< compared (non-edge) pixels

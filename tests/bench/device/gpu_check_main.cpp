@@ -178,17 +178,12 @@ int compare(const Args& args) {
             std::printf("FAIL %s: gpu: %s\n", id.c_str(), g.toString().c_str());
             continue;
         }
-        std::vector<std::vector<uint8_t>> probes(5);
+        const std::vector<render::RenderOptions> probeOptions = testing::edgeProbeOptions(options);
+        std::vector<std::vector<uint8_t>> probes(probeOptions.size());
         std::vector<const uint8_t*> probePixels;
-        const float shifts[5][2] = {
-            {0, 0}, {-0.5f, -0.5f}, {0.5f, -0.5f}, {-0.5f, 0.5f}, {0.5f, 0.5f}};
-        for (int i = 0; i < 5; ++i) {
-            render::RenderOptions probe = options;
-            probe.antialias = false;
-            probe.pageToDevice =
-                options.pageToDevice.then(dl::Affine{1, 0, 0, 1, shifts[i][0], shifts[i][1]});
-            (void)(*cpuRenderer)->render(*list, f.target(probes[size_t(i)]), probe);
-            probePixels.push_back(probes[size_t(i)].data());
+        for (size_t i = 0; i < probes.size(); ++i) {
+            (void)(*cpuRenderer)->render(*list, f.target(probes[i]), probeOptions[i]);
+            probePixels.push_back(probes[i].data());
         }
         const testing::GpuCpuDiff d =
             testing::compareGpuCpu(gpu.data(), cpu.data(), probePixels, f.width, f.height, 4, 1, 2);

@@ -89,17 +89,17 @@ class GpuTest : public ::testing::Test {
         s = renderInto(*sCpu, list, f, aa);
         EXPECT_TRUE(s.isOk()) << s.toString();
         // Edge probes (gpu_compare.h): aliased, and aliased shifted half a pixel four ways.
-        std::vector<std::vector<uint8_t>> probes(5);
-        const float shifts[5][2] = {
-            {0, 0}, {-0.5f, -0.5f}, {0.5f, -0.5f}, {-0.5f, 0.5f}, {0.5f, 0.5f}};
+        render::RenderOptions base;
+        base.pageToDevice = f.pageToDevice;
+        const std::vector<render::RenderOptions> probeOptions = edgeProbeOptions(base);
+        std::vector<std::vector<uint8_t>> probes(probeOptions.size());
         std::vector<const uint8_t*> probePointers;
-        for (int i = 0; i < 5; ++i) {
+        for (size_t i = 0; i < probes.size(); ++i) {
             Frame shifted = f;
-            shifted.pageToDevice =
-                f.pageToDevice.then(dl::Affine{1, 0, 0, 1, shifts[i][0], shifts[i][1]});
-            s = renderInto(*sCpu, list, shifted, probes[size_t(i)], false);
+            shifted.pageToDevice = probeOptions[i].pageToDevice;
+            s = renderInto(*sCpu, list, shifted, probes[i], false);
             EXPECT_TRUE(s.isOk()) << s.toString();
-            probePointers.push_back(probes[size_t(i)].data());
+            probePointers.push_back(probes[i].data());
         }
         if (gpuPixels) *gpuPixels = gpu;
         return compareGpuCpu(gpu.data(), aa.data(), probePointers, f.width, f.height, f.channels(),
