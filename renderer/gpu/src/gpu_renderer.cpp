@@ -177,7 +177,16 @@ class GpuRendererImpl final : public GpuRenderer {
     DeviceInfo mInfo;
     Programs mPrograms;
     FramebufferPool mPool;
-    GpuScene mScene;
+    /// The prepared lists last drawn, on the GPU (fans, textures), least recently used first
+    /// out: the daemon interleaves the tiles of concurrent jobs on one worker, and one slot
+    /// would upload every job's geometry again at each switch.
+    static constexpr size_t kSceneSlots = 4;
+    std::array<GpuScene, kSceneSlots> mScenes;
+    std::array<uint64_t, kSceneSlots> mSceneUsed{};
+    uint64_t mSceneClock = 0;
+    uint64_t mSceneUploads = 0;
+    GpuScene* mScene = nullptr; ///< the slot of the render in progress
+    Status useScene(const scene::SceneGeometry& geometry);
     uint32_t mSamples = 1;
     std::array<PendingRead, 2> mReads; ///< alternate: one being filled, one being copied
     uint32_t mNextRead = 0;
@@ -280,6 +289,8 @@ render::BackendReport GpuRendererImpl::report() const {
         {"gpu_context_losses_total", "Renders that found the GL context lost (reset).",
          double(mContextLosses), true},
         {"gpu_renders_total", "Render calls on the GPU backend.", double(mRenders), true},
+        {"gpu_scene_uploads_total", "Prepared lists uploaded (fans; textures follow on use).",
+         double(mSceneUploads), true},
         {"gpu_programs_from_cache", "Shader programs the last start loaded from the binary cache.",
          double(mProgramsFromCache)},
     };
@@ -289,7 +300,9 @@ render::BackendReport GpuRendererImpl::report() const {
 void GpuRendererImpl::releaseGl(bool contextLost) {
     const GlApi* gl = contextLost || !mContext ? nullptr : &mContext->gl();
     mPool.clear(contextLost);
-    mScene.clear(gl);
+    for (GpuScene& scene : mScenes)
+        scene.clear(gl);
+    mScene = nullptr;
     if (gl != nullptr) {
         mPrograms.release(*gl);
         dropReads();
@@ -350,7 +363,7 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
     mBins.prepare(*geometry, region, tileSize);
     mGeometry = geometry;
     const GlApi& gl = mContext->gl();
-    TESSERA_RETURN_IF_ERROR(mScene.upload(gl, *geometry));
+    TESSERA_RETURN_IF_ERROR(useScene(*geometry));
     mKey = {tileSize, tileSize, options.antialias ? mSamples : 1u,
             layersFor(target.format, target.spots.size()),
             target.format == render::PixelFormat::kNChannel16};
@@ -387,6 +400,25 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
         mPublishedPool = mPool.stats();
     }
     return status;
+}
+
+Status GpuRendererImpl::useScene(const scene::SceneGeometry& geometry) {
+    size_t slot = 0;
+    for (size_t i = 0; i < kSceneSlots; ++i) {
+        if (mScenes[i].holds(geometry)) {
+            slot = i;
+            break;
+        }
+        if (mSceneUsed[i] < mSceneUsed[slot]) slot = i;
+    }
+    mSceneUsed[slot] = ++mSceneClock;
+    mScene = &mScenes[slot];
+    if (mScene->holds(geometry)) return Status::ok();
+    {
+        std::lock_guard lock(mReportMutex);
+        ++mSceneUploads;
+    }
+    return mScene->upload(mContext->gl(), geometry);
 }
 
 IntRect GpuRendererImpl::tileRect(const dl::Rect& bounds) const {
@@ -440,7 +472,7 @@ Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& ta
     gl.DepthMask(GL_TRUE);
     gl.ClearBufferfi(GL_DEPTH_STENCIL, 0, 0.0f, 0);
     gl.DepthMask(GL_FALSE);
-    gl.BindVertexArray(mScene.vertexArray());
+    gl.BindVertexArray(mScene->vertexArray());
 
     for (uint32_t index : mBins.bin(tile))
         TESSERA_RETURN_IF_ERROR(drawCommand(index));
@@ -473,7 +505,7 @@ void GpuRendererImpl::stencilFans(uint32_t index, dl::FillRule rule) {
         gl.StencilOpSeparate(GL_BACK, GL_KEEP, GL_KEEP, GL_DECR_WRAP);
     }
     bindInstance(*mStack.back(), 0);
-    const GpuScene::Range& range = mScene.range(index);
+    const GpuScene::Range& range = mScene->range(index);
     gl.DrawArrays(GL_TRIANGLES, GLint(range.first), GLsizei(range.count));
 }
 
@@ -544,8 +576,8 @@ Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand&
     };
     auto bind = [&](const void* source, const std::vector<uint8_t>& texels, uint32_t width,
                     uint32_t height, uint32_t pixelBytes, bool mask) -> Status {
-        auto t = mScene.texture(gl, source, texels.data(), width, height, pixelBytes, mask,
-                                mKey.layers, mKey.deep, mInfo.maxTextureSize);
+        auto t = mScene->texture(gl, source, texels.data(), width, height, pixelBytes, mask,
+                                 mKey.layers, mKey.deep, mInfo.maxTextureSize);
         if (!t) return t.status();
         gl.ActiveTexture(GL_TEXTURE0);
         gl.BindTexture(GL_TEXTURE_2D_ARRAY, t->id);

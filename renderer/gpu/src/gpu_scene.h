@@ -22,6 +22,10 @@ class GpuScene {
     /// Uploads `geometry`'s fans unless they already are. Errors: kOutOfMemory when the driver
     /// refuses the buffer, kLimitExceeded past 2^31 vertices.
     Status upload(const GlApi& gl, const scene::SceneGeometry& geometry);
+    /// True when `geometry` is what this holds (same object, same serial).
+    bool holds(const scene::SceneGeometry& geometry) const {
+        return mGeometry == &geometry && mSerial == geometry.serial();
+    }
     /// Deletes the GL objects (or forgets them after a lost context).
     void clear(const GlApi* gl);
 

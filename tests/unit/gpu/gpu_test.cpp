@@ -442,6 +442,39 @@ TEST_F(GpuTest, NestedGroupsAndADisplaySpaceMatchTheCpu) {
                     << x << "," << y << " channel " << c;
 }
 
+dl::DisplayList axialScene(bool radial, bool extend); // below, with the shading tests
+
+TEST_F(GpuTest, InterleavedPreparedListsStayUploaded) {
+    // Two jobs' tiles alternating on one worker, as the daemon schedules them: each prepared
+    // list is uploaded once, not at every switch.
+    auto figure = [](const render::Renderer& r, const std::string& name) {
+        for (const auto& f : r.report().figures)
+            if (f.name == name) return f.value;
+        return -1.0;
+    };
+    const dl::DisplayList a = mixedScene(false), b = axialScene(true, true);
+    render::RenderOptions options;
+    options.width = options.height = 64;
+    options.tileSize = 32;
+    options.threads = 1;
+    const render::PixelLayout layout{render::PixelFormat::kRgba8Premultiplied, {}};
+    auto preparedA = sGpu->prepare(a, options, layout);
+    auto preparedB = sGpu->prepare(b, options, layout);
+    ASSERT_TRUE(preparedA.isOk() && preparedB.isOk());
+    const double before = figure(*sGpu, "gpu_scene_uploads_total");
+    std::vector<uint8_t> tile(32 * 32 * 4);
+    const render::RenderTarget target{
+        render::PixelFormat::kRgba8Premultiplied, 32, 32, 32 * 4, tile.data(), {}};
+    for (int32_t t = 0; t < 4; ++t) {
+        options.region = {32 * (t % 2), 32 * (t / 2), 32, 32};
+        for (const auto* job : {&preparedA, &preparedB}) {
+            options.prepared = job->value().get();
+            ASSERT_TRUE(sGpu->render(job == &preparedA ? a : b, target, options).isOk());
+        }
+    }
+    EXPECT_EQ(figure(*sGpu, "gpu_scene_uploads_total"), before + 2);
+}
+
 TEST_F(GpuTest, CancelStopsAtATileAndTheNextRenderIsWhole) {
     const dl::DisplayList list = mixedScene(false);
     std::vector<uint8_t> pixels(64 * 64 * 4);
