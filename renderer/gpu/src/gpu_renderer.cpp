@@ -187,6 +187,10 @@ class GpuRendererImpl final : public GpuRenderer {
     uint64_t mSceneUploads = 0;
     GpuScene* mScene = nullptr; ///< the slot of the render in progress
     Status useScene(const scene::SceneGeometry& geometry);
+    /// The deepest nesting of non-trivial groups (each needs an instance of its own).
+    static uint32_t groupNesting(const scene::SceneGeometry& geometry);
+    /// Makes sure the pool can hand out `count` instances of mKey at once.
+    Status reserveInstances(uint32_t count);
     uint32_t mSamples = 1;
     std::array<PendingRead, 2> mReads; ///< alternate: one being filled, one being copied
     uint32_t mNextRead = 0;
@@ -369,6 +373,10 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
             target.format == render::PixelFormat::kNChannel16};
     mSampleMax = target.format == render::PixelFormat::kNChannel16 ? 65535u : 255u;
 
+    // The pool holds an instance per level of non-trivial group nesting (paper §6.1.1) before
+    // anything is drawn: a list the budget cannot hold fails here, cleanly, not mid-tile.
+    TESSERA_RETURN_IF_ERROR(reserveInstances(groupNesting(*geometry) + 1));
+
     const uint32_t tiles = mBins.tileColumns() * mBins.tileRows();
     Status status = Status::ok();
     for (uint32_t tile = 0; tile < tiles && status.isOk(); ++tile) {
@@ -399,6 +407,32 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
         ++mRenders;
         mPublishedPool = mPool.stats();
     }
+    return status;
+}
+
+uint32_t GpuRendererImpl::groupNesting(const scene::SceneGeometry& geometry) {
+    uint32_t depth = 0, deepest = 0;
+    for (uint32_t i = 0; i < geometry.size(); ++i) {
+        const scene::PreparedCommand& c = geometry.command(i);
+        if (c.elided) continue; // trivial groups draw in place
+        if (c.tag == dl::CommandTag::kBeginGroup) deepest = std::max(deepest, ++depth);
+        if (c.tag == dl::CommandTag::kEndGroup && depth > 0) --depth;
+    }
+    return deepest;
+}
+
+Status GpuRendererImpl::reserveInstances(uint32_t count) {
+    std::vector<FramebufferInstance*> held;
+    Status status = Status::ok();
+    for (uint32_t i = 0; i < count && status.isOk(); ++i) {
+        auto instance = mPool.acquire(mKey);
+        if (instance)
+            held.push_back(*instance);
+        else
+            status = instance.status();
+    }
+    for (FramebufferInstance* instance : held)
+        mPool.release(instance);
     return status;
 }
 
