@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 
@@ -400,8 +401,18 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
     mStack.clear();
     mGeometry = nullptr;
     if (Status health = mContext->health(); !health.isOk()) return recover(std::move(health));
-    if (status.isOk() && gl.GetError() == GL_OUT_OF_MEMORY)
+    // Any GL error fails the render (the daemon re-renders it on the CPU) rather than passing
+    // on pixels the driver may not have drawn.
+    GLenum error = GL_NO_ERROR;
+    for (GLenum e = gl.GetError(); e != GL_NO_ERROR; e = gl.GetError())
+        if (error == GL_NO_ERROR) error = e;
+    if (status.isOk() && error == GL_OUT_OF_MEMORY)
         status = {ErrorCode::kOutOfMemory, "the GPU ran out of memory during the render"};
+    else if (status.isOk() && error != GL_NO_ERROR) {
+        char code[16];
+        std::snprintf(code, sizeof code, "0x%04x", unsigned(error));
+        status = {ErrorCode::kInternal, std::string("GL error ") + code + " during a gpu render"};
+    }
     {
         std::lock_guard lock(mReportMutex);
         ++mRenders;
