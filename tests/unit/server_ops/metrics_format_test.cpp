@@ -99,3 +99,39 @@ TEST(MetricsFormatTest, HistogramBucketsAreCumulativeAndEndAtInf) {
 
 } // namespace
 } // namespace tessera::server
+
+namespace tessera::server {
+namespace {
+
+TEST(MetricsFormatTest, BackendReportsBecomeInfoAndOneFamilyPerFigure) {
+    SchedulerMetricsSnapshot s = sampleSnapshot();
+    for (uint32_t w = 0; w < 2; ++w) {
+        render::BackendReport report;
+        report.info = {{"renderer", "Test GPU"}, {"samples", "8"}};
+        report.figures = {{"gpu_pool_instances", "Instances.", double(3 + w)},
+                          {"gpu_pool_hits_total", "Hits.", double(10 * w), true}};
+        s.backends.push_back({w, "gpu", report});
+    }
+    const auto t = testing::parsePromText(formatMetrics(s, DaemonCounters{}));
+    EXPECT_TRUE(t.errors.empty()) << t.errors.front();
+    EXPECT_EQ(
+        t.value("tessera_backend_info", "tessera_backend_info",
+                {{"worker", "1"}, {"backend", "gpu"}, {"renderer", "Test GPU"}, {"samples", "8"}}),
+        1);
+    EXPECT_EQ(t.families.at("tessera_gpu_pool_instances").type, "gauge");
+    EXPECT_EQ(t.families.at("tessera_gpu_pool_hits_total").type, "counter");
+    EXPECT_EQ(t.value("tessera_gpu_pool_instances", "tessera_gpu_pool_instances",
+                      {{"worker", "1"}, {"backend", "gpu"}}),
+              4);
+    EXPECT_EQ(t.value("tessera_gpu_pool_hits_total", "tessera_gpu_pool_hits_total",
+                      {{"worker", "1"}, {"backend", "gpu"}}),
+              10);
+}
+
+TEST(MetricsFormatTest, NoBackendReportsNoBackendFamilies) {
+    const auto t = testing::parsePromText(formatMetrics(sampleSnapshot(), DaemonCounters{}));
+    EXPECT_EQ(t.families.count("tessera_backend_info"), 0u);
+}
+
+} // namespace
+} // namespace tessera::server
