@@ -4,6 +4,7 @@
 #include "tessera/cli/command_line.h"
 
 #include "tessera/cli/render_command.h"
+#include "tessera/gpu/gpu_renderer.h"
 
 #include <CLI/CLI.hpp>
 #include <ostream>
@@ -46,6 +47,15 @@ void addRenderOptions(CLI::App& command, RenderRequest& request, RenderOptionVal
     command.add_option("--threads", request.threads, "worker threads, 0 = one per hardware thread")
         ->capture_default_str();
     command.add_option("--tile", request.tileSize, "tile side in pixels (16..4096)")
+        ->capture_default_str();
+    command
+        .add_option("--samples", request.samples,
+                    "with the gpu backend: MSAA samples per pixel (1..32, clamped to the device)")
+        ->check(CLI::Range(1u, 32u))
+        ->capture_default_str();
+    command
+        .add_option("--gpu-device", request.gpuDevice,
+                    "with the gpu backend: auto (hardware, else llvmpipe), hardware or software")
         ->capture_default_str();
     command.add_option("--dump-json", request.dumpJson, "also write the display list as JSON");
     command.add_option("--server", request.server,
@@ -92,6 +102,9 @@ Result<RenderRequest> finishRequest(RenderRequest request, const RenderOptionVal
     auto backend = render::parseBackendKind(values.backend);
     if (!backend) return backend.status();
     request.backend = *backend;
+    if (auto device = gpu::parseDevicePreference(request.gpuDevice); !device)
+        return Status(ErrorCode::kInvalidArgument,
+                      device.status().message() + " (see 'tessera render --help')");
     if (values.priority != "interactive" && values.priority != "batch")
         return Status(ErrorCode::kInvalidArgument,
                       "--priority must be interactive or batch, not '" + values.priority +

@@ -41,7 +41,11 @@ Result<RenderedPage> renderPage(const dl::DisplayList& list, const RenderRequest
                                 const OutputColor& color) {
     auto geometry = computeOutputGeometry(list.page(), request.width, request.height, request.dpi);
     if (!geometry) return geometry.status();
-    auto renderer = render::createRenderer(request.backend, {request.threads});
+    render::RendererConfig config;
+    config.threads = request.threads;
+    config.gpu.samples = request.samples;
+    if (auto device = gpu::parseDevicePreference(request.gpuDevice)) config.gpu.device = *device;
+    auto renderer = render::createRenderer(request.backend, config);
     if (!renderer) return renderer.status();
 
     render::RenderOptions options;

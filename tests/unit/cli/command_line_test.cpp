@@ -1,8 +1,7 @@
 #include "tessera/cli/command_line.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
+#include <gtest/gtest.h>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -46,9 +45,10 @@ TEST(CommandLine, ParsesRenderWithWidthOnly) {
 }
 
 TEST(CommandLine, ParsesEveryOption) {
-    auto parsed = parse({"render", "doc.pdf", "-o", "x.tif", "--dpi", "150", "--page", "3",
-                         "--backend", "cpu", "--threads", "2", "--tile", "128", "--dump-json",
-                         "d.json"});
+    auto parsed = parse({"render",    "doc.pdf",   "-o",     "x.tif",        "--dpi",
+                         "150",       "--page",    "3",      "--backend",    "cpu",
+                         "--threads", "2",         "--tile", "128",          "--dump-json",
+                         "d.json",    "--samples", "8",      "--gpu-device", "software"});
     ASSERT_TRUE(parsed.isOk()) << parsed.status().toString();
     const RenderRequest& r = **parsed;
     EXPECT_FLOAT_EQ(r.dpi.value_or(0), 150.0f);
@@ -57,6 +57,8 @@ TEST(CommandLine, ParsesEveryOption) {
     EXPECT_EQ(r.threads, 2u);
     EXPECT_EQ(r.tileSize, 128u);
     EXPECT_EQ(r.dumpJson, "d.json");
+    EXPECT_EQ(r.samples, 8u);
+    EXPECT_EQ(r.gpuDevice, "software");
 }
 
 TEST(CommandLine, DumpJsonAloneNeedsNoOutput) {
@@ -69,13 +71,16 @@ TEST(CommandLine, UsageErrorsAreInvalidArgument) {
     for (auto args : std::vector<std::vector<std::string>>{
              {"render", "a.json", "-o", "b.png", "--dpi", "96", "--width", "10"},
              {"render", "a.json", "-o", "b.png", "--dpi", "96", "--height", "10"},
-             {"render", "a.json"},                                  // nothing to do
-             {"render", "-o", "b.png"},                             // no INPUT
-             {"render", "a.json", "-o", "b.png", "--width", "-5"},  // not a number ≥ 0
+             {"render", "a.json"},                                 // nothing to do
+             {"render", "-o", "b.png"},                            // no INPUT
+             {"render", "a.json", "-o", "b.png", "--width", "-5"}, // not a number ≥ 0
              {"render", "a.json", "-o", "b.png", "--width", "0"},
              {"render", "a.json", "-o", "b.png", "--page", "0"},
              {"render", "a.json", "-o", "b.png", "--tile", "8"},
              {"render", "a.json", "-o", "b.png", "--backend", "vulkan"},
+             {"render", "a.json", "-o", "b.png", "--samples", "0"},
+             {"render", "a.json", "-o", "b.png", "--samples", "33"},
+             {"render", "a.json", "-o", "b.png", "--gpu-device", "tpu"},
              {"render", "a.json", "-o", "b.png", "--frobnicate"},
              {"draw", "a.json"},
              {},

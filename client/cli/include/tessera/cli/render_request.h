@@ -25,6 +25,8 @@ struct RenderRequest {
     render::BackendKind backend = render::BackendKind::kAuto;
     uint32_t threads = 0;    ///< worker threads; 0 = one per hardware thread
     uint32_t tileSize = 256; ///< tile side, pixels
+    uint32_t samples = 4;    ///< --samples: the GPU backend's MSAA samples (clamped to the device)
+    std::string gpuDevice = "auto"; ///< --gpu-device auto|hardware|software
     /// Render on this daemon ("unix:PATH" or "tcp:HOST:PORT") instead of in-process; empty =
     /// local. The image written is the same either way.
     std::string server;
