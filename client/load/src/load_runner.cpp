@@ -4,10 +4,12 @@
 #include "tessera/import/importer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <random>
@@ -87,19 +89,38 @@ class LoadState {
 
 /// One job until it is answered for good: retries Busy after its hint while the run lasts.
 /// Returns false when the connection failed (the caller reopens it).
+/// Set when the server accepts the job (its first Progress): a connection that then closes
+/// without the JobDone lost it; one that closes while draining before accepting refused it.
+using AcceptedFlag = std::shared_ptr<std::atomic<bool>>;
+
+client::JobHandlers watchAcceptance(const AcceptedFlag& accepted) {
+    client::JobHandlers handlers;
+    handlers.onAccepted = [accepted](uint32_t) { accepted->store(true); };
+    return handlers;
+}
+
 bool runJob(LoadState& state, Connection& connection, std::optional<uint64_t> started,
-            const EncodedJob& job, bool batch, Clock::time_point firstSubmit) {
+            AcceptedFlag accepted, const EncodedJob& job, bool batch,
+            Clock::time_point firstSubmit) {
     for (;;) {
         const Clock::time_point attempt = Clock::now();
-        auto id = started ? Result<uint64_t>(*started) : connection.start(job);
+        if (!started) accepted = std::make_shared<std::atomic<bool>>(false);
+        auto id =
+            started ? Result<uint64_t>(*started) : connection.start(job, watchAcceptance(accepted));
         started.reset();
         if (!id) {
             state.countError();
             return false;
         }
         auto result = connection.wait(*id);
-        if (!result) { // sent, but the connection ended before its JobDone
-            state.countLost();
+        if (!result) {
+            // Sent, but the connection ended before its JobDone. Closed while draining before
+            // the server accepted it: a retryable refusal (it may not even have been read).
+            // Anything else is a job lost.
+            if (result.status().code() == ErrorCode::kUnavailable && !accepted->load())
+                state.countError();
+            else
+                state.countLost();
             return false;
         }
         if (result->status.code() == ErrorCode::kBusy) {
@@ -140,13 +161,15 @@ void closedWorker(LoadState& state, std::unique_ptr<Connection> connection, uint
     while (state.running()) {
         if (!connection && !(connection = reopen(state, worker))) return;
         auto [job, batch] = state.pickJob(random);
-        if (!runJob(state, *connection, std::nullopt, job, batch, Clock::now())) connection.reset();
+        if (!runJob(state, *connection, std::nullopt, nullptr, job, batch, Clock::now()))
+            connection.reset();
     }
 }
 
 /// A job submitted by an open-loop arrival, waiting for its collector.
 struct InFlight {
     uint64_t id = 0;
+    AcceptedFlag accepted;
     EncodedJob job;
     bool batch = false;
     Clock::time_point submitted;
@@ -193,7 +216,8 @@ void openWorker(LoadState& state, Connection& connection, uint32_t worker) {
     ArrivalQueue queue;
     std::thread collector([&] {
         while (auto job = queue.pop())
-            (void)runJob(state, connection, job->id, job->job, job->batch, job->submitted);
+            (void)runJob(state, connection, job->id, job->accepted, job->job, job->batch,
+                         job->submitted);
     });
     auto seconds = [](double s) {
         return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
@@ -204,9 +228,10 @@ void openWorker(LoadState& state, Connection& connection, uint32_t worker) {
         std::this_thread::sleep_until(next);
         auto [job, batch] = state.pickJob(random);
         const Clock::time_point submitted = Clock::now();
-        auto id = connection.start(job);
+        auto accepted = std::make_shared<std::atomic<bool>>(false);
+        auto id = connection.start(job, watchAcceptance(accepted));
         if (id)
-            queue.push({*id, job, batch, submitted});
+            queue.push({*id, accepted, job, batch, submitted});
         else
             state.countError();
         next += seconds(o.arrivals == Arrivals::kPoisson ? gap(random) : 1.0 / perConnectionRate);
