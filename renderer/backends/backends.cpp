@@ -9,7 +9,7 @@ Result<std::unique_ptr<Renderer>> createGpu(const RendererConfig& config,
                                             gpu::DevicePreference device) {
     gpu::GpuConfig gpuConfig = config.gpu;
     gpuConfig.device = device;
-    if (gpuConfig.prepareThreads == 0) gpuConfig.prepareThreads = std::max(1u, config.threads);
+    gpuConfig.prepareThreads = std::max(1u, config.threads);
     auto made = gpu::createGpuRenderer(gpuConfig);
     if (!made) return made.status();
     return std::unique_ptr<Renderer>(std::move(made).value());

@@ -5,6 +5,12 @@
 namespace tessera::gpu {
 namespace {
 
+/// GPU memory of `layers` layers of `samples` samples, 4 or 8 bytes a texel.
+uint64_t textureBytes(uint32_t width, uint32_t height, uint32_t samples, uint32_t layers,
+                      bool deep) {
+    return uint64_t(width) * height * samples * layers * (deep ? 8 : 4);
+}
+
 std::string sizeText(uint32_t width, uint32_t height, uint32_t samples) {
     return std::to_string(width) + "x" + std::to_string(height) + " (" + std::to_string(samples) +
            " samples)";
@@ -41,7 +47,7 @@ void FramebufferPool::clear(bool contextLost) {
 Result<GLuint> FramebufferPool::depthStencil(uint32_t width, uint32_t height, uint32_t samples) {
     for (const DepthStencil& s : mStencils)
         if (s.width == width && s.height == height && s.samples == samples) return s.renderbuffer;
-    const uint64_t bytes = uint64_t(width) * height * samples * 4;
+    const uint64_t bytes = textureBytes(width, height, samples, 1, false); // D24S8: 4 bytes
     if (mBytes + bytes > mBudget) {
         ++mRefusals;
         return Status(ErrorCode::kOutOfMemory,
@@ -73,8 +79,7 @@ Result<std::unique_ptr<FramebufferInstance>> FramebufferPool::make(const Framebu
     auto instance = std::make_unique<FramebufferInstance>();
     instance->key = key;
     instance->layersPerFbo = mMaxDrawBuffers;
-    instance->bytes =
-        uint64_t(key.width) * key.height * key.samples * key.layers * (key.deep ? 8 : 4);
+    instance->bytes = textureBytes(key.width, key.height, key.samples, key.layers, key.deep);
     const GLenum target = key.samples > 1 ? GL_TEXTURE_2D_MULTISAMPLE_ARRAY : GL_TEXTURE_2D_ARRAY;
     const GLenum format = key.deep ? GL_RGBA16 : GL_RGBA8;
     gl.GenTextures(1, &instance->texture);
@@ -132,8 +137,7 @@ Result<FramebufferInstance*> FramebufferPool::acquire(const FramebufferKey& key)
     ++mMisses;
     auto stencil = depthStencil(key.width, key.height, key.samples);
     if (!stencil) return stencil.status();
-    const uint64_t bytes =
-        uint64_t(key.width) * key.height * key.samples * key.layers * (key.deep ? 8 : 4);
+    const uint64_t bytes = textureBytes(key.width, key.height, key.samples, key.layers, key.deep);
     if (mBytes + bytes > mBudget) {
         ++mRefusals;
         return Status(ErrorCode::kOutOfMemory,
@@ -171,7 +175,8 @@ Result<const ResolveTarget*> FramebufferPool::resolveTarget(uint32_t width, uint
         gl.DeleteTextures(1, &r.texture);
         return Status(ErrorCode::kInternal, "the GPU refused a resolve framebuffer");
     }
-    mBytes += uint64_t(width) * height * (deep ? 8 : 4);
+    // Counted, not refused: a render that got its instances must be able to read them back.
+    mBytes += textureBytes(width, height, 1, 1, deep);
     mResolves.push_back(r);
     return &mResolves.back();
 }

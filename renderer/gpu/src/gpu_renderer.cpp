@@ -147,11 +147,15 @@ class GpuRendererImpl final : public GpuRenderer {
     /// The paint program's uniforms and texture for `command`'s paint.
     Status setPaint(const Program& p, const scene::PreparedCommand& command);
     void bindInstance(const FramebufferInstance& instance, uint32_t fbo);
+    /// Clears every layer of `instance` to transparent: RGB 0; NChannel color 1, alpha 0
+    /// (paper §5.1). The shared depth-stencil is left alone.
+    void clearToTransparent(const FramebufferInstance& instance);
     void setRect(const Program& p, const IntRect& r);
     IntRect tileRect(const dl::Rect& bounds) const;
     /// Readback (paper: PBOs with fences): issueRead() resolves the tile's layers and queues
-    /// their copy into a pixel-pack buffer with a fence, then finishes the previous tile's read,
-    /// so the GPU renders tile t + 1 while tile t's pixels travel; finishReads() drains.
+    /// their copy into one of two pixel-pack buffers with a fence, first finishing the read that
+    /// buffer still holds (tile t − 2's), so the GPU renders on while earlier tiles' pixels
+    /// travel; finishReads() drains.
     struct PendingRead {
         GLuint buffer = 0;
         GLsync fence = nullptr;
@@ -165,7 +169,7 @@ class GpuRendererImpl final : public GpuRenderer {
     void dropReads();
 
     /// What report() shows: copied under the mutex after start and after every render.
-    void publish();
+    void publish(bool rendered);
     mutable std::mutex mReportMutex;
     PoolStats mPublishedPool;
     uint64_t mContextLosses = 0; ///< renders that found the context lost
@@ -188,14 +192,11 @@ class GpuRendererImpl final : public GpuRenderer {
     uint64_t mSceneUploads = 0;
     GpuScene* mScene = nullptr; ///< the slot of the render in progress
     Status useScene(const scene::SceneGeometry& geometry);
-    /// The deepest nesting of non-trivial groups (each needs an instance of its own).
-    static uint32_t groupNesting(const scene::SceneGeometry& geometry);
     /// Makes sure the pool can hand out `count` instances of mKey at once.
     Status reserveInstances(uint32_t count);
     uint32_t mSamples = 1;
     std::array<PendingRead, 2> mReads; ///< alternate: one being filled, one being copied
     uint32_t mNextRead = 0;
-    std::vector<uint8_t> mReadback;
 
     scene::ThreadPool mPrepare;
     std::vector<std::unique_ptr<render::Stroker>> mStrokers;
@@ -248,13 +249,14 @@ Status GpuRendererImpl::startContext() {
     if (gl.GetError() != GL_NO_ERROR)
         return {ErrorCode::kInternal, "a GL error while the gpu backend started"};
     mProgramsFromCache = mPrograms.cacheHits;
-    publish();
+    publish(/*rendered=*/false);
     return Status::ok();
 }
 
-void GpuRendererImpl::publish() {
+void GpuRendererImpl::publish(bool rendered) {
     std::lock_guard lock(mReportMutex);
     mPublishedPool = mPool.stats();
+    if (rendered) ++mRenders;
 }
 
 render::BackendReport GpuRendererImpl::report() const {
@@ -376,7 +378,7 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
 
     // The pool holds an instance per level of non-trivial group nesting (paper §6.1.1) before
     // anything is drawn: a list the budget cannot hold fails here, cleanly, not mid-tile.
-    TESSERA_RETURN_IF_ERROR(reserveInstances(groupNesting(*geometry) + 1));
+    TESSERA_RETURN_IF_ERROR(reserveInstances(geometry->groupNesting() + 1));
 
     const uint32_t tiles = mBins.tileColumns() * mBins.tileRows();
     Status status = Status::ok();
@@ -413,23 +415,8 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
         std::snprintf(code, sizeof code, "0x%04x", unsigned(error));
         status = {ErrorCode::kInternal, std::string("GL error ") + code + " during a gpu render"};
     }
-    {
-        std::lock_guard lock(mReportMutex);
-        ++mRenders;
-        mPublishedPool = mPool.stats();
-    }
+    publish(/*rendered=*/true);
     return status;
-}
-
-uint32_t GpuRendererImpl::groupNesting(const scene::SceneGeometry& geometry) {
-    uint32_t depth = 0, deepest = 0;
-    for (uint32_t i = 0; i < geometry.size(); ++i) {
-        const scene::PreparedCommand& c = geometry.command(i);
-        if (c.elided) continue; // trivial groups draw in place
-        if (c.tag == dl::CommandTag::kBeginGroup) deepest = std::max(deepest, ++depth);
-        if (c.tag == dl::CommandTag::kEndGroup && depth > 0) --depth;
-    }
-    return deepest;
 }
 
 Status GpuRendererImpl::reserveInstances(uint32_t count) {
@@ -482,6 +469,18 @@ void GpuRendererImpl::bindInstance(const FramebufferInstance& instance, uint32_t
     gl.BindFramebuffer(GL_FRAMEBUFFER, instance.fbos[fbo]);
 }
 
+void GpuRendererImpl::clearToTransparent(const FramebufferInstance& instance) {
+    const GlApi& gl = mContext->gl();
+    const float c = render::isNChannel(mGeometry->layout().format) ? 1.0f : 0.0f;
+    const float clear[4] = {c, c, c, 0.0f};
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    for (uint32_t f = 0; f < instance.fbos.size(); ++f) {
+        bindInstance(instance, f);
+        for (uint32_t i = 0; i < instance.layersOf(f); ++i)
+            gl.ClearBufferfv(GL_COLOR, GLint(i), clear);
+    }
+}
+
 void GpuRendererImpl::setRect(const Program& p, const IntRect& r) {
     const GlApi& gl = mContext->gl();
     gl.Uniform4f(p[U::kDevice], 0.0f, 0.0f, 2.0f / float(mTileW), 2.0f / float(mTileH));
@@ -502,16 +501,7 @@ Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& ta
     gl.Disable(GL_CULL_FACE);
     gl.Enable(GL_STENCIL_TEST);
     gl.Disable(GL_BLEND);
-    const bool nchannel = mKey.layers > 1 || render::isNChannel(target.format);
-    // Clear = transparent: RGB 0; NChannel color 1, alpha 0 (paper §5.1).
-    const float clear[4] = {nchannel ? 1.0f : 0.0f, nchannel ? 1.0f : 0.0f, nchannel ? 1.0f : 0.0f,
-                            0.0f};
-    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    for (uint32_t f = 0; f < (*base)->fbos.size(); ++f) {
-        bindInstance(**base, f);
-        for (uint32_t i = 0; i < (*base)->layersOf(f); ++i)
-            gl.ClearBufferfv(GL_COLOR, GLint(i), clear);
-    }
+    clearToTransparent(**base);
     // Level 0 and winding 0 everywhere.
     gl.StencilMask(0xFF);
     gl.DepthMask(GL_TRUE);
@@ -641,9 +631,9 @@ Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand&
     if (const scene::ShadingPaint* shading = mGeometry->shading(command.paint)) {
         using Kind = scene::ShadingPaint::Kind;
         gl.Uniform1i(p[U::kPaint], kPaintShading);
-        gl.Uniform1i(p[U::kShadingKind], shading->kind() == Kind::kFunction ? 0
-                                         : shading->kind() == Kind::kAxial  ? 1
-                                                                            : 2);
+        static_assert(int(Kind::kFunction) == 0 && int(Kind::kAxial) == 1 &&
+                      int(Kind::kRadial) == 2); // paint.frag's kFunction, kAxial, kRadial
+        gl.Uniform1i(p[U::kShadingKind], GLint(shading->kind()));
         rows(U::kToShadingX, U::kToShadingY, shading->deviceToShading());
         const auto& k = shading->coords();
         gl.Uniform3f(p[U::kCoords0], k[0], k[1], k[2]);
@@ -742,15 +732,7 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
         if (!layer) return layer.status();
         mStack.push_back(*layer);
         mGroupOpacity.push_back(float(c.opacity) / 255.0f);
-        const bool nchannel = mKey.layers > 1 || render::isNChannel(mGeometry->layout().format);
-        const float clear[4] = {nchannel ? 1.0f : 0.0f, nchannel ? 1.0f : 0.0f,
-                                nchannel ? 1.0f : 0.0f, 0.0f};
-        gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-        for (uint32_t f = 0; f < (*layer)->fbos.size(); ++f) {
-            bindInstance(**layer, f);
-            for (uint32_t i = 0; i < (*layer)->layersOf(f); ++i)
-                gl.ClearBufferfv(GL_COLOR, GLint(i), clear);
-        }
+        clearToTransparent(**layer);
         return Status::ok();
     }
     case dl::CommandTag::kEndGroup: {

@@ -74,6 +74,7 @@ Status Programs::build(const GlApi& gl, const std::string& cacheDir, const std::
     mCacheDir = cacheDir;
     mDriverId = driverId;
     mBinaries = binaries && !cacheDir.empty();
+    cacheHits = compiled = 0; // of this build: a context made anew builds again
     using namespace shaders;
     TESSERA_RETURN_IF_ERROR(link(gl, path, "path", k_path_vert, k_empty_frag, ""));
     TESSERA_RETURN_IF_ERROR(link(gl, rectStencil, "rect-stencil", k_rect_vert, k_empty_frag, ""));

@@ -305,13 +305,19 @@ SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& o
                      });
     for (const Status& status : geometry->mImageErrors)
         TESSERA_RETURN_IF_ERROR(status);
-    // A trivial group's end is drawn in place like its begin (the validator guarantees balance).
+    // A trivial group's end is drawn in place like its begin (the validator guarantees balance);
+    // the open non-trivial groups count the nesting.
     std::vector<uint32_t> open;
+    uint32_t layers = 0;
     for (uint32_t i = 0; i < count; ++i) {
         PreparedCommand& c = geometry->mCommands[i];
-        if (c.tag == dl::CommandTag::kBeginGroup) open.push_back(i);
+        if (c.tag == dl::CommandTag::kBeginGroup) {
+            open.push_back(i);
+            if (!c.elided) geometry->mGroupNesting = std::max(geometry->mGroupNesting, ++layers);
+        }
         if (c.tag != dl::CommandTag::kEndGroup) continue;
         c.elided = geometry->mCommands[open.back()].elided;
+        if (!c.elided) --layers;
         open.pop_back();
     }
     return std::shared_ptr<const SceneGeometry>(std::move(geometry));

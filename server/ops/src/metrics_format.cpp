@@ -146,11 +146,9 @@ void addDaemonFamilies(const DaemonCounters& d, std::vector<MetricFamily>& out) 
                          gauge, double(d.resourceCount)));
 }
 
-} // namespace
-
 /// Each worker's preferred backend: `tessera_backend_info{worker, backend, <facts>} 1`, and its
 /// figures as `tessera_<name>{worker, backend}`, one family per figure name across workers.
-static void addBackendFamilies(const SchedulerMetricsSnapshot& s, std::vector<MetricFamily>& out) {
+void addBackendFamilies(const SchedulerMetricsSnapshot& s, std::vector<MetricFamily>& out) {
     if (s.backends.empty()) return;
     MetricFamily info{"tessera_backend_info",
                       "The preferred backend of each worker and its device (value 1).",
@@ -177,6 +175,8 @@ static void addBackendFamilies(const SchedulerMetricsSnapshot& s, std::vector<Me
     for (MetricFamily& f : figures)
         out.push_back(std::move(f));
 }
+
+} // namespace
 
 std::string formatMetrics(const SchedulerMetricsSnapshot& scheduler, const DaemonCounters& daemon) {
     std::vector<MetricFamily> families;

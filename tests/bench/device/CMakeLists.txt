@@ -1,7 +1,9 @@
 # tessera-gpu-check: the device check's bench and GPU-vs-CPU comparison over JSON display lists
 # (tests/bench/gpu-check.sh). Built in the normal tree too, with a smoke test on llvmpipe, so the
 # device build never rots.
-add_executable(tessera-gpu-check gpu_check_main.cpp)
+# timing_stats.cpp is compiled in (tessera::bench itself needs the importer and Cairo).
+add_executable(tessera-gpu-check gpu_check_main.cpp ../src/timing_stats.cpp)
+target_include_directories(tessera-gpu-check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 target_link_libraries(tessera-gpu-check PRIVATE tessera::render_backends tessera::dl
   tessera::imagecompare tessera::options)
 

@@ -11,12 +11,12 @@
 //       width × height on the GPU and the CPU and compared outside edge pixels (gpu_compare.h,
 //       2/255, 0.5%); cases either backend does not draw are excluded. Exit 1 on a difference.
 #include "gpu_compare.h"
+#include "tessera/bench/timing_stats.h"
 #include "tessera/dl/json.h"
 #include "tessera/render/backends.h"
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -87,7 +87,7 @@ render::RenderOptions optionsFor(const dl::DisplayList& list, const Frame& f, ui
     return options;
 }
 
-int bench(const Args& args) {
+int runBench(const Args& args) {
     auto list = loadList(get(args, "list", ""));
     if (!list) return std::fprintf(stderr, "%s\n", list.status().toString().c_str()), 2;
     Frame f;
@@ -122,12 +122,7 @@ int bench(const Args& args) {
                         status.message().c_str());
             continue;
         }
-        std::sort(ms.begin(), ms.end());
-        const double median = ms[ms.size() / 2];
-        std::vector<double> deviations;
-        for (double m : ms)
-            deviations.push_back(std::fabs(m - median));
-        std::sort(deviations.begin(), deviations.end());
+        const bench::TimingStats stats = bench::summarize(ms);
         std::string device;
         for (const auto& [key, value] : (*renderer)->report().info) {
             if (key == "renderer") device = value + device;
@@ -137,13 +132,13 @@ int bench(const Args& args) {
                     "\"width\":%u,\"height\":%u,\"iterations\":%u,\"median_ms\":%.3f,"
                     "\"mad_ms\":%.3f,\"min_ms\":%.3f,\"max_ms\":%.3f}\n",
                     get(args, "list", "").c_str(), (*renderer)->name(), device.c_str(),
-                    color.c_str(), f.width, f.height, iterations, median,
-                    deviations[deviations.size() / 2], ms.front(), ms.back());
+                    color.c_str(), f.width, f.height, iterations, stats.median, stats.mad,
+                    stats.min, stats.max);
     }
     return 0;
 }
 
-int compare(const Args& args) {
+int runCompare(const Args& args) {
     std::ifstream manifest(get(args, "manifest", ""));
     if (!manifest) return std::fprintf(stderr, "cannot open the manifest\n"), 2;
     auto gpuRenderer = makeRenderer(render::BackendKind::kGpu, args);
@@ -210,8 +205,8 @@ int main(int argc, char** argv) {
     auto args = tessera::parseArgs(argc, argv, 2);
     if (!args) return std::fprintf(stderr, "%s\n", args.status().toString().c_str()), 2;
     const std::string mode = argv[1];
-    if (mode == "bench") return tessera::bench(*args);
-    if (mode == "compare") return tessera::compare(*args);
+    if (mode == "bench") return tessera::runBench(*args);
+    if (mode == "compare") return tessera::runCompare(*args);
     std::fprintf(stderr, "unknown mode '%s' (bench or compare)\n", mode.c_str());
     return 2;
 }

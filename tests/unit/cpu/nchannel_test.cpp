@@ -31,24 +31,6 @@ render::NChannelImage renderN(const dl::DisplayList& list, std::vector<std::stri
     return image;
 }
 
-uint32_t addSeparation(dl::DisplayListBuilder& b, const std::string& name,
-                       std::vector<float> cmykAtFullTint) {
-    dl::SampledFunction tint;
-    tint.inputs = 1;
-    tint.outputs = 4;
-    tint.domain = {0, 1};
-    tint.size = {2};
-    tint.samples = {0, 0, 0, 0};
-    tint.samples.insert(tint.samples.end(), cmykAtFullTint.begin(), cmykAtFullTint.end());
-    dl::ColorSpace cs;
-    cs.kind = dl::ColorSpaceKind::kSeparation;
-    cs.components = 1;
-    cs.colorants = {name};
-    cs.alternate = dl::kDeviceCMYK;
-    cs.tintTransform = b.addFunction(std::move(tint));
-    return b.addColorSpace(std::move(cs));
-}
-
 /// Left half: DeviceCMYK (0.2, 0.4, 0.6, 0.1); right half: spot "Orange" at tint 0.75.
 dl::DisplayList cmykAndSpotScene(float alpha = 1.0f) {
     dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});

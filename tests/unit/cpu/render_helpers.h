@@ -5,6 +5,8 @@
 #include "tessera/dl/builder.h"
 
 #include <gtest/gtest.h>
+#include <string>
+#include <vector>
 
 namespace tessera::testing {
 
@@ -27,18 +29,39 @@ inline render::RgbaImage renderCpu(const dl::DisplayList& list, uint32_t width, 
 /// Sum of alpha over the image divided by 255: the covered area in pixels.
 inline double coveredArea(const render::RgbaImage& image) {
     double sum = 0;
-    for (size_t i = 3; i < image.sizeBytes(); i += 4) sum += image.data()[i];
+    for (size_t i = 3; i < image.sizeBytes(); i += 4)
+        sum += image.data()[i];
     return sum / 255.0;
 }
 
-inline dl::DisplayList fillList(const dl::PathBuilder& path, dl::FillRule rule,
-                                float r = 0, float g = 0, float b = 0, float w = 100, float h = 100) {
+inline dl::DisplayList fillList(const dl::PathBuilder& path, dl::FillRule rule, float r = 0,
+                                float g = 0, float b = 0, float w = 100, float h = 100) {
     dl::DisplayListBuilder builder({0, 0, w, h});
     const float color[3] = {r, g, b};
     builder.fillPath(builder.addPath(path), 0, rule, builder.addSolidPaint(dl::kDeviceRGB, color));
     auto list = builder.build();
     EXPECT_TRUE(list.isOk()) << list.status().toString();
     return std::move(list).value();
+}
+
+/// A Separation space for spot `name` whose alternate is DeviceCMYK, tinting linearly from
+/// no ink to `cmykAtFullTint`.
+inline uint32_t addSeparation(dl::DisplayListBuilder& b, const std::string& name,
+                              std::vector<float> cmykAtFullTint) {
+    dl::SampledFunction tint;
+    tint.inputs = 1;
+    tint.outputs = 4;
+    tint.domain = {0, 1};
+    tint.size = {2};
+    tint.samples = {0, 0, 0, 0};
+    tint.samples.insert(tint.samples.end(), cmykAtFullTint.begin(), cmykAtFullTint.end());
+    dl::ColorSpace cs;
+    cs.kind = dl::ColorSpaceKind::kSeparation;
+    cs.components = 1;
+    cs.colorants = {name};
+    cs.alternate = dl::kDeviceCMYK;
+    cs.tintTransform = b.addFunction(std::move(tint));
+    return b.addColorSpace(std::move(cs));
 }
 
 } // namespace tessera::testing

@@ -4,3 +4,5 @@ target_link_libraries(tessera_gpu_tests PRIVATE tessera::render_gpu tessera::ren
   tessera::imagecompare
   GTest::gtest_main)
 gtest_discover_tests(tessera_gpu_tests PROPERTIES LABELS gpu)
+# render_helpers.h (small display lists) is shared with the CPU tests.
+target_include_directories(tessera_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../cpu)

@@ -4,6 +4,7 @@
 // staying flat across 1,000 renders, context loss and recovery, and generated lists compared
 // command by command.
 #include "gpu_compare.h"
+#include "render_helpers.h"
 #include "tessera/cpu/cpu_renderer.h"
 #include "tessera/dl/builder.h"
 #include "tessera/gpu/gpu_renderer.h"
@@ -129,22 +130,6 @@ uint32_t cmyk(dl::DisplayListBuilder& b, float c, float m, float y, float k, flo
     return b.addSolidPaint(dl::kDeviceCMYK, v, alpha);
 }
 
-uint32_t separation(dl::DisplayListBuilder& b, const std::string& name) {
-    dl::SampledFunction tint;
-    tint.inputs = 1;
-    tint.outputs = 4;
-    tint.domain = {0, 1};
-    tint.size = {2};
-    tint.samples = {0, 0, 0, 0, 0, 0.5f, 1, 0};
-    dl::ColorSpace cs;
-    cs.kind = dl::ColorSpaceKind::kSeparation;
-    cs.components = 1;
-    cs.colorants = {name};
-    cs.alternate = dl::kDeviceCMYK;
-    cs.tintTransform = b.addFunction(std::move(tint));
-    return b.addColorSpace(std::move(cs));
-}
-
 /// A five-pointed star (self-intersecting: nonzero fills the centre, even-odd does not).
 dl::PathBuilder star(float cx, float cy, float r) {
     dl::PathBuilder p;
@@ -166,7 +151,8 @@ dl::DisplayList mixedScene(bool nchannel, const std::vector<std::string>& spots 
     auto paint = [&](int i, float alpha) {
         if (!nchannel) return rgb(b, 0.1f * float(i % 10), 0.9f - 0.07f * float(i), 0.5f, alpha);
         if (!spots.empty() && i % 2 == 1) {
-            const uint32_t space = separation(b, spots[size_t(i) % spots.size()]);
+            const uint32_t space =
+                addSeparation(b, spots[size_t(i) % spots.size()], {0, 0.5f, 1, 0});
             const float tint[1] = {0.3f + 0.1f * float(i % 5)};
             return b.addSolidPaint(space, tint, alpha);
         }
@@ -473,6 +459,37 @@ TEST_F(GpuTest, InterleavedPreparedListsStayUploaded) {
         }
     }
     EXPECT_EQ(figure(*sGpu, "gpu_scene_uploads_total"), before + 2);
+}
+
+TEST_F(GpuTest, ClipsNestTo254LevelsAndTheNextIsUnsupported) {
+    // The clip levels live in the depth buffer: 254 nested clips draw, the 255th is refused by
+    // name (the daemon then renders the job on the CPU).
+    auto nested = [](uint32_t depth) {
+        dl::DisplayListBuilder b({0, 0, 64, 64});
+        for (uint32_t i = 0; i < depth; ++i) {
+            dl::PathBuilder clip;
+            clip.rect(float(i % 8), float(i % 8), 64.0f - 2.0f * float(i % 8), 60);
+            b.pushClipPath(b.addPath(clip), 0, dl::FillRule::kNonZero);
+        }
+        dl::PathBuilder all;
+        all.rect(0, 0, 64, 64);
+        b.fillPath(b.addPath(all), 0, dl::FillRule::kNonZero, rgb(b, 0.2f, 0.4f, 0.8f));
+        for (uint32_t i = 0; i < depth; ++i)
+            b.popClip();
+        dl::Limits limits;
+        limits.maxNestingDepth = 300;
+        auto list = b.build(limits);
+        EXPECT_TRUE(list.isOk()) << list.status().toString();
+        return std::move(list).value();
+    };
+    const GpuCpuDiff d = compare(nested(254), Frame{});
+    EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << d.describe();
+    std::vector<uint8_t> pixels;
+    const Status s = renderInto(*sGpu, nested(255), Frame{}, pixels);
+    EXPECT_EQ(s.code(), ErrorCode::kUnsupported) << s.toString();
+    EXPECT_NE(s.message().find("nested deeper than 254"), std::string::npos) << s.toString();
+    // And the renderer is still good.
+    EXPECT_TRUE(renderInto(*sGpu, nested(3), Frame{}, pixels).isOk());
 }
 
 TEST_F(GpuTest, CancelStopsAtATileAndTheNextRenderIsWhole) {

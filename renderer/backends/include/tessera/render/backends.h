@@ -13,13 +13,9 @@ namespace tessera::render {
 struct RendererConfig {
     /// Worker threads a CPU backend keeps warm; 0 = one per hardware thread.
     uint32_t threads = 0;
-    /// The GPU backend's device, samples, pool and program cache. `gpu.prepareThreads` 0 = the
-    /// threads above (at least 1).
-    gpu::GpuConfig gpu = [] {
-        gpu::GpuConfig c;
-        c.prepareThreads = 0;
-        return c;
-    }();
+    /// The GPU backend's device, samples, pool and program cache; its geometry preparation
+    /// runs on `threads` threads (at least 1), whatever `gpu.prepareThreads` says.
+    gpu::GpuConfig gpu;
 };
 
 /// Creates a backend. kAuto picks the GPU backend when a hardware GL device is usable, else the

@@ -63,6 +63,9 @@ class SceneGeometry final : public render::PreparedList {
     /// Unique per SceneGeometry made in this process: what a backend keys its per-geometry GPU
     /// state on (an address can be reused once the geometry is freed).
     uint64_t serial() const { return mSerial; }
+    /// The deepest nesting of non-trivial groups (trivial ones draw in place): how many layers
+    /// a tile needs at once besides its own.
+    uint32_t groupNesting() const { return mGroupNesting; }
     uint32_t size() const { return uint32_t(mCommands.size()); }
     const PreparedCommand& command(uint32_t i) const { return mCommands[i]; }
     const render::PixelLayout& layout() const { return mLayout; }
@@ -105,6 +108,7 @@ class SceneGeometry final : public render::PreparedList {
     const uint32_t mPixelBytes;
     const uint64_t mSerial;
     render::BackendKind mKind = render::BackendKind::kCpu;
+    uint32_t mGroupNesting = 0;
     std::vector<PreparedCommand> mCommands;
     std::vector<uint8_t> mColors;     ///< one working pixel per paint (solid paints only)
     std::vector<uint32_t> mShadingOf; ///< per paint: index into mShadings, or kNone
