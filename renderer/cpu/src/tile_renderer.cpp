@@ -11,8 +11,10 @@ namespace {
 /// How one working pixel format composites: premultiplied RGBA8 (packed 32-bit math), or N
 /// channels of T with `Channels` known at compile time (0 = run time).
 struct Rgba8Pixels {
+    /// What a solid paint keeps between its spans: nothing, a pixel is one word.
+    struct SpanPattern {};
     static void span(uint8_t* dst, uint32_t count, const uint8_t* color, uint32_t coverage,
-                     uint32_t) {
+                     uint32_t, SpanPattern&) {
         render::compositeSrcOverSolidSpan(dst, count, color, coverage);
     }
     static void mask(uint8_t* dst, const uint8_t* coverage, uint32_t count, const uint8_t* color,
@@ -35,11 +37,12 @@ struct Rgba8Pixels {
 };
 
 template <typename T, int Channels> struct NChannelPixels {
+    using SpanPattern = render::SolidSpanPattern<T>;
     static void span(uint8_t* dst, uint32_t count, const uint8_t* color, uint32_t coverage,
-                     uint32_t channels) {
+                     uint32_t channels, SpanPattern& pattern) {
         render::compositeSrcOverSolidSpanN<T, Channels>(reinterpret_cast<T*>(dst), count, channels,
-                                                        reinterpret_cast<const T*>(color),
-                                                        coverage);
+                                                        reinterpret_cast<const T*>(color), coverage,
+                                                        pattern);
     }
     static void mask(uint8_t* dst, const uint8_t* coverage, uint32_t count, const uint8_t* color,
                      uint32_t channels) {
@@ -75,7 +78,8 @@ template <typename Pixels> class SolidSink final : public CoverageSink {
 
     void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
         uint8_t* dst = mOrigin + y * mStride + size_t(x0) * mPixelBytes;
-        if (mClip == nullptr) return Pixels::span(dst, x1 - x0, mColor, coverage, mChannels);
+        if (mClip == nullptr)
+            return Pixels::span(dst, x1 - x0, mColor, coverage, mChannels, mPattern);
         const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
         for (uint32_t i = 0; i < x1 - x0; ++i)
             mScratch[i] = uint8_t(render::div255(coverage * clip[i]));
@@ -98,6 +102,7 @@ template <typename Pixels> class SolidSink final : public CoverageSink {
     const uint8_t* mColor;
     const uint8_t* mClip;
     uint32_t mClipStride;
+    typename Pixels::SpanPattern mPattern; ///< mColor at the last span's coverage
     uint8_t mScratch[4096];
 };
 
@@ -663,6 +668,14 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
     prepareInkMask();
     mCodec = PixelCodec(mFormat, mChannels);
     mPaper = scene.geometry().paperBackdrop();
+    if (scene.bin(tile).empty() && !mPaper && scene.geometry().display() == nullptr) {
+        // Nothing touches the tile (a page's margins): its pixels are transparent, all zero in
+        // every format once NChannel's complement is undone, so the clear and the complement
+        // pass over it collapse into one fill.
+        for (uint32_t y = 0; y < mHeight; ++y)
+            std::memset(mBaseOrigin + y * mBaseStride, 0, size_t(mWidth) * mPixelBytes);
+        return;
+    }
     if (mPaper) {
         // Opaque paper: every additive channel and alpha at 1, in every working format.
         for (uint32_t y = 0; y < mHeight; ++y)

@@ -140,5 +140,35 @@ TEST(CompositeN, TransparentSourceLeavesDestinationAlone) {
     EXPECT_EQ(d16[2], 65535);
 }
 
+TEST(CompositeN, AKeptSpanPatternGivesTheBytesOfFreshSpans) {
+    // One paint's spans share a pattern: whatever the order of coverages and lengths (shorter
+    // and longer than the pattern), each span equals the span composited on its own.
+    std::mt19937 rng(23);
+    for (uint32_t channels : {3u, 5u, 7u, 9u}) {
+        const auto src = randomPixel<uint8_t>(rng, channels, 255);
+        SolidSpanPattern<uint8_t> kept;
+        for (int span = 0; span < 200; ++span) {
+            const uint32_t count = 1 + rng() % 80;
+            const uint32_t coverage = rng() % 3 == 0 ? 255 : rng() % 256;
+            std::vector<uint8_t> dst;
+            for (uint32_t i = 0; i < count; ++i) {
+                const auto p = randomPixel<uint8_t>(rng, channels, 255);
+                dst.insert(dst.end(), p.begin(), p.end());
+            }
+            std::vector<uint8_t> fresh = dst, perPixel = dst;
+            compositeSrcOverSolidSpanN<uint8_t>(fresh.data(), count, channels, src.data(),
+                                                coverage);
+            // The mask path composites pixel by pixel, with no pattern at all.
+            const std::vector<uint8_t> cover(count, uint8_t(coverage));
+            compositeSrcOverSolidMaskN<uint8_t>(perPixel.data(), cover.data(), count, channels,
+                                                src.data());
+            compositeSrcOverSolidSpanN<uint8_t>(dst.data(), count, channels, src.data(), coverage,
+                                                kept);
+            ASSERT_EQ(dst, fresh) << channels << " channels, span " << span;
+            ASSERT_EQ(dst, perPixel) << channels << " channels, span " << span;
+        }
+    }
+}
+
 } // namespace
 } // namespace tessera::render

@@ -224,5 +224,30 @@ TEST(NChannel, RgbOutputOfTheSameSceneStillRenders) {
     EXPECT_GT(coveredArea(image), kSize * kSize * 0.99);
 }
 
+TEST(NChannel, TilesNothingTouchesAreWrittenTransparent) {
+    // Small tiles: most of the output is tiles no command reaches, which take the empty-tile
+    // path; they must be written (the target starts as garbage) and equal a one-tile render.
+    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
+    dl::PathBuilder square;
+    square.rect(5, 7, 9, 6);
+    const float cmyk[4] = {0.3f, 0.1f, 0.9f, 0.2f};
+    b.fillPath(b.addPath(square), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceCMYK, cmyk, 0.7f));
+    auto corner = b.build();
+    ASSERT_TRUE(corner.isOk()) << corner.status().toString();
+    for (uint32_t depth : {8u, 16u}) {
+        const auto whole = renderN(*corner, {"Orange"}, depth, 256);
+        render::NChannelImage tiled(kSize, kSize, {"Orange"}, depth);
+        std::memset(tiled.data(), 0xAB, tiled.sizeBytes());
+        auto renderer = cpu::createCpuRenderer(1);
+        render::RenderOptions options = optionsFor(kSize, kSize);
+        options.tileSize = 16;
+        ASSERT_TRUE(renderer->render(*corner, tiled.target(), options).isOk());
+        EXPECT_EQ(std::memcmp(whole.data(), tiled.data(), whole.sizeBytes()), 0) << depth;
+        expectPixel(tiled, 40, 40, {0, 0, 0, 0, 0, 0}, 0);
+        expectPixel(tiled, 8, 9, {0.21f, 0.07f, 0.63f, 0.14f, 0, 0.7f}, 1.0f / 255);
+    }
+}
+
 } // namespace
 } // namespace tessera::testing

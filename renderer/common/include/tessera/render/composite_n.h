@@ -57,43 +57,64 @@ template <> struct ChannelCount<0> {
 
 } // namespace detail
 
+/// A solid color scaled by one coverage and repeated into a pattern of kPixels pixels, kept
+/// between spans of one paint: most spans are at full coverage, and rebuilding the pattern for
+/// each of them cost as much as compositing it.
+template <typename T> struct SolidSpanPattern {
+    static constexpr uint32_t kPixels = 32;
+    static constexpr uint32_t kNone = ~0u;
+    uint32_t coverage = kNone; ///< what `samples` is built for; kNone = nothing yet
+    uint32_t inverse = 0;      ///< max − the scaled alpha
+    bool transparent = false;  ///< the scaled source is all zero: spans are no-ops
+    T samples[kPixels * 64];
+};
+
 /// `count` pixels of `channels` samples at `dst`, each composited with `src` (premultiplied,
-/// alpha last) at constant `coverage` (0..255).
+/// alpha last) at constant `coverage` (0..255). `pattern` caches the scaled source for the
+/// next span of the same paint; it must start empty for each source color (`src`, `channels`).
 template <typename T, int Channels = 0>
 inline void compositeSrcOverSolidSpanN(T* dst, uint32_t count, uint32_t channels, const T* src,
-                                       uint32_t coverage) {
+                                       uint32_t coverage, SolidSpanPattern<T>& pattern) {
     using S = SampleTraits<T>;
+    using P = SolidSpanPattern<T>;
     const uint32_t n = detail::ChannelCount<Channels>(channels).value();
-    const uint32_t cov = S::widenCoverage(coverage);
-    T scaled[64] = {};
-    for (uint32_t c = 0; c < n; ++c)
-        scaled[c] = T(S::mul(src[c], cov));
-    const uint32_t inverse = S::kMax - scaled[n - 1];
-    if (inverse != 0 && scaled[n - 1] == 0) {
+    if (pattern.coverage != coverage) {
+        const uint32_t cov = S::widenCoverage(coverage);
+        T scaled[64] = {};
         bool any = false;
-        for (uint32_t c = 0; c < n; ++c)
+        for (uint32_t c = 0; c < n; ++c) {
+            scaled[c] = T(S::mul(src[c], cov));
             any |= scaled[c] != 0;
-        if (!any) return;
+        }
+        pattern.coverage = coverage;
+        pattern.inverse = S::kMax - scaled[n - 1];
+        pattern.transparent = !any;
+        for (uint32_t i = 0; i < P::kPixels; ++i)
+            for (uint32_t c = 0; c < n; ++c)
+                pattern.samples[size_t(i) * n + c] = scaled[c];
     }
-    // The span is one flat run of samples: with the source repeated into a pattern of up to
-    // kChunk pixels, every sample is pattern[i] + inverse·p[i] (or pattern[i] when opaque), a
-    // loop the compiler vectorizes whatever the channel count.
-    constexpr uint32_t kChunk = 32;
-    T pattern[kChunk * 64];
-    const uint32_t chunk = count < kChunk ? count : kChunk;
-    for (uint32_t i = 0; i < chunk; ++i)
-        for (uint32_t c = 0; c < n; ++c)
-            pattern[size_t(i) * n + c] = scaled[c];
-    for (uint32_t done = 0; done < count; done += chunk) {
-        const size_t samples = size_t(count - done < chunk ? count - done : chunk) * n;
+    if (pattern.transparent) return;
+    // The span is one flat run of samples: every sample is pattern[i] + inverse·p[i] (or
+    // pattern[i] when opaque), a loop the compiler vectorizes whatever the channel count.
+    const uint32_t inverse = pattern.inverse;
+    for (uint32_t done = 0; done < count; done += P::kPixels) {
+        const size_t samples = size_t(count - done < P::kPixels ? count - done : P::kPixels) * n;
         T* p = dst + size_t(done) * n;
         if (inverse == 0) {
-            std::memcpy(p, pattern, samples * sizeof(T));
+            std::memcpy(p, pattern.samples, samples * sizeof(T));
             continue;
         }
         for (size_t i = 0; i < samples; ++i)
-            p[i] = T(pattern[i] + S::mul(p[i], inverse));
+            p[i] = T(pattern.samples[i] + S::mul(p[i], inverse));
     }
+}
+
+/// As above without a pattern kept between calls.
+template <typename T, int Channels = 0>
+inline void compositeSrcOverSolidSpanN(T* dst, uint32_t count, uint32_t channels, const T* src,
+                                       uint32_t coverage) {
+    SolidSpanPattern<T> pattern;
+    compositeSrcOverSolidSpanN<T, Channels>(dst, count, channels, src, coverage, pattern);
 }
 
 /// As compositeSrcOverSolidSpanN with pixel i at coverage[i] (0..255).
