@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 namespace tessera::render {
 
@@ -55,6 +56,37 @@ template <> struct ChannelCount<0> {
     uint32_t n;
 };
 
+/// memcpy for the short copies of a span: fixed-size moves, the last one overlapping, instead
+/// of the string instruction a variable-size memcpy is inlined as (slow to start for a few
+/// dozen bytes).
+inline void copyShort(uint8_t* dst, const uint8_t* src, size_t bytes) {
+    auto move = [&](size_t at, auto width) {
+        constexpr size_t kWidth = decltype(width)::value;
+        std::memcpy(dst + at, src + at, kWidth);
+    };
+    using W32 = std::integral_constant<size_t, 32>;
+    using W16 = std::integral_constant<size_t, 16>;
+    using W8 = std::integral_constant<size_t, 8>;
+    using W4 = std::integral_constant<size_t, 4>;
+    if (bytes >= 32) {
+        for (size_t at = 0; at + 32 <= bytes; at += 32)
+            move(at, W32{});
+        move(bytes - 32, W32{});
+    } else if (bytes >= 16) {
+        move(0, W16{});
+        move(bytes - 16, W16{});
+    } else if (bytes >= 8) {
+        move(0, W8{});
+        move(bytes - 8, W8{});
+    } else if (bytes >= 4) {
+        move(0, W4{});
+        move(bytes - 4, W4{});
+    } else {
+        for (size_t i = 0; i < bytes; ++i)
+            dst[i] = src[i];
+    }
+}
+
 } // namespace detail
 
 /// A solid color scaled by one coverage and repeated into a pattern of kPixels pixels, kept
@@ -65,7 +97,9 @@ template <typename T> struct SolidSpanPattern {
     static constexpr uint32_t kNone = ~0u;
     uint32_t coverage = kNone; ///< what `samples` is built for; kNone = nothing yet
     uint32_t inverse = 0;      ///< max − the scaled alpha
+    uint32_t pixels = 0;       ///< pixels of `samples` filled so far, up to kPixels
     bool transparent = false;  ///< the scaled source is all zero: spans are no-ops
+    T scaled[64];              ///< the source times the coverage
     T samples[kPixels * 64];
 };
 
@@ -80,20 +114,23 @@ inline void compositeSrcOverSolidSpanN(T* dst, uint32_t count, uint32_t channels
     const uint32_t n = detail::ChannelCount<Channels>(channels).value();
     if (pattern.coverage != coverage) {
         const uint32_t cov = S::widenCoverage(coverage);
-        T scaled[64] = {};
         bool any = false;
         for (uint32_t c = 0; c < n; ++c) {
-            scaled[c] = T(S::mul(src[c], cov));
-            any |= scaled[c] != 0;
+            pattern.scaled[c] = T(S::mul(src[c], cov));
+            any |= pattern.scaled[c] != 0;
         }
         pattern.coverage = coverage;
-        pattern.inverse = S::kMax - scaled[n - 1];
+        pattern.inverse = S::kMax - pattern.scaled[n - 1];
         pattern.transparent = !any;
-        for (uint32_t i = 0; i < P::kPixels; ++i)
-            for (uint32_t c = 0; c < n; ++c)
-                pattern.samples[size_t(i) * n + c] = scaled[c];
+        pattern.pixels = 0;
     }
     if (pattern.transparent) return;
+    // Filled as far as this span needs: a short span at a coverage of its own (an edge) pays
+    // for its own pixels only.
+    for (const uint32_t needed = count < P::kPixels ? count : P::kPixels; pattern.pixels < needed;
+         ++pattern.pixels)
+        for (uint32_t c = 0; c < n; ++c)
+            pattern.samples[size_t(pattern.pixels) * n + c] = pattern.scaled[c];
     // The span is one flat run of samples: every sample is pattern[i] + inverse·p[i] (or
     // pattern[i] when opaque), a loop the compiler vectorizes whatever the channel count.
     const uint32_t inverse = pattern.inverse;
@@ -101,7 +138,9 @@ inline void compositeSrcOverSolidSpanN(T* dst, uint32_t count, uint32_t channels
         const size_t samples = size_t(count - done < P::kPixels ? count - done : P::kPixels) * n;
         T* p = dst + size_t(done) * n;
         if (inverse == 0) {
-            std::memcpy(p, pattern.samples, samples * sizeof(T));
+            detail::copyShort(reinterpret_cast<uint8_t*>(p),
+                              reinterpret_cast<const uint8_t*>(pattern.samples),
+                              samples * sizeof(T));
             continue;
         }
         for (size_t i = 0; i < samples; ++i)
