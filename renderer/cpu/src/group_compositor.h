@@ -72,6 +72,23 @@ class PixelCodec {
 void compositeRow(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
                   uint32_t count, const float* src, const float* shape, uint64_t keepInks = 0);
 
+/// The modes compositeLayerRow8 does in integers: the separable ones whose premultiplied form
+/// needs no division (all but SoftLight, ColorDodge and ColorBurn).
+bool hasIntegerBlend(dl::BlendMode mode);
+
+/// An isolated group's layer over a surface row, 8-bit formats (RGBA8, NChannel8), in integers:
+/// the basic formula (§11.3.6) on premultiplied bytes, every product rounded as div255. `layer`
+/// and `dst` are surface form (codec's), `count` pixels; the layer's pixels are scaled by
+/// `opacity` (0..255) first. For a pixel, with S, D the premultiplied source and backdrop and
+/// A, Ad their alphas, R = ((255 − A)·D + (255 − Ad)·S + T) / 255, where T = A·Ad·B(cb, cs) is
+/// written without a division per mode (Multiply S·D, Screen A·D + Ad·S − S·D, …). Spots take
+/// Normal under the modes that do not apply to them (§11.7.3). The float path (compositeRow)
+/// gives the same bytes to within two steps (here the scaled source is rounded to bytes before
+/// it blends). Precondition: hasIntegerBlend(mode); the surface
+/// keeps no group alpha or shape and is not a knockout group's.
+void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
+                        const uint8_t* layer, uint32_t count, uint32_t opacity);
+
 namespace detail {
 
 template <typename T> inline T sampleAt(const uint8_t* pixel, uint32_t c) {

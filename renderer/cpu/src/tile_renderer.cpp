@@ -428,6 +428,20 @@ void TileRenderer::endGroup() {
 }
 
 void TileRenderer::compositeLayer(const Layer& layer) {
+    if (render::bytesPerChannel(mFormat) == 1 && !layer.nonIsolated && !layer.keepsShape &&
+        layer.softMask == dl::kNone && hasIntegerBlend(layer.blend) && layer.y0 < layer.y1) {
+        // What most blend groups are, an isolated layer with a separable mode over a plain
+        // surface, composites in integers, row by row.
+        const SurfaceRow first = surfaceRow(layer.y0, layer.x0);
+        if (first.alpha == nullptr && first.shape == nullptr && !first.knockout) {
+            const size_t offset = size_t(layer.x0) * mPixelBytes;
+            for (uint32_t y = layer.y0; y < layer.y1; ++y)
+                compositeLayerRow8(mCodec, layer.blend, surfaceRow(y, layer.x0).pixels,
+                                   layer.pixels.data() + size_t(y) * mWidth * mPixelBytes + offset,
+                                   layer.x1 - layer.x0, layer.opacity);
+            return;
+        }
+    }
     const uint32_t n = mChannels;
     const float opacity = float(layer.opacity) / 255.0f;
     mSourceRow.resize(size_t(mWidth) * n);

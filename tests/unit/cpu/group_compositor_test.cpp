@@ -1,0 +1,76 @@
+// The integer layer compositor (compositeLayerRow8) against the float one (compositeRow) it
+// stands in for: every mode it takes, RGBA8 and NChannel8 with spots, random valid pixels.
+#include "group_compositor.h"
+
+#include <gtest/gtest.h>
+#include <random>
+#include <vector>
+
+namespace tessera::cpu {
+namespace {
+
+/// A random valid surface pixel: premultiplied additive values P <= α, stored as P (RGBA) or
+/// as Y = P + (1 − α) (NChannel).
+std::vector<uint8_t> randomSurfacePixel(std::mt19937& rng, uint32_t channels, bool nchannel) {
+    std::vector<uint8_t> p(channels);
+    const uint32_t pick = rng() % 4;
+    const uint32_t alpha = pick == 0 ? 0 : pick == 1 ? 255 : rng() % 256;
+    p[channels - 1] = uint8_t(alpha);
+    for (uint32_t c = 0; c + 1 < channels; ++c) {
+        const uint32_t v = alpha == 0 ? 0 : rng() % (alpha + 1);
+        p[c] = uint8_t(nchannel ? v + (255 - alpha) : v);
+    }
+    return p;
+}
+
+void compareModes(render::PixelFormat format, uint32_t channels) {
+    const bool nchannel = render::isNChannel(format);
+    const PixelCodec codec(format, channels);
+    std::mt19937 rng(channels * 31 + (nchannel ? 1 : 0));
+    for (int m = 0; m < 16; ++m) {
+        const auto mode = dl::BlendMode(m);
+        if (!hasIntegerBlend(mode)) continue;
+        for (int trial = 0; trial < 4000; ++trial) {
+            const auto layer = randomSurfacePixel(rng, channels, nchannel);
+            const auto backdrop = randomSurfacePixel(rng, channels, nchannel);
+            const uint32_t opacity = rng() % 3 == 0 ? 255 : rng() % 256;
+            std::vector<uint8_t> fast = backdrop, reference = backdrop;
+            compositeLayerRow8(codec, mode, fast.data(), layer.data(), 1, opacity);
+            // The float path: the layer's P scaled by the opacity, shape 1.
+            float src[64];
+            codec.loadSurface(layer.data(), src);
+            for (uint32_t c = 0; c < channels; ++c)
+                src[c] *= float(opacity) / 255.0f;
+            const float shape = 1.0f;
+            SurfaceRow row;
+            row.pixels = reference.data();
+            compositeRow(codec, mode, row, 1, src, &shape);
+            for (uint32_t c = 0; c < channels; ++c)
+                ASSERT_NEAR(int(fast[c]), int(reference[c]), 2)
+                    << "mode " << m << " channel " << c << " of " << channels << ", trial " << trial
+                    << ", opacity " << opacity;
+        }
+    }
+}
+
+TEST(GroupCompositor, IntegerLayerCompositeMatchesTheFloatPathRgba) {
+    compareModes(render::PixelFormat::kRgba8Premultiplied, 4);
+}
+
+TEST(GroupCompositor, IntegerLayerCompositeMatchesTheFloatPathCmykAndSpots) {
+    compareModes(render::PixelFormat::kNChannel8, 5);
+    compareModes(render::PixelFormat::kNChannel8, 7);
+    compareModes(render::PixelFormat::kNChannel8, 12); // run-time channel count
+}
+
+TEST(GroupCompositor, AnUntouchedLayerPixelLeavesTheBackdrop) {
+    const PixelCodec codec(render::PixelFormat::kNChannel8, 6);
+    const uint8_t empty[6] = {255, 255, 255, 255, 255, 0};
+    uint8_t dst[6] = {200, 90, 255, 31, 140, 230};
+    const std::vector<uint8_t> before(dst, dst + 6);
+    compositeLayerRow8(codec, dl::BlendMode::kMultiply, dst, empty, 1, 255);
+    EXPECT_EQ(std::vector<uint8_t>(dst, dst + 6), before);
+}
+
+} // namespace
+} // namespace tessera::cpu
