@@ -88,52 +88,122 @@ template <BlendMode M> inline int32_t blendTerm(int32_t s, int32_t d, int32_t a,
     return 0;
 }
 
-/// `Channels` (colors + alpha) fixed at compile time for RGBA and CMYK with up to four spots
-/// (the channel loop then unrolls), 0 = `n` at run time.
+/// The channel count of a pixel: `Channels` fixed at compile time for RGBA and CMYK with up to
+/// four spots (the channel loops then unroll), 0 = `n` at run time.
+template <uint32_t Channels> inline uint32_t channelCount(uint32_t n) {
+    if constexpr (Channels != 0) return Channels;
+    return n;
+}
+
+/// The premultiplied source `s` (colors, alpha a = s[colors]) blended into the surface pixel
+/// `dst`: R = ((255 − A)·D + (255 − Ad)·S + T) / 255 with T = blendTerm, αr = A ∪ Ad.
+template <BlendMode M, bool NChannel, uint32_t Channels>
+inline void blendPixel8(render::blend::ChannelLayout layout, uint32_t n, uint8_t* dst,
+                        const int32_t* s) {
+    n = channelCount<Channels>(n);
+    const uint32_t colors = n - 1;
+    const bool spotsBlend = render::blend::appliesToSpots(M);
+    const int32_t a = s[colors], ad = dst[colors];
+    const int32_t ra = a + ad - div255(a * ad);
+    for (uint32_t c = 0; c < colors; ++c) {
+        // Surface form to premultiplied: NChannel stores Y = P + (1 − α).
+        const int32_t d = NChannel ? std::max(0, int32_t(dst[c]) - (255 - ad)) : dst[c];
+        const int32_t t = c < layout.process || spotsBlend
+                              ? blendTerm<M>(s[c], d, a, ad)
+                              : blendTerm<BlendMode::kNormal>(s[c], d, a, ad);
+        const int32_t sum = std::clamp((255 - a) * d + (255 - ad) * s[c] + t, 0, 255 * 255);
+        const int32_t r = std::min(div255(sum), ra);
+        dst[c] = uint8_t(NChannel ? r + (255 - ra) : r);
+    }
+    dst[colors] = uint8_t(ra);
+}
+
 template <BlendMode M, bool NChannel, uint32_t Channels>
 void layerRow8(const render::blend::ChannelLayout layout, uint32_t n, uint8_t* dst,
                const uint8_t* layer, uint32_t count, int32_t opacity) {
-    if constexpr (Channels != 0) n = Channels;
+    n = channelCount<Channels>(n);
     const uint32_t colors = n - 1;
-    const bool spotsBlend = render::blend::appliesToSpots(M);
+    int32_t s[Channels != 0 ? Channels : 64];
     for (uint32_t i = 0; i < count; ++i, dst += n, layer += n) {
         const int32_t alphaL = layer[colors];
-        const int32_t a = div255(alphaL * opacity);
+        s[colors] = div255(alphaL * opacity);
         // Every premultiplied component is at most its alpha: where the scaled alpha is 0 the
         // source is, and an isolated group adds nothing where it painted nothing.
-        if (a == 0) continue;
-        const int32_t ad = dst[colors];
-        const int32_t ra = a + ad - div255(a * ad);
+        if (s[colors] == 0) continue;
         for (uint32_t c = 0; c < colors; ++c) {
-            // Surface form to premultiplied: NChannel stores Y = P + (1 − α).
             const int32_t p = NChannel ? std::max(0, int32_t(layer[c]) - (255 - alphaL)) : layer[c];
-            const int32_t sc = div255(p * opacity);
-            const int32_t d = NChannel ? std::max(0, int32_t(dst[c]) - (255 - ad)) : dst[c];
-            const int32_t t = c < layout.process || spotsBlend
-                                  ? blendTerm<M>(sc, d, a, ad)
-                                  : blendTerm<BlendMode::kNormal>(sc, d, a, ad);
-            const int32_t sum = std::clamp((255 - a) * d + (255 - ad) * sc + t, 0, 255 * 255);
-            const int32_t r = std::min(div255(sum), ra);
-            dst[c] = uint8_t(NChannel ? r + (255 - ra) : r);
+            s[c] = div255(p * opacity);
         }
+        blendPixel8<M, NChannel, Channels>(layout, n, dst, s);
+    }
+}
+
+/// A paint's source pixels (premultiplied source form, `srcStep` bytes apart: 0 for a solid
+/// color) through `cover` into a plain surface row with `M`.
+template <BlendMode M, bool NChannel, uint32_t Channels>
+void paintRow8(const render::blend::ChannelLayout layout, uint32_t n, uint8_t* dst,
+               const uint8_t* src, size_t srcStep, const uint8_t* cover, uint32_t count) {
+    n = channelCount<Channels>(n);
+    int32_t s[Channels != 0 ? Channels : 64];
+    for (uint32_t i = 0; i < count; ++i, dst += n, src += srcStep) {
+        const int32_t f = cover[i];
+        if (f == 0 || src[n - 1] == 0) continue;
+        for (uint32_t c = 0; c < n; ++c)
+            s[c] = div255(src[c] * f);
+        if (s[n - 1] == 0) continue;
+        blendPixel8<M, NChannel, Channels>(layout, n, dst, s);
+    }
+}
+
+/// The element of an isolated knockout group over what earlier elements left, lerped by its
+/// shape f (§11.4.6 over a transparent initial backdrop, whatever the mode): r = s·f + (1 − f)·r.
+template <bool NChannel, uint32_t Channels>
+void knockoutRow8(uint32_t n, uint8_t* dst, const uint8_t* src, size_t srcStep,
+                  const uint8_t* cover, uint32_t count) {
+    n = channelCount<Channels>(n);
+    const uint32_t colors = n - 1;
+    int32_t r[Channels != 0 ? Channels : 64];
+    for (uint32_t i = 0; i < count; ++i, dst += n, src += srcStep) {
+        const int32_t f = cover[i];
+        if (f == 0) continue;
+        const int32_t ad = dst[colors], keep = 255 - f;
+        const int32_t ra = div255(src[colors] * f) + div255(ad * keep);
+        for (uint32_t c = 0; c < colors; ++c) {
+            const int32_t d = NChannel ? std::max(0, int32_t(dst[c]) - (255 - ad)) : dst[c];
+            r[c] = std::min(div255(src[c] * f) + div255(d * keep), ra);
+        }
+        for (uint32_t c = 0; c < colors; ++c)
+            dst[c] = uint8_t(NChannel ? r[c] + (255 - ra) : r[c]);
         dst[colors] = uint8_t(ra);
     }
 }
 
-template <BlendMode M>
-void layerRow8For(const PixelCodec& codec, uint8_t* dst, const uint8_t* layer, uint32_t count,
-                  uint32_t opacity) {
-    const auto layout = codec.layout();
-    const uint32_t n = codec.channels();
-    const int32_t o = int32_t(opacity);
-    if (layout.process == 3) return layerRow8<M, false, 4>(layout, n, dst, layer, count, o);
-    switch (n) {
-    case 5: return layerRow8<M, true, 5>(layout, n, dst, layer, count, o);
-    case 6: return layerRow8<M, true, 6>(layout, n, dst, layer, count, o);
-    case 7: return layerRow8<M, true, 7>(layout, n, dst, layer, count, o);
-    case 8: return layerRow8<M, true, 8>(layout, n, dst, layer, count, o);
-    case 9: return layerRow8<M, true, 9>(layout, n, dst, layer, count, o);
-    default: return layerRow8<M, true, 0>(layout, n, dst, layer, count, o);
+/// Calls f.template operator()<NChannel, Channels>() for the codec's layout.
+template <typename F> void withLayout8(const PixelCodec& codec, F&& f) {
+    if (codec.layout().process == 3) return f.template operator()<false, 4>();
+    switch (codec.channels()) {
+    case 5: return f.template operator()<true, 5>();
+    case 6: return f.template operator()<true, 6>();
+    case 7: return f.template operator()<true, 7>();
+    case 8: return f.template operator()<true, 8>();
+    case 9: return f.template operator()<true, 9>();
+    default: return f.template operator()<true, 0>();
+    }
+}
+
+/// Calls f.template operator()<M>() for a mode of hasIntegerBlend.
+template <typename F> void withIntegerMode(dl::BlendMode mode, F&& f) {
+    switch (mode) {
+    case BlendMode::kNormal: return f.template operator()<BlendMode::kNormal>();
+    case BlendMode::kMultiply: return f.template operator()<BlendMode::kMultiply>();
+    case BlendMode::kScreen: return f.template operator()<BlendMode::kScreen>();
+    case BlendMode::kOverlay: return f.template operator()<BlendMode::kOverlay>();
+    case BlendMode::kDarken: return f.template operator()<BlendMode::kDarken>();
+    case BlendMode::kLighten: return f.template operator()<BlendMode::kLighten>();
+    case BlendMode::kHardLight: return f.template operator()<BlendMode::kHardLight>();
+    case BlendMode::kDifference: return f.template operator()<BlendMode::kDifference>();
+    case BlendMode::kExclusion: return f.template operator()<BlendMode::kExclusion>();
+    default: TESSERA_CHECK(false); // precondition: hasIntegerBlend(mode)
     }
 }
 
@@ -156,27 +226,30 @@ bool hasIntegerBlend(dl::BlendMode mode) {
 
 void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
                         const uint8_t* layer, uint32_t count, uint32_t opacity) {
-    switch (mode) {
-    case BlendMode::kNormal:
-        return layerRow8For<BlendMode::kNormal>(codec, dst, layer, count, opacity);
-    case BlendMode::kMultiply:
-        return layerRow8For<BlendMode::kMultiply>(codec, dst, layer, count, opacity);
-    case BlendMode::kScreen:
-        return layerRow8For<BlendMode::kScreen>(codec, dst, layer, count, opacity);
-    case BlendMode::kOverlay:
-        return layerRow8For<BlendMode::kOverlay>(codec, dst, layer, count, opacity);
-    case BlendMode::kDarken:
-        return layerRow8For<BlendMode::kDarken>(codec, dst, layer, count, opacity);
-    case BlendMode::kLighten:
-        return layerRow8For<BlendMode::kLighten>(codec, dst, layer, count, opacity);
-    case BlendMode::kHardLight:
-        return layerRow8For<BlendMode::kHardLight>(codec, dst, layer, count, opacity);
-    case BlendMode::kDifference:
-        return layerRow8For<BlendMode::kDifference>(codec, dst, layer, count, opacity);
-    case BlendMode::kExclusion:
-        return layerRow8For<BlendMode::kExclusion>(codec, dst, layer, count, opacity);
-    default: TESSERA_CHECK(false); // precondition: hasIntegerBlend(mode)
-    }
+    withIntegerMode(mode, [&]<BlendMode M>() {
+        withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
+            layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), dst, layer, count,
+                                             int32_t(opacity));
+        });
+    });
+}
+
+bool hasIntegerPaint(dl::BlendMode mode, const SurfaceRow& row, uint64_t keepInks) {
+    if (keepInks != 0 || row.alpha != nullptr || row.shape != nullptr) return false;
+    return row.knockout ? row.backdrop == nullptr : hasIntegerBlend(mode);
+}
+
+void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
+                        uint32_t count, const uint8_t* src, size_t srcStep, const uint8_t* cover) {
+    withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
+        if (row.knockout)
+            return knockoutRow8<NChannel, Channels>(codec.channels(), row.pixels, src, srcStep,
+                                                    cover, count);
+        withIntegerMode(mode, [&]<BlendMode M>() {
+            paintRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), row.pixels, src,
+                                             srcStep, cover, count);
+        });
+    });
 }
 
 } // namespace tessera::cpu

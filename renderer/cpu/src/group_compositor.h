@@ -89,6 +89,19 @@ bool hasIntegerBlend(dl::BlendMode mode);
 void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
                         const uint8_t* layer, uint32_t count, uint32_t opacity);
 
+/// Whether compositePaintRow8 can stand in for compositeRow on `row` (8-bit formats): nothing
+/// kept beside the pixels, no overprint, and either an isolated knockout group's element (any
+/// mode) or a mode of hasIntegerBlend.
+bool hasIntegerPaint(dl::BlendMode mode, const SurfaceRow& row, uint64_t keepInks);
+
+/// compositeRow in integers for a paint: source pixels in source form (premultiplied; NChannel
+/// the premultiplied complement), `srcStep` bytes apart (0: one solid color), each scaled by its
+/// shape `cover` (0..255) and composited into `row` — the basic formula with `mode`, or in an
+/// isolated knockout group r = s·f + (1 − f)·r. Within two steps of the float path.
+/// Precondition: hasIntegerPaint(mode, row, 0).
+void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
+                        uint32_t count, const uint8_t* src, size_t srcStep, const uint8_t* cover);
+
 namespace detail {
 
 template <typename T> inline T sampleAt(const uint8_t* pixel, uint32_t c) {

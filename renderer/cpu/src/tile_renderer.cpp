@@ -161,7 +161,7 @@ class GeneralSink final : public CoverageSink {
                 std::vector<float>& shape)
         : mTile(tile), mMode(mode), mKeepInks(keepInks), mShading(shading), mOriginX(originX),
           mOriginY(originY), mClip(clip), mClipStride(clipStride), mShadeRow(shadeRow),
-          mSource(source), mShape(shape) {
+          mSource(source), mShape(shape), mColorBytes(color) {
         if (color != nullptr) tile.codec().loadSource(color, mColor);
     }
 
@@ -180,6 +180,22 @@ class GeneralSink final : public CoverageSink {
             mShading->shadeRow(mOriginX + float(x0), mOriginY + float(y), count, mShadeRow.data());
         }
         const uint8_t* clip = mClip ? mClip + size_t(y) * mClipStride + x0 : nullptr;
+        if (bytes == n) {
+            // 8-bit: what the integer compositor does (most blend modes, knockout elements)
+            // goes there.
+            const SurfaceRow row = mTile.surfaceRow(y, x0);
+            if (hasIntegerPaint(mMode, row, mKeepInks)) {
+                const uint8_t* cover = coverage;
+                if (clip) {
+                    for (uint32_t i = 0; i < count; ++i)
+                        mClipped[i] = uint8_t(render::div255(coverage[i] * clip[i]));
+                    cover = mClipped;
+                }
+                const uint8_t* src = mShading ? mShadeRow.data() : mColorBytes;
+                compositePaintRow8(codec, mMode, row, count, src, mShading ? bytes : 0, cover);
+                return;
+            }
+        }
         constexpr float kInv = 1.0f / 255.0f;
         float pixel[64];
         for (uint32_t i = 0; i < count; ++i) {
@@ -211,7 +227,9 @@ class GeneralSink final : public CoverageSink {
     std::vector<float>& mSource;
     std::vector<float>& mShape;
     float mColor[64] = {};
+    const uint8_t* mColorBytes; ///< the solid color in source form, or null with a shading
     uint8_t mCoverage[4096];
+    uint8_t mClipped[4096]; ///< coverage × clip, for the integer path
 };
 
 /// NChannel policies with the channel count fixed at compile time for CMYK and up to four spots

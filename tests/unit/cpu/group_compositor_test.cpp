@@ -72,5 +72,76 @@ TEST(GroupCompositor, AnUntouchedLayerPixelLeavesTheBackdrop) {
     EXPECT_EQ(std::vector<uint8_t>(dst, dst + 6), before);
 }
 
+/// A random valid source pixel (premultiplied, source form: P for every format).
+std::vector<uint8_t> randomSourcePixel(std::mt19937& rng, uint32_t channels) {
+    std::vector<uint8_t> p(channels);
+    const uint32_t alpha = rng() % 2 == 0 ? 255 : rng() % 256;
+    p[channels - 1] = uint8_t(alpha);
+    for (uint32_t c = 0; c + 1 < channels; ++c)
+        p[c] = uint8_t(alpha == 0 ? 0 : rng() % (alpha + 1));
+    return p;
+}
+
+/// compositePaintRow8 against compositeRow: a solid source through a random coverage, with a
+/// mode into a plain row, or into an isolated knockout group's row.
+void comparePaints(render::PixelFormat format, uint32_t channels, bool knockout) {
+    const bool nchannel = render::isNChannel(format);
+    const PixelCodec codec(format, channels);
+    std::mt19937 rng(channels * 7 + (knockout ? 3 : 0));
+    for (int m = 0; m < 16; ++m) {
+        const auto mode = dl::BlendMode(m);
+        SurfaceRow row;
+        row.knockout = knockout;
+        if (!hasIntegerPaint(mode, row, 0)) continue;
+        for (int trial = 0; trial < 3000; ++trial) {
+            const auto color = randomSourcePixel(rng, channels);
+            const auto backdrop = randomSurfacePixel(rng, channels, nchannel);
+            const uint8_t cover = uint8_t(rng() % 3 == 0 ? 255 : rng() % 256);
+            std::vector<uint8_t> fast = backdrop, reference = backdrop;
+            row.pixels = fast.data();
+            compositePaintRow8(codec, mode, row, 1, color.data(), 0, &cover);
+            float src[64];
+            codec.loadSource(color.data(), src);
+            const float f = float(cover) / 255.0f;
+            for (uint32_t c = 0; c < channels; ++c)
+                src[c] *= f;
+            row.pixels = reference.data();
+            compositeRow(codec, mode, row, 1, src, &f);
+            for (uint32_t c = 0; c < channels; ++c)
+                ASSERT_NEAR(int(fast[c]), int(reference[c]), 2)
+                    << "mode " << m << (knockout ? " knockout" : "") << " channel " << c << " of "
+                    << channels << ", trial " << trial << ", cover " << int(cover);
+        }
+    }
+}
+
+TEST(GroupCompositor, IntegerPaintsMatchTheFloatPath) {
+    for (bool knockout : {false, true}) {
+        comparePaints(render::PixelFormat::kRgba8Premultiplied, 4, knockout);
+        comparePaints(render::PixelFormat::kNChannel8, 5, knockout);
+        comparePaints(render::PixelFormat::kNChannel8, 7, knockout);
+        comparePaints(render::PixelFormat::kNChannel8, 11, knockout);
+    }
+}
+
+TEST(GroupCompositor, OnlyPlainRowsTakeTheIntegerPaint) {
+    float alpha[1] = {0}, shape[1] = {0};
+    const uint8_t backdrop[4] = {0, 0, 0, 0};
+    SurfaceRow plain, withAlpha, withShape, overBackdrop;
+    withAlpha.alpha = alpha;
+    withShape.shape = shape;
+    overBackdrop.knockout = true;
+    overBackdrop.backdrop = backdrop;
+    EXPECT_TRUE(hasIntegerPaint(dl::BlendMode::kMultiply, plain, 0));
+    EXPECT_FALSE(hasIntegerPaint(dl::BlendMode::kSoftLight, plain, 0));
+    EXPECT_FALSE(hasIntegerPaint(dl::BlendMode::kMultiply, plain, 1)); // overprint
+    EXPECT_FALSE(hasIntegerPaint(dl::BlendMode::kMultiply, withAlpha, 0));
+    EXPECT_FALSE(hasIntegerPaint(dl::BlendMode::kMultiply, withShape, 0));
+    EXPECT_FALSE(hasIntegerPaint(dl::BlendMode::kNormal, overBackdrop, 0));
+    SurfaceRow isolatedKnockout;
+    isolatedKnockout.knockout = true;
+    EXPECT_TRUE(hasIntegerPaint(dl::BlendMode::kColorBurn, isolatedKnockout, 0));
+}
+
 } // namespace
 } // namespace tessera::cpu
