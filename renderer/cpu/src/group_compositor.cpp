@@ -1,10 +1,15 @@
 #include "group_compositor.h"
 
 #include "tessera/dl/assert.h"
+#include "tessera/render/composite.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 namespace tessera::cpu {
 
@@ -138,6 +143,91 @@ void layerRow8(const render::blend::ChannelLayout layout, uint32_t n, uint8_t* d
     }
 }
 
+#if defined(__AVX2__)
+/// div255 on sixteen 16-bit lanes, x <= 65025.
+inline __m256i div255x16(__m256i x) {
+    const __m256i h = _mm256_add_epi16(x, _mm256_set1_epi16(128));
+    return _mm256_srli_epi16(_mm256_add_epi16(h, _mm256_srli_epi16(h, 8)), 8);
+}
+
+/// blendTerm on sixteen 16-bit lanes (four RGBA pixels). The arithmetic wraps modulo 2^16
+/// where a partial sum may exceed it; the sum the caller forms is at most 255² for valid
+/// premultiplied pixels, so it comes out exact.
+template <BlendMode M> inline __m256i blendTermX16(__m256i s, __m256i d, __m256i a, __m256i ad) {
+    const __m256i sd = _mm256_mullo_epi16(s, d);
+    const __m256i ads = _mm256_mullo_epi16(ad, s), ad_ = _mm256_mullo_epi16(a, d);
+    if constexpr (M == BlendMode::kNormal) return ads;
+    if constexpr (M == BlendMode::kMultiply) return sd;
+    if constexpr (M == BlendMode::kScreen) return _mm256_sub_epi16(_mm256_add_epi16(ad_, ads), sd);
+    if constexpr (M == BlendMode::kDarken) return _mm256_min_epu16(ad_, ads);
+    if constexpr (M == BlendMode::kLighten) return _mm256_max_epu16(ad_, ads);
+    if constexpr (M == BlendMode::kDifference)
+        return _mm256_sub_epi16(_mm256_max_epu16(ad_, ads), _mm256_min_epu16(ad_, ads));
+    if constexpr (M == BlendMode::kExclusion)
+        return _mm256_sub_epi16(_mm256_add_epi16(ad_, ads), _mm256_add_epi16(sd, sd));
+    if constexpr (M == BlendMode::kHardLight) {
+        const __m256i s2 = _mm256_add_epi16(s, s);
+        const __m256i x = _mm256_sub_epi16(s2, a);
+        const __m256i screen = _mm256_sub_epi16(_mm256_add_epi16(ad_, _mm256_mullo_epi16(ad, x)),
+                                                _mm256_mullo_epi16(d, x));
+        const __m256i multiply = _mm256_add_epi16(sd, sd);
+        return _mm256_blendv_epi8(
+            screen, multiply, _mm256_cmpgt_epi16(_mm256_add_epi16(a, _mm256_set1_epi16(1)), s2));
+    }
+    if constexpr (M == BlendMode::kOverlay) {
+        const __m256i d2 = _mm256_add_epi16(d, d);
+        const __m256i x = _mm256_sub_epi16(d2, ad);
+        const __m256i screen = _mm256_sub_epi16(_mm256_add_epi16(ads, _mm256_mullo_epi16(a, x)),
+                                                _mm256_mullo_epi16(s, x));
+        const __m256i multiply = _mm256_add_epi16(sd, sd);
+        return _mm256_blendv_epi8(
+            screen, multiply, _mm256_cmpgt_epi16(_mm256_add_epi16(ad, _mm256_set1_epi16(1)), d2));
+    }
+    return _mm256_setzero_si256();
+}
+
+/// Four RGBA pixels in 16-bit lanes: the layer's (scaled by opacity) over the surface's.
+template <BlendMode M> inline __m256i layerX16(__m256i layer, __m256i d, __m256i opacity) {
+    // Each pixel's alpha (word 3 of 4) into all four of its words.
+    const __m256i spread = _mm256_setr_epi8(6, 7, 6, 7, 6, 7, 6, 7, 14, 15, 14, 15, 14, 15, 14, 15,
+                                            6, 7, 6, 7, 6, 7, 6, 7, 14, 15, 14, 15, 14, 15, 14, 15);
+    const __m256i k255 = _mm256_set1_epi16(255);
+    const __m256i s = div255x16(_mm256_mullo_epi16(layer, opacity));
+    const __m256i a = _mm256_shuffle_epi8(s, spread);
+    const __m256i ad = _mm256_shuffle_epi8(d, spread);
+    // The alpha words take Normal's term, A·Ad, so that they come out as the union.
+    const __m256i alphaWords = _mm256_set1_epi64x(int64_t(0xFFFF000000000000ull));
+    const __m256i t =
+        _mm256_blendv_epi8(blendTermX16<M>(s, d, a, ad), _mm256_mullo_epi16(ad, s), alphaWords);
+    const __m256i sum =
+        _mm256_add_epi16(_mm256_add_epi16(_mm256_mullo_epi16(_mm256_sub_epi16(k255, a), d),
+                                          _mm256_mullo_epi16(_mm256_sub_epi16(k255, ad), s)),
+                         t);
+    const __m256i r = div255x16(sum);
+    return _mm256_min_epu16(r, _mm256_shuffle_epi8(r, spread));
+}
+
+/// layerRow8 for RGBA, eight pixels at a time; returns the pixels done (a multiple of 8).
+template <BlendMode M>
+uint32_t layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_t opacity) {
+    const __m256i o = _mm256_set1_epi16(int16_t(opacity));
+    const __m256i alphaBytes = _mm256_set1_epi32(int32_t(0xFF000000u));
+    uint32_t i = 0;
+    for (; i + 8 <= count; i += 8) {
+        const __m256i l = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(layer + 4 * i));
+        if (_mm256_testz_si256(l, alphaBytes)) continue; // nothing painted in these eight
+        __m256i* out = reinterpret_cast<__m256i*>(dst + 4 * i);
+        const __m256i d = _mm256_loadu_si256(out);
+        const __m256i lo = layerX16<M>(_mm256_cvtepu8_epi16(_mm256_castsi256_si128(l)),
+                                       _mm256_cvtepu8_epi16(_mm256_castsi256_si128(d)), o);
+        const __m256i hi = layerX16<M>(_mm256_cvtepu8_epi16(_mm256_extracti128_si256(l, 1)),
+                                       _mm256_cvtepu8_epi16(_mm256_extracti128_si256(d, 1)), o);
+        _mm256_storeu_si256(out, _mm256_permute4x64_epi64(_mm256_packus_epi16(lo, hi), 0xD8));
+    }
+    return i;
+}
+#endif
+
 /// A paint's source pixels (premultiplied source form, `srcStep` bytes apart: 0 for a solid
 /// color) through `cover` into a plain surface row with `M`.
 template <BlendMode M, bool NChannel, uint32_t Channels>
@@ -161,6 +251,26 @@ template <bool NChannel, uint32_t Channels>
 void knockoutRow8(uint32_t n, uint8_t* dst, const uint8_t* src, size_t srcStep,
                   const uint8_t* cover, uint32_t count) {
     n = channelCount<Channels>(n);
+    if constexpr (!NChannel) {
+        // RGBA: both terms scale every channel by one factor, so they go two channels to a
+        // 32-bit word (composite.h's scalePacked, div255's rounding), and the sum needs no clamp:
+        // each scaled color stays at most its scaled alpha.
+        // f = 0 leaves the pixel as it was (d·255 / 255 = d): no branch, so the loop vectorizes.
+        auto lerp = [&](uint32_t s, uint32_t f, uint8_t* d) {
+            render::detail::storePixel(
+                d, render::detail::scalePacked(s, f) +
+                       render::detail::scalePacked(render::detail::loadPixel(d), 255 - f));
+        };
+        if (srcStep == 0) {
+            const uint32_t color = render::detail::loadPixel(src);
+            for (uint32_t i = 0; i < count; ++i)
+                lerp(color, cover[i], dst + 4 * i);
+        } else {
+            for (uint32_t i = 0; i < count; ++i)
+                lerp(render::detail::loadPixel(src + i * srcStep), cover[i], dst + 4 * i);
+        }
+        return;
+    }
     const uint32_t colors = n - 1;
     int32_t r[Channels != 0 ? Channels : 64];
     for (uint32_t i = 0; i < count; ++i, dst += n, src += srcStep) {
@@ -228,6 +338,15 @@ void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* ds
                         const uint8_t* layer, uint32_t count, uint32_t opacity) {
     withIntegerMode(mode, [&]<BlendMode M>() {
         withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
+#if defined(__AVX2__)
+            if constexpr (!NChannel) {
+                // The same bytes as the scalar loop, which finishes the row's last few pixels.
+                const uint32_t done = layerRowRgbaAvx2<M>(dst, layer, count, int32_t(opacity));
+                dst += size_t(done) * 4;
+                layer += size_t(done) * 4;
+                count -= done;
+            }
+#endif
             layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), dst, layer, count,
                                              int32_t(opacity));
         });
@@ -250,6 +369,26 @@ void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const Surfa
                                              srcStep, cover, count);
         });
     });
+}
+
+void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t count,
+                       const uint8_t* color) {
+    const uint32_t n = codec.channels();
+    uint8_t surface[64];
+    const uint8_t alpha = color[n - 1];
+    // Source form to surface form: NChannel stores Y = P + (1 − α).
+    const uint8_t offset = codec.layout().process == 4 ? uint8_t(255 - alpha) : 0;
+    for (uint32_t c = 0; c + 1 < n; ++c)
+        surface[c] = uint8_t(color[c] + offset);
+    surface[n - 1] = alpha;
+    if (n == 4) {
+        const uint32_t word = render::detail::loadPixel(surface);
+        for (uint32_t i = 0; i < count; ++i)
+            render::detail::storePixel(row.pixels + 4 * i, word);
+        return;
+    }
+    for (uint32_t i = 0; i < count; ++i)
+        std::memcpy(row.pixels + size_t(i) * n, surface, n);
 }
 
 } // namespace tessera::cpu

@@ -102,6 +102,12 @@ bool hasIntegerPaint(dl::BlendMode mode, const SurfaceRow& row, uint64_t keepInk
 void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
                         uint32_t count, const uint8_t* src, size_t srcStep, const uint8_t* cover);
 
+/// An isolated knockout group's element at full coverage replaces what is there (§11.4.6,
+/// f = 1): `count` pixels of `row` (8-bit) set to the solid `color` (source form), stored in
+/// surface form. Precondition: hasIntegerPaint(mode, row, 0) with row.knockout.
+void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t count,
+                       const uint8_t* color);
+
 namespace detail {
 
 template <typename T> inline T sampleAt(const uint8_t* pixel, uint32_t c) {

@@ -166,6 +166,13 @@ class GeneralSink final : public CoverageSink {
     }
 
     void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
+        if (coverage == 255 && mClip == nullptr && mShading == nullptr &&
+            mTile.codec().pixelBytes() == mTile.codec().channels()) {
+            // Inside an isolated knockout group a fully covered run replaces what is there.
+            const SurfaceRow row = mTile.surfaceRow(y, x0);
+            if (row.knockout && hasIntegerPaint(mMode, row, mKeepInks))
+                return fillKnockoutSpan8(mTile.codec(), row, x1 - x0, mColorBytes);
+        }
         std::memset(mCoverage, int(coverage), x1 - x0);
         cells(y, x0, x1 - x0, mCoverage);
     }

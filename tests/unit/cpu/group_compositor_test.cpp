@@ -143,5 +143,72 @@ TEST(GroupCompositor, OnlyPlainRowsTakeTheIntegerPaint) {
     EXPECT_TRUE(hasIntegerPaint(dl::BlendMode::kColorBurn, isolatedKnockout, 0));
 }
 
+TEST(GroupCompositor, ARowGivesTheBytesOfItsPixelsOneByOne) {
+    // Long rows go eight pixels at a time where the CPU has the vector instructions for it,
+    // single pixels never: both must give the same bytes, for every mode, with runs of empty
+    // layer pixels in between.
+    std::mt19937 rng(5);
+    for (const auto& [format, channels] : {std::pair{render::PixelFormat::kRgba8Premultiplied, 4u},
+                                           std::pair{render::PixelFormat::kNChannel8, 6u}}) {
+        const bool nchannel = render::isNChannel(format);
+        const PixelCodec codec(format, channels);
+        for (int m = 0; m < 16; ++m) {
+            const auto mode = dl::BlendMode(m);
+            if (!hasIntegerBlend(mode)) continue;
+            for (int trial = 0; trial < 50; ++trial) {
+                const uint32_t count = 1 + rng() % 70;
+                // A run of pixels the group did not paint, long enough to hold eight.
+                const uint32_t holeStart = rng() % count, holeEnd = holeStart + rng() % 20;
+                std::vector<uint8_t> layer, backdrop;
+                for (uint32_t i = 0; i < count; ++i) {
+                    auto l = randomSurfacePixel(rng, channels, nchannel);
+                    if (i >= holeStart && i < holeEnd) {
+                        std::fill(l.begin(), l.end(), uint8_t(nchannel ? 255 : 0));
+                        l.back() = 0;
+                    }
+                    const auto d = randomSurfacePixel(rng, channels, nchannel);
+                    layer.insert(layer.end(), l.begin(), l.end());
+                    backdrop.insert(backdrop.end(), d.begin(), d.end());
+                }
+                const uint32_t opacity = rng() % 2 == 0 ? 255 : rng() % 256;
+                std::vector<uint8_t> row = backdrop, single = backdrop;
+                compositeLayerRow8(codec, mode, row.data(), layer.data(), count, opacity);
+                for (uint32_t i = 0; i < count; ++i)
+                    compositeLayerRow8(codec, mode, single.data() + i * channels,
+                                       layer.data() + i * channels, 1, opacity);
+                ASSERT_EQ(row, single)
+                    << "mode " << m << ", " << channels << " channels, " << count << " pixels";
+            }
+        }
+    }
+}
+
+TEST(GroupCompositor, AFullyCoveredKnockoutRunIsTheElementsLerpAtFullShape) {
+    std::mt19937 rng(9);
+    for (uint32_t channels : {4u, 5u, 8u}) {
+        const auto format = channels == 4 ? render::PixelFormat::kRgba8Premultiplied
+                                          : render::PixelFormat::kNChannel8;
+        const PixelCodec codec(format, channels);
+        for (int trial = 0; trial < 200; ++trial) {
+            const auto color = randomSourcePixel(rng, channels);
+            std::vector<uint8_t> filled, lerped;
+            for (int i = 0; i < 5; ++i) {
+                const auto d = randomSurfacePixel(rng, channels, channels != 4);
+                filled.insert(filled.end(), d.begin(), d.end());
+            }
+            lerped = filled;
+            SurfaceRow row;
+            row.knockout = true;
+            row.pixels = filled.data();
+            fillKnockoutSpan8(codec, row, 5, color.data());
+            const std::vector<uint8_t> cover(5, 255);
+            row.pixels = lerped.data();
+            compositePaintRow8(codec, dl::BlendMode::kNormal, row, 5, color.data(), 0,
+                               cover.data());
+            ASSERT_EQ(filled, lerped) << channels << " channels, trial " << trial;
+        }
+    }
+}
+
 } // namespace
 } // namespace tessera::cpu
