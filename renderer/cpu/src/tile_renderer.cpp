@@ -724,6 +724,11 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
         clearRows(mBaseOrigin, mBaseStride);
     }
     mLayerDepth = 0;
+    // The layer pool holds the scene's deepest nesting of non-trivial groups, and one more for
+    // a soft mask drawn above the innermost; it keeps its buffers across tiles and jobs. Only a
+    // soft mask's content nesting groups of its own grows it further while drawing.
+    if (const size_t layers = size_t(scene.geometry().groupNesting()) + 1; mLayers.size() < layers)
+        mLayers.resize(layers);
     mRaster.reset(mWidth, mHeight);
     if (mClips.empty()) mClips.resize(1);
     mClips[0].kind = Clip::Kind::kAll;
