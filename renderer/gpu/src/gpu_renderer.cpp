@@ -29,7 +29,10 @@ namespace {
 // means "inside the path and inside the clip", which is what every cover tests. DESIGN put the
 // clips in the stencil's upper bits; that leaves 4 bits of winding, which the stroker's
 // self-overlapping outlines (many pieces at a tight round join) can wrap to zero, and 15 clip
-// levels. The depth buffer is there anyway and gives 254 levels with no clip-mask fallback.
+// levels. The depth buffer is there anyway and gives 254 levels; deeper nesting (the display
+// list allows up to its maxNestingDepth, 1,024 at most) saves the levels: the depth-stencil is
+// copied aside, the samples inside every clip become level 1 and the rest level 0, and the
+// copy comes back when the clip that started the new run of levels is popped.
 /// The deepest clip nesting the depth levels hold (level 255 is 255/256 < 1).
 constexpr uint32_t kMaxClipDepth = 254;
 
@@ -149,6 +152,15 @@ class GpuRendererImpl final : public GpuRenderer {
     /// The paint program's uniforms and texture for `command`'s paint.
     Status setPaint(const Program& p, const scene::PreparedCommand& command);
     void bindInstance(const FramebufferInstance& instance, uint32_t fbo);
+    /// Clip nesting past kMaxClipDepth: saveClipLevels() copies the depth-stencil aside and
+    /// renumbers the levels (inside every clip: 1, else 0); restoreClipLevels() copies it back,
+    /// at level kMaxClipDepth again.
+    Status saveClipLevels();
+    Status restoreClipLevels();
+    /// Deletes the saved clip levels' objects (gl null: the context is gone with them).
+    void releaseSavedClips(const GlApi* gl);
+    /// Copies the depth and stencil of `from` into `to`, whole instances of `key`'s size.
+    void blitDepthStencil(GLuint from, GLuint to, const FramebufferKey& key);
     /// Clears every layer of `instance` to transparent: RGB 0; NChannel color 1, alpha 0
     /// (paper §5.1). The shared depth-stencil is left alone.
     void clearToTransparent(const FramebufferInstance& instance);
@@ -211,6 +223,14 @@ class GpuRendererImpl final : public GpuRenderer {
     std::vector<FramebufferInstance*> mStack; ///< [0] the tile, then one per open group
     std::vector<float> mGroupOpacity;         ///< per open group
     uint32_t mClipDepth = 0;
+    /// Clip levels saved aside (kMaxClipDepth reached): a depth-stencil renderbuffer and its
+    /// FBO each, kept across renders; the first mSavedClipCount hold this tile's saved runs.
+    struct SavedClips {
+        GLuint fbo = 0, depthStencil = 0;
+        FramebufferKey key;
+    };
+    std::vector<SavedClips> mSavedClips;
+    uint32_t mSavedClipCount = 0;
     int32_t mTileX = 0, mTileY = 0;     ///< device position of the tile's top-left pixel
     uint32_t mTileW = 0, mTileH = 0;    ///< the part of the instance this tile uses
     int32_t mTargetX = 0, mTargetY = 0; ///< target position of the tile's top-left pixel
@@ -312,14 +332,14 @@ void GpuRendererImpl::releaseGl(bool contextLost) {
     for (GpuScene& scene : mScenes)
         scene.clear(gl);
     mScene = nullptr;
+    releaseSavedClips(gl);
     if (gl != nullptr) {
         mPrograms.release(*gl);
         dropReads();
         for (PendingRead& read : mReads)
             if (read.buffer != 0) gl->DeleteBuffers(1, &read.buffer);
     }
-    for (PendingRead& read : mReads)
-        read = PendingRead{};
+    mReads.fill(PendingRead{});
 }
 
 Status GpuRendererImpl::recover(Status lost) {
@@ -471,6 +491,94 @@ void GpuRendererImpl::bindInstance(const FramebufferInstance& instance, uint32_t
     gl.BindFramebuffer(GL_FRAMEBUFFER, instance.fbos[fbo]);
 }
 
+void GpuRendererImpl::releaseSavedClips(const GlApi* gl) {
+    if (gl != nullptr)
+        for (const SavedClips& saved : mSavedClips) {
+            gl->DeleteFramebuffers(1, &saved.fbo);
+            gl->DeleteRenderbuffers(1, &saved.depthStencil);
+        }
+    mSavedClips.clear();
+    mSavedClipCount = 0;
+}
+
+void GpuRendererImpl::blitDepthStencil(GLuint from, GLuint to, const FramebufferKey& key) {
+    const GlApi& gl = mContext->gl();
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    gl.DepthMask(GL_TRUE); // every depth and stencil bit is copied
+    gl.StencilMask(0xFF);
+    gl.BlitFramebuffer(0, 0, GLint(key.width), GLint(key.height), 0, 0, GLint(key.width),
+                       GLint(key.height), GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
+    gl.DepthMask(GL_FALSE);
+}
+
+Status GpuRendererImpl::saveClipLevels() {
+    const GlApi& gl = mContext->gl();
+    const FramebufferInstance& top = *mStack.back();
+    if (mSavedClipCount == mSavedClips.size()) mSavedClips.emplace_back();
+    SavedClips& saved = mSavedClips[mSavedClipCount];
+    if (saved.fbo == 0 || !(saved.key == top.key)) {
+        // A depth-stencil like the instances' (same size and samples), alone in an FBO.
+        if (saved.fbo == 0) {
+            gl.GenFramebuffers(1, &saved.fbo);
+            gl.GenRenderbuffers(1, &saved.depthStencil);
+        }
+        gl.BindRenderbuffer(GL_RENDERBUFFER, saved.depthStencil);
+        gl.RenderbufferStorageMultisample(
+            GL_RENDERBUFFER, GLsizei(top.key.samples > 1 ? top.key.samples : 0),
+            GL_DEPTH24_STENCIL8, GLsizei(top.key.width), GLsizei(top.key.height));
+        gl.BindFramebuffer(GL_FRAMEBUFFER, saved.fbo);
+        gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                   saved.depthStencil);
+        if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+            bindInstance(top, 0);
+            return {ErrorCode::kInternal,
+                    "no framebuffer to save clip levels in (clips nested deeper than " +
+                        std::to_string(kMaxClipDepth) + ")"};
+        }
+        saved.key = top.key;
+    }
+    blitDepthStencil(top.fbos[0], saved.fbo, top.key);
+    ++mSavedClipCount;
+    // Renumber over the whole tile: mark the samples at level k (inside every clip) in the
+    // stencil; write level 0 where unmarked, then level 1 where marked, clearing the marks.
+    bindInstance(top, 0);
+    const Program& p = mPrograms.rectStencil;
+    gl.UseProgram(p.id);
+    gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    gl.Disable(GL_BLEND);
+    setRect(p, IntRect{0, 0, int32_t(mTileW), int32_t(mTileH)});
+    gl.Uniform1f(p[U::kDepth], levelDepth(double(mClipDepth) - 0.5));
+    gl.DepthFunc(GL_LESS);
+    gl.DepthMask(GL_FALSE);
+    gl.StencilFunc(GL_ALWAYS, 1, 0xFF);
+    gl.StencilMask(0xFF);
+    gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    gl.DepthFunc(GL_ALWAYS);
+    gl.DepthMask(GL_TRUE);
+    gl.Uniform1f(p[U::kDepth], levelDepth(0));
+    gl.StencilFunc(GL_EQUAL, 0, 0xFF);
+    gl.StencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    gl.Uniform1f(p[U::kDepth], levelDepth(1));
+    gl.StencilFunc(GL_EQUAL, 1, 0xFF);
+    gl.StencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
+    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    gl.DepthMask(GL_FALSE);
+    mClipDepth = 1;
+    return Status::ok();
+}
+
+Status GpuRendererImpl::restoreClipLevels() {
+    const FramebufferInstance& top = *mStack.back();
+    const SavedClips& saved = mSavedClips[--mSavedClipCount];
+    blitDepthStencil(saved.fbo, top.fbos[0], top.key);
+    bindInstance(top, 0);
+    mClipDepth = kMaxClipDepth;
+    return Status::ok();
+}
+
 void GpuRendererImpl::clearToTransparent(const FramebufferInstance& instance) {
     const GlApi& gl = mContext->gl();
     const float c = render::isNChannel(mGeometry->layout().format) ? 1.0f : 0.0f;
@@ -496,6 +604,7 @@ Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& ta
     mStack.assign(1, *base);
     mGroupOpacity.clear();
     mClipDepth = 0;
+    mSavedClipCount = 0;
 
     gl.Viewport(0, 0, GLsizei(mTileW), GLsizei(mTileH));
     gl.Disable(GL_SCISSOR_TEST);
@@ -676,11 +785,7 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
     }
     case dl::CommandTag::kPushClipPath:
     case dl::CommandTag::kPushClipStroke: {
-        if (mClipDepth == kMaxClipDepth)
-            return {ErrorCode::kUnsupported,
-                    "command " + std::to_string(index) + ": clips nested deeper than " +
-                        std::to_string(kMaxClipDepth) +
-                        " are not drawn by the gpu backend yet (issue #5: clip-mask fallback)"};
+        if (mClipDepth == kMaxClipDepth) TESSERA_RETURN_IF_ERROR(saveClipLevels());
         stencilFans(index, c.rule);
         // Samples inside the path (winding ≠ 0, so at level k) go up to level k + 1; the rest
         // of level k stays, now outside the clip. The winding goes back to zero.
@@ -699,6 +804,8 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
     }
     case dl::CommandTag::kPopClip: {
         if (mClipDepth == 0) return {ErrorCode::kInternal, "a clip pop without a push on the gpu"};
+        // Level 1 of a saved run is level kMaxClipDepth of the run before: back to that.
+        if (mClipDepth == 1 && mSavedClipCount > 0) TESSERA_RETURN_IF_ERROR(restoreClipLevels());
         // Every sample at the popped level k + 1 lies inside that clip's bounds. Two passes over
         // them: mark the samples above level k + ½ in the stencil, then write level k where
         // marked (a fragment's depth is both what it tests and what it writes).

@@ -461,34 +461,43 @@ TEST_F(GpuTest, InterleavedPreparedListsStayUploaded) {
     EXPECT_EQ(figure(*sGpu, "gpu_scene_uploads_total"), before + 2);
 }
 
-TEST_F(GpuTest, ClipsNestTo254LevelsAndTheNextIsUnsupported) {
-    // The clip levels live in the depth buffer: 254 nested clips draw, the 255th is refused by
-    // name (the daemon then renders the job on the CPU).
+TEST_F(GpuTest, ClipsNestPastTheDepthLevelsThroughSavedLevels) {
+    // The clip levels live in the depth buffer, 254 of them; deeper nesting saves the levels
+    // aside and renumbers them. Shrinking clips with paints on the way in and on the way out
+    // (after pops back across the saved runs) must draw as the CPU does.
     auto nested = [](uint32_t depth) {
         dl::DisplayListBuilder b({0, 0, 64, 64});
-        for (uint32_t i = 0; i < depth; ++i) {
-            dl::PathBuilder clip;
-            clip.rect(float(i % 8), float(i % 8), 64.0f - 2.0f * float(i % 8), 60);
-            b.pushClipPath(b.addPath(clip), 0, dl::FillRule::kNonZero);
-        }
         dl::PathBuilder all;
         all.rect(0, 0, 64, 64);
-        b.fillPath(b.addPath(all), 0, dl::FillRule::kNonZero, rgb(b, 0.2f, 0.4f, 0.8f));
-        for (uint32_t i = 0; i < depth; ++i)
+        const uint32_t page = b.addPath(all);
+        for (uint32_t i = 0; i < depth; ++i) {
+            dl::PathBuilder clip;
+            const float t = float(i) * 40.0f / float(depth);
+            clip.rect(t * 0.6f, t * 0.4f, 64.0f - t * 1.1f, 64.0f - t * 0.9f);
+            b.pushClipPath(b.addPath(clip), 0,
+                           i % 3 == 0 ? dl::FillRule::kEvenOdd : dl::FillRule::kNonZero);
+            if (i % 97 == 40)
+                b.fillPath(page, 0, dl::FillRule::kNonZero,
+                           rgb(b, float(i % 5) / 4.0f, 0.4f, 1.0f - float(i % 7) / 6.0f));
+        }
+        for (uint32_t i = depth; i-- > 0;) {
             b.popClip();
+            if (i % 89 == 20)
+                b.fillPath(page, 0, dl::FillRule::kNonZero,
+                           rgb(b, 0.9f, float(i % 3) / 2.0f, 0.1f, 0.6f));
+        }
         dl::Limits limits;
-        limits.maxNestingDepth = 300;
+        limits.maxNestingDepth = 1024;
         auto list = b.build(limits);
         EXPECT_TRUE(list.isOk()) << list.status().toString();
         return std::move(list).value();
     };
-    const GpuCpuDiff d = compare(nested(254), Frame{});
-    EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << d.describe();
-    std::vector<uint8_t> pixels;
-    const Status s = renderInto(*sGpu, nested(255), Frame{}, pixels);
-    EXPECT_EQ(s.code(), ErrorCode::kUnsupported) << s.toString();
-    EXPECT_NE(s.message().find("nested deeper than 254"), std::string::npos) << s.toString();
+    for (uint32_t depth : {254u, 255u, 600u, 1024u}) {
+        const GpuCpuDiff d = compare(nested(depth), Frame{});
+        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << depth << " clips: " << d.describe();
+    }
     // And the renderer is still good.
+    std::vector<uint8_t> pixels;
     EXPECT_TRUE(renderInto(*sGpu, nested(3), Frame{}, pixels).isOk());
 }
 
