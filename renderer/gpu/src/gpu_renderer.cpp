@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstring>
 #include <mutex>
+#include <optional>
 
 namespace tessera::gpu {
 namespace {
@@ -152,6 +153,10 @@ class GpuRendererImpl final : public GpuRenderer {
     /// The paint program's uniforms and texture for `command`'s paint.
     Status setPaint(const Program& p, const scene::PreparedCommand& command);
     void bindInstance(const FramebufferInstance& instance, uint32_t fbo);
+    /// The texels of a `width` × `height` image (over the texture limit) that the current tile
+    /// samples through `deviceToTexel`.
+    GpuScene::Window imageWindow(const dl::Affine& deviceToTexel, uint32_t width,
+                                 uint32_t height) const;
     /// Clip nesting past kMaxClipDepth: saveClipLevels() copies the depth-stencil aside and
     /// renumbers the levels (inside every clip: 1, else 0); restoreClipLevels() copies it back,
     /// at level kMaxClipDepth again.
@@ -714,6 +719,33 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
     return Status::ok();
 }
 
+GpuScene::Window GpuRendererImpl::imageWindow(const dl::Affine& deviceToTexel, uint32_t width,
+                                              uint32_t height) const {
+    const double x0 = double(mTileX) - 1, y0 = double(mTileY) - 1;
+    const double x1 = double(mTileX) + mTileW + 1, y1 = double(mTileY) + mTileH + 1;
+    double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
+    for (const double x : {x0, x1})
+        for (const double y : {y0, y1}) {
+            const dl::Affine& m = deviceToTexel;
+            const double u = double(m.a) * x + double(m.c) * y + double(m.e);
+            const double v = double(m.b) * x + double(m.d) * y + double(m.f);
+            minX = std::min(minX, u);
+            maxX = std::max(maxX, u);
+            minY = std::min(minY, v);
+            maxY = std::max(maxY, v);
+        }
+    // Bicubic reaches two texels beyond the one a sample falls in; one more for rounding.
+    constexpr double kReach = 3;
+    auto clampTo = [](double v, uint32_t n) { return uint32_t(std::clamp(v, 0.0, double(n))); };
+    GpuScene::Window window{
+        clampTo(std::floor(minX - kReach), width), clampTo(std::floor(minY - kReach), height),
+        clampTo(std::ceil(maxX + kReach), width), clampTo(std::ceil(maxY + kReach), height)};
+    // An empty window (the tile sees none of the image) still needs a texel to bind.
+    if (window.x1 == window.x0) window.x0 == 0 ? ++window.x1 : --window.x0;
+    if (window.y1 == window.y0) window.y0 == 0 ? ++window.y1 : --window.y0;
+    return window;
+}
+
 Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand& command) {
     const GlApi& gl = mContext->gl();
     auto rows = [&](U x, U y, const dl::Affine& m) {
@@ -721,23 +753,37 @@ Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand&
         gl.Uniform3f(p[y], m.b, m.d, m.f);
     };
     auto bind = [&](const void* source, const std::vector<uint8_t>& texels, uint32_t width,
-                    uint32_t height, uint32_t pixelBytes, bool mask) -> Status {
+                    uint32_t height, uint32_t pixelBytes, bool mask,
+                    const GpuScene::Window* window = nullptr) -> Result<GpuScene::Texture> {
         auto t = mScene->texture(gl, source, texels.data(), width, height, pixelBytes, mask,
-                                 mKey.layers, mKey.deep, mInfo.maxTextureSize);
+                                 mKey.layers, mKey.deep, mInfo.maxTextureSize, window);
         if (!t) return t.status();
         gl.ActiveTexture(GL_TEXTURE0);
         gl.BindTexture(GL_TEXTURE_2D_ARRAY, t->id);
         gl.Uniform1i(p[U::kTexels], 0);
         gl.Uniform2i(p[U::kTexSize], GLint(t->width), GLint(t->height));
-        return Status::ok();
+        return t;
     };
     if (command.image != dl::kNone) {
         const auto* image = static_cast<const scene::ImagePaint*>(mGeometry->rowSource(command));
         gl.Uniform1i(p[U::kPaint], image->isMask() ? kPaintImageMask : kPaintImage);
-        rows(U::kToTexelX, U::kToTexelY, image->deviceToTexel());
         gl.Uniform1i(p[U::kFilter], GLint(image->filter()));
-        return bind(image, image->texels(), image->textureWidth(), image->textureHeight(),
-                    image->pixelBytes(), image->isMask());
+        const uint32_t w = image->textureWidth(), h = image->textureHeight();
+        dl::Affine toTexel = image->deviceToTexel();
+        std::optional<GpuScene::Window> window;
+        if (w > mInfo.maxTextureSize || h > mInfo.maxTextureSize) {
+            // Over the texture limit: upload the texels this tile samples, the tile (and a
+            // pixel round it) mapped into the image with the widest filter's reach, and sample
+            // them from the window's origin. Clamping at the window's sides is then clamping
+            // at the image's, where the window reaches them, and never happens elsewhere.
+            window = imageWindow(toTexel, w, h);
+            toTexel.e -= float(window->x0);
+            toTexel.f -= float(window->y0);
+        }
+        rows(U::kToTexelX, U::kToTexelY, toTexel);
+        auto t = bind(image, image->texels(), w, h, image->pixelBytes(), image->isMask(),
+                      window ? &*window : nullptr);
+        return t.status();
     }
     if (const scene::ShadingPaint* shading = mGeometry->shading(command.paint)) {
         using Kind = scene::ShadingPaint::Kind;
@@ -758,7 +804,8 @@ Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand&
         gl.Uniform4f(p[U::kDomain], d[0], d[1], d[2], d[3]);
         const uint32_t n = shading->tableSize();
         const bool function = shading->kind() == Kind::kFunction;
-        return bind(shading, shading->table(), n, function ? n : 1, shading->pixelBytes(), false);
+        return bind(shading, shading->table(), n, function ? n : 1, shading->pixelBytes(), false)
+            .status();
     }
     gl.Uniform1i(p[U::kPaint], kPaintSolid);
     return Status::ok();

@@ -56,23 +56,43 @@ Status GpuScene::upload(const GlApi& gl, const scene::SceneGeometry& geometry) {
 }
 
 void GpuScene::clearTextures(const GlApi* gl) {
-    if (gl != nullptr)
+    if (gl != nullptr) {
         for (auto& [source, t] : mTextures)
             gl->DeleteTextures(1, &t.id);
+        for (auto& [source, w] : mWindows)
+            gl->DeleteTextures(1, &w.second.id);
+    }
     mTextures.clear();
+    mWindows.clear();
 }
 
 Result<GpuScene::Texture> GpuScene::texture(const GlApi& gl, const void* source,
                                             const uint8_t* texels, uint32_t width, uint32_t height,
                                             uint32_t pixelBytes, bool mask, uint32_t layers,
-                                            bool deep, uint32_t maxSize) {
-    if (auto found = mTextures.find(source); found != mTextures.end()) return found->second;
+                                            bool deep, uint32_t maxSize, const Window* window) {
+    if (window != nullptr) {
+        if (auto found = mWindows.find(source);
+            found != mWindows.end() && found->second.first == *window)
+            return found->second.second;
+    } else if (auto found = mTextures.find(source); found != mTextures.end()) {
+        return found->second;
+    }
+    const uint32_t fullWidth = width;
+    const uint32_t originX = window ? window->x0 : 0, originY = window ? window->y0 : 0;
+    if (window != nullptr) {
+        // A mask has one byte a texel; `pixelBytes` is the working pixel's size.
+        texels += (size_t(originY) * fullWidth + originX) * (mask ? 1 : pixelBytes);
+        width = window->x1 - window->x0;
+        height = window->y1 - window->y0;
+    }
     if (width > maxSize || height > maxSize)
         return Status(ErrorCode::kUnsupported,
                       "a " + std::to_string(width) + "x" + std::to_string(height) +
-                          " texture is over the GPU's " + std::to_string(maxSize) +
-                          " texels a side (not drawn by the gpu backend yet, issue #5)");
-    Texture t{0, width, height};
+                          (window ? " part of an image (one tile's, the image minified past "
+                                    "the texture limit)"
+                                  : " texture") +
+                          " is over the GPU's " + std::to_string(maxSize) + " texels a side");
+    Texture t{0, width, height, originX, originY};
     const uint32_t count = mask ? 1 : layers;
     const size_t texelsPerLayer = size_t(width) * height;
     const uint32_t sampleBytes = deep ? 2 : 1;
@@ -87,8 +107,10 @@ Result<GpuScene::Texture> GpuScene::texture(const GlApi& gl, const void* source,
     gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     if (mask) {
+        gl.PixelStorei(GL_UNPACK_ROW_LENGTH, GLint(fullWidth));
         gl.TexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, 0, GLsizei(width), GLsizei(height), 1,
                          GL_RED, GL_UNSIGNED_BYTE, texels);
+        gl.PixelStorei(GL_UNPACK_ROW_LENGTH, 0);
     } else {
         // Working pixel (samples s[0..n−1], alpha last) → layer l: s[3l], s[3l+1], s[3l+2], alpha.
         const uint32_t samples = pixelBytes / sampleBytes;
@@ -96,7 +118,7 @@ Result<GpuScene::Texture> GpuScene::texture(const GlApi& gl, const void* source,
         mStaging.resize(texelsPerLayer * 4 * sampleBytes);
         for (uint32_t l = 0; l < count; ++l) {
             for (size_t i = 0; i < texelsPerLayer; ++i) {
-                const uint8_t* px = texels + i * pixelBytes;
+                const uint8_t* px = texels + ((i / width) * fullWidth + i % width) * pixelBytes;
                 uint8_t* out = mStaging.data() + i * 4 * sampleBytes;
                 for (uint32_t c = 0; c < 4; ++c) {
                     const uint32_t at = c == 3 ? inks : (samples == 4 ? c : 3 * l + c);
@@ -116,6 +138,14 @@ Result<GpuScene::Texture> GpuScene::texture(const GlApi& gl, const void* source,
         gl.DeleteTextures(1, &t.id);
         return Status(ErrorCode::kOutOfMemory, "the GPU refused a " + std::to_string(width) + "x" +
                                                    std::to_string(height) + " texture");
+    }
+    if (window != nullptr) {
+        if (auto old = mWindows.find(source); old != mWindows.end()) {
+            gl.DeleteTextures(1, &old->second.second.id);
+            mWindows.erase(old);
+        }
+        mWindows.emplace(source, std::pair{*window, t});
+        return t;
     }
     mTextures.emplace(source, t);
     return t;

@@ -35,13 +35,21 @@ class GpuScene {
     struct Texture {
         GLuint id = 0;
         uint32_t width = 0, height = 0;
+        uint32_t originX = 0, originY = 0; ///< a window's first texel in the whole image
+    };
+    /// Texels [x0, x1) × [y0, y1) of an image: the part of it one tile samples.
+    struct Window {
+        uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+        bool operator==(const Window&) const = default;
     };
     /// The texture of `source` (an ImagePaint or ShadingPaint of the uploaded geometry), made on
-    /// first use. `layers` and `deep` describe the working pixels. Errors: kUnsupported past
-    /// `maxSize` texels a side, kOutOfMemory when the driver refuses it.
+    /// first use. `layers` and `deep` describe the working pixels. `window`: only those texels
+    /// (an image over `maxSize` a side), kept until another window of `source` is asked for.
+    /// Errors: kUnsupported past `maxSize` texels a side, kOutOfMemory when the driver refuses.
     Result<Texture> texture(const GlApi& gl, const void* source, const uint8_t* texels,
                             uint32_t width, uint32_t height, uint32_t pixelBytes, bool mask,
-                            uint32_t layers, bool deep, uint32_t maxSize);
+                            uint32_t layers, bool deep, uint32_t maxSize,
+                            const Window* window = nullptr);
 
     const Range& range(uint32_t command) const { return mRanges[command]; }
     GLuint vertexArray() const { return mVao; }
@@ -53,6 +61,8 @@ class GpuScene {
     std::vector<Range> mRanges;
     std::vector<float> mVertices;                       ///< staging, kept to reuse its capacity
     std::unordered_map<const void*, Texture> mTextures; ///< of the uploaded geometry
+    /// Windows of images over the size limit, the last one asked for per image.
+    std::unordered_map<const void*, std::pair<Window, Texture>> mWindows;
     std::vector<uint8_t> mStaging;
     void clearTextures(const GlApi* gl);
     GLuint mVao = 0, mVbo = 0;

@@ -639,6 +639,55 @@ TEST_F(GpuTest, ImagesAndImageMasksMatchTheCpu) {
     }
 }
 
+TEST_F(GpuTest, AnImageWiderThanTheTextureLimitDrawsFromItsVisibleWindow) {
+    // An image a little wider than the GPU's largest texture, magnified (texels wide enough
+    // that pixels inside them are not edge pixels) and seen at its right end: each tile
+    // uploads only the texels it samples. Every filter, RGB and CMYK, and a stencil mask of the
+    // same width.
+    const uint32_t width = sGpu->capabilities().maxTextureSize + 100, height = 6;
+    dl::Image image;
+    image.width = width;
+    image.height = height;
+    image.space = dl::kDeviceRGB;
+    image.bitsPerComponent = 8;
+    for (uint32_t i = 0; i < width * height; ++i)
+        for (uint32_t c = 0; c < 3; ++c)
+            image.pixels.push_back(uint8_t((i * 37 + c * 91 + i / width * 50) % 256));
+    dl::Image mask;
+    mask.width = width;
+    mask.height = 4;
+    mask.isMask = true;
+    mask.bitsPerComponent = 8;
+    for (uint32_t i = 0; i < width * 4; ++i)
+        mask.pixels.push_back(uint8_t((i * 53) % 256));
+    dl::Limits limits;
+    limits.maxImageDimension = width;
+    for (int filter = 0; filter < 2; ++filter) {
+        dl::DisplayListBuilder b({0, 0, 64, 64});
+        dl::Image drawn = image;
+        drawn.interpolate = filter == 1;
+        // Ten pixels a texel: the image's last seven texels cross the page, ending at x = 70,
+        // so the tiles on the right see its end and the others none of it.
+        b.drawImage(b.addImage(drawn), b.addTransform({float(width) * 10.0f, 0, 0, 40.0f,
+                                                       70.0f - float(width) * 10.0f, 4.0f}));
+        b.drawImageMask(
+            b.addImage(mask),
+            b.addTransform({float(width) * 8.0f, 0, 0, 12.0f, 66.0f - float(width) * 8.0f, 48.0f}),
+            rgb(b, 0.2f, 0.3f, 0.9f, 0.9f));
+        auto list = b.build(limits);
+        ASSERT_TRUE(list.isOk()) << list.status().toString();
+        for (auto format :
+             {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8}) {
+            Frame f;
+            f.format = format;
+            f.tileSize = 32;
+            const GpuCpuDiff d = compare(*list, f);
+            EXPECT_TRUE(d.passes(kAllowedDelta, kBudget))
+                << "filter " << filter << " format " << int(format) << ": " << d.describe();
+        }
+    }
+}
+
 TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     dl::PathBuilder p;
