@@ -84,12 +84,8 @@ template <BlendMode M> inline int32_t blendTerm(int32_t s, int32_t d, int32_t a,
         const int32_t x = 2 * s - a;
         return a * d + ad * x - d * x;
     }
-    if constexpr (M == BlendMode::kOverlay) {
-        // HardLight with backdrop and source swapped.
-        if (2 * d <= ad) return 2 * s * d;
-        const int32_t x = 2 * d - ad;
-        return ad * s + a * x - s * x;
-    }
+    // Overlay is HardLight with backdrop and source swapped (Table 136).
+    if constexpr (M == BlendMode::kOverlay) return blendTerm<BlendMode::kHardLight>(d, s, ad, a);
     return 0;
 }
 
@@ -174,15 +170,8 @@ template <BlendMode M> inline __m256i blendTermX16(__m256i s, __m256i d, __m256i
         return _mm256_blendv_epi8(
             screen, multiply, _mm256_cmpgt_epi16(_mm256_add_epi16(a, _mm256_set1_epi16(1)), s2));
     }
-    if constexpr (M == BlendMode::kOverlay) {
-        const __m256i d2 = _mm256_add_epi16(d, d);
-        const __m256i x = _mm256_sub_epi16(d2, ad);
-        const __m256i screen = _mm256_sub_epi16(_mm256_add_epi16(ads, _mm256_mullo_epi16(a, x)),
-                                                _mm256_mullo_epi16(s, x));
-        const __m256i multiply = _mm256_add_epi16(sd, sd);
-        return _mm256_blendv_epi8(
-            screen, multiply, _mm256_cmpgt_epi16(_mm256_add_epi16(ad, _mm256_set1_epi16(1)), d2));
-    }
+    // Overlay is HardLight with backdrop and source swapped (Table 136).
+    if constexpr (M == BlendMode::kOverlay) return blendTermX16<BlendMode::kHardLight>(d, s, ad, a);
     return _mm256_setzero_si256();
 }
 

@@ -162,6 +162,11 @@ class GpuRendererImpl final : public GpuRenderer {
     /// at level kMaxClipDepth again.
     Status saveClipLevels();
     Status restoreClipLevels();
+    /// Clip-level passes of the rect-stencil program `p` over the rect set: mark (stencil 1)
+    /// the samples whose level is above `level`; write `level` where the stencil is `mark`,
+    /// then apply `thenStencil` to it there.
+    void markSamplesAbove(const Program& p, double level);
+    void writeLevelWhere(const Program& p, uint32_t level, GLint mark, GLenum thenStencil);
     /// Deletes the saved clip levels' objects (gl null: the context is gone with them).
     void releaseSavedClips(const GlApi* gl);
     /// Copies the depth and stencil of `from` into `to`, whole instances of `key`'s size.
@@ -496,6 +501,29 @@ void GpuRendererImpl::bindInstance(const FramebufferInstance& instance, uint32_t
     gl.BindFramebuffer(GL_FRAMEBUFFER, instance.fbos[fbo]);
 }
 
+void GpuRendererImpl::markSamplesAbove(const Program& p, double level) {
+    const GlApi& gl = mContext->gl();
+    gl.Uniform1f(p[U::kDepth], levelDepth(level));
+    gl.DepthFunc(GL_LESS);
+    gl.DepthMask(GL_FALSE);
+    gl.StencilFunc(GL_ALWAYS, 1, 0xFF);
+    gl.StencilMask(0xFF);
+    gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+}
+
+void GpuRendererImpl::writeLevelWhere(const Program& p, uint32_t level, GLint mark,
+                                      GLenum thenStencil) {
+    const GlApi& gl = mContext->gl();
+    gl.Uniform1f(p[U::kDepth], levelDepth(level));
+    gl.DepthFunc(GL_ALWAYS);
+    gl.DepthMask(GL_TRUE);
+    gl.StencilFunc(GL_EQUAL, mark, 0xFF);
+    gl.StencilOp(GL_KEEP, GL_KEEP, thenStencil);
+    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    gl.DepthMask(GL_FALSE);
+}
+
 void GpuRendererImpl::releaseSavedClips(const GlApi* gl) {
     if (gl != nullptr)
         for (const SavedClips& saved : mSavedClips) {
@@ -553,24 +581,9 @@ Status GpuRendererImpl::saveClipLevels() {
     gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     gl.Disable(GL_BLEND);
     setRect(p, IntRect{0, 0, int32_t(mTileW), int32_t(mTileH)});
-    gl.Uniform1f(p[U::kDepth], levelDepth(double(mClipDepth) - 0.5));
-    gl.DepthFunc(GL_LESS);
-    gl.DepthMask(GL_FALSE);
-    gl.StencilFunc(GL_ALWAYS, 1, 0xFF);
-    gl.StencilMask(0xFF);
-    gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-    gl.DepthFunc(GL_ALWAYS);
-    gl.DepthMask(GL_TRUE);
-    gl.Uniform1f(p[U::kDepth], levelDepth(0));
-    gl.StencilFunc(GL_EQUAL, 0, 0xFF);
-    gl.StencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-    gl.Uniform1f(p[U::kDepth], levelDepth(1));
-    gl.StencilFunc(GL_EQUAL, 1, 0xFF);
-    gl.StencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
-    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-    gl.DepthMask(GL_FALSE);
+    markSamplesAbove(p, double(mClipDepth) - 0.5);
+    writeLevelWhere(p, 0, 0, GL_KEEP);
+    writeLevelWhere(p, 1, 1, GL_ZERO);
     mClipDepth = 1;
     return Status::ok();
 }
@@ -864,20 +877,8 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
         bindInstance(*mStack.back(), 0);
         --mClipDepth;
         if (r.isEmpty()) return Status::ok();
-        gl.Uniform1f(p[U::kDepth], levelDepth(double(mClipDepth) + 0.5));
-        gl.DepthFunc(GL_LESS);
-        gl.DepthMask(GL_FALSE);
-        gl.StencilFunc(GL_ALWAYS, 1, 0xFF);
-        gl.StencilMask(0xFF);
-        gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-        gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-        gl.Uniform1f(p[U::kDepth], levelDepth(mClipDepth));
-        gl.DepthFunc(GL_ALWAYS);
-        gl.DepthMask(GL_TRUE);
-        gl.StencilFunc(GL_EQUAL, 1, 0xFF);
-        gl.StencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
-        gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-        gl.DepthMask(GL_FALSE);
+        markSamplesAbove(p, double(mClipDepth) + 0.5);
+        writeLevelWhere(p, mClipDepth, 1, GL_ZERO);
         return Status::ok();
     }
     case dl::CommandTag::kBeginGroup: {

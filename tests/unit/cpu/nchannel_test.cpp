@@ -3,6 +3,7 @@
 #include "render_helpers.h"
 #include "tessera/render/color_manager.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -22,6 +23,19 @@ render::RenderOptions optionsFor(uint32_t width, uint32_t height) {
 render::NChannelImage renderN(const dl::DisplayList& list, std::vector<std::string> spots,
                               uint32_t depth = 8, uint32_t tileSize = 256, uint32_t threads = 1) {
     return renderCpuNChannel(list, kSize, kSize, std::move(spots), depth, tileSize, threads);
+}
+
+/// One DeviceCMYK rectangle.
+dl::DisplayList cmykRect(float x, float y, float w, float h, std::array<float, 4> cmyk,
+                         float alpha) {
+    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
+    dl::PathBuilder rect;
+    rect.rect(x, y, w, h);
+    b.fillPath(b.addPath(rect), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceCMYK, cmyk, alpha));
+    auto list = b.build();
+    EXPECT_TRUE(list.isOk()) << list.status().toString();
+    return std::move(list).value();
 }
 
 /// Left half: DeviceCMYK (0.2, 0.4, 0.6, 0.1); right half: spot "Orange" at tint 0.75.
@@ -73,14 +87,7 @@ TEST(NChannel, ASpotWithoutAChannelGoesThroughItsAlternate) {
 
 TEST(NChannel, ReadbackIsPremultipliedInkAndTransparentIsZero) {
     // Alpha 0.5: each channel holds alpha × ink (ink over white paper); alpha stays.
-    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
-    dl::PathBuilder square;
-    square.rect(8, 8, 16, 16);
-    const float cmyk[4] = {1, 0.5f, 0, 0.2f};
-    b.fillPath(b.addPath(square), 0, dl::FillRule::kNonZero,
-               b.addSolidPaint(dl::kDeviceCMYK, cmyk, 0.5f));
-    const auto list = std::move(b.build()).value();
-    const auto image = renderN(list, {"Unused"});
+    const auto image = renderN(cmykRect(8, 8, 16, 16, {1, 0.5f, 0, 0.2f}, 0.5f), {"Unused"});
     expectPixel(image, 12, 12, {0.5f, 0.25f, 0, 0.1f, 0, 0.5f}, 1.0f / 255);
     expectPixel(image, 40, 40, {0, 0, 0, 0, 0, 0}, 0);
 }
@@ -227,22 +234,15 @@ TEST(NChannel, RgbOutputOfTheSameSceneStillRenders) {
 TEST(NChannel, TilesNothingTouchesAreWrittenTransparent) {
     // Small tiles: most of the output is tiles no command reaches, which take the empty-tile
     // path; they must be written (the target starts as garbage) and equal a one-tile render.
-    dl::DisplayListBuilder b({0, 0, float(kSize), float(kSize)});
-    dl::PathBuilder square;
-    square.rect(5, 7, 9, 6);
-    const float cmyk[4] = {0.3f, 0.1f, 0.9f, 0.2f};
-    b.fillPath(b.addPath(square), 0, dl::FillRule::kNonZero,
-               b.addSolidPaint(dl::kDeviceCMYK, cmyk, 0.7f));
-    auto corner = b.build();
-    ASSERT_TRUE(corner.isOk()) << corner.status().toString();
+    const auto corner = cmykRect(5, 7, 9, 6, {0.3f, 0.1f, 0.9f, 0.2f}, 0.7f);
     for (uint32_t depth : {8u, 16u}) {
-        const auto whole = renderN(*corner, {"Orange"}, depth, 256);
+        const auto whole = renderN(corner, {"Orange"}, depth, 256);
         render::NChannelImage tiled(kSize, kSize, {"Orange"}, depth);
         std::memset(tiled.data(), 0xAB, tiled.sizeBytes());
         auto renderer = cpu::createCpuRenderer(1);
         render::RenderOptions options = optionsFor(kSize, kSize);
         options.tileSize = 16;
-        ASSERT_TRUE(renderer->render(*corner, tiled.target(), options).isOk());
+        ASSERT_TRUE(renderer->render(corner, tiled.target(), options).isOk());
         EXPECT_EQ(std::memcmp(whole.data(), tiled.data(), whole.sizeBytes()), 0) << depth;
         expectPixel(tiled, 40, 40, {0, 0, 0, 0, 0, 0}, 0);
         expectPixel(tiled, 8, 9, {0.21f, 0.07f, 0.63f, 0.14f, 0, 0.7f}, 1.0f / 255);
