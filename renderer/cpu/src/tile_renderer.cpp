@@ -29,10 +29,12 @@ struct Rgba8Pixels {
                           uint32_t) {
         render::compositeSrcOverImageMaskN<uint8_t, 4>(dst, src, coverage, count, 4);
     }
-    /// A group's layer (the working format) over its backdrop.
+    /// A group's layer (the working format) over its backdrop: compositeSrcOverImage's bytes,
+    /// through the integer layer compositor (eight pixels at a time where there is AVX2).
     static void layer(uint8_t* dst, const uint8_t* src, uint32_t count, uint32_t opacity,
                       uint32_t) {
-        render::compositeSrcOverImage(dst, src, count, opacity);
+        static const PixelCodec kRgba(render::PixelFormat::kRgba8Premultiplied, 4);
+        compositeLayerRow8(kRgba, dl::BlendMode::kNormal, dst, src, count, opacity);
     }
 };
 

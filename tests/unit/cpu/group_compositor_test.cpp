@@ -1,6 +1,7 @@
 // The integer layer compositor (compositeLayerRow8) against the float one (compositeRow) it
 // stands in for: every mode it takes, RGBA8 and NChannel8 with spots, random valid pixels.
 #include "group_compositor.h"
+#include "tessera/render/composite.h"
 
 #include <gtest/gtest.h>
 #include <random>
@@ -207,6 +208,29 @@ TEST(GroupCompositor, AFullyCoveredKnockoutRunIsTheElementsLerpAtFullShape) {
                                cover.data());
             ASSERT_EQ(filled, lerped) << channels << " channels, trial " << trial;
         }
+    }
+}
+
+TEST(GroupCompositor, ANormalLayerGivesTheBytesOfTheImageComposite) {
+    // The Normal layer composite stands in for compositeSrcOverImage in RGBA: the same bytes.
+    std::mt19937 rng(13);
+    const PixelCodec codec(render::PixelFormat::kRgba8Premultiplied, 4);
+    for (int trial = 0; trial < 300; ++trial) {
+        const uint32_t count = 1 + rng() % 90;
+        std::vector<uint8_t> layer, backdrop;
+        for (uint32_t i = 0; i < count; ++i) {
+            auto l = randomSurfacePixel(rng, 4, false);
+            if (i % 20 < 9) std::fill(l.begin(), l.end(), uint8_t(0)); // unpainted runs
+            const auto d = randomSurfacePixel(rng, 4, false);
+            layer.insert(layer.end(), l.begin(), l.end());
+            backdrop.insert(backdrop.end(), d.begin(), d.end());
+        }
+        const uint32_t opacity = rng() % 2 == 0 ? 255 : rng() % 256;
+        std::vector<uint8_t> fast = backdrop, reference = backdrop;
+        compositeLayerRow8(codec, dl::BlendMode::kNormal, fast.data(), layer.data(), count,
+                           opacity);
+        render::compositeSrcOverImage(reference.data(), layer.data(), count, opacity);
+        ASSERT_EQ(fast, reference) << "trial " << trial << ", " << count << " pixels";
     }
 }
 
