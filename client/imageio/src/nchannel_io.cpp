@@ -8,12 +8,14 @@
 
 #include <OpenImageIO/imageio.h>
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <new>
 #include <set>
 #include <system_error>
+#include <thread>
 
 namespace tessera::imageio {
 
@@ -187,12 +189,41 @@ Status writeSeparation(const std::string& path, const render::NChannelImage& ima
     return nchannelIoError("cannot write", path, why);
 }
 
+/// At most this many separation plates are written at once.
+constexpr uint32_t kMaxWriterThreads = 8;
+
+/// Writes every plate, several at once: each is its own file and its own compressor, and at
+/// print resolution the compression is most of the time (a letter page at 600 dpi: four 34 MB
+/// planes through LZW). Returns the first failure in ink order; the plates written before it
+/// stay, as a sequential writer would leave them.
 Status writeAllSeparations(const std::string& prefix, const render::NChannelImage& image) {
-    for (uint32_t c = 0; c < image.inks(); ++c) {
-        const std::string path = separationFileName(prefix, image.channelName(c));
-        TESSERA_RETURN_IF_ERROR(image.depth() == 16 ? writeSeparation<uint16_t>(path, image, c)
-                                                    : writeSeparation<uint8_t>(path, image, c));
-    }
+    const uint32_t inks = image.inks();
+    std::vector<Status> results(inks);
+    std::atomic<uint32_t> next = 0;
+    auto work = [&] {
+        for (uint32_t c; (c = next.fetch_add(1)) < inks;) {
+            try {
+                const std::string path = separationFileName(prefix, image.channelName(c));
+                results[c] = image.depth() == 16 ? writeSeparation<uint16_t>(path, image, c)
+                                                 : writeSeparation<uint8_t>(path, image, c);
+            } catch (const std::bad_alloc&) {
+                results[c] = {ErrorCode::kOutOfMemory,
+                              "out of memory writing separations '" + prefix + "'"};
+            } catch (const std::exception& e) {
+                results[c] = nchannelIoError("cannot write separations", prefix, e.what());
+            }
+        }
+    };
+    const uint32_t threads =
+        std::min(inks, std::clamp(std::thread::hardware_concurrency(), 1u, kMaxWriterThreads));
+    std::vector<std::thread> writers;
+    for (uint32_t t = 1; t < threads; ++t)
+        writers.emplace_back(work);
+    work();
+    for (std::thread& writer : writers)
+        writer.join();
+    for (Status& status : results)
+        if (!status.isOk()) return status;
     return Status::ok();
 }
 

@@ -181,6 +181,17 @@ void ImagePaint::shadeRowAs(float x, float y, uint32_t count, uint8_t* out) cons
     const int32_t w = int32_t(mWidth), h = int32_t(mHeight);
     auto clampX = [w](int32_t i) { return std::clamp(i, 0, w - 1); };
     auto clampY = [h](int32_t j) { return std::clamp(j, 0, h - 1); };
+    if (mFilter == Filter::kNearest && !mIsMask) {
+        // A nearest sample is its texel: stored premultiplied and valid, each sample already
+        // what the weighted sum below would round back to.
+        for (uint32_t i = 0; i < count; ++i, p.x += step.x, p.y += step.y) {
+            const T* t = texels + (size_t(clampY(int32_t(std::floor(p.y)))) * mWidth +
+                                   clampX(int32_t(std::floor(p.x)))) *
+                                      n;
+            std::memcpy(out + size_t(i) * n * sizeof(T), t, n * sizeof(T));
+        }
+        return;
+    }
     float acc[64];
     for (uint32_t i = 0; i < count; ++i, p.x += step.x, p.y += step.y) {
         T* dst = reinterpret_cast<T*>(out) + size_t(i) * n;

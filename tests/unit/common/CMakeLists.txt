@@ -1,6 +1,7 @@
 # Unit tests for tessera::render_common: flattening, stroking, dashing, compositing math, color.
 add_executable(tessera_common_tests
   flatten_test.cpp
+  pixel_buffer_test.cpp
   stroke_test.cpp
   stroke_shapes_test.cpp
   dash_test.cpp

@@ -3,6 +3,7 @@
 /// Render targets: caller-owned pixel buffers a renderer writes into.
 
 #include "tessera/dl/status.h"
+#include "tessera/render/pixel_buffer.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -58,7 +59,7 @@ class RgbaImage {
   public:
     RgbaImage() = default;
     RgbaImage(uint32_t width, uint32_t height)
-        : mWidth(width), mHeight(height), mPixels(size_t(width) * height * 4, 0) {}
+        : mWidth(width), mHeight(height), mPixels(size_t(width) * height * 4) {}
 
     uint32_t width() const { return mWidth; }
     uint32_t height() const { return mHeight; }
@@ -79,7 +80,7 @@ class RgbaImage {
 
   private:
     uint32_t mWidth = 0, mHeight = 0;
-    std::vector<uint8_t> mPixels;
+    PixelBuffer mPixels; ///< zero (transparent) until rendered
 };
 
 /// An owning NChannel image (PixelFormat::kNChannel8 or kNChannel16 layout): per pixel C, M, Y,
@@ -91,7 +92,7 @@ class NChannelImage {
     /// `depth` is 8 or 16 (anything else is taken as 8).
     NChannelImage(uint32_t width, uint32_t height, std::vector<std::string> spots, uint32_t depth)
         : mWidth(width), mHeight(height), mDepth(depth == 16 ? 16 : 8), mSpots(std::move(spots)),
-          mPixels(size_t(width) * height * channels() * bytesPerSample(), 0) {}
+          mPixels(size_t(width) * height * channels() * bytesPerSample()) {}
 
     uint32_t width() const { return mWidth; }
     uint32_t height() const { return mHeight; }
@@ -133,7 +134,7 @@ class NChannelImage {
     uint32_t mWidth = 0, mHeight = 0, mDepth = 8;
     float mResolution = 0;
     std::vector<std::string> mSpots;
-    std::vector<uint8_t> mPixels;
+    PixelBuffer mPixels; ///< zero (transparent) until rendered
 };
 
 } // namespace tessera::render
