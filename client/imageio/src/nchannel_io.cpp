@@ -189,6 +189,17 @@ Status writeSeparation(const std::string& path, const render::NChannelImage& ima
     return nchannelIoError("cannot write", path, why);
 }
 
+/// `write()`, with what it throws as the Status of writing separations `prefix`.
+template <typename F> Status catchingSeparationErrors(const std::string& prefix, F&& write) {
+    try {
+        return write();
+    } catch (const std::bad_alloc&) {
+        return {ErrorCode::kOutOfMemory, "out of memory writing separations '" + prefix + "'"};
+    } catch (const std::exception& e) {
+        return nchannelIoError("cannot write separations", prefix, e.what());
+    }
+}
+
 /// At most this many separation plates are written at once.
 constexpr uint32_t kMaxWriterThreads = 8;
 
@@ -201,18 +212,13 @@ Status writeAllSeparations(const std::string& prefix, const render::NChannelImag
     std::vector<Status> results(inks);
     std::atomic<uint32_t> next = 0;
     auto work = [&] {
-        for (uint32_t c; (c = next.fetch_add(1)) < inks;) {
-            try {
+        // A writer thread must not let an exception out: each plate's becomes its Status.
+        for (uint32_t c; (c = next.fetch_add(1)) < inks;)
+            results[c] = catchingSeparationErrors(prefix, [&]() -> Status {
                 const std::string path = separationFileName(prefix, image.channelName(c));
-                results[c] = image.depth() == 16 ? writeSeparation<uint16_t>(path, image, c)
-                                                 : writeSeparation<uint8_t>(path, image, c);
-            } catch (const std::bad_alloc&) {
-                results[c] = {ErrorCode::kOutOfMemory,
-                              "out of memory writing separations '" + prefix + "'"};
-            } catch (const std::exception& e) {
-                results[c] = nchannelIoError("cannot write separations", prefix, e.what());
-            }
-        }
+                return image.depth() == 16 ? writeSeparation<uint16_t>(path, image, c)
+                                           : writeSeparation<uint8_t>(path, image, c);
+            });
     };
     const uint32_t threads =
         std::min(inks, std::clamp(std::thread::hardware_concurrency(), 1u, kMaxWriterThreads));
@@ -302,14 +308,10 @@ std::string separationFileName(const std::string& prefix, const std::string& ink
 
 Status writeSeparations(const std::string& prefix, const render::NChannelImage& image) {
     TESSERA_RETURN_IF_ERROR(detail::checkNChannelImage(image, prefix));
-    try {
+    return catchingSeparationErrors(prefix, [&]() -> Status {
         TESSERA_RETURN_IF_ERROR(checkSeparationNames(prefix, image));
         return writeAllSeparations(prefix, image);
-    } catch (const std::bad_alloc&) {
-        return {ErrorCode::kOutOfMemory, "out of memory writing separations '" + prefix + "'"};
-    } catch (const std::exception& e) {
-        return nchannelIoError("cannot write separations", prefix, e.what());
-    }
+    });
 }
 
 Result<GrayPlane> readGrayPlane(const std::string& path) {

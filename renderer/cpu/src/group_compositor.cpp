@@ -2,6 +2,7 @@
 
 #include "tessera/dl/assert.h"
 #include "tessera/render/composite.h"
+#include "tessera/render/composite_n.h"
 
 #include <algorithm>
 #include <cmath>
@@ -65,7 +66,8 @@ namespace {
 
 using dl::BlendMode;
 
-inline int32_t div255(int32_t x) { return (x + 128 + ((x + 128) >> 8)) >> 8; }
+/// composite.h's div255 on the non-negative products here.
+inline int32_t div255(int32_t x) { return int32_t(render::div255(uint32_t(x))); }
 
 /// T = A·Ad·B(cb, cs) in units of 1/255² for premultiplied bytes S, D with alphas A, Ad
 /// (cb = D / Ad, cs = S / A), for the modes of hasIntegerBlend (§11.3.5.2, Table 136).
@@ -78,8 +80,8 @@ template <BlendMode M> inline int32_t blendTerm(int32_t s, int32_t d, int32_t a,
     if constexpr (M == BlendMode::kDifference) return std::abs(a * d - ad * s);
     if constexpr (M == BlendMode::kExclusion) return a * d + ad * s - 2 * s * d;
     if constexpr (M == BlendMode::kHardLight) {
-        // cs <= 1/2: Multiply(cb, 2cs); else Screen(cb, 2cs − 1), with A·Ad·(2cs − 1) = Ad·(2S −
-        // A).
+        // cs <= 1/2: Multiply(cb, 2cs); else Screen(cb, 2cs − 1), where
+        // A·Ad·(2cs − 1) = Ad·(2S − A).
         if (2 * s <= a) return 2 * s * d;
         const int32_t x = 2 * s - a;
         return a * d + ad * x - d * x;
@@ -89,11 +91,9 @@ template <BlendMode M> inline int32_t blendTerm(int32_t s, int32_t d, int32_t a,
     return 0;
 }
 
-/// The channel count of a pixel: `Channels` fixed at compile time for RGBA and CMYK with up to
-/// four spots (the channel loops then unroll), 0 = `n` at run time.
+/// The channel count of a pixel: `Channels` when fixed at compile time, else `n`.
 template <uint32_t Channels> inline uint32_t channelCount(uint32_t n) {
-    if constexpr (Channels != 0) return Channels;
-    return n;
+    return render::detail::ChannelCount<int(Channels)>(n).value();
 }
 
 /// The premultiplied source `s` (colors, alpha a = s[colors]) blended into the surface pixel
@@ -260,6 +260,7 @@ void knockoutRow8(uint32_t n, uint8_t* dst, const uint8_t* src, size_t srcStep,
         }
         return;
     }
+    // NChannel: the surface stores Y = P + (1 − α), so the lerp goes through P.
     const uint32_t colors = n - 1;
     int32_t r[Channels != 0 ? Channels : 64];
     for (uint32_t i = 0; i < count; ++i, dst += n, src += srcStep) {
@@ -268,26 +269,19 @@ void knockoutRow8(uint32_t n, uint8_t* dst, const uint8_t* src, size_t srcStep,
         const int32_t ad = dst[colors], keep = 255 - f;
         const int32_t ra = div255(src[colors] * f) + div255(ad * keep);
         for (uint32_t c = 0; c < colors; ++c) {
-            const int32_t d = NChannel ? std::max(0, int32_t(dst[c]) - (255 - ad)) : dst[c];
+            const int32_t d = std::max(0, int32_t(dst[c]) - (255 - ad));
             r[c] = std::min(div255(src[c] * f) + div255(d * keep), ra);
         }
         for (uint32_t c = 0; c < colors; ++c)
-            dst[c] = uint8_t(NChannel ? r[c] + (255 - ra) : r[c]);
+            dst[c] = uint8_t(r[c] + (255 - ra));
         dst[colors] = uint8_t(ra);
     }
 }
 
 /// Calls f.template operator()<NChannel, Channels>() for the codec's layout.
 template <typename F> void withLayout8(const PixelCodec& codec, F&& f) {
-    if (codec.layout().process == 3) return f.template operator()<false, 4>();
-    switch (codec.channels()) {
-    case 5: return f.template operator()<true, 5>();
-    case 6: return f.template operator()<true, 6>();
-    case 7: return f.template operator()<true, 7>();
-    case 8: return f.template operator()<true, 8>();
-    case 9: return f.template operator()<true, 9>();
-    default: return f.template operator()<true, 0>();
-    }
+    if (!codec.nchannel()) return f.template operator()<false, 4>();
+    withChannelCount(codec.channels(), [&]<uint32_t N>() { f.template operator()<true, N>(); });
 }
 
 /// Calls f.template operator()<M>() for a mode of hasIntegerBlend.
@@ -366,7 +360,7 @@ void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t 
     uint8_t surface[64];
     const uint8_t alpha = color[n - 1];
     // Source form to surface form: NChannel stores Y = P + (1 − α).
-    const uint8_t offset = codec.layout().process == 4 ? uint8_t(255 - alpha) : 0;
+    const uint8_t offset = codec.nchannel() ? uint8_t(255 - alpha) : 0;
     for (uint32_t c = 0; c + 1 < n; ++c)
         surface[c] = uint8_t(color[c] + offset);
     surface[n - 1] = alpha;

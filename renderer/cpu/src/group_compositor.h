@@ -42,6 +42,10 @@ class PixelCodec {
 
     uint32_t channels() const { return mChannels; }
     uint32_t pixelBytes() const { return mPixelBytes; }
+    /// One byte a channel (RGBA8, NChannel8): what the integer compositor takes.
+    bool eightBit() const { return mPixelBytes == mChannels; }
+    /// CMYK + spots, stored complemented as a surface.
+    bool nchannel() const { return render::isNChannel(mFormat); }
     render::blend::ChannelLayout layout() const { return mLayout; }
 
     /// Source pixel → P (channels floats).
@@ -71,6 +75,19 @@ class PixelCodec {
 /// it was, whatever the source — the plate is not painted.
 void compositeRow(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
                   uint32_t count, const float* src, const float* shape, uint64_t keepInks = 0);
+
+/// Calls f.template operator()<N>() with N the channel count fixed at compile time for CMYK
+/// and up to four spots (5..9, so the channel loops unroll), 0 (run time) beyond.
+template <typename F> void withChannelCount(uint32_t channels, F&& f) {
+    switch (channels) {
+    case 5: return f.template operator()<5>();
+    case 6: return f.template operator()<6>();
+    case 7: return f.template operator()<7>();
+    case 8: return f.template operator()<8>();
+    case 9: return f.template operator()<9>();
+    default: return f.template operator()<0>();
+    }
+}
 
 /// The modes compositeLayerRow8 does in integers: the separable ones whose premultiplied form
 /// needs no division (all but SoftLight, ColorDodge and ColorBurn).

@@ -169,7 +169,7 @@ class GeneralSink final : public CoverageSink {
 
     void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
         if (coverage == 255 && mClip == nullptr && mShading == nullptr &&
-            mTile.codec().pixelBytes() == mTile.codec().channels()) {
+            mTile.codec().eightBit()) {
             // Inside an isolated knockout group a fully covered run replaces what is there.
             const SurfaceRow row = mTile.surfaceRow(y, x0);
             if (row.knockout && hasIntegerPaint(mMode, row, mKeepInks))
@@ -189,7 +189,7 @@ class GeneralSink final : public CoverageSink {
             mShading->shadeRow(mOriginX + float(x0), mOriginY + float(y), count, mShadeRow.data());
         }
         const uint8_t* clip = mClip ? mClip + size_t(y) * mClipStride + x0 : nullptr;
-        if (bytes == n) {
+        if (codec.eightBit()) {
             // 8-bit: what the integer compositor does (most blend modes, knockout elements)
             // goes there.
             const SurfaceRow row = mTile.surfaceRow(y, x0);
@@ -244,14 +244,8 @@ class GeneralSink final : public CoverageSink {
 /// NChannel policies with the channel count fixed at compile time for CMYK and up to four spots
 /// (the compositing loops then unroll), run time beyond.
 template <typename T, typename F> void withChannels(uint32_t channels, F&& f) {
-    switch (channels) {
-    case 5: return f.template operator()<NChannelPixels<T, 5>>();
-    case 6: return f.template operator()<NChannelPixels<T, 6>>();
-    case 7: return f.template operator()<NChannelPixels<T, 7>>();
-    case 8: return f.template operator()<NChannelPixels<T, 8>>();
-    case 9: return f.template operator()<NChannelPixels<T, 9>>();
-    default: return f.template operator()<NChannelPixels<T, 0>>();
-    }
+    withChannelCount(channels,
+                     [&]<uint32_t N>() { f.template operator()<NChannelPixels<T, int(N)>>(); });
 }
 
 /// Calls f.template operator()<Pixels>() with the Pixels policy of `format` and `channels`.
@@ -455,7 +449,7 @@ void TileRenderer::endGroup() {
 }
 
 void TileRenderer::compositeLayer(const Layer& layer) {
-    if (render::bytesPerChannel(mFormat) == 1 && !layer.nonIsolated && !layer.keepsShape &&
+    if (mCodec.eightBit() && !layer.nonIsolated && !layer.keepsShape &&
         layer.softMask == dl::kNone && hasIntegerBlend(layer.blend) && layer.y0 < layer.y1) {
         // What most blend groups are, an isolated layer with a separable mode over a plain
         // surface, composites in integers, row by row.

@@ -161,7 +161,7 @@ class GpuRendererImpl final : public GpuRenderer {
     /// renumbers the levels (inside every clip: 1, else 0); restoreClipLevels() copies it back,
     /// at level kMaxClipDepth again.
     Status saveClipLevels();
-    Status restoreClipLevels();
+    void restoreClipLevels();
     /// Clip-level passes of the rect-stencil program `p` over the rect set: mark (stencil 1)
     /// the samples whose level is above `level`; write `level` where the stencil is `mark`,
     /// then apply `thenStencil` to it there.
@@ -237,7 +237,7 @@ class GpuRendererImpl final : public GpuRenderer {
     /// FBO each, kept across renders; the first mSavedClipCount hold this tile's saved runs.
     struct SavedClips {
         GLuint fbo = 0, depthStencil = 0;
-        FramebufferKey key;
+        uint32_t width = 0, height = 0, samples = 0; ///< the depth-stencil's storage
     };
     std::vector<SavedClips> mSavedClips;
     uint32_t mSavedClipCount = 0;
@@ -550,7 +550,9 @@ Status GpuRendererImpl::saveClipLevels() {
     const FramebufferInstance& top = *mStack.back();
     if (mSavedClipCount == mSavedClips.size()) mSavedClips.emplace_back();
     SavedClips& saved = mSavedClips[mSavedClipCount];
-    if (saved.fbo == 0 || !(saved.key == top.key)) {
+    const FramebufferKey& key = top.key;
+    if (saved.fbo == 0 || saved.width != key.width || saved.height != key.height ||
+        saved.samples != key.samples) {
         // A depth-stencil like the instances' (same size and samples), alone in an FBO.
         if (saved.fbo == 0) {
             gl.GenFramebuffers(1, &saved.fbo);
@@ -569,7 +571,9 @@ Status GpuRendererImpl::saveClipLevels() {
                     "no framebuffer to save clip levels in (clips nested deeper than " +
                         std::to_string(kMaxClipDepth) + ")"};
         }
-        saved.key = top.key;
+        saved.width = key.width;
+        saved.height = key.height;
+        saved.samples = key.samples;
     }
     blitDepthStencil(top.fbos[0], saved.fbo, top.key);
     ++mSavedClipCount;
@@ -588,13 +592,12 @@ Status GpuRendererImpl::saveClipLevels() {
     return Status::ok();
 }
 
-Status GpuRendererImpl::restoreClipLevels() {
+void GpuRendererImpl::restoreClipLevels() {
     const FramebufferInstance& top = *mStack.back();
     const SavedClips& saved = mSavedClips[--mSavedClipCount];
     blitDepthStencil(saved.fbo, top.fbos[0], top.key);
     bindInstance(top, 0);
     mClipDepth = kMaxClipDepth;
-    return Status::ok();
 }
 
 void GpuRendererImpl::clearToTransparent(const FramebufferInstance& instance) {
@@ -734,25 +737,16 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
 
 GpuScene::Window GpuRendererImpl::imageWindow(const dl::Affine& deviceToTexel, uint32_t width,
                                               uint32_t height) const {
-    const double x0 = double(mTileX) - 1, y0 = double(mTileY) - 1;
-    const double x1 = double(mTileX) + mTileW + 1, y1 = double(mTileY) + mTileH + 1;
-    double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
-    for (const double x : {x0, x1})
-        for (const double y : {y0, y1}) {
-            const dl::Affine& m = deviceToTexel;
-            const double u = double(m.a) * x + double(m.c) * y + double(m.e);
-            const double v = double(m.b) * x + double(m.d) * y + double(m.f);
-            minX = std::min(minX, u);
-            maxX = std::max(maxX, u);
-            minY = std::min(minY, v);
-            maxY = std::max(maxY, v);
-        }
+    // The tile and a pixel round it.
+    const dl::Rect t = deviceToTexel.mapRect({float(mTileX) - 1, float(mTileY) - 1,
+                                              float(mTileX) + float(mTileW) + 1,
+                                              float(mTileY) + float(mTileH) + 1});
     // Bicubic reaches two texels beyond the one a sample falls in; one more for rounding.
     constexpr double kReach = 3;
     auto clampTo = [](double v, uint32_t n) { return uint32_t(std::clamp(v, 0.0, double(n))); };
     GpuScene::Window window{
-        clampTo(std::floor(minX - kReach), width), clampTo(std::floor(minY - kReach), height),
-        clampTo(std::ceil(maxX + kReach), width), clampTo(std::ceil(maxY + kReach), height)};
+        clampTo(std::floor(t.x0 - kReach), width), clampTo(std::floor(t.y0 - kReach), height),
+        clampTo(std::ceil(t.x1 + kReach), width), clampTo(std::ceil(t.y1 + kReach), height)};
     // An empty window (the tile sees none of the image) still needs a texel to bind.
     if (window.x1 == window.x0) window.x0 == 0 ? ++window.x1 : --window.x0;
     if (window.y1 == window.y0) window.y0 == 0 ? ++window.y1 : --window.y0;
@@ -767,7 +761,7 @@ Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand&
     };
     auto bind = [&](const void* source, const std::vector<uint8_t>& texels, uint32_t width,
                     uint32_t height, uint32_t pixelBytes, bool mask,
-                    const GpuScene::Window* window = nullptr) -> Result<GpuScene::Texture> {
+                    const GpuScene::Window* window = nullptr) -> Status {
         auto t = mScene->texture(gl, source, texels.data(), width, height, pixelBytes, mask,
                                  mKey.layers, mKey.deep, mInfo.maxTextureSize, window);
         if (!t) return t.status();
@@ -775,7 +769,7 @@ Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand&
         gl.BindTexture(GL_TEXTURE_2D_ARRAY, t->id);
         gl.Uniform1i(p[U::kTexels], 0);
         gl.Uniform2i(p[U::kTexSize], GLint(t->width), GLint(t->height));
-        return t;
+        return Status::ok();
     };
     if (command.image != dl::kNone) {
         const auto* image = static_cast<const scene::ImagePaint*>(mGeometry->rowSource(command));
@@ -794,9 +788,8 @@ Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand&
             toTexel.f -= float(window->y0);
         }
         rows(U::kToTexelX, U::kToTexelY, toTexel);
-        auto t = bind(image, image->texels(), w, h, image->pixelBytes(), image->isMask(),
-                      window ? &*window : nullptr);
-        return t.status();
+        return bind(image, image->texels(), w, h, image->pixelBytes(), image->isMask(),
+                    window ? &*window : nullptr);
     }
     if (const scene::ShadingPaint* shading = mGeometry->shading(command.paint)) {
         using Kind = scene::ShadingPaint::Kind;
@@ -817,8 +810,7 @@ Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand&
         gl.Uniform4f(p[U::kDomain], d[0], d[1], d[2], d[3]);
         const uint32_t n = shading->tableSize();
         const bool function = shading->kind() == Kind::kFunction;
-        return bind(shading, shading->table(), n, function ? n : 1, shading->pixelBytes(), false)
-            .status();
+        return bind(shading, shading->table(), n, function ? n : 1, shading->pixelBytes(), false);
     }
     gl.Uniform1i(p[U::kPaint], kPaintSolid);
     return Status::ok();
@@ -865,7 +857,7 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
     case dl::CommandTag::kPopClip: {
         if (mClipDepth == 0) return {ErrorCode::kInternal, "a clip pop without a push on the gpu"};
         // Level 1 of a saved run is level kMaxClipDepth of the run before: back to that.
-        if (mClipDepth == 1 && mSavedClipCount > 0) TESSERA_RETURN_IF_ERROR(restoreClipLevels());
+        if (mClipDepth == 1 && mSavedClipCount > 0) restoreClipLevels();
         // Every sample at the popped level k + 1 lies inside that clip's bounds. Two passes over
         // them: mark the samples above level k + ½ in the stencil, then write level k where
         // marked (a fragment's depth is both what it tests and what it writes).

@@ -78,10 +78,9 @@ Result<GpuScene::Texture> GpuScene::texture(const GlApi& gl, const void* source,
         return found->second;
     }
     const uint32_t fullWidth = width;
-    const uint32_t originX = window ? window->x0 : 0, originY = window ? window->y0 : 0;
     if (window != nullptr) {
         // A mask has one byte a texel; `pixelBytes` is the working pixel's size.
-        texels += (size_t(originY) * fullWidth + originX) * (mask ? 1 : pixelBytes);
+        texels += (size_t(window->y0) * fullWidth + window->x0) * (mask ? 1 : pixelBytes);
         width = window->x1 - window->x0;
         height = window->y1 - window->y0;
     }
@@ -92,7 +91,7 @@ Result<GpuScene::Texture> GpuScene::texture(const GlApi& gl, const void* source,
                                     "the texture limit)"
                                   : " texture") +
                           " is over the GPU's " + std::to_string(maxSize) + " texels a side");
-    Texture t{0, width, height, originX, originY};
+    Texture t{0, width, height};
     const uint32_t count = mask ? 1 : layers;
     const size_t texelsPerLayer = size_t(width) * height;
     const uint32_t sampleBytes = deep ? 2 : 1;
@@ -117,17 +116,19 @@ Result<GpuScene::Texture> GpuScene::texture(const GlApi& gl, const void* source,
         const uint32_t inks = samples - 1;
         mStaging.resize(texelsPerLayer * 4 * sampleBytes);
         for (uint32_t l = 0; l < count; ++l) {
-            for (size_t i = 0; i < texelsPerLayer; ++i) {
-                const uint8_t* px = texels + ((i / width) * fullWidth + i % width) * pixelBytes;
-                uint8_t* out = mStaging.data() + i * 4 * sampleBytes;
-                for (uint32_t c = 0; c < 4; ++c) {
-                    const uint32_t at = c == 3 ? inks : (samples == 4 ? c : 3 * l + c);
-                    if (c < 3 && samples != 4 && at >= inks)
-                        std::memset(out + c * sampleBytes, 0, sampleBytes);
-                    else
-                        std::memcpy(out + c * sampleBytes, px + at * sampleBytes, sampleBytes);
+            // Rows of `width` texels, `fullWidth` apart in `texels` (a window's are).
+            for (uint32_t y = 0; y < height; ++y)
+                for (uint32_t x = 0; x < width; ++x) {
+                    const uint8_t* px = texels + (size_t(y) * fullWidth + x) * pixelBytes;
+                    uint8_t* out = mStaging.data() + (size_t(y) * width + x) * 4 * sampleBytes;
+                    for (uint32_t c = 0; c < 4; ++c) {
+                        const uint32_t at = c == 3 ? inks : (samples == 4 ? c : 3 * l + c);
+                        if (c < 3 && samples != 4 && at >= inks)
+                            std::memset(out + c * sampleBytes, 0, sampleBytes);
+                        else
+                            std::memcpy(out + c * sampleBytes, px + at * sampleBytes, sampleBytes);
+                    }
                 }
-            }
             gl.TexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(l), GLsizei(width),
                              GLsizei(height), 1, GL_RGBA,
                              deep ? GL_UNSIGNED_SHORT : GL_UNSIGNED_BYTE, mStaging.data());

@@ -35,7 +35,6 @@ class GpuScene {
     struct Texture {
         GLuint id = 0;
         uint32_t width = 0, height = 0;
-        uint32_t originX = 0, originY = 0; ///< a window's first texel in the whole image
     };
     /// Texels [x0, x1) × [y0, y1) of an image: the part of it one tile samples.
     struct Window {

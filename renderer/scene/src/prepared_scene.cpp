@@ -358,16 +358,15 @@ void SceneGeometry::buildImage(const dl::Command& c, PreparedCommand& out) {
     out.image = out.imageSlot;
     const bool mask = c.tag == dl::CommandTag::kDrawImageMask;
     const float alpha = mask || c.paint == dl::kNone ? 1.0f : list.paint(c.paint).alpha;
-    // A mask painted with a shading or pattern takes its colors from that paint.
-    PreparedCommand probe;
-    probe.paint = c.paint;
-    const RowSource* painted = mask ? rowSource(probe) : nullptr;
-    const std::vector<uint8_t> opaque(mPixelBytes, 0xFF);
+    // A mask painted with a shading or pattern takes its colors from that paint, and its
+    // coverage from the mask drawn in an opaque color.
+    const RowSource* painted = mask ? paintSource(c.paint) : nullptr;
     if (painted == nullptr &&
         (mask ? isTransparent(color(c.paint)) : !mConverter->marks(image.space))) {
         out.image = dl::kNone; // paints nothing: no geometry either
         return;
     }
+    const std::vector<uint8_t> opaque(painted != nullptr ? mPixelBytes : 0, 0xFF);
     const uint8_t* maskColor = painted != nullptr ? opaque.data() : color(c.paint);
     auto paint = ImagePaint::build(list, image, m, alpha, mask ? maskColor : nullptr, *mConverter,
                                    mLayout.format, mPixelBytes);

@@ -239,10 +239,8 @@ TEST(NChannel, TilesNothingTouchesAreWrittenTransparent) {
         const auto whole = renderN(corner, {"Orange"}, depth, 256);
         render::NChannelImage tiled(kSize, kSize, {"Orange"}, depth);
         std::memset(tiled.data(), 0xAB, tiled.sizeBytes());
-        auto renderer = cpu::createCpuRenderer(1);
-        render::RenderOptions options = optionsFor(kSize, kSize);
-        options.tileSize = 16;
-        ASSERT_TRUE(renderer->render(corner, tiled.target(), options).isOk());
+        renderCpuInto(corner, tiled.target(), kSize, kSize, 1, 16);
+        ASSERT_FALSE(HasFailure());
         EXPECT_EQ(std::memcmp(whole.data(), tiled.data(), whole.sizeBytes()), 0) << depth;
         expectPixel(tiled, 40, 40, {0, 0, 0, 0, 0, 0}, 0);
         expectPixel(tiled, 8, 9, {0.21f, 0.07f, 0.63f, 0.14f, 0, 0.7f}, 1.0f / 255);

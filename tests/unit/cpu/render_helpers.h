@@ -10,19 +10,26 @@
 
 namespace tessera::testing {
 
-inline render::RgbaImage renderCpu(const dl::DisplayList& list, uint32_t width, uint32_t height,
-                                   uint32_t threads = 1, uint32_t tileSize = 256,
-                                   dl::Affine pageToDevice = {}) {
+/// Renders `list` into `target` (width × height) on a fresh CPU renderer; expects success.
+inline void renderCpuInto(const dl::DisplayList& list, const render::RenderTarget& target,
+                          uint32_t width, uint32_t height, uint32_t threads = 1,
+                          uint32_t tileSize = 256, dl::Affine pageToDevice = {}) {
     auto renderer = cpu::createCpuRenderer(threads);
-    render::RgbaImage image(width, height);
     render::RenderOptions options;
     options.width = width;
     options.height = height;
     options.pageToDevice = pageToDevice;
     options.tileSize = tileSize;
     options.threads = threads;
-    const Status status = renderer->render(list, image.target(), options);
+    const Status status = renderer->render(list, target, options);
     EXPECT_TRUE(status.isOk()) << status.toString();
+}
+
+inline render::RgbaImage renderCpu(const dl::DisplayList& list, uint32_t width, uint32_t height,
+                                   uint32_t threads = 1, uint32_t tileSize = 256,
+                                   dl::Affine pageToDevice = {}) {
+    render::RgbaImage image(width, height);
+    renderCpuInto(list, image.target(), width, height, threads, tileSize, pageToDevice);
     return image;
 }
 
@@ -32,14 +39,7 @@ inline render::NChannelImage renderCpuNChannel(const dl::DisplayList& list, uint
                                                uint32_t depth = 8, uint32_t tileSize = 256,
                                                uint32_t threads = 1) {
     render::NChannelImage image(width, height, std::move(spots), depth);
-    auto renderer = cpu::createCpuRenderer(threads);
-    render::RenderOptions options;
-    options.width = width;
-    options.height = height;
-    options.tileSize = tileSize;
-    options.threads = threads;
-    const Status status = renderer->render(list, image.target(), options);
-    EXPECT_TRUE(status.isOk()) << status.toString();
+    renderCpuInto(list, image.target(), width, height, threads, tileSize);
     return image;
 }
 

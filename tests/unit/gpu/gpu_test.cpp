@@ -688,6 +688,32 @@ TEST_F(GpuTest, AnImageWiderThanTheTextureLimitDrawsFromItsVisibleWindow) {
     }
 }
 
+TEST_F(GpuTest, AnImageWhoseTilePartIsOverTheTextureLimitIsUnsupported) {
+    // The window limit at limit + 100 texels: the over-wide image squeezed into 60 pixels
+    // across and stretched far down, so a texel still covers more than a pixel's area (the
+    // scene keeps every texel) while one tile samples all of its columns. Refused by name
+    // (the daemon renders it on the CPU).
+    const uint32_t width = sGpu->capabilities().maxTextureSize + 100;
+    dl::Image image;
+    image.width = width;
+    image.height = 2;
+    image.space = dl::kDeviceRGB;
+    image.bitsPerComponent = 8;
+    image.pixels.assign(size_t(width) * 2 * 3, 128);
+    dl::Limits limits;
+    limits.maxImageDimension = width;
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    b.drawImage(b.addImage(image), b.addTransform({60, 0, 0, 20000, 2, 2}));
+    auto list = b.build(limits);
+    ASSERT_TRUE(list.isOk()) << list.status().toString();
+    std::vector<uint8_t> pixels;
+    const Status s = renderInto(*sGpu, *list, Frame{}, pixels);
+    EXPECT_EQ(s.code(), ErrorCode::kUnsupported) << s.toString();
+    EXPECT_NE(s.message().find("part of an image"), std::string::npos) << s.toString();
+    // And the renderer is still good.
+    EXPECT_TRUE(renderInto(*sGpu, mixedScene(false), Frame{}, pixels).isOk());
+}
+
 TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     dl::PathBuilder p;

@@ -48,6 +48,11 @@ std::string defaultCmykProfilePath();
 /// `--spots all` renders.
 std::vector<std::string> collectSpots(const dl::DisplayList& list);
 
+/// One bit per ink channel of an output with `inks` inks (ColorConverter::namedChannels' mask).
+inline uint64_t allInkChannels(uint32_t inks) {
+    return inks >= 64 ? ~uint64_t{0} : (uint64_t{1} << inks) - 1;
+}
+
 /// Converts the colors of one display list into one OutputSpace. Built once per job: it takes
 /// the profiles and lcms2 transforms it needs from a process-wide cache (the default CMYK
 /// profile read once, profiles and transforms shared by content, the least recently used of
@@ -77,11 +82,6 @@ std::vector<std::string> collectSpots(const dl::DisplayList& list);
 /// (`cmykProfile` or the default) to sRGB; ICC-based through lcms2 to sRGB; Separation/DeviceN
 /// through the alternate. Values are clamped to [0, 1]. Indexed spaces do not exist in the display
 /// list (importers resolve them).
-/// One bit per ink channel of an output with `inks` inks (ColorConverter::namedChannels' mask).
-inline uint64_t allInkChannels(uint32_t inks) {
-    return inks >= 64 ? ~uint64_t{0} : (uint64_t{1} << inks) - 1;
-}
-
 class ColorConverter {
   public:
     /// Errors: kInvalidArgument when an ICC profile of the list or `output.cmykProfile` cannot

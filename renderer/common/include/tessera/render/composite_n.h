@@ -25,7 +25,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <type_traits>
 
 namespace tessera::render {
 
@@ -56,31 +55,28 @@ template <> struct ChannelCount<0> {
     uint32_t n;
 };
 
+/// `Width` bytes from src + at to dst + at: a fixed-size move, one or two instructions.
+template <size_t Width> inline void moveAt(uint8_t* dst, const uint8_t* src, size_t at) {
+    std::memcpy(dst + at, src + at, Width);
+}
+
 /// memcpy for the short copies of a span: fixed-size moves, the last one overlapping, instead
 /// of the string instruction a variable-size memcpy is inlined as (slow to start for a few
 /// dozen bytes).
 inline void copyShort(uint8_t* dst, const uint8_t* src, size_t bytes) {
-    auto move = [&](size_t at, auto width) {
-        constexpr size_t kWidth = decltype(width)::value;
-        std::memcpy(dst + at, src + at, kWidth);
-    };
-    using W32 = std::integral_constant<size_t, 32>;
-    using W16 = std::integral_constant<size_t, 16>;
-    using W8 = std::integral_constant<size_t, 8>;
-    using W4 = std::integral_constant<size_t, 4>;
     if (bytes >= 32) {
         for (size_t at = 0; at + 32 <= bytes; at += 32)
-            move(at, W32{});
-        move(bytes - 32, W32{});
+            moveAt<32>(dst, src, at);
+        moveAt<32>(dst, src, bytes - 32);
     } else if (bytes >= 16) {
-        move(0, W16{});
-        move(bytes - 16, W16{});
+        moveAt<16>(dst, src, 0);
+        moveAt<16>(dst, src, bytes - 16);
     } else if (bytes >= 8) {
-        move(0, W8{});
-        move(bytes - 8, W8{});
+        moveAt<8>(dst, src, 0);
+        moveAt<8>(dst, src, bytes - 8);
     } else if (bytes >= 4) {
-        move(0, W4{});
-        move(bytes - 4, W4{});
+        moveAt<4>(dst, src, 0);
+        moveAt<4>(dst, src, bytes - 4);
     } else {
         for (size_t i = 0; i < bytes; ++i)
             dst[i] = src[i];

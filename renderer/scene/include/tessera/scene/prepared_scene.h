@@ -146,11 +146,15 @@ class SceneGeometry final : public render::PreparedList {
         if (command.image != dl::kNone)
             return mMaskedPaints[command.image] ? mMaskedPaints[command.image].get()
                                                 : mImages[command.image].get();
-        if (command.paint != dl::kNone && mPatternOf[command.paint] != dl::kNone)
-            return mPatterns[mPatternOf[command.paint]].get();
-        if (command.paint != dl::kNone && mMeshOf[command.paint] != dl::kNone)
-            return mMeshes[mMeshOf[command.paint]].get();
-        return shading(command.paint);
+        return paintSource(command.paint);
+    }
+    /// What paints with `paint` pixel by pixel (its tiling pattern, mesh or shading); null for
+    /// a solid color or kNone.
+    const RowSource* paintSource(uint32_t paint) const {
+        if (paint != dl::kNone && mPatternOf[paint] != dl::kNone)
+            return mPatterns[mPatternOf[paint]].get();
+        if (paint != dl::kNone && mMeshOf[paint] != dl::kNone) return mMeshes[mMeshOf[paint]].get();
+        return shading(paint);
     }
 
   private:
