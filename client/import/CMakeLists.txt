@@ -22,9 +22,25 @@ add_library(tessera_import
   src/shading_converter.cpp
   src/patch_mesh_decoder.cpp
   src/svg_repair.cpp
+  src/svg/svg_import.cpp
+  src/svg/svg_parse.cpp
+  src/svg/svg_css.cpp
+  src/svg/svg_values.cpp
+  src/svg/svg_style.cpp
+  src/svg/svg_geometry.cpp
+  src/svg/svg_converter.cpp
+  src/svg/svg_paint.cpp
+  src/svg/svg_masking.cpp
+  src/svg/svg_image.cpp
 )
 add_library(tessera::import ALIAS tessera_import)
 target_include_directories(tessera_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(tessera_import SYSTEM PRIVATE ${TESSERA_MUPDF_INCLUDE_DIR})
 target_compile_definitions(tessera_import PRIVATE FZ_ENABLE_ICC=0)
-target_link_libraries(tessera_import PUBLIC tessera::dl tessera::options PRIVATE ${tessera_mupdf_libs})
+# The SVG front end: libxml2 for XML, SVG++ (header-only, Boost) for value grammars.
+pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+find_path(TESSERA_SVGPP_INCLUDE_DIR svgpp/svgpp.hpp REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+target_include_directories(tessera_import SYSTEM PRIVATE ${TESSERA_SVGPP_INCLUDE_DIR})
+target_link_libraries(tessera_import PUBLIC tessera::dl tessera::options
+  PRIVATE ${tessera_mupdf_libs} PkgConfig::LIBXML2 Boost::headers)

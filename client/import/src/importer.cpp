@@ -7,6 +7,7 @@
 #include "import_device.h"
 #include "mupdf.h"
 #include "page_translator.h"
+#include "svg/svg_import.h"
 #include "svg_repair.h"
 
 #include <algorithm>
@@ -193,8 +194,18 @@ Result<ImportResult> importDocument(const std::string& path, const ImportOptions
     job.path = path.c_str();
     job.sniffed = sniffDocumentType(head);
     if (isSvgInput(path, job.sniffed)) {
+        if (static_cast<uint64_t>(info.st_size) > options.svg.maxFileBytes)
+            return Status(ErrorCode::kLimitExceeded,
+                          "SVG file size " + std::to_string(info.st_size) +
+                              " over the limit maxFileBytes = " +
+                              std::to_string(options.svg.maxFileBytes));
         auto bytes = readWholeFile(path);
         if (!bytes) return bytes.status();
+        if (!options.svgThroughMupdf) {
+            const size_t slash = path.find_last_of('/');
+            const std::string directory = slash == std::string::npos ? "." : path.substr(0, slash);
+            return svg::importSvg(bytes.value(), directory.empty() ? "/" : directory, options);
+        }
         return runSvgJob(job, bytes.value(), options);
     }
     return runJob(job, options);
@@ -208,7 +219,10 @@ Result<ImportResult> importDocumentFromMemory(std::span<const uint8_t> bytes,
     job.size = bytes.size();
     job.magic = magic.c_str();
     job.sniffed = sniffDocumentType(bytes);
-    if (isSvgInput(magic, job.sniffed)) return runSvgJob(job, bytes, options);
+    if (isSvgInput(magic, job.sniffed)) {
+        if (!options.svgThroughMupdf) return svg::importSvg(bytes, {}, options);
+        return runSvgJob(job, bytes, options);
+    }
     return runJob(job, options);
 }
 

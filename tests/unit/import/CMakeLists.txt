@@ -1,5 +1,6 @@
 add_executable(tessera_import_tests
   importer_svg_test.cpp
+  svg_css_test.cpp
   importer_pdf_test.cpp
   importer_paint_test.cpp
   importer_color_test.cpp

@@ -21,10 +21,26 @@
 
 namespace tessera::import {
 
+/// Limits of the SVG front end, each checked while the document is read or converted; going
+/// over one is kLimitExceeded naming it. The display list's own limits apply after them.
+struct SvgLimits {
+    uint64_t maxFileBytes = 64ull << 20; ///< the file, and a .svgz once inflated
+    uint32_t maxElements = 1'000'000;    ///< elements in the document
+    uint32_t maxNestingDepth = 256;      ///< element nesting in the file
+    /// Elements drawn through <use>, patterns, markers and masks together: bounds what a chain
+    /// of references multiplies (billion-laughs style documents).
+    uint32_t maxUseExpansions = 1'000'000;
+    uint32_t maxReferenceDepth = 32; ///< use → use → … and paint/clip/mask references, nested
+};
+
 /// What to import and under which limits.
 struct ImportOptions {
     uint32_t page = 0; ///< 0-based page index
     dl::Limits limits; ///< applied by the final validate (and checked early while translating)
+    SvgLimits svg;     ///< SVG input only
+    /// SVG input: read SVG with MuPDF's reader instead of Tessera's own front end (which draws
+    /// gradients, clip paths, masks, patterns and blend modes that MuPDF's drops).
+    bool svgThroughMupdf = false;
 };
 
 /// A construct the display list can express but the importer did not translate, with a count

@@ -1,0 +1,579 @@
+// Structure and shapes: the walk over the tree, group effects (opacity, mix-blend-mode,
+// isolation, clip-path, mask), viewports (svg, symbol), use, switch, basic shapes and images.
+#include "svg_converter.h"
+
+#include "svg_geometry.h"
+#include "svg_image.h"
+
+#include "tessera/dl/assert.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace tessera::import::svg {
+namespace {
+
+bool isNonRendering(std::string_view name) {
+    static constexpr std::string_view kNames[] = {
+        "defs",   "clipPath", "mask",  "marker", "pattern", "linearGradient", "radialGradient",
+        "symbol", "style",    "title", "desc",   "metadata", "filter",        "script",
+        "stop",   "font",     "font-face", "cursor", "view", "animate", "set",
+        "animateTransform", "animateMotion", "animateColor", "mpath", "foreignObject"};
+    return std::find(std::begin(kNames), std::end(kNames), name) != std::end(kNames);
+}
+
+bool isShape(std::string_view name) {
+    return name == "rect" || name == "circle" || name == "ellipse" || name == "line" ||
+           name == "polyline" || name == "polygon" || name == "path";
+}
+
+std::optional<dl::BlendMode> blendModeNamed(std::string_view t) {
+    static constexpr std::pair<std::string_view, dl::BlendMode> kModes[] = {
+        {"normal", dl::BlendMode::kNormal},        {"multiply", dl::BlendMode::kMultiply},
+        {"screen", dl::BlendMode::kScreen},        {"overlay", dl::BlendMode::kOverlay},
+        {"darken", dl::BlendMode::kDarken},        {"lighten", dl::BlendMode::kLighten},
+        {"color-dodge", dl::BlendMode::kColorDodge}, {"color-burn", dl::BlendMode::kColorBurn},
+        {"hard-light", dl::BlendMode::kHardLight}, {"soft-light", dl::BlendMode::kSoftLight},
+        {"difference", dl::BlendMode::kDifference}, {"exclusion", dl::BlendMode::kExclusion},
+        {"hue", dl::BlendMode::kHue},              {"saturation", dl::BlendMode::kSaturation},
+        {"color", dl::BlendMode::kColor},          {"luminosity", dl::BlendMode::kLuminosity}};
+    for (const auto& [name, mode] : kModes)
+        if (t == name) return mode;
+    return std::nullopt;
+}
+
+std::string_view propertyOr(const Element& e, std::string_view name, std::string_view fallback) {
+    const std::string* v = e.property(name);
+    return v ? trim(*v) : fallback;
+}
+
+} // namespace
+
+SvgConverter::SvgConverter(const Document& document, const SvgLimits& svgLimits,
+                           const dl::Limits& limits)
+    : mDoc(document), mSvgLimits(svgLimits), mLimits(limits),
+      mOwnBuilder(dl::Rect{0, 0, float(pageSize(document).width), float(pageSize(document).height)}),
+      mBuilder(mOwnBuilder) {}
+
+SvgConverter::SvgConverter(const Document& document, const SvgLimits& svgLimits,
+                           const dl::Limits& limits, dl::DisplayListBuilder& builder,
+                           uint32_t nestingLevel)
+    : mDoc(document), mSvgLimits(svgLimits), mLimits(limits), mBuilder(builder),
+      mNestingLevel(nestingLevel) {}
+
+double SvgConverter::length(const Element& e, std::string_view name, Axis axis,
+                            const Frame& frame, double fallback) const {
+    // Geometry comes from attributes only: SVG 1.1 has no geometry properties (resvg's
+    // structure/style/non-presentational-attribute).
+    const std::string* text = e.attribute(name);
+    if (!text) return fallback;
+    const auto l = parseLength(*text);
+    if (!l) return fallback;
+    return resolveLength(*l, axis, frame.viewport, frame.style.fontSize);
+}
+
+Viewport SvgConverter::pageSize(const Document& document) {
+    const Element& root = document.at(document.root);
+    const std::string* viewBoxText = root.attribute("viewBox");
+    const auto viewBox = viewBoxText ? parseNumberList(*viewBoxText) : std::nullopt;
+    const bool hasViewBox =
+        viewBox && viewBox->size() == 4 && (*viewBox)[2] > 0 && (*viewBox)[3] > 0;
+    const auto side = [&](std::string_view name, double fromViewBox) {
+        const double fallback = hasViewBox ? fromViewBox : 100.0;
+        const std::string* text = root.attribute(name);
+        const auto l = text ? parseLength(*text) : std::nullopt;
+        if (!l || l->value <= 0) return fallback;
+        if (l->unit == LengthUnit::kPercent) return fallback * l->value / 100;
+        return resolveLength(*l, Axis::kOther, Viewport{}, 12);
+    };
+    Viewport size{side("width", hasViewBox ? (*viewBox)[2] : 0),
+                  side("height", hasViewBox ? (*viewBox)[3] : 0)};
+    // Only one side given: the other follows the viewBox's aspect ratio.
+    if (hasViewBox && root.attribute("width") && !root.attribute("height"))
+        size.height = size.width * (*viewBox)[3] / (*viewBox)[2];
+    if (hasViewBox && root.attribute("height") && !root.attribute("width"))
+        size.width = size.height * (*viewBox)[2] / (*viewBox)[3];
+    return size;
+}
+
+void SvgConverter::renderDocument(const dl::Affine& ctm) {
+    mRootSize = pageSize(mDoc);
+    Frame frame;
+    frame.ctm = ctm;
+    frame.viewport = mRootSize;
+    renderElement(mDoc.root, frame);
+}
+
+Result<ImportResult> SvgConverter::convert() {
+    renderDocument(dl::Affine::identity());
+    if (!mFailure.isOk()) return mFailure;
+    auto list = mBuilder.build(mLimits);
+    if (!list) return list.status();
+    return ImportResult{std::move(list.value()), mWarnings.sorted(), 1};
+}
+
+void SvgConverter::renderChildren(uint32_t element, const Frame& frame) {
+    for (const uint32_t child : mDoc.at(element).children) {
+        if (!mFailure.isOk()) return;
+        renderElement(child, frame);
+    }
+}
+
+bool SvgConverter::passesConditions(const Element& e) const {
+    // SVG 1.1 §5.8.5: every test attribute present must pass. We render English and support
+    // no extensions; requiredFeatures is gone in SVG 2 and passes, as in browsers.
+    if (const std::string* langs = e.attribute("systemLanguage")) {
+        bool match = false;
+        std::string_view rest = *langs;
+        while (!rest.empty()) {
+            const size_t comma = std::min(rest.find(','), rest.size());
+            const std::string_view lang = trim(rest.substr(0, comma));
+            if (lang == "en" || lang.starts_with("en-")) match = true;
+            rest.remove_prefix(std::min(comma + 1, rest.size()));
+        }
+        if (!match) return false;
+    }
+    if (const std::string* ext = e.attribute("requiredExtensions"); ext) return false;
+    return true;
+}
+
+dl::Affine SvgConverter::localTransform(const Element& e, const Frame& frame) const {
+    const std::string* text = e.property("transform");
+    if (!text) text = e.attribute(e.name == "linearGradient" || e.name == "radialGradient"
+                                      ? "gradientTransform"
+                                      : e.name == "pattern" ? "patternTransform" : "transform");
+    if (!text) return dl::Affine::identity();
+    const auto m = parseTransform(*text);
+    if (!m) return dl::Affine::identity();
+    // CSS Transforms §6: the transform applies about transform-origin.
+    const std::string* origin = e.property("transform-origin");
+    if (!origin) origin = e.attribute("transform-origin");
+    if (!origin) return *m;
+    const dl::Point o = transformOrigin(*origin, frame);
+    return dl::Affine::translate(-o.x, -o.y).then(*m).then(dl::Affine::translate(o.x, o.y));
+}
+
+dl::Point SvgConverter::transformOrigin(std::string_view text, const Frame& frame) const {
+    // CSS Transforms §6.1: one or two of a length, a percentage or a keyword; a missing second
+    // value is `center`; `top` / `bottom` first name the vertical one.
+    std::vector<std::string_view> words;
+    std::string_view rest = trim(text);
+    while (!rest.empty() && words.size() < 2) {
+        const size_t end = std::min(rest.find_first_of(" \t\n,"), rest.size());
+        words.push_back(rest.substr(0, end));
+        rest = trim(rest.substr(end));
+        if (!rest.empty() && rest.front() == ',') rest = trim(rest.substr(1));
+    }
+    if (words.empty()) return {0, 0};
+    if (words.size() == 1) words.push_back("center");
+    if (words[0] == "top" || words[0] == "bottom" || words[1] == "left" || words[1] == "right")
+        std::swap(words[0], words[1]);
+    const auto value = [&](std::string_view word, Axis axis) {
+        double percent = -1;
+        if (word == "left" || word == "top") percent = 0;
+        if (word == "center") percent = 50;
+        if (word == "right" || word == "bottom") percent = 100;
+        if (percent >= 0)
+            return resolveLength({percent, LengthUnit::kPercent}, axis, frame.viewport, 0);
+        const auto l = parseLength(word);
+        return l ? resolveLength(*l, axis, frame.viewport, frame.style.fontSize) : 0.0;
+    };
+    return {float(value(words[0], Axis::kX)), float(value(words[1], Axis::kY))};
+}
+
+void SvgConverter::renderElement(uint32_t index, const Frame& parent) {
+    const Element& e = mDoc.at(index);
+    if (e.foreign || isNonRendering(e.name)) return;
+    if (propertyOr(e, "display", "inline") == "none") return;
+    if (!passesConditions(e)) return;
+    renderWithEffects(index, parent);
+}
+
+void SvgConverter::renderWithEffects(uint32_t index, const Frame& parent) {
+    const Element& e = mDoc.at(index);
+    Frame frame = parent;
+    frame.style = computeStyle(parent.style, e, parent.viewport);
+    const dl::Affine local = localTransform(e, parent);
+    if (local.determinant() == 0 || !local.isFinite()) return;
+    frame.ctm = local.then(parent.ctm);
+
+    const float opacity = parseOpacity(propertyOr(e, "opacity", "1")).value_or(1);
+    const dl::BlendMode blend =
+        blendModeNamed(propertyOr(e, "mix-blend-mode", "normal")).value_or(dl::BlendMode::kNormal);
+    const bool isolate = propertyOr(e, "isolation", "auto") == "isolate";
+    if (const std::string* filter = e.property("filter"); filter && trim(*filter) != "none")
+        mWarnings.add("svg filter (drawn unfiltered)");
+    const std::optional<std::string_view> clipId = parseFuncIri(propertyOr(e, "clip-path", "none"));
+    const std::optional<std::string_view> maskId = parseFuncIri(propertyOr(e, "mask", "none"));
+    const uint32_t clip = clipId ? referenced(*clipId, {"clipPath"}) : kNoElement;
+    const uint32_t mask = maskId ? referenced(*maskId, {"mask"}) : kNoElement;
+    // A clip-path or mask naming nothing usable is ignored (resvg); one naming an element that
+    // is not a clipPath/mask disables the element (SVG 1.1 §14.3.5 calls it an error).
+    if ((clipId && clip == kNoElement && mDoc.find(*clipId) != kNoElement) ||
+        (maskId && mask == kNoElement && mDoc.find(*maskId) != kNoElement))
+        return;
+    dl::Rect box;
+    if (clip != kNoElement || mask != kNoElement) box = objectBoundingBox(index, frame);
+
+    Opened opened;
+    if (clip != kNoElement && !openClipPath(clip, frame, box, opened)) {
+        close(opened);
+        return;
+    }
+    uint32_t softMask = dl::kNone;
+    if (mask != kNoElement) {
+        const auto sm = maskSoftMask(mask, frame, box);
+        if (!sm) {
+            close(opened);
+            return;
+        }
+        softMask = *sm;
+    }
+    if (opacity < 1 || softMask != dl::kNone || blend != dl::BlendMode::kNormal || isolate) {
+        dl::Group group;
+        group.isolated = true; // CSS Compositing §3.3: a stacking context is an isolated group
+        group.blend = blend;
+        group.opacity = opacity;
+        group.softMask = softMask;
+        mBuilder.beginGroup(mBuilder.addGroup(group));
+        opened.items.push_back(Opened::kGroup);
+    }
+    renderContent(index, frame);
+    close(opened);
+}
+
+void SvgConverter::renderContent(uint32_t index, const Frame& frame) {
+    const Element& e = mDoc.at(index);
+    if (e.name == "g" || e.name == "a") {
+        renderChildren(index, frame);
+    } else if (e.name == "svg") {
+        renderViewport(index, frame, nullptr, nullptr);
+    } else if (e.name == "use") {
+        renderUse(index, frame);
+    } else if (e.name == "switch") {
+        renderSwitch(index, frame);
+    } else if (isShape(e.name)) {
+        renderShape(index, frame);
+    } else if (e.name == "image") {
+        renderImage(index, frame);
+    } else if (e.name == "text") {
+        mWarnings.add("svg text");
+    } else {
+        mWarnings.add("svg element <" + e.name + ">");
+    }
+}
+
+std::optional<dl::Affine> SvgConverter::viewBoxTransform(const Element& e, double x, double y,
+                                                         double w, double h) const {
+    const std::string* text = e.attribute("viewBox");
+    if (!text) return dl::Affine::translate(float(x), float(y));
+    const auto vb = parseNumberList(*text);
+    if (!vb || vb->size() != 4 || (*vb)[2] <= 0 || (*vb)[3] <= 0)
+        return dl::Affine::translate(float(x), float(y));
+    return fitViewBox({float((*vb)[0]), float((*vb)[1]), float((*vb)[0] + (*vb)[2]),
+                       float((*vb)[1] + (*vb)[3])},
+                      {float(x), float(y), float(x + w), float(y + h)},
+                      e.attribute("preserveAspectRatio") ? *e.attribute("preserveAspectRatio") : "");
+}
+
+void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Length* useWidth,
+                                  const Length* useHeight) {
+    const Element& e = mDoc.at(index);
+    const bool root = index == mDoc.root;
+    double x = 0, y = 0, w = 0, h = 0;
+    // A <use> of this svg sets its width and height (SVG 1.1 §5.6); only for this one.
+    const std::optional<Length> usedWidth = std::exchange(mUseWidth, std::nullopt);
+    const std::optional<Length> usedHeight = std::exchange(mUseHeight, std::nullopt);
+    if (!useWidth && usedWidth) useWidth = &*usedWidth;
+    if (!useHeight && usedHeight) useHeight = &*usedHeight;
+    if (root) {
+        w = mRootSize.width;
+        h = mRootSize.height;
+    } else {
+        x = length(e, "x", Axis::kX, frame, 0);
+        y = length(e, "y", Axis::kY, frame, 0);
+        w = length(e, "width", Axis::kX, frame, frame.viewport.width);
+        h = length(e, "height", Axis::kY, frame, frame.viewport.height);
+        if (e.name == "symbol" && !e.attribute("width")) w = frame.viewport.width;
+        if (e.name == "symbol" && !e.attribute("height")) h = frame.viewport.height;
+        if (useWidth) w = resolveLength(*useWidth, Axis::kX, frame.viewport, frame.style.fontSize);
+        if (useHeight) h = resolveLength(*useHeight, Axis::kY, frame.viewport, frame.style.fontSize);
+        if (w <= 0 || h <= 0) return;
+    }
+    const auto m = viewBoxTransform(e, x, y, w, h);
+    if (!m) return;
+    Frame inner = frame;
+    inner.ctm = m->then(frame.ctm);
+    inner.viewport = {w, h};
+    if (const std::string* text = e.attribute("viewBox")) {
+        if (const auto vb = parseNumberList(*text); vb && vb->size() == 4 && (*vb)[2] > 0 && (*vb)[3] > 0)
+            inner.viewport = {(*vb)[2], (*vb)[3]};
+    }
+    // SVG 1.1 §14.3.3: a nested viewport clips unless overflow is visible or auto.
+    const std::string_view overflow = propertyOr(e, "overflow", "hidden");
+    const bool clip = !root && overflow != "visible" && overflow != "auto";
+    if (clip) {
+        dl::PathBuilder rect;
+        rect.rect(float(x), float(y), float(w), float(h));
+        mBuilder.pushClipPath(mBuilder.addPath(rect), transformId(frame.ctm), dl::FillRule::kNonZero);
+    }
+    renderChildren(index, inner);
+    if (clip) mBuilder.popClip();
+}
+
+void SvgConverter::renderUse(uint32_t index, const Frame& frame) {
+    const Element& e = mDoc.at(index);
+    const std::string* href = e.attribute("href");
+    const auto id = href ? parseLocalIri(*href) : std::nullopt;
+    const uint32_t target = id ? mDoc.find(*id) : kNoElement;
+    if (target == kNoElement || mDoc.at(target).foreign) return;
+    if (!enterReference(target)) return;
+    if (!countExpansion()) return;
+    Frame inner = frame;
+    inner.ctm = dl::Affine::translate(float(length(e, "x", Axis::kX, frame, 0)),
+                                      float(length(e, "y", Axis::kY, frame, 0)))
+                    .then(frame.ctm);
+    const Element& t = mDoc.at(target);
+    if (t.name == "symbol" || t.name == "svg") {
+        const auto w = e.attribute("width") ? parseLength(*e.attribute("width")) : std::nullopt;
+        const auto h = e.attribute("height") ? parseLength(*e.attribute("height")) : std::nullopt;
+        if (t.name == "symbol") {
+            if (propertyOr(t, "display", "inline") != "none") {
+                Frame styled = inner;
+                styled.style = computeStyle(inner.style, t, inner.viewport);
+                const dl::Affine local = localTransform(t, inner);
+                styled.ctm = local.then(inner.ctm);
+                renderSymbol(target, styled, w ? &*w : nullptr, h ? &*h : nullptr);
+            }
+        } else {
+            mUseWidth = w;
+            mUseHeight = h;
+            renderElement(target, inner);
+            mUseWidth.reset();
+            mUseHeight.reset();
+        }
+    } else {
+        renderElement(target, inner);
+    }
+    leaveReference(target);
+}
+
+void SvgConverter::renderSymbol(uint32_t index, const Frame& frame, const Length* w,
+                                const Length* h) {
+    renderViewport(index, frame, w, h);
+}
+
+void SvgConverter::renderSwitch(uint32_t index, const Frame& frame) {
+    for (const uint32_t child : mDoc.at(index).children) {
+        const Element& c = mDoc.at(child);
+        if (!passesConditions(c)) continue;
+        if (!c.foreign) renderElement(child, frame);
+        return;
+    }
+}
+
+void SvgConverter::renderShape(uint32_t index, const Frame& frame) {
+    const Element& e = mDoc.at(index);
+    dl::PathBuilder path;
+    if (!shapePath(e, frame, path) || path.isEmpty()) return;
+    if (!frame.style.visible) return;
+    const dl::Rect box = pathBounds(path);
+    const uint32_t pathId = mBuilder.addPath(path);
+    const bool markers = e.name == "path" || e.name == "line" || e.name == "polyline" ||
+                         e.name == "polygon";
+    for (const uint8_t step : frame.style.paintOrder) {
+        if (step == 0) {
+            paintPath(pathId, frame, frame.style.fill, frame.style.fillOpacity, box, nullptr,
+                      frame.style.fillRule);
+        } else if (step == 1) {
+            const auto stroke = strokeStyle(frame);
+            if (!stroke) continue;
+            if (propertyOr(e, "vector-effect", "none") == "non-scaling-stroke") {
+                // SVG 2 §13.8: the stroke is drawn in the host (page) coordinate system.
+                dl::PathBuilder mapped = transformPath(path, frame.ctm);
+                Frame page = frame;
+                page.ctm = dl::Affine::identity();
+                paintPath(mBuilder.addPath(mapped), page, frame.style.stroke,
+                          frame.style.strokeOpacity, pathBounds(mapped), &*stroke,
+                          dl::FillRule::kNonZero);
+            } else {
+                paintPath(pathId, frame, frame.style.stroke, frame.style.strokeOpacity, box,
+                          &*stroke, dl::FillRule::kNonZero);
+            }
+        } else if (markers) {
+            renderMarkers(e, path, frame);
+        }
+    }
+}
+
+bool SvgConverter::shapePath(const Element& e, const Frame& frame, dl::PathBuilder& path) const {
+    const auto len = [&](std::string_view name, Axis axis, double fallback = 0) {
+        return length(e, name, axis, frame, fallback);
+    };
+    if (e.name == "rect") {
+        const double x = len("x", Axis::kX), y = len("y", Axis::kY);
+        const double w = len("width", Axis::kX), h = len("height", Axis::kY);
+        if (!(w > 0 && h > 0)) return false;
+        // SVG 2 §10.2: auto rx/ry take each other's value; both clamp to half the side.
+        const auto radius = [&](std::string_view name, Axis axis) -> std::optional<double> {
+            const std::string* t = e.attribute(name);
+            const auto l = t ? parseLength(*t) : std::nullopt;
+            if (!l || l->value < 0) return std::nullopt;
+            return resolveLength(*l, axis, frame.viewport, frame.style.fontSize);
+        };
+        std::optional<double> rx = radius("rx", Axis::kX), ry = radius("ry", Axis::kY);
+        if (!rx) rx = ry;
+        if (!ry) ry = rx;
+        const double cx = std::min(rx.value_or(0), w / 2), cy = std::min(ry.value_or(0), h / 2);
+        appendRoundedRect(path, x, y, w, h, cx, cy);
+        return true;
+    }
+    if (e.name == "circle" || e.name == "ellipse") {
+        const double cx = len("cx", Axis::kX), cy = len("cy", Axis::kY);
+        double rx, ry;
+        if (e.name == "circle") {
+            rx = ry = len("r", Axis::kOther);
+        } else {
+            const std::string* trx = e.attribute("rx");
+            const std::string* try_ = e.attribute("ry");
+            const bool autoX = !trx || trim(*trx) == "auto", autoY = !try_ || trim(*try_) == "auto";
+            rx = len("rx", Axis::kX, -1);
+            ry = len("ry", Axis::kY, -1);
+            if (autoX && !autoY) rx = ry;
+            if (autoY && !autoX) ry = rx;
+        }
+        if (!(rx > 0 && ry > 0)) return false;
+        path.ellipse(float(cx), float(cy), float(rx), float(ry));
+        return true;
+    }
+    if (e.name == "line") {
+        path.moveTo(float(len("x1", Axis::kX)), float(len("y1", Axis::kY)));
+        path.lineTo(float(len("x2", Axis::kX)), float(len("y2", Axis::kY)));
+        return true;
+    }
+    if (e.name == "polyline" || e.name == "polygon") {
+        const std::string* pts = e.attribute("points");
+        if (!pts) return false;
+        std::vector<double> numbers = parseLeadingNumbers(*pts);
+        if (numbers.size() % 2) numbers.pop_back(); // an odd coordinate is an error: drop it
+        if (numbers.size() < 4) return false;
+        path.moveTo(float(numbers[0]), float(numbers[1]));
+        for (size_t i = 2; i + 1 < numbers.size(); i += 2)
+            path.lineTo(float(numbers[i]), float(numbers[i + 1]));
+        if (e.name == "polygon") path.close();
+        return true;
+    }
+    if (e.name == "path") {
+        const std::string* d = e.attribute("d");
+        if (!d) return false;
+        parsePathData(*d, path);
+        return !path.isEmpty();
+    }
+    return false;
+}
+
+dl::Rect SvgConverter::objectBoundingBox(uint32_t element, const Frame& frame) const {
+    dl::Rect box = dl::Rect::empty();
+    const Element& e = mDoc.at(element);
+    if (isShape(e.name)) {
+        dl::PathBuilder path;
+        if (shapePath(e, frame, path)) box = pathBounds(path);
+    } else if (e.name == "image") {
+        box = imageViewportRect(e, frame);
+    } else {
+        for (const uint32_t child : e.children)
+            unionBoundingBox(child, frame, dl::Affine::identity(), box, 0);
+    }
+    return box;
+}
+
+void SvgConverter::unionBoundingBox(uint32_t element, const Frame& frame, const dl::Affine& m,
+                                    dl::Rect& box, uint32_t depth) const {
+    const Element& e = mDoc.at(element);
+    if (e.foreign || isNonRendering(e.name) || depth > mSvgLimits.maxReferenceDepth) return;
+    if (propertyOr(e, "display", "inline") == "none") return;
+    const dl::Affine local = localTransform(e, frame).then(m);
+    if (isShape(e.name) || e.name == "image") {
+        const dl::Rect own = objectBoundingBox(element, frame);
+        if (own.x1 >= own.x0 && own.y1 >= own.y0) {
+            // mapRect of a zero-width box still bounds it
+            const dl::Rect mapped = local.mapRect(own);
+            box.include({mapped.x0, mapped.y0});
+            box.include({mapped.x1, mapped.y1});
+        }
+    } else if (e.name == "use") {
+        const std::string* href = e.attribute("href");
+        const auto id = href ? parseLocalIri(*href) : std::nullopt;
+        const uint32_t target = id ? mDoc.find(*id) : kNoElement;
+        if (target == kNoElement) return;
+        const dl::Affine shifted = dl::Affine::translate(float(length(e, "x", Axis::kX, frame, 0)),
+                                                         float(length(e, "y", Axis::kY, frame, 0)))
+                                       .then(local);
+        if (mDoc.at(target).name == "symbol") {
+            for (const uint32_t child : mDoc.at(target).children)
+                unionBoundingBox(child, frame, shifted, box, depth + 1);
+        } else {
+            unionBoundingBox(target, frame, shifted, box, depth + 1);
+        }
+    } else {
+        for (const uint32_t child : e.children) unionBoundingBox(child, frame, local, box, depth + 1);
+    }
+}
+
+uint32_t SvgConverter::referenced(std::string_view id,
+                                  std::initializer_list<std::string_view> names) const {
+    const uint32_t index = mDoc.find(id);
+    if (index == kNoElement || mDoc.at(index).foreign) return kNoElement;
+    for (const std::string_view name : names)
+        if (mDoc.at(index).name == name) return index;
+    return kNoElement;
+}
+
+bool SvgConverter::enterReference(uint32_t element) {
+    if (std::find(mReferenceStack.begin(), mReferenceStack.end(), element) != mReferenceStack.end())
+        return false; // a reference cycle: the recursive link is ignored
+    if (mReferenceStack.size() >= mSvgLimits.maxReferenceDepth) {
+        fail(Status(ErrorCode::kLimitExceeded, "SVG references nested over the limit "
+                                               "maxReferenceDepth = " +
+                                                   std::to_string(mSvgLimits.maxReferenceDepth)));
+        return false;
+    }
+    mReferenceStack.push_back(element);
+    return true;
+}
+
+void SvgConverter::leaveReference([[maybe_unused]] uint32_t element) {
+    TESSERA_ASSERT(!mReferenceStack.empty() && mReferenceStack.back() == element);
+    mReferenceStack.pop_back();
+}
+
+bool SvgConverter::countExpansion() {
+    if (++mExpansions <= mSvgLimits.maxUseExpansions) return true;
+    fail(Status(ErrorCode::kLimitExceeded,
+                "SVG elements drawn through references over the limit maxUseExpansions = " +
+                    std::to_string(mSvgLimits.maxUseExpansions)));
+    return false;
+}
+
+void SvgConverter::close(Opened& opened) {
+    while (!opened.items.empty()) {
+        if (opened.items.back() == Opened::kGroup)
+            mBuilder.endGroup();
+        else
+            mBuilder.popClip();
+        opened.items.pop_back();
+    }
+}
+
+Style SvgConverter::styleOf(uint32_t element) const {
+    std::vector<uint32_t> chain;
+    for (uint32_t i = element; i != kNoElement; i = mDoc.at(i).parent) chain.push_back(i);
+    Style style;
+    Viewport viewport{mRootSize.width, mRootSize.height};
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it)
+        style = computeStyle(style, mDoc.at(*it), viewport);
+    return style;
+}
+
+} // namespace tessera::import::svg

@@ -1,0 +1,193 @@
+#pragma once
+/// \file
+/// The SVG document tree (styled by the cascade) to a display list: shapes and paths with fill
+/// and stroke, structure (svg, g, use/symbol, switch, a), paint servers, clip paths, masks,
+/// markers, images, group opacity, mix-blend-mode and isolation. Page space is the root
+/// viewport in CSS pixels (the outermost svg's width × height), y down.
+///
+/// One converter per import, single-threaded. Its member functions live in several files by
+/// topic: structure and shapes in svg_converter.cpp, paint servers in svg_paint.cpp, clipping,
+/// masking and markers in svg_masking.cpp, images in svg_image.cpp.
+
+#include "svg_dom.h"
+#include "svg_style.h"
+#include "svg_values.h"
+
+#include "../warnings.h"
+#include "tessera/dl/builder.h"
+#include "tessera/import/importer.h"
+
+#include <functional>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tessera::import::svg {
+
+/// What converting one element needs from its ancestors.
+struct ClipChild;
+
+struct Frame {
+    dl::Affine ctm;    ///< user space → the space of the list being written
+    Style style;       ///< inherited (computed) style
+    Viewport viewport; ///< the nearest viewport, for percentages
+    /// context-fill / context-stroke (SVG 2 §13.3): the paints of the element a marker or use
+    /// is drawn for, with currentColor resolved; kNone outside one.
+    PaintSpec contextFill, contextStroke;
+};
+
+/// A stroke's style and its dash array (resolved to user units, doubled when odd).
+struct StrokeSpec {
+    dl::StrokeStyle style;
+    std::vector<float> dashes;
+};
+
+/// Clips and groups opened around one element, closed in reverse order.
+struct Opened {
+    enum Item : uint8_t { kClip, kGroup };
+    std::vector<Item> items;
+};
+
+class SvgConverter {
+  public:
+    /// A converter that builds its own display list, of the document's page.
+    SvgConverter(const Document& document, const SvgLimits& svgLimits, const dl::Limits& limits);
+    /// A converter that draws into `builder` (an SVG document drawn as an image of another);
+    /// `nestingLevel` counts the documents around it.
+    SvgConverter(const Document& document, const SvgLimits& svgLimits, const dl::Limits& limits,
+                 dl::DisplayListBuilder& builder, uint32_t nestingLevel);
+
+    /// Converts the whole document. Errors: kLimitExceeded (a limit, named), kInvalidArgument
+    /// and others from the final validation.
+    [[nodiscard]] Result<ImportResult> convert();
+
+    /// The page of a document: its outermost svg's width × height (SVG 2 §8.2: auto is 100%,
+    /// which for a standalone document is the viewBox's size, as resvg takes it; 100 × 100
+    /// without either).
+    static Viewport pageSize(const Document& document);
+
+  private:
+    /// Draws the document with page space mapped by `ctm`.
+    void renderDocument(const dl::Affine& ctm);
+
+    // --- structure (svg_converter.cpp)
+    void renderChildren(uint32_t element, const Frame& frame);
+    /// Draws a rendering element, unless display:none or a failed conditional attribute.
+    void renderElement(uint32_t element, const Frame& parent);
+    /// Style, transform, clip-path, mask, opacity, blend, isolation around renderContent.
+    void renderWithEffects(uint32_t element, const Frame& parent);
+    void renderContent(uint32_t element, const Frame& frame);
+    void renderUse(uint32_t element, const Frame& frame);
+    /// A new viewport (svg, or symbol through use): viewBox mapping and clip.
+    void renderViewport(uint32_t element, const Frame& frame, const Length* useWidth,
+                        const Length* useHeight);
+    void renderSymbol(uint32_t element, const Frame& frame, const Length* w, const Length* h);
+    void renderSwitch(uint32_t element, const Frame& frame);
+    void renderShape(uint32_t element, const Frame& frame);
+    bool passesConditions(const Element& e) const;
+    /// The element's own transform (CSS transform property or the attribute, about
+    /// transform-origin); one that does not parse is the identity, as resvg draws it.
+    dl::Affine localTransform(const Element& e, const Frame& frame) const;
+    dl::Point transformOrigin(std::string_view text, const Frame& frame) const;
+    /// viewBox + preserveAspectRatio mapping onto the viewport (x, y, w, h); a translation to
+    /// (x, y) without a valid viewBox.
+    std::optional<dl::Affine> viewBoxTransform(const Element& e, double x, double y, double w,
+                                               double h) const;
+    /// A length attribute (or property) of `e` in user units; `fallback` when absent or invalid.
+    double length(const Element& e, std::string_view name, Axis axis, const Frame& frame,
+                  double fallback) const;
+    /// The computed style of `element` from the root down its ancestors (for elements drawn
+    /// out of tree order: gradient stops, pattern, mask, marker and clip contents).
+    Style styleOf(uint32_t element) const;
+
+    // --- geometry
+    /// The shape's path in user space; false when the shape draws nothing (zero size).
+    bool shapePath(const Element& e, const Frame& frame, dl::PathBuilder& path) const;
+    /// The object bounding box (SVG 1.1 §7.11) of `element` in its own user space; empty when
+    /// it draws no geometry.
+    dl::Rect objectBoundingBox(uint32_t element, const Frame& frame) const;
+    void unionBoundingBox(uint32_t element, const Frame& frame, const dl::Affine& m,
+                          dl::Rect& box, uint32_t depth) const;
+
+    // --- painting (svg_paint.cpp)
+    /// Fills (stroke null) or strokes path `pathId` (user space) with `paint`; `box` is the
+    /// object bounding box.
+    void paintPath(uint32_t pathId, const Frame& frame, const PaintSpec& paint, float opacity,
+                   const dl::Rect& box, const StrokeSpec* stroke, dl::FillRule rule);
+    /// A paint server as display-list paints.
+    struct ServerPaint {
+        uint32_t paint = dl::kNone;
+        /// A gradient's stops' opacity as a DeviceGray shading paint, or kNone when opaque.
+        uint32_t opacityPaint = dl::kNone;
+    };
+    /// nullopt when the server paints nothing (no stops, zero-size box with
+    /// objectBoundingBox units, a zero-size pattern tile).
+    std::optional<ServerPaint> serverPaint(uint32_t server, const Frame& frame, const dl::Rect& box,
+                                           float alpha);
+    std::optional<ServerPaint> gradientPaint(uint32_t gradient, const Frame& frame,
+                                             const dl::Rect& box, float alpha);
+    std::optional<ServerPaint> patternPaint(uint32_t pattern, const Frame& frame,
+                                            const dl::Rect& box, float alpha);
+    /// The value of a gradient or pattern attribute, following href (SVG 1.1 §13.2.2).
+    const std::string* serverAttribute(uint32_t server, std::string_view name) const;
+    /// The first element of the href chain that has children of the given kind.
+    uint32_t serverWithChildren(uint32_t server, bool stops) const;
+    uint32_t solidPaint(const Color& color, float alpha);
+    std::optional<StrokeSpec> strokeStyle(const Frame& frame);
+    /// Resolves currentColor and context paints.
+    PaintSpec resolvePaint(const PaintSpec& paint, const Frame& frame) const;
+
+    // --- clipping, masking, markers (svg_masking.cpp)
+    /// Opens what clip path `clipPath` asks for (a clip push, or a group masked by the union
+    /// of its children) into `opened`; false when nothing may be drawn.
+    bool openClipPath(uint32_t clipPath, const Frame& frame, const dl::Rect& box,
+                      Opened& opened);
+    /// The soft mask of `mask` over an element with bounding box `box`; nullopt when the
+    /// element must not be drawn (an empty mask region).
+    std::optional<uint32_t> maskSoftMask(uint32_t mask, const Frame& frame, const dl::Rect& box);
+    void renderMarkers(const Element& e, const dl::PathBuilder& path, const Frame& frame);
+    /// A marker at `at`; `start`: the path's first vertex (orient="auto-start-reverse").
+    void renderMarker(uint32_t marker, const Frame& frame, dl::Point at, double angleDeg,
+                      double strokeWidth, bool start);
+    /// The path of a clip path's child; false when it draws nothing (invisible, zero-size).
+    bool child0Path(const struct ClipChild& child, dl::PathBuilder& path) const;
+    /// Fills a clip path's child opaque (the content of a clip path's alpha mask), under the
+    /// child's own clip-path.
+    void drawClipChild(const struct ClipChild& child);
+
+    // --- images (svg_image.cpp)
+    void renderImage(uint32_t element, const Frame& frame);
+    dl::Rect imageViewportRect(const Element& e, const Frame& frame) const;
+
+    // --- references
+    /// The non-foreign element `id` names if its name is one of `names`; else kNoElement.
+    uint32_t referenced(std::string_view id, std::initializer_list<std::string_view> names) const;
+    /// Enters a reference (use, clip, mask, pattern, marker): false when it recurses (the
+    /// recursive link is ignored) or goes deeper than maxReferenceDepth (a failure).
+    bool enterReference(uint32_t element);
+    void leaveReference(uint32_t element);
+    /// Counts an element drawn through a reference; false (and the failure set) past the limit.
+    bool countExpansion();
+    void close(Opened& opened);
+
+    uint32_t transformId(const dl::Affine& m) { return mBuilder.addTransform(m); }
+    void fail(Status status) {
+        if (mFailure.isOk()) mFailure = std::move(status);
+    }
+
+    const Document& mDoc;
+    const SvgLimits mSvgLimits;
+    const dl::Limits mLimits;
+    dl::DisplayListBuilder mOwnBuilder; ///< unused when drawing into another's
+    dl::DisplayListBuilder& mBuilder;
+    uint32_t mNestingLevel = 0;
+    Warnings mWarnings;
+    Viewport mRootSize;
+    std::optional<Length> mUseWidth, mUseHeight; ///< a <use>'s size for the svg it draws
+    std::vector<uint32_t> mReferenceStack;
+    uint64_t mExpansions = 0;
+    Status mFailure;
+};
+
+} // namespace tessera::import::svg

@@ -1,0 +1,57 @@
+#pragma once
+/// \file
+/// The SVG document tree the SVG front end works on: elements of the SVG namespace with their
+/// attributes, parsed from XML by libxml2 (svg_parse.h), styled by the CSS cascade (svg_css.h),
+/// converted to a display list (svg_convert.h). Plain values; one tree per import.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+namespace tessera::import::svg {
+
+inline constexpr uint32_t kNoElement = 0xFFFFFFFFu;
+
+/// One element. Elements outside the SVG namespace are kept (so selectors and `switch` see
+/// them) with `foreign` set; their subtrees are never rendered.
+struct Element {
+    std::string name; ///< local name: "rect", "g", ...
+    bool foreign = false;
+    /// Attributes as written, local names (xlink:href is "href" unless an href is also there).
+    std::map<std::string, std::string, std::less<>> attributes;
+    /// Properties after the cascade (svg_css.h applyCascade): presentation attributes, then
+    /// style sheet declarations by specificity and order, then the `style` attribute, then
+    /// `!important` ones; specified values as text, not inherited. Before the cascade: empty.
+    std::map<std::string, std::string, std::less<>> properties;
+    uint32_t parent = kNoElement;
+    std::vector<uint32_t> children; ///< element indices, document order
+    std::string text;               ///< character data directly inside (for <style>)
+
+    const std::string* attribute(std::string_view key) const {
+        const auto it = attributes.find(key);
+        return it == attributes.end() ? nullptr : &it->second;
+    }
+    const std::string* property(std::string_view key) const {
+        const auto it = properties.find(key);
+        return it == properties.end() ? nullptr : &it->second;
+    }
+};
+
+/// The whole tree. elements[root] is the outermost <svg>.
+struct Document {
+    std::vector<Element> elements;
+    uint32_t root = kNoElement;
+    std::unordered_map<std::string, uint32_t> ids; ///< first element with each id
+    std::string baseDirectory; ///< for relative file references; empty = none allowed
+
+    const Element& at(uint32_t index) const { return elements[index]; }
+    uint32_t find(std::string_view id) const {
+        const auto it = ids.find(std::string(id));
+        return it == ids.end() ? kNoElement : it->second;
+    }
+};
+
+} // namespace tessera::import::svg

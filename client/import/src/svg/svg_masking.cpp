@@ -1,0 +1,313 @@
+// Clipping paths (SVG 1.1 §14.3), masks (§14.4) and markers (§11.6).
+//
+// A clip path with one plain child is a clip push of that child's path; any other (several
+// children, a child with its own clip-path) becomes a group under an alpha soft mask whose
+// content draws the children opaque, which is their union (§14.3.5). A clip path's own
+// clip-path intersects, as an enclosing push or group. Masks are soft masks whose content is
+// the mask's children under the mask region; mask-type alpha or luminance (SVG 2 / CSS Masking).
+#include "svg_converter.h"
+
+#include "svg_geometry.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace tessera::import::svg {
+namespace {
+
+std::string_view propertyOf(const Element& e, std::string_view name, std::string_view fallback) {
+    const std::string* v = e.property(name);
+    return v ? trim(*v) : fallback;
+}
+
+bool isShapeName(std::string_view name) {
+    return name == "rect" || name == "circle" || name == "ellipse" || name == "line" ||
+           name == "polyline" || name == "polygon" || name == "path";
+}
+
+dl::Affine rotation(double degrees) {
+    const double r = degrees * std::numbers::pi / 180.0;
+    const float c = float(std::cos(r)), s = float(std::sin(r));
+    return {c, s, -s, c, 0, 0};
+}
+
+} // namespace
+
+/// One child of a clip path, resolved through <use>: the shape element, its user space → page
+/// and its computed style.
+struct ClipChild {
+    uint32_t shape;
+    Frame frame;
+};
+
+static void collectClipChildren(const Document& doc, uint32_t clip, const Frame& content,
+                                const Style& clipStyle,
+                                const std::function<dl::Affine(const Element&, const Frame&)>& local,
+                                const std::function<double(const Element&, std::string_view, Axis,
+                                                           const Frame&)>& len,
+                                std::vector<ClipChild>& out) {
+    for (const uint32_t c : doc.at(clip).children) {
+        const Element& e = doc.at(c);
+        if (e.foreign || propertyOf(e, "display", "inline") == "none") continue;
+        Frame f = content;
+        f.style = computeStyle(clipStyle, e, content.viewport);
+        f.ctm = local(e, content).then(content.ctm);
+        if (isShapeName(e.name)) {
+            out.push_back({c, f});
+        } else if (e.name == "use") {
+            // SVG 1.1 §14.3.5: a use may only reference a shape (or text) directly.
+            const std::string* href = e.attribute("href");
+            const auto id = href ? parseLocalIri(*href) : std::nullopt;
+            const uint32_t target = id ? doc.find(*id) : kNoElement;
+            if (target == kNoElement || !isShapeName(doc.at(target).name)) continue;
+            const Element& t = doc.at(target);
+            if (propertyOf(t, "display", "inline") == "none") continue;
+            Frame tf = f;
+            tf.style = computeStyle(f.style, t, content.viewport);
+            tf.ctm = local(t, f)
+                         .then(dl::Affine::translate(float(len(e, "x", Axis::kX, f)),
+                                                     float(len(e, "y", Axis::kY, f))))
+                         .then(f.ctm);
+            out.push_back({target, tf});
+        }
+    }
+}
+
+bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rect& box,
+                                Opened& opened) {
+    if (!enterReference(clip)) return mFailure.isOk(); // a cycle: the link is ignored
+    const Element& c = mDoc.at(clip);
+    bool drawable = true;
+    // §14.3.5: clipPathUnits=objectBoundingBox maps the unit square onto the box.
+    dl::Affine units;
+    if (propertyOf(c, "clipPathUnits", "") == "objectBoundingBox" ||
+        (c.attribute("clipPathUnits") && trim(*c.attribute("clipPathUnits")) == "objectBoundingBox")) {
+        if (!(box.width() > 0 && box.height() > 0)) drawable = false;
+        units = {box.width(), 0, 0, box.height(), box.x0, box.y0};
+    }
+    dl::Affine own;
+    if (const std::string* t = c.attribute("transform")) {
+        const auto m = parseTransform(*t);
+        if (m) own = *m;
+    }
+    if (drawable) {
+        if (const auto selfId = parseFuncIri(propertyOf(c, "clip-path", "none"))) {
+            const uint32_t self = referenced(*selfId, {"clipPath"});
+            if (self != kNoElement) drawable = openClipPath(self, frame, box, opened);
+            else if (mDoc.find(*selfId) != kNoElement) drawable = false;
+        }
+    }
+    if (drawable) {
+        Frame content;
+        content.ctm = units.then(own).then(frame.ctm);
+        content.viewport = frame.viewport;
+        std::vector<ClipChild> children;
+        collectClipChildren(
+            mDoc, clip, content, styleOf(clip),
+            [this](const Element& e, const Frame& f) { return localTransform(e, f); },
+            [this](const Element& e, std::string_view n, Axis a, const Frame& f) {
+                return length(e, n, a, f, 0);
+            },
+            children);
+        const auto plain = [&](const ClipChild& child) {
+            const Element& e = mDoc.at(child.shape);
+            return !e.property("clip-path") || propertyOf(e, "clip-path", "none") == "none";
+        };
+        dl::PathBuilder path;
+        if (children.size() == 1 && plain(children[0])) {
+            if (!child0Path(children[0], path)) path.rect(0, 0, 0, 0);
+            mBuilder.pushClipPath(mBuilder.addPath(path), transformId(children[0].frame.ctm),
+                                  children[0].frame.style.clipRule);
+            opened.items.push_back(Opened::kClip);
+        } else if (children.empty()) {
+            path.moveTo(0, 0);
+            path.lineTo(0, 0); // nothing is inside an empty clip path
+            mBuilder.pushClipPath(mBuilder.addPath(path), 0, dl::FillRule::kNonZero);
+            opened.items.push_back(Opened::kClip);
+        } else {
+            dl::SoftMask mask;
+            mask.kind = dl::SoftMaskKind::kAlpha;
+            mask.content = mBuilder.beginSubList();
+            for (const ClipChild& child : children) drawClipChild(child);
+            mBuilder.endSubList();
+            dl::Group group;
+            group.isolated = true;
+            group.softMask = mBuilder.addSoftMask(std::move(mask));
+            mBuilder.beginGroup(mBuilder.addGroup(group));
+            opened.items.push_back(Opened::kGroup);
+        }
+    }
+    leaveReference(clip);
+    return drawable && mFailure.isOk();
+}
+
+bool SvgConverter::child0Path(const ClipChild& child, dl::PathBuilder& path) const {
+    const Element& e = mDoc.at(child.shape);
+    if (!child.frame.style.visible) return false;
+    return shapePath(e, child.frame, path) && !path.isEmpty();
+}
+
+void SvgConverter::drawClipChild(const ClipChild& child) {
+    dl::PathBuilder path;
+    if (!child0Path(child, path)) return;
+    Opened opened;
+    const Element& e = mDoc.at(child.shape);
+    if (const auto id = parseFuncIri(propertyOf(e, "clip-path", "none"))) {
+        const uint32_t clip = referenced(*id, {"clipPath"});
+        if (clip != kNoElement && !openClipPath(clip, child.frame, pathBounds(path), opened)) {
+            close(opened);
+            return;
+        }
+    }
+    static constexpr float kBlack[3] = {0, 0, 0};
+    mBuilder.fillPath(mBuilder.addPath(path), transformId(child.frame.ctm),
+                      child.frame.style.clipRule, mBuilder.addSolidPaint(dl::kDeviceRGB, kBlack));
+    close(opened);
+}
+
+std::optional<uint32_t> SvgConverter::maskSoftMask(uint32_t mask, const Frame& frame,
+                                                   const dl::Rect& box) {
+    if (!enterReference(mask)) return dl::kNone; // a cycle: the link is ignored
+    const Element& m = mDoc.at(mask);
+    const auto attr = [&](std::string_view name) {
+        const std::string* v = m.attribute(name);
+        return v ? trim(*v) : std::string_view{};
+    };
+    const bool userSpace = attr("maskUnits") == "userSpaceOnUse";
+    const bool contentBox = attr("maskContentUnits") == "objectBoundingBox";
+    const bool hasBox = box.width() > 0 && box.height() > 0;
+    std::optional<uint32_t> result;
+    if ((!userSpace || contentBox) && !hasBox) {
+        leaveReference(mask);
+        return std::nullopt; // §7.11: nothing to measure against: the element is not drawn
+    }
+    const Viewport unitViewport = userSpace ? frame.viewport : Viewport{1, 1};
+    const auto coordinate = [&](std::string_view name, Axis axis, double fallbackPercent) {
+        const auto l = parseLength(attr(name));
+        const Length value = l ? *l : Length{fallbackPercent, LengthUnit::kPercent};
+        return resolveLength(value, axis, unitViewport, frame.style.fontSize);
+    };
+    double x = coordinate("x", Axis::kX, -10), y = coordinate("y", Axis::kY, -10);
+    double w = coordinate("width", Axis::kX, 120), h = coordinate("height", Axis::kY, 120);
+    if (!userSpace) {
+        x = box.x0 + x * box.width();
+        y = box.y0 + y * box.height();
+        w *= box.width();
+        h *= box.height();
+    }
+    if (w > 0 && h > 0) {
+        dl::SoftMask soft;
+        soft.kind = propertyOf(m, "mask-type", "luminance") == "alpha" ? dl::SoftMaskKind::kAlpha
+                                                                       : dl::SoftMaskKind::kLuminosity;
+        soft.content = mBuilder.beginSubList();
+        // A mask on the mask element masks its content (CSS Masking §7.1).
+        std::optional<uint32_t> inner = dl::kNone;
+        if (const auto id = parseFuncIri(propertyOf(m, "mask", "none"))) {
+            const uint32_t other = referenced(*id, {"mask"});
+            if (other != kNoElement) inner = maskSoftMask(other, frame, box);
+        }
+        if (inner) {
+            if (*inner != dl::kNone) {
+                dl::Group group;
+                group.isolated = true;
+                group.softMask = *inner;
+                mBuilder.beginGroup(mBuilder.addGroup(group));
+            }
+            dl::PathBuilder region;
+            region.rect(float(x), float(y), float(w), float(h));
+            mBuilder.pushClipPath(mBuilder.addPath(region), transformId(frame.ctm),
+                                  dl::FillRule::kNonZero);
+            Frame content;
+            content.ctm = frame.ctm;
+            if (contentBox)
+                content.ctm = dl::Affine{box.width(), 0, 0, box.height(), box.x0, box.y0}.then(frame.ctm);
+            content.style = styleOf(mask);
+            content.viewport = frame.viewport;
+            renderChildren(mask, content);
+            mBuilder.popClip();
+            if (*inner != dl::kNone) mBuilder.endGroup();
+        }
+        mBuilder.endSubList();
+        result = mBuilder.addSoftMask(std::move(soft));
+    }
+    leaveReference(mask);
+    return result;
+}
+
+void SvgConverter::renderMarkers(const Element& e, const dl::PathBuilder& path, const Frame& frame) {
+    (void)e;
+    const Style& s = frame.style;
+    if (s.markerStart.empty() && s.markerMid.empty() && s.markerEnd.empty()) return;
+    const std::vector<MarkerVertex> vertices = markerVertices(path);
+    if (vertices.empty()) return;
+    const double strokeWidth = resolveLength(s.strokeWidth, Axis::kOther, frame.viewport, s.fontSize);
+    Frame context = frame;
+    context.contextFill = resolvePaint(s.fill, frame);
+    context.contextStroke = resolvePaint(s.stroke, frame);
+    const auto place = [&](const std::string& id, const MarkerVertex& v, bool start) {
+        if (id.empty()) return;
+        const uint32_t marker = referenced(id, {"marker"});
+        if (marker == kNoElement) return;
+        renderMarker(marker, context, v.at, v.angle, strokeWidth, start);
+    };
+    place(s.markerStart, vertices.front(), true);
+    for (size_t i = 1; i + 1 < vertices.size(); ++i) place(s.markerMid, vertices[i], false);
+    place(s.markerEnd, vertices.back(), false);
+}
+
+void SvgConverter::renderMarker(uint32_t marker, const Frame& frame, dl::Point at, double angle,
+                                double strokeWidth, bool start) {
+    const Element& m = mDoc.at(marker);
+    if (!enterReference(marker)) return;
+    if (!countExpansion()) {
+        leaveReference(marker);
+        return;
+    }
+    const auto attr = [&](std::string_view name) {
+        const std::string* v = m.attribute(name);
+        return v ? trim(*v) : std::string_view{};
+    };
+    const double scale = attr("markerUnits") == "userSpaceOnUse" ? 1.0 : strokeWidth;
+    const double mw = length(m, "markerWidth", Axis::kX, frame, 3);
+    const double mh = length(m, "markerHeight", Axis::kY, frame, 3);
+    if (mw > 0 && mh > 0 && scale > 0) {
+        double rotate = 0;
+        const std::string_view orient = attr("orient");
+        if (orient == "auto") {
+            rotate = angle;
+        } else if (orient == "auto-start-reverse") {
+            rotate = start ? angle + 180 : angle;
+        } else if (!orient.empty()) {
+            std::string_view t = orient;
+            if (t.ends_with("deg")) t.remove_suffix(3);
+            rotate = parseNumber(t).value_or(0);
+        }
+        const dl::Affine viewBox = viewBoxTransform(m, 0, 0, mw, mh).value_or(dl::Affine{});
+        const dl::Point ref = viewBox.apply({float(length(m, "refX", Axis::kX, frame, 0)),
+                                             float(length(m, "refY", Axis::kY, frame, 0))});
+        const dl::Affine placement = dl::Affine::translate(-ref.x, -ref.y)
+                                         .then(dl::Affine::scale(float(scale), float(scale)))
+                                         .then(rotation(rotate))
+                                         .then(dl::Affine::translate(at.x, at.y))
+                                         .then(frame.ctm);
+        const std::string_view overflow = propertyOf(m, "overflow", "hidden");
+        const bool clip = overflow != "visible" && overflow != "auto";
+        if (clip) {
+            dl::PathBuilder rect;
+            rect.rect(0, 0, float(mw), float(mh));
+            mBuilder.pushClipPath(mBuilder.addPath(rect), transformId(placement),
+                                  dl::FillRule::kNonZero);
+        }
+        Frame content;
+        content.ctm = viewBox.then(placement);
+        content.style = styleOf(marker);
+        content.viewport = {mw, mh};
+        content.contextFill = frame.contextFill;
+        content.contextStroke = frame.contextStroke;
+        renderChildren(marker, content);
+        if (clip) mBuilder.popClip();
+    }
+    leaveReference(marker);
+}
+
+} // namespace tessera::import::svg

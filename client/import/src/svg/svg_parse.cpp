@@ -1,0 +1,162 @@
+// libxml2 reading: the whole document into libxml2's tree (with XML_PARSE_NONET, entities
+// substituted under libxml2's own entity-amplification limits), then copied into our Document
+// element by element with the limits checked, then freed.
+#include "svg_parse.h"
+
+#include <libxml/parser.h>
+#include <libxml/tree.h>
+
+#include <memory>
+#include <string>
+#include <zlib.h>
+
+namespace tessera::import::svg {
+namespace {
+
+constexpr const char* kSvgNamespace = "http://www.w3.org/2000/svg";
+constexpr const char* kXlinkNamespace = "http://www.w3.org/1999/xlink";
+
+std::string text(const xmlChar* s) { return s ? reinterpret_cast<const char*>(s) : ""; }
+
+bool inNamespace(const xmlNs* ns, const char* uri) {
+    return ns && ns->href && text(ns->href) == uri;
+}
+
+class TreeCopier {
+  public:
+    TreeCopier(Document& document, const SvgLimits& limits) : mDoc(document), mLimits(limits) {}
+
+    Status copy(xmlNode* root) {
+        mDoc.root = 0;
+        return copyElement(root, kNoElement, 1);
+    }
+
+  private:
+    Status copyElement(xmlNode* node, uint32_t parent, uint32_t depth) {
+        if (depth > mLimits.maxNestingDepth)
+            return Status(ErrorCode::kLimitExceeded,
+                          "SVG nesting depth over the limit maxNestingDepth = " +
+                              std::to_string(mLimits.maxNestingDepth));
+        if (mDoc.elements.size() >= mLimits.maxElements)
+            return Status(ErrorCode::kLimitExceeded, "SVG element count over the limit maxElements = " +
+                                                         std::to_string(mLimits.maxElements));
+        const uint32_t index = static_cast<uint32_t>(mDoc.elements.size());
+        mDoc.elements.emplace_back();
+        {
+            Element& e = mDoc.elements.back();
+            e.name = text(node->name);
+            e.foreign = !inNamespace(node->ns, kSvgNamespace);
+            e.parent = parent;
+            copyAttributes(node, e);
+            if (const std::string* id = e.attribute("id"); id && !e.foreign)
+                mDoc.ids.emplace(*id, index);
+        }
+        if (parent != kNoElement) mDoc.elements[parent].children.push_back(index);
+        for (xmlNode* child = node->children; child; child = child->next) {
+            if (child->type == XML_ELEMENT_NODE) {
+                TESSERA_RETURN_IF_ERROR(copyElement(child, index, depth + 1));
+            } else if (child->type == XML_TEXT_NODE || child->type == XML_CDATA_SECTION_NODE) {
+                mDoc.elements[index].text += text(child->content);
+            }
+        }
+        return Status::ok();
+    }
+
+    static void copyAttributes(xmlNode* node, Element& e) {
+        for (xmlAttr* a = node->properties; a; a = a->next) {
+            std::string name = text(a->name);
+            if (a->ns) {
+                if (inNamespace(a->ns, kXlinkNamespace) && name == "href") {
+                    if (e.attributes.count("href")) continue; // SVG 2: plain href wins
+                } else if (a->ns->prefix && text(a->ns->prefix) == "xml") {
+                    name = "xml:" + name;
+                } else {
+                    continue;
+                }
+            }
+            xmlChar* value = xmlNodeListGetString(node->doc, a->children, 1);
+            e.attributes[name] = text(value);
+            xmlFree(value);
+        }
+    }
+
+    Document& mDoc;
+    const SvgLimits& mLimits;
+};
+
+struct XmlDocFree {
+    void operator()(xmlDoc* doc) const { xmlFreeDoc(doc); }
+};
+
+/// Inflates gzip data (.svgz) up to `limit` bytes; nullopt when it is not gzip.
+Result<std::vector<uint8_t>> gunzip(std::span<const uint8_t> bytes, uint64_t limit) {
+    z_stream z{};
+    if (inflateInit2(&z, 16 + MAX_WBITS) != Z_OK)
+        return Status(ErrorCode::kOutOfMemory, "cannot start zlib");
+    std::vector<uint8_t> out;
+    z.next_in = const_cast<Bytef*>(bytes.data());
+    z.avail_in = static_cast<uInt>(bytes.size());
+    uint8_t chunk[65536];
+    int rc = Z_OK;
+    while (rc != Z_STREAM_END) {
+        z.next_out = chunk;
+        z.avail_out = sizeof(chunk);
+        rc = inflate(&z, Z_NO_FLUSH);
+        if (rc != Z_OK && rc != Z_STREAM_END) {
+            inflateEnd(&z);
+            return Status(ErrorCode::kParse, "svgz: corrupt gzip data");
+        }
+        out.insert(out.end(), chunk, chunk + (sizeof(chunk) - z.avail_out));
+        if (out.size() > limit) {
+            inflateEnd(&z);
+            return Status(ErrorCode::kLimitExceeded,
+                          "svgz: inflated size over the limit maxFileBytes = " +
+                              std::to_string(limit));
+        }
+        if (rc == Z_OK && z.avail_in == 0 && z.avail_out != 0) break; // truncated
+    }
+    inflateEnd(&z);
+    return out;
+}
+
+void ignoreXmlError(void*, const char*, ...) {}
+
+} // namespace
+
+Result<Document> parseDocument(std::span<const uint8_t> bytes, const SvgLimits& limits) {
+    if (bytes.size() > limits.maxFileBytes)
+        return Status(ErrorCode::kLimitExceeded, "SVG file size " + std::to_string(bytes.size()) +
+                                                     " over the limit maxFileBytes = " +
+                                                     std::to_string(limits.maxFileBytes));
+    std::vector<uint8_t> inflated;
+    if (bytes.size() >= 2 && bytes[0] == 0x1f && bytes[1] == 0x8b) {
+        auto out = gunzip(bytes, limits.maxFileBytes);
+        if (!out) return out.status();
+        inflated = std::move(out.value());
+        bytes = inflated;
+    }
+    if (bytes.size() > static_cast<size_t>(INT32_MAX))
+        return Status(ErrorCode::kLimitExceeded, "SVG file over 2 GiB");
+    xmlSetGenericErrorFunc(nullptr, ignoreXmlError);
+    const int options = XML_PARSE_NONET | XML_PARSE_NOENT | XML_PARSE_NOERROR |
+                        XML_PARSE_NOWARNING | XML_PARSE_NOCDATA;
+    std::unique_ptr<xmlDoc, XmlDocFree> xml(
+        xmlReadMemory(reinterpret_cast<const char*>(bytes.data()), static_cast<int>(bytes.size()),
+                      "document.svg", nullptr, options));
+    if (!xml) {
+        const xmlError* error = xmlGetLastError();
+        std::string message = error && error->message ? error->message : "not well-formed XML";
+        while (!message.empty() && message.back() == '\n') message.pop_back();
+        return Status(ErrorCode::kParse, "SVG: " + message);
+    }
+    xmlNode* root = xmlDocGetRootElement(xml.get());
+    if (!root || text(root->name) != "svg" || !inNamespace(root->ns, kSvgNamespace))
+        return Status(ErrorCode::kParse,
+                      "SVG: the root element is not <svg> in the SVG namespace");
+    Document document;
+    TreeCopier copier(document, limits);
+    if (Status s = copier.copy(root); !s) return s;
+    return document;
+}
+
+} // namespace tessera::import::svg
