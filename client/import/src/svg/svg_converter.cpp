@@ -53,7 +53,8 @@ std::string_view propertyOr(const Element& e, std::string_view name, std::string
 SvgConverter::SvgConverter(const Document& document, const SvgLimits& svgLimits,
                            const dl::Limits& limits)
     : mDoc(document), mSvgLimits(svgLimits), mLimits(limits),
-      mOwnBuilder(dl::Rect{0, 0, float(pageSize(document).width), float(pageSize(document).height)}),
+      mOwnBuilder(dl::Rect{0, 0, float(pageSize(document).value_or(Viewport{}).width),
+                           float(pageSize(document).value_or(Viewport{}).height)}),
       mBuilder(mOwnBuilder) {}
 
 SvgConverter::SvgConverter(const Document& document, const SvgLimits& svgLimits,
@@ -73,7 +74,7 @@ double SvgConverter::length(const Element& e, std::string_view name, Axis axis,
     return resolveLength(*l, axis, frame.viewport, frame.style.fontSize);
 }
 
-Viewport SvgConverter::pageSize(const Document& document) {
+std::optional<Viewport> SvgConverter::pageSize(const Document& document) {
     const Element& root = document.at(document.root);
     const std::string* viewBoxText = root.attribute("viewBox");
     const auto viewBox = viewBoxText ? parseNumberList(*viewBoxText) : std::nullopt;
@@ -87,6 +88,12 @@ Viewport SvgConverter::pageSize(const Document& document) {
         if (l->unit == LengthUnit::kPercent) return fallback * l->value / 100;
         return resolveLength(*l, Axis::kOther, Viewport{}, 12);
     };
+    const auto given = [&](std::string_view name) {
+        const std::string* text = root.attribute(name);
+        const auto l = text ? parseLength(*text) : std::nullopt;
+        return l && l->value > 0;
+    };
+    if (!hasViewBox && !given("width") && !given("height")) return std::nullopt;
     Viewport size{side("width", hasViewBox ? (*viewBox)[2] : 0),
                   side("height", hasViewBox ? (*viewBox)[3] : 0)};
     // Only one side given: the other follows the viewBox's aspect ratio.
@@ -98,7 +105,22 @@ Viewport SvgConverter::pageSize(const Document& document) {
 }
 
 void SvgConverter::renderDocument(const dl::Affine& ctm) {
-    mRootSize = pageSize(mDoc);
+    if (const auto size = pageSize(mDoc)) {
+        mRootSize = *size;
+    } else {
+        // No size and no viewBox: the drawing's extent from the origin, strokes included,
+        // rounded up to whole units (resvg's structure/svg/no-size).
+        Frame probe;
+        probe.viewport = {100, 100};
+        dl::Rect box = dl::Rect::empty();
+        for (const uint32_t child : mDoc.at(mDoc.root).children)
+            unionBoundingBox(child, probe, dl::Affine::identity(), box, 0, true);
+        mRootSize = box.x1 > 0 && box.y1 > 0
+                        ? Viewport{std::ceil(double(box.x1)), std::ceil(double(box.y1))}
+                        : Viewport{100, 100};
+        if (&mBuilder == &mOwnBuilder)
+            mBuilder.data().page = {0, 0, float(mRootSize.width), float(mRootSize.height)};
+    }
     Frame frame;
     frame.ctm = ctm;
     frame.viewport = mRootSize;
@@ -139,19 +161,22 @@ bool SvgConverter::passesConditions(const Element& e) const {
 }
 
 dl::Affine SvgConverter::localTransform(const Element& e, const Frame& frame) const {
+    // SVG 1.1 has no transform on symbol (resvg's structure/symbol/with-transform).
+    if (e.name == "symbol") return dl::Affine::identity();
     const std::string* text = e.property("transform");
-    if (!text) text = e.attribute(e.name == "linearGradient" || e.name == "radialGradient"
-                                      ? "gradientTransform"
-                                      : e.name == "pattern" ? "patternTransform" : "transform");
+    if (!text) text = e.attribute("transform");
     if (!text) return dl::Affine::identity();
-    const auto m = parseTransform(*text);
-    if (!m) return dl::Affine::identity();
+    return aboutOrigin(parseTransform(*text).value_or(dl::Affine{}), e, frame);
+}
+
+dl::Affine SvgConverter::aboutOrigin(const dl::Affine& m, const Element& e,
+                                     const Frame& frame) const {
     // CSS Transforms §6: the transform applies about transform-origin.
     const std::string* origin = e.property("transform-origin");
     if (!origin) origin = e.attribute("transform-origin");
-    if (!origin) return *m;
+    if (!origin) return m;
     const dl::Point o = transformOrigin(*origin, frame);
-    return dl::Affine::translate(-o.x, -o.y).then(*m).then(dl::Affine::translate(o.x, o.y));
+    return dl::Affine::translate(-o.x, -o.y).then(m).then(dl::Affine::translate(o.x, o.y));
 }
 
 dl::Point SvgConverter::transformOrigin(std::string_view text, const Frame& frame) const {
@@ -247,7 +272,7 @@ void SvgConverter::renderContent(uint32_t index, const Frame& frame) {
     const Element& e = mDoc.at(index);
     if (e.name == "g" || e.name == "a") {
         renderChildren(index, frame);
-    } else if (e.name == "svg") {
+    } else if (e.name == "svg" || e.name == "symbol") {
         renderViewport(index, frame, nullptr, nullptr);
     } else if (e.name == "use") {
         renderUse(index, frame);
@@ -318,6 +343,18 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Leng
         rect.rect(float(x), float(y), float(w), float(h));
         mBuilder.pushClipPath(mBuilder.addPath(rect), transformId(frame.ctm), dl::FillRule::kNonZero);
     }
+    if (root && &mBuilder == &mOwnBuilder) {
+        // resvg paints the root's CSS background-color under the drawing (structure/svg).
+        if (const std::string* bg = e.property("background-color")) {
+            if (const auto color = parseColor(*bg); color && color->a > 0) {
+                dl::PathBuilder page;
+                page.rect(0, 0, float(w), float(h));
+                const float rgb[3] = {color->r, color->g, color->b};
+                mBuilder.fillPath(mBuilder.addPath(page), transformId(frame.ctm), dl::FillRule::kNonZero,
+                                  mBuilder.addSolidPaint(dl::kDeviceRGB, rgb, color->a));
+            }
+        }
+    }
     renderChildren(index, inner);
     if (clip) mBuilder.popClip();
 }
@@ -336,32 +373,16 @@ void SvgConverter::renderUse(uint32_t index, const Frame& frame) {
                     .then(frame.ctm);
     const Element& t = mDoc.at(target);
     if (t.name == "symbol" || t.name == "svg") {
-        const auto w = e.attribute("width") ? parseLength(*e.attribute("width")) : std::nullopt;
-        const auto h = e.attribute("height") ? parseLength(*e.attribute("height")) : std::nullopt;
-        if (t.name == "symbol") {
-            if (propertyOr(t, "display", "inline") != "none") {
-                Frame styled = inner;
-                styled.style = computeStyle(inner.style, t, inner.viewport);
-                const dl::Affine local = localTransform(t, inner);
-                styled.ctm = local.then(inner.ctm);
-                renderSymbol(target, styled, w ? &*w : nullptr, h ? &*h : nullptr);
-            }
-        } else {
-            mUseWidth = w;
-            mUseHeight = h;
-            renderElement(target, inner);
-            mUseWidth.reset();
-            mUseHeight.reset();
-        }
+        // The use's width and height size the viewport (SVG 1.1 §5.6), for this one only.
+        mUseWidth = e.attribute("width") ? parseLength(*e.attribute("width")) : std::nullopt;
+        mUseHeight = e.attribute("height") ? parseLength(*e.attribute("height")) : std::nullopt;
+        if (propertyOr(t, "display", "inline") != "none") renderWithEffects(target, inner);
+        mUseWidth.reset();
+        mUseHeight.reset();
     } else {
         renderElement(target, inner);
     }
     leaveReference(target);
-}
-
-void SvgConverter::renderSymbol(uint32_t index, const Frame& frame, const Length* w,
-                                const Length* h) {
-    renderViewport(index, frame, w, h);
 }
 
 void SvgConverter::renderSwitch(uint32_t index, const Frame& frame) {
@@ -489,13 +510,21 @@ dl::Rect SvgConverter::objectBoundingBox(uint32_t element, const Frame& frame) c
 }
 
 void SvgConverter::unionBoundingBox(uint32_t element, const Frame& frame, const dl::Affine& m,
-                                    dl::Rect& box, uint32_t depth) const {
+                                    dl::Rect& box, uint32_t depth, bool withStroke) const {
     const Element& e = mDoc.at(element);
     if (e.foreign || isNonRendering(e.name) || depth > mSvgLimits.maxReferenceDepth) return;
     if (propertyOr(e, "display", "inline") == "none") return;
     const dl::Affine local = localTransform(e, frame).then(m);
     if (isShape(e.name) || e.name == "image") {
-        const dl::Rect own = objectBoundingBox(element, frame);
+        dl::Rect own = objectBoundingBox(element, frame);
+        if (withStroke && own.x1 >= own.x0 && own.y1 >= own.y0) {
+            const Style style = styleOf(element);
+            if (style.stroke.kind != PaintSpec::Kind::kNone) {
+                const float half = float(resolveLength(style.strokeWidth, Axis::kOther,
+                                                       frame.viewport, style.fontSize) / 2);
+                own = {own.x0 - half, own.y0 - half, own.x1 + half, own.y1 + half};
+            }
+        }
         if (own.x1 >= own.x0 && own.y1 >= own.y0) {
             // mapRect of a zero-width box still bounds it
             const dl::Rect mapped = local.mapRect(own);
@@ -512,12 +541,13 @@ void SvgConverter::unionBoundingBox(uint32_t element, const Frame& frame, const 
                                        .then(local);
         if (mDoc.at(target).name == "symbol") {
             for (const uint32_t child : mDoc.at(target).children)
-                unionBoundingBox(child, frame, shifted, box, depth + 1);
+                unionBoundingBox(child, frame, shifted, box, depth + 1, withStroke);
         } else {
-            unionBoundingBox(target, frame, shifted, box, depth + 1);
+            unionBoundingBox(target, frame, shifted, box, depth + 1, withStroke);
         }
     } else {
-        for (const uint32_t child : e.children) unionBoundingBox(child, frame, local, box, depth + 1);
+        for (const uint32_t child : e.children)
+            unionBoundingBox(child, frame, local, box, depth + 1, withStroke);
     }
 }
 

@@ -65,7 +65,8 @@ class SvgConverter {
     /// The page of a document: its outermost svg's width × height (SVG 2 §8.2: auto is 100%,
     /// which for a standalone document is the viewBox's size, as resvg takes it; 100 × 100
     /// without either).
-    static Viewport pageSize(const Document& document);
+    /// nullopt when the svg has neither a size nor a viewBox (the drawing's extent is used).
+    static std::optional<Viewport> pageSize(const Document& document);
 
   private:
     /// Draws the document with page space mapped by `ctm`.
@@ -82,7 +83,6 @@ class SvgConverter {
     /// A new viewport (svg, or symbol through use): viewBox mapping and clip.
     void renderViewport(uint32_t element, const Frame& frame, const Length* useWidth,
                         const Length* useHeight);
-    void renderSymbol(uint32_t element, const Frame& frame, const Length* w, const Length* h);
     void renderSwitch(uint32_t element, const Frame& frame);
     void renderShape(uint32_t element, const Frame& frame);
     bool passesConditions(const Element& e) const;
@@ -90,6 +90,8 @@ class SvgConverter {
     /// transform-origin); one that does not parse is the identity, as resvg draws it.
     dl::Affine localTransform(const Element& e, const Frame& frame) const;
     dl::Point transformOrigin(std::string_view text, const Frame& frame) const;
+    /// `m` applied about e's transform-origin (CSS Transforms §6), if it has one.
+    dl::Affine aboutOrigin(const dl::Affine& m, const Element& e, const Frame& frame) const;
     /// viewBox + preserveAspectRatio mapping onto the viewport (x, y, w, h); a translation to
     /// (x, y) without a valid viewBox.
     std::optional<dl::Affine> viewBoxTransform(const Element& e, double x, double y, double w,
@@ -108,7 +110,7 @@ class SvgConverter {
     /// it draws no geometry.
     dl::Rect objectBoundingBox(uint32_t element, const Frame& frame) const;
     void unionBoundingBox(uint32_t element, const Frame& frame, const dl::Affine& m,
-                          dl::Rect& box, uint32_t depth) const;
+                          dl::Rect& box, uint32_t depth, bool withStroke = false) const;
 
     // --- painting (svg_paint.cpp)
     /// Fills (stroke null) or strokes path `pathId` (user space) with `paint`; `box` is the

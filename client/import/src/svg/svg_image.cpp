@@ -177,7 +177,7 @@ void SvgConverter::renderImage(uint32_t index, const Frame& frame) {
         nested = std::move(parsed.value());
         nested->baseDirectory = mDoc.baseDirectory;
         applyCascade(*nested);
-        const Viewport size = pageSize(*nested);
+        const Viewport size = pageSize(*nested).value_or(Viewport{100, 100});
         iw = size.width;
         ih = size.height;
     } else {

@@ -87,8 +87,7 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
     }
     dl::Affine own;
     if (const std::string* t = c.attribute("transform")) {
-        const auto m = parseTransform(*t);
-        if (m) own = *m;
+        own = aboutOrigin(parseTransform(*t).value_or(dl::Affine{}), c, frame);
     }
     if (drawable) {
         if (const auto selfId = parseFuncIri(propertyOf(c, "clip-path", "none"))) {

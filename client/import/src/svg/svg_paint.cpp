@@ -234,7 +234,8 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
     }
     const std::string* transformText = serverAttribute(gradient, "gradientTransform");
     dl::Affine gradientTransform;
-    if (transformText) gradientTransform = parseTransform(*transformText).value_or(dl::Affine{});
+    if (transformText)
+        gradientTransform = aboutOrigin(parseTransform(*transformText).value_or(dl::Affine{}), g, frame);
     const dl::Affine toUser = gradientTransform.then(units);
     if (toUser.determinant() == 0) return std::nullopt;
     const Viewport unitViewport = userSpace ? frame.viewport : Viewport{1, 1};
@@ -373,7 +374,7 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::patternPaint(uint32_t pat
     if (!(w > 0 && h > 0)) return std::nullopt;
     dl::Affine patternTransform;
     if (const std::string* t = attribute("patternTransform"))
-        patternTransform = parseTransform(*t).value_or(dl::Affine{});
+        patternTransform = aboutOrigin(parseTransform(*t).value_or(dl::Affine{}), mDoc.at(pattern), frame);
     if (patternTransform.determinant() == 0) return std::nullopt;
 
     // Cell space: the tile's top-left at the origin. Its content: a viewBox mapped onto the

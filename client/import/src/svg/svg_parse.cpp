@@ -52,11 +52,21 @@ class TreeCopier {
                 mDoc.ids.emplace(*id, index);
         }
         if (parent != kNoElement) mDoc.elements[parent].children.push_back(index);
-        for (xmlNode* child = node->children; child; child = child->next) {
+        return copyChildren(node->children, index, depth, 0);
+    }
+
+    /// Copies a node list into element `index`; an entity reference's replacement nodes count
+    /// as its place's children (libxml2 may keep the reference node).
+    Status copyChildren(xmlNode* first, uint32_t index, uint32_t depth, uint32_t entityDepth) {
+        for (xmlNode* child = first; child; child = child->next) {
             if (child->type == XML_ELEMENT_NODE) {
                 TESSERA_RETURN_IF_ERROR(copyElement(child, index, depth + 1));
             } else if (child->type == XML_TEXT_NODE || child->type == XML_CDATA_SECTION_NODE) {
                 mDoc.elements[index].text += text(child->content);
+            } else if (child->type == XML_ENTITY_REF_NODE && entityDepth < 8 && child->children) {
+                xmlNode* entity = child->children; // the xmlEntity, whose children are content
+                if (entity->type == XML_ENTITY_DECL)
+                    TESSERA_RETURN_IF_ERROR(copyChildren(entity->children, index, depth, entityDepth + 1));
             }
         }
         return Status::ok();
