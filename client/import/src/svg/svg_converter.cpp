@@ -364,7 +364,7 @@ void SvgConverter::renderUse(uint32_t index, const Frame& frame) {
     const std::string* href = e.attribute("href");
     const auto id = href ? parseLocalIri(*href) : std::nullopt;
     const uint32_t target = id ? mDoc.find(*id) : kNoElement;
-    if (target == kNoElement || mDoc.at(target).foreign) return;
+    if (target == kNoElement || mDoc.at(target).foreign || isRecursiveUse(index, target)) return;
     if (!enterReference(target)) return;
     if (!countExpansion()) return;
     Frame inner = frame;
@@ -386,12 +386,43 @@ void SvgConverter::renderUse(uint32_t index, const Frame& frame) {
 }
 
 void SvgConverter::renderSwitch(uint32_t index, const Frame& frame) {
+    // SVG 1.1 §5.8.2: the first direct child that is a graphics element and passes its tests.
+    static constexpr std::string_view kCandidates[] = {
+        "g", "svg", "use", "switch", "a", "image", "text", "foreignObject", "rect", "circle",
+        "ellipse", "line", "polyline", "polygon", "path"};
     for (const uint32_t child : mDoc.at(index).children) {
         const Element& c = mDoc.at(child);
+        if (c.foreign ||
+            std::find(std::begin(kCandidates), std::end(kCandidates), c.name) == std::end(kCandidates))
+            continue;
         if (!passesConditions(c)) continue;
-        if (!c.foreign) renderElement(child, frame);
+        renderElement(child, frame);
         return;
     }
+}
+
+bool SvgConverter::isRecursiveUse(uint32_t use, uint32_t target) const {
+    // A use whose target contains it, or reaches it again through other uses, is an error and
+    // draws nothing (SVG 1.1 §5.6; resvg's structure/use/*recursive*).
+    std::vector<uint32_t> pending{target};
+    std::vector<uint32_t> seen;
+    while (!pending.empty() && seen.size() < 4096) {
+        const uint32_t i = pending.back();
+        pending.pop_back();
+        if (std::find(seen.begin(), seen.end(), i) != seen.end()) continue;
+        seen.push_back(i);
+        for (uint32_t a = use; a != kNoElement; a = mDoc.at(a).parent)
+            if (a == i) return true;
+        const Element& e = mDoc.at(i);
+        for (const uint32_t c : e.children) pending.push_back(c);
+        if (e.name == "use") {
+            const std::string* href = e.attribute("href");
+            const auto id = href ? parseLocalIri(*href) : std::nullopt;
+            const uint32_t next = id ? mDoc.find(*id) : kNoElement;
+            if (next != kNoElement) pending.push_back(next);
+        }
+    }
+    return false;
 }
 
 void SvgConverter::renderShape(uint32_t index, const Frame& frame) {
@@ -456,13 +487,11 @@ bool SvgConverter::shapePath(const Element& e, const Frame& frame, dl::PathBuild
         if (e.name == "circle") {
             rx = ry = len("r", Axis::kOther);
         } else {
-            const std::string* trx = e.attribute("rx");
-            const std::string* try_ = e.attribute("ry");
-            const bool autoX = !trx || trim(*trx) == "auto", autoY = !try_ || trim(*try_) == "auto";
+            // SVG 2 §10.4: auto (or an invalid, e.g. negative, value) takes the other radius.
             rx = len("rx", Axis::kX, -1);
             ry = len("ry", Axis::kY, -1);
-            if (autoX && !autoY) rx = ry;
-            if (autoY && !autoX) ry = rx;
+            if (rx < 0 && ry >= 0) rx = ry;
+            if (ry < 0 && rx >= 0) ry = rx;
         }
         if (!(rx > 0 && ry > 0)) return false;
         path.ellipse(float(cx), float(cy), float(rx), float(ry));

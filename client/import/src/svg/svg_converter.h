@@ -84,6 +84,7 @@ class SvgConverter {
     void renderViewport(uint32_t element, const Frame& frame, const Length* useWidth,
                         const Length* useHeight);
     void renderSwitch(uint32_t element, const Frame& frame);
+    bool isRecursiveUse(uint32_t use, uint32_t target) const;
     void renderShape(uint32_t element, const Frame& frame);
     bool passesConditions(const Element& e) const;
     /// The element's own transform (CSS transform property or the attribute, about

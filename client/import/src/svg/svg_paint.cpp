@@ -123,7 +123,12 @@ void SvgConverter::paintPath(uint32_t pathId, const Frame& frame,
         return;
     }
     const auto sp = serverPaint(server, frame, box, opacity);
-    if (!sp) return;
+    if (!sp) {
+        // A server that paints nothing (no stops, a zero-size box): the fallback, if any, as
+        // resvg does (painting/fill/invalid-FuncIRI-with-a-fallback-color).
+        if (paint.fallbackKind == Kind::kColor) emit(solidPaint(paint.fallbackColor, opacity));
+        return;
+    }
     if (sp->opacityPaint == dl::kNone) {
         emit(sp->paint);
         return;

@@ -211,9 +211,12 @@ std::optional<Color> parseColorFunction(std::string_view name, std::string_view 
     const auto args = readColorArguments(body);
     if (!args || (args->size() != 3 && args->size() != 4)) return std::nullopt;
     const auto& a = *args;
-    float alpha = 1;
-    if (a.size() == 4) alpha = clamp01(a[3].percent ? a[3].value / 100 : a[3].value);
+    // CSS Color 3 §4.2: the alpha is a number, and rgb()'s three components are all numbers or
+    // all percentages (resvg's painting/fill/rgba-0-127-0-50percent and -0-50percent-0-0.5).
+    if (a.size() == 4 && a[3].percent) return std::nullopt;
+    const float alpha = a.size() == 4 ? clamp01(a[3].value) : 1.0f;
     if (equalsIgnoreCase(name, "rgb") || equalsIgnoreCase(name, "rgba")) {
+        if (a[0].percent != a[1].percent || a[1].percent != a[2].percent) return std::nullopt;
         const auto channel = [](const ColorArgument& c) {
             return clamp01(c.percent ? c.value / 100 : c.value / 255);
         };
