@@ -105,19 +105,34 @@ std::optional<Viewport> SvgConverter::pageSize(const Document& document) {
 }
 
 void SvgConverter::renderDocument(const dl::Affine& ctm) {
+    // A zero or negative width or height on the outermost svg is an error: nothing is drawn
+    // (SVG 1.1 §5.1.2; resvg's structure/svg/negative-size, zero-size).
+    const Element& root = mDoc.at(mDoc.root);
+    for (const char* side : {"width", "height"}) {
+        const std::string* text = root.attribute(side);
+        const auto l = text ? parseLength(*text) : std::nullopt;
+        if (l && l->value <= 0) {
+            mRootSize = pageSize(mDoc).value_or(Viewport{100, 100});
+            mWarnings.add("svg: zero or negative size on the outermost svg");
+            return;
+        }
+    }
     if (const auto size = pageSize(mDoc)) {
         mRootSize = *size;
     } else {
-        // No size and no viewBox: the drawing's extent from the origin, strokes included,
-        // rounded up to whole units (resvg's structure/svg/no-size).
+        // No size and no viewBox: the drawing's extent, strokes included, is the viewBox
+        // (resvg's structure/svg/no-size).
         Frame probe;
         probe.viewport = {100, 100};
         dl::Rect box = dl::Rect::empty();
         for (const uint32_t child : mDoc.at(mDoc.root).children)
             unionBoundingBox(child, probe, dl::Affine::identity(), box, 0, true);
-        mRootSize = box.x1 > 0 && box.y1 > 0
-                        ? Viewport{std::ceil(double(box.x1)), std::ceil(double(box.y1))}
-                        : Viewport{100, 100};
+        if (box.width() > 0 && box.height() > 0) {
+            mRootSize = {box.width(), box.height()};
+            mRootOrigin = {box.x0, box.y0};
+        } else {
+            mRootSize = {100, 100};
+        }
         if (&mBuilder == &mOwnBuilder)
             mBuilder.data().page = {0, 0, float(mRootSize.width), float(mRootSize.height)};
     }
@@ -326,8 +341,9 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Leng
         if (useHeight) h = resolveLength(*useHeight, Axis::kY, frame.viewport, frame.style.fontSize);
         if (w <= 0 || h <= 0) return;
     }
-    const auto m = viewBoxTransform(e, x, y, w, h);
+    auto m = viewBoxTransform(e, x, y, w, h);
     if (!m) return;
+    if (root) m = dl::Affine::translate(-mRootOrigin.x, -mRootOrigin.y).then(*m);
     Frame inner = frame;
     inner.ctm = m->then(frame.ctm);
     inner.viewport = {w, h};

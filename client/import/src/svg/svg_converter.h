@@ -187,6 +187,7 @@ class SvgConverter {
     uint32_t mNestingLevel = 0;
     Warnings mWarnings;
     Viewport mRootSize;
+    dl::Point mRootOrigin{0, 0}; ///< the drawing's top-left when it sets the page (no size)
     std::optional<Length> mUseWidth, mUseHeight; ///< a <use>'s size for the svg it draws
     std::vector<uint32_t> mReferenceStack;
     uint64_t mExpansions = 0;

@@ -45,7 +45,10 @@ class TreeCopier {
         {
             Element& e = mDoc.elements.back();
             e.name = text(node->name);
-            e.foreign = !inNamespace(node->ns, kSvgNamespace);
+            // An element without a namespace (as libxml2 leaves the content of an entity
+            // reference) belongs to its parent's, as roxmltree and resvg read it.
+            e.foreign = node->ns ? !inNamespace(node->ns, kSvgNamespace)
+                                 : parent == kNoElement || mDoc.elements[parent].foreign;
             e.parent = parent;
             copyAttributes(node, e);
             if (const std::string* id = e.attribute("id"); id && !e.foreign)
