@@ -158,12 +158,19 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::serverPaint(uint32_t serv
 }
 
 const std::string* SvgConverter::serverAttribute(uint32_t server, std::string_view name) const {
+    // Geometry comes only from gradients of the same kind (SVG 1.1 §13.2.2: a linear gradient
+    // has no r); units, transform and spread from any (linearGradient/attributes-via-xlink-href-
+    // from-radialGradient).
+    static constexpr std::string_view kShared[] = {"gradientUnits", "gradientTransform",
+                                                   "spreadMethod", "transform-origin"};
+    const bool shared = std::find(std::begin(kShared), std::end(kShared), name) != std::end(kShared);
+    const std::string& kind = mDoc.at(server).name;
     std::vector<uint32_t> seen;
     for (uint32_t i = server; i != kNoElement;) {
         if (std::find(seen.begin(), seen.end(), i) != seen.end() || seen.size() > 64) break;
         seen.push_back(i);
         const Element& e = mDoc.at(i);
-        if (const std::string* v = e.attribute(name)) return v;
+        if (const std::string* v = e.attribute(name); v && (shared || e.name == kind)) return v;
         const std::string* href = e.attribute("href");
         const auto id = href ? parseLocalIri(*href) : std::nullopt;
         const bool pattern = e.name == "pattern";
@@ -241,6 +248,9 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
     dl::Affine gradientTransform;
     if (transformText)
         gradientTransform = aboutOrigin(parseTransform(*transformText).value_or(dl::Affine{}), g, frame);
+    // A transform that cannot be inverted is ignored, as resvg does
+    // (radialGradient/invalid-gradientTransform).
+    if (gradientTransform.determinant() == 0) gradientTransform = dl::Affine::identity();
     const dl::Affine toUser = gradientTransform.then(units);
     if (toUser.determinant() == 0) return std::nullopt;
     const Viewport unitViewport = userSpace ? frame.viewport : Viewport{1, 1};
@@ -264,8 +274,11 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
         const double r = coordinate("r", Axis::kOther, 50);
         const double fx = serverAttribute(gradient, "fx") ? coordinate("fx", Axis::kX, 50) : cx;
         const double fy = serverAttribute(gradient, "fy") ? coordinate("fy", Axis::kY, 50) : cy;
-        const double fr = coordinate("fr", Axis::kOther, 0);
+        double fr = std::max(0.0, coordinate("fr", Axis::kOther, 0));
         if (!(r > 0)) return ServerPaint{solidPaint(stops.back().color, alpha), dl::kNone};
+        // A focal circle as large as the end circle leaves no ramp between them: the first stop
+        // inside, the last outside (radialGradient/fr=0.5).
+        if (fr >= r) fr = r * (1 - 1.0 / 1024);
         shading.kind = dl::ShadingKind::kRadial;
         shading.coords = {float(fx), float(fy), float(fr), float(cx), float(cy), float(r)};
     } else {
@@ -380,10 +393,10 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::patternPaint(uint32_t pat
     dl::Affine patternTransform;
     if (const std::string* t = attribute("patternTransform"))
         patternTransform = aboutOrigin(parseTransform(*t).value_or(dl::Affine{}), mDoc.at(pattern), frame);
-    if (patternTransform.determinant() == 0) return std::nullopt;
+    if (patternTransform.determinant() == 0) patternTransform = dl::Affine::identity();
 
     // Cell space: the tile's top-left at the origin. Its content: a viewBox mapped onto the
-    // tile, else user space (shifted) or the bounding box (patternContentUnits).
+    // tile, else user units or bounding-box units (patternContentUnits) from that origin.
     dl::Affine content;
     const uint32_t owner = serverWithChildren(pattern, false);
     const std::string* viewBoxText = attribute("viewBox");
@@ -394,9 +407,8 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::patternPaint(uint32_t pat
                               float((*vb)[1] + (*vb)[3])},
                              {0, 0, float(w), float(h)}, par ? *par : "");
     } else if (contentBox) {
-        content = dl::Affine{box.width(), 0, 0, box.height(), float(box.x0 - x), float(box.y0 - y)};
-    } else {
-        content = dl::Affine::translate(float(-x), float(-y));
+        // SVG 1.1 §13.3: content coordinates start at the tile's origin in both unit systems.
+        content = dl::Affine::scale(box.width(), box.height());
     }
     if (owner == kNoElement) return std::nullopt; // no content: a transparent tile
     if (!enterReference(pattern)) return std::nullopt;
