@@ -384,6 +384,9 @@ void SvgConverter::renderUse(uint32_t index, const Frame& frame) {
     if (!enterReference(target)) return;
     if (!countExpansion()) return;
     Frame inner = frame;
+    // SVG 2 §13.3: inside a use, context-fill and context-stroke are the use's paints.
+    inner.contextFill = resolvePaint(frame.style.fill, frame);
+    inner.contextStroke = resolvePaint(frame.style.stroke, frame);
     inner.ctm = dl::Affine::translate(float(length(e, "x", Axis::kX, frame, 0)),
                                       float(length(e, "y", Axis::kY, frame, 0)))
                     .then(frame.ctm);
@@ -448,8 +451,7 @@ void SvgConverter::renderShape(uint32_t index, const Frame& frame) {
     if (!frame.style.visible) return;
     const dl::Rect box = pathBounds(path);
     const uint32_t pathId = mBuilder.addPath(path);
-    const bool markers = e.name == "path" || e.name == "line" || e.name == "polyline" ||
-                         e.name == "polygon";
+    const bool markers = true; // SVG 2 §13.7: markers apply to every shape
     for (const uint8_t step : frame.style.paintOrder) {
         if (step == 0) {
             paintPath(pathId, frame, frame.style.fill, frame.style.fillOpacity, box, nullptr,

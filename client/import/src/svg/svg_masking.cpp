@@ -277,9 +277,7 @@ void SvgConverter::renderMarker(uint32_t marker, const Frame& frame, dl::Point a
         } else if (orient == "auto-start-reverse") {
             rotate = start ? angle + 180 : angle;
         } else if (!orient.empty()) {
-            std::string_view t = orient;
-            if (t.ends_with("deg")) t.remove_suffix(3);
-            rotate = parseNumber(t).value_or(0);
+            rotate = parseAngle(orient).value_or(0);
         }
         const dl::Affine viewBox = viewBoxTransform(m, 0, 0, mw, mh).value_or(dl::Affine{});
         const dl::Point ref = viewBox.apply({float(length(m, "refX", Axis::kX, frame, 0)),
@@ -289,7 +287,10 @@ void SvgConverter::renderMarker(uint32_t marker, const Frame& frame, dl::Point a
                                          .then(rotation(rotate))
                                          .then(dl::Affine::translate(at.x, at.y))
                                          .then(frame.ctm);
-        const std::string_view overflow = propertyOf(m, "overflow", "hidden");
+        // overflow: inherit takes the parent's specified value (painting/overflow/inherit-on-marker).
+        std::string_view overflow = propertyOf(m, "overflow", "hidden");
+        for (uint32_t p = m.parent; overflow == "inherit" && p != kNoElement; p = mDoc.at(p).parent)
+            overflow = propertyOf(mDoc.at(p), "overflow", "visible");
         const bool clip = overflow != "visible" && overflow != "auto";
         if (clip) {
             dl::PathBuilder rect;

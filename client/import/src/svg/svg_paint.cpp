@@ -224,7 +224,13 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
         }
         if (!stops.empty()) offset = std::max(offset, stops.back().offset);
         Color color{0, 0, 0, 1};
-        if (const std::string* sc = s.property("stop-color")) {
+        const std::string* sc = s.property("stop-color");
+        // stop-color is not inherited, but `inherit` takes the parent's (stop/stop-color-with-
+        // inherit-1).
+        for (uint32_t p = s.parent; sc && trim(*sc) == "inherit" && p != kNoElement;
+             p = mDoc.at(p).parent)
+            sc = mDoc.at(p).property("stop-color");
+        if (sc) {
             const std::string_view t = trim(*sc);
             if (t == "currentColor") color = style.color;
             else if (const auto parsed = parseColor(t)) color = *parsed;

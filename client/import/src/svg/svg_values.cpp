@@ -312,6 +312,17 @@ std::optional<Length> parseLength(std::string_view text) {
     return length;
 }
 
+std::optional<double> parseAngle(std::string_view text) {
+    text = trim(text);
+    const auto value = readNumber(text);
+    if (!value) return std::nullopt;
+    if (text.empty() || text == "deg") return *value;
+    if (text == "grad") return *value * 0.9;
+    if (text == "rad") return *value * 180.0 / std::numbers::pi;
+    if (text == "turn") return *value * 360.0;
+    return std::nullopt;
+}
+
 std::optional<double> parseNumber(std::string_view text) {
     text = trim(text);
     const auto value = readNumber(text);

@@ -41,6 +41,8 @@ struct Length {
 
 /// Parses one length ("12", "1.5em", "50%"); nullopt when it is not exactly one length.
 std::optional<Length> parseLength(std::string_view text);
+/// Parses an angle in degrees: a number, or with a unit deg, grad, rad or turn (CSS Values §6.1).
+std::optional<double> parseAngle(std::string_view text);
 /// Parses one number (no unit); nullopt otherwise.
 std::optional<double> parseNumber(std::string_view text);
 /// Parses a comma/whitespace separated list of numbers; nullopt on any bad entry.
