@@ -204,7 +204,6 @@ std::vector<MarkerVertex> markerVertices(const dl::PathBuilder& path) {
     dl::Point current{0, 0}, start{0, 0};
     bool newSubpath = false;
     std::vector<MarkerVertex> out;
-    std::vector<size_t> subpathFirst; // index in `out` of each subpath's start vertex
     for (const dl::Verb v : path.verbs()) {
         Segment s;
         s.from = current;
@@ -222,7 +221,6 @@ std::vector<MarkerVertex> markerVertices(const dl::PathBuilder& path) {
         case dl::Verb::kQuadTo:
             s.to = pts[p + 1];
             s.startDir = tangent(s.from, pts[p], s.to, s.to);
-            s.endDir = tangent(pts[p], s.to, s.to, s.to) ;
             s.endDir = pts[p] != s.to ? directionDeg(pts[p], s.to) : directionDeg(s.from, s.to);
             p += 2;
             break;
@@ -253,20 +251,15 @@ std::vector<MarkerVertex> markerVertices(const dl::PathBuilder& path) {
     for (size_t i = 0; i < segments.size(); ++i) {
         const Segment& s = segments[i];
         if (s.startsSubpath) {
-            // a subpath start: the outgoing direction (closed subpaths: the bisector with the
-            // closing segment, found below when the close is seen)
+            // a subpath start: the outgoing direction
             out.push_back({s.from, s.startDir});
-            subpathFirst.push_back(out.size() - 1);
         }
         const bool last = i + 1 == segments.size() || segments[i + 1].startsSubpath;
         if (last) {
-            if (s.closes && !subpathFirst.empty()) {
-                const size_t first = subpathFirst.back();
-                out[first].angle = bisect(s.endDir, out[first].angle);
-                out.push_back({s.to, out[first].angle});
-            } else {
-                out.push_back({s.to, s.endDir});
-            }
+            // The end of a subpath takes its last segment's direction, a closing one included;
+            // the start keeps its outgoing direction (as resvg places them:
+            // painting/marker/orient=auto-on-M-L-Z).
+            out.push_back({s.to, s.endDir});
         } else {
             out.push_back({s.to, bisect(s.endDir, segments[i + 1].startDir)});
         }

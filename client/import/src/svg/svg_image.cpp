@@ -7,6 +7,7 @@
 #include "svg_css.h"
 #include "svg_geometry.h"
 #include "svg_parse.h"
+#include "svg_raster.h"
 
 #include "tessera/dl/image_format.h"
 
@@ -93,6 +94,7 @@ Result<ImageData> loadImageData(std::string_view href, const std::string& baseDi
         std::string path(href.starts_with("file://") ? href.substr(7) : href);
         if (!path.empty() && path.front() != '/') path = baseDirectory + "/" + path;
         else return Status(ErrorCode::kUnsupported, "absolute image paths are not read");
+        data.directory = path.substr(0, path.find_last_of('/'));
         std::FILE* file = std::fopen(path.c_str(), "rb");
         if (!file) return Status(ErrorCode::kIo, "cannot open image " + path);
         uint8_t chunk[65536];
@@ -175,15 +177,25 @@ void SvgConverter::renderImage(uint32_t index, const Frame& frame) {
             return;
         }
         nested = std::move(parsed.value());
-        nested->baseDirectory = mDoc.baseDirectory;
+        // A file's own references resolve against its directory; a document from a data: URL
+        // reads no files at all, as resvg (structure/image/nested-external-png) and browsers.
+        nested->baseDirectory = data->directory;
         applyCascade(*nested);
         const Viewport size = pageSize(*nested).value_or(Viewport{100, 100});
         iw = size.width;
         ih = size.height;
+    } else if (kind == ImageKind::kGif || kind == ImageKind::kWebp) {
+        auto decoded = decodeRaster(data->bytes, kind == ImageKind::kGif ? "gif" : "webp", mLimits);
+        if (!decoded) {
+            mWarnings.add("svg image: " + decoded.status().message());
+            return;
+        }
+        image = std::move(decoded.value());
+        image.interpolate = frame.style.smoothImages;
+        iw = image.width;
+        ih = image.height;
     } else {
-        mWarnings.add(kind == ImageKind::kGif    ? "svg image: GIF"
-                      : kind == ImageKind::kWebp ? "svg image: WebP"
-                                                 : "svg image: unknown format");
+        mWarnings.add("svg image: unknown format");
         return;
     }
     if (!(iw > 0 && ih > 0)) return;

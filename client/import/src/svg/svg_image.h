@@ -18,6 +18,7 @@ namespace tessera::import::svg {
 struct ImageData {
     std::vector<uint8_t> bytes;
     std::string mediaType; ///< from a data URL ("image/png"), else empty
+    std::string directory; ///< a file's directory (for the references of an SVG image), else empty
 };
 
 /// Loads the bytes of `href`. Errors: kUnsupported (a remote URL or a file reference while
