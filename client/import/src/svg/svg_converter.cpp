@@ -387,6 +387,8 @@ void SvgConverter::renderUse(uint32_t index, const Frame& frame) {
     // SVG 2 §13.3: inside a use, context-fill and context-stroke are the use's paints.
     inner.contextFill = resolvePaint(frame.style.fill, frame);
     inner.contextStroke = resolvePaint(frame.style.stroke, frame);
+    inner.contextBox = objectBoundingBox(index, frame);
+    inner.contextCtm = frame.ctm;
     inner.ctm = dl::Affine::translate(float(length(e, "x", Axis::kX, frame, 0)),
                                       float(length(e, "y", Axis::kY, frame, 0)))
                     .then(frame.ctm);

@@ -35,6 +35,10 @@ struct Frame {
     /// context-fill / context-stroke (SVG 2 §13.3): the paints of the element a marker or use
     /// is drawn for, with currentColor resolved; kNone outside one.
     PaintSpec contextFill, contextStroke;
+    /// The context element's object bounding box and user space, which a context paint's
+    /// objectBoundingBox gradient or pattern is laid out in.
+    dl::Rect contextBox;
+    dl::Affine contextCtm;
 };
 
 /// A stroke's style and its dash array (resolved to user units, doubled when odd).

@@ -10,6 +10,7 @@
 #include "svg_geometry.h"
 
 #include <cmath>
+#include <utility>
 #include <numbers>
 
 namespace tessera::import::svg {
@@ -243,6 +244,8 @@ void SvgConverter::renderMarkers(const Element& e, const dl::PathBuilder& path, 
     Frame context = frame;
     context.contextFill = resolvePaint(s.fill, frame);
     context.contextStroke = resolvePaint(s.stroke, frame);
+    context.contextBox = pathBounds(path);
+    context.contextCtm = frame.ctm;
     const auto place = [&](const std::string& id, const MarkerVertex& v, bool start) {
         if (id.empty()) return;
         const uint32_t marker = referenced(id, {"marker"});
@@ -304,6 +307,8 @@ void SvgConverter::renderMarker(uint32_t marker, const Frame& frame, dl::Point a
         content.viewport = {mw, mh};
         content.contextFill = frame.contextFill;
         content.contextStroke = frame.contextStroke;
+        content.contextBox = frame.contextBox;
+        content.contextCtm = frame.contextCtm;
         renderChildren(marker, content);
         if (clip) mBuilder.popClip();
     }

@@ -122,7 +122,11 @@ void SvgConverter::paintPath(uint32_t pathId, const Frame& frame,
         if (paint.fallbackKind == Kind::kColor) emit(solidPaint(paint.fallbackColor, opacity));
         return;
     }
-    const auto sp = serverPaint(server, frame, box, opacity);
+    // A context paint's server is laid out on the context element (SVG 2 §13.3).
+    const bool fromContext = spec.kind == Kind::kContextFill || spec.kind == Kind::kContextStroke;
+    Frame serverFrame = frame;
+    if (fromContext) serverFrame.ctm = frame.contextCtm;
+    const auto sp = serverPaint(server, serverFrame, fromContext ? frame.contextBox : box, opacity);
     if (!sp) {
         // A server that paints nothing (no stops, a zero-size box): the fallback, if any, as
         // resvg does (painting/fill/invalid-FuncIRI-with-a-fallback-color).
