@@ -143,7 +143,7 @@ Result<ImportResult> runJob(ImportJob& job, const ImportOptions& options, bool s
 bool isSvgInput(std::string name, const char* sniffed) {
     std::transform(name.begin(), name.end(), name.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    const bool named = name.ends_with("svg") || name.ends_with("svg+xml");
+    const bool named = name.ends_with("svg") || name.ends_with("svgz") || name.ends_with("svg+xml");
     const size_t dot = name.find_last_of("./");
     const bool namesOther = dot != std::string::npos && name[dot] == '.' && !named;
     return named || (!namesOther && sniffed && std::string_view(sniffed) == "svg");

@@ -1,6 +1,7 @@
 add_executable(tessera_import_tests
   importer_svg_test.cpp
   svg_css_test.cpp
+  svg_frontend_test.cpp
   importer_pdf_test.cpp
   importer_paint_test.cpp
   importer_color_test.cpp
@@ -12,7 +13,7 @@ add_executable(tessera_import_tests
   shading_converter_test.cpp
   test_pdf.cpp
 )
-target_link_libraries(tessera_import_tests PRIVATE tessera::import tessera::dl tessera::options
+target_link_libraries(tessera_import_tests PRIVATE tessera::import tessera::dl tessera::options z
   GTest::gtest_main)
 target_compile_definitions(tessera_import_tests PRIVATE
   TESSERA_CORPUS_DIR="${TESSERA_CORPUS_DIR}" TESSERA_SCENES_DIR="${TESSERA_SCENES_DIR}")

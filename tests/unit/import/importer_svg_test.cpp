@@ -1,5 +1,5 @@
-// SVG through MuPDF's SVG reader: shapes, stroke state, transforms, nested groups, and the
-// acceptance scenes.
+// SVG through Tessera's SVG front end (client/import/src/svg): shapes, stroke state,
+// transforms, nested groups, and the acceptance scenes.
 #include "test_pdf.h"
 
 #include <gtest/gtest.h>
@@ -62,8 +62,9 @@ TEST(ImporterSvg, StrokeKeepsWidthJoinCapAndMiter) {
     EXPECT_EQ(s.join, dl::LineJoin::kRound);
     EXPECT_EQ(s.cap, dl::LineCap::kSquare);
     EXPECT_FLOAT_EQ(s.miterLimit, 7.0f);
-    // MuPDF 1.21's SVG reader drops stroke-dasharray (mutool trace shows no dash): dashes are
-    // tested through PDF (importer_pdf_test.cpp).
+    const auto dashes = r.list.dashes(s);
+    EXPECT_EQ(std::vector<float>(dashes.begin(), dashes.end()), (std::vector<float>{6, 3}));
+    EXPECT_FLOAT_EQ(s.dashPhase, 2.0f);
     EXPECT_EQ(paintColor(r.list, strokes[0].paint), (std::vector<float>{0, 0, 1}));
     const auto points = r.list.points(r.list.path(strokes[0].path));
     ASSERT_EQ(points.size(), 2u);

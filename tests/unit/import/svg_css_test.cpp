@@ -114,12 +114,13 @@ TEST(SvgCssDeclarations, SemicolonsInStringsAndFunctionsDoNotSplit) {
 // --- presentation attributes ------------------------------------------------------------------
 
 TEST(SvgCssPresentation, KnowsTheListAndNotShorthandsOrTransform) {
-    for (const char* name : {"fill", "stroke-dasharray", "opacity", "mix-blend-mode", "isolation",
-                             "font-family", "text-anchor", "marker-end", "transform-origin",
+    for (const char* name : {"fill", "stroke-dasharray", "opacity", "font-family", "text-anchor", "marker-end", "transform-origin",
                              "stop-color", "paint-order", "writing-mode", "line-height"})
         EXPECT_TRUE(isPresentationAttribute(name)) << name;
     for (const char* name :
-         {"transform", "marker", "font", "height", "x", "d", "style", "class", "Fill", "", "fill "})
+         {"transform", "marker", "font", "height", "x", "d", "style", "class", "Fill", "", "fill ",
+          // only from CSS (resvg's painting/mix-blend-mode/as-property, isolation/as-property)
+          "mix-blend-mode", "isolation"})
         EXPECT_FALSE(isPresentationAttribute(name)) << name;
 }
 

@@ -456,6 +456,7 @@ void SvgConverter::renderShape(uint32_t index, const Frame& frame) {
     const bool markers = true; // SVG 2 §13.7: markers apply to every shape
     for (const uint8_t step : frame.style.paintOrder) {
         if (step == 0) {
+            if (e.name == "line") continue; // a line encloses no area (SVG 2 §10.5)
             paintPath(pathId, frame, frame.style.fill, frame.style.fillOpacity, box, nullptr,
                       frame.style.fillRule);
         } else if (step == 1) {

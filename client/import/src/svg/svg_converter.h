@@ -17,7 +17,9 @@
 #include "tessera/dl/builder.h"
 #include "tessera/import/importer.h"
 
+#include <array>
 #include <functional>
+#include <map>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -141,6 +143,8 @@ class SvgConverter {
     /// The first element of the href chain that has children of the given kind.
     uint32_t serverWithChildren(uint32_t server, bool stops) const;
     uint32_t solidPaint(const Color& color, float alpha);
+    /// The display list's stroke for `stroke`, shared with an equal one added before.
+    uint32_t strokeId(const StrokeSpec& stroke);
     std::optional<StrokeSpec> strokeStyle(const Frame& frame);
     /// Resolves currentColor and context paints.
     PaintSpec resolvePaint(const PaintSpec& paint, const Frame& frame) const;
@@ -193,6 +197,8 @@ class SvgConverter {
     Viewport mRootSize;
     dl::Point mRootOrigin{0, 0}; ///< the drawing's top-left when it sets the page (no size)
     std::optional<Length> mUseWidth, mUseHeight; ///< a <use>'s size for the svg it draws
+    std::map<std::array<float, 4>, uint32_t> mSolidPaints; ///< r, g, b, alpha → paint
+    std::vector<std::pair<StrokeSpec, uint32_t>> mStrokes;  ///< strokes added, up to 64
     std::vector<uint32_t> mReferenceStack;
     uint64_t mExpansions = 0;
     Status mFailure;

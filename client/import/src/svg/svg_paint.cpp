@@ -64,8 +64,26 @@ PaintSpec SvgConverter::resolvePaint(const PaintSpec& paint, const Frame& frame)
 }
 
 uint32_t SvgConverter::solidPaint(const Color& color, float alpha) {
+    // One paint per color and alpha: documents repeat a few colors many times.
+    const std::array<float, 4> key{color.r, color.g, color.b, std::clamp(alpha * color.a, 0.0f, 1.0f)};
+    const auto it = mSolidPaints.find(key);
+    if (it != mSolidPaints.end()) return it->second;
     const float rgb[3] = {color.r, color.g, color.b};
-    return mBuilder.addSolidPaint(dl::kDeviceRGB, rgb, std::clamp(alpha * color.a, 0.0f, 1.0f));
+    const uint32_t id = mBuilder.addSolidPaint(dl::kDeviceRGB, rgb, key[3]);
+    mSolidPaints.emplace(key, id);
+    return id;
+}
+
+uint32_t SvgConverter::strokeId(const StrokeSpec& stroke) {
+    for (const auto& [spec, id] : mStrokes)
+        if (spec.dashes == stroke.dashes && spec.style.width == stroke.style.width &&
+            spec.style.join == stroke.style.join && spec.style.cap == stroke.style.cap &&
+            spec.style.miterLimit == stroke.style.miterLimit &&
+            spec.style.dashPhase == stroke.style.dashPhase)
+            return id;
+    const uint32_t id = mBuilder.addStroke(stroke.style, stroke.dashes);
+    if (mStrokes.size() < 64) mStrokes.emplace_back(stroke, id); // a short list of recent ones
+    return id;
 }
 
 std::optional<StrokeSpec> SvgConverter::strokeStyle(const Frame& frame) {
@@ -104,10 +122,10 @@ void SvgConverter::paintPath(uint32_t pathId, const Frame& frame,
     using Kind = PaintSpec::Kind;
     const PaintSpec paint = resolvePaint(spec, frame);
     const uint32_t transform = transformId(frame.ctm);
-    const uint32_t strokeId = stroke ? mBuilder.addStroke(stroke->style, stroke->dashes) : dl::kNone;
+    const uint32_t strokeIndex = stroke ? strokeId(*stroke) : dl::kNone;
     const auto emit = [&](uint32_t paintId) {
         if (stroke)
-            mBuilder.strokePath(pathId, transform, strokeId, paintId);
+            mBuilder.strokePath(pathId, transform, strokeIndex, paintId);
         else
             mBuilder.fillPath(pathId, transform, rule, paintId);
     };

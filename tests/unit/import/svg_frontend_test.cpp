@@ -1,0 +1,318 @@
+// Tessera's SVG front end end to end (bytes → display list): inheritance and units, paint
+// servers, clipping, masking and compositing as display-list constructs, images, switch, and
+// every limit of SvgLimits at limit + 1.
+#include "test_pdf.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <zlib.h>
+
+namespace tessera::import {
+namespace {
+
+using dl::CommandTag;
+using test::commandsWithTag;
+using test::importOrFail;
+using test::paintColor;
+
+std::string svg(const std::string& body, const std::string& attributes = "width=\"100\" height=\"100\"") {
+    return "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" " +
+           attributes + ">" + body + "</svg>";
+}
+
+Result<ImportResult> importText(const std::string& text, const ImportOptions& options = {}) {
+    return importDocumentFromMemory(test::bytesOf(text), "svg", options);
+}
+
+dl::Rect mappedBounds(const dl::DisplayList& list, const dl::Command& c) {
+    dl::Rect box = dl::Rect::empty();
+    for (const dl::Point p : list.points(list.path(c.path))) box.include(list.transform(c.transform).apply(p));
+    return box;
+}
+
+TEST(SvgFrontEnd, FillInheritsThroughGroupsAndCurrentColorResolvesAtUse) {
+    const ImportResult r = importOrFail(
+        svg("<g fill=\"currentColor\"><g color=\"#00ff00\"><rect width=\"10\" height=\"10\"/></g></g>"
+            "<g fill=\"#0000ff\"><rect x=\"20\" width=\"10\" height=\"10\"/></g>"),
+        "svg");
+    const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
+    ASSERT_EQ(fills.size(), 2u);
+    EXPECT_EQ(paintColor(r.list, fills[0].paint), (std::vector<float>{0, 1, 0}));
+    EXPECT_EQ(paintColor(r.list, fills[1].paint), (std::vector<float>{0, 0, 1}));
+}
+
+TEST(SvgFrontEnd, LengthUnitsAndPercentages) {
+    // 1in = 96 px, 10mm = 37.795 px, 50% of a 200-wide viewport = 100, 2em at font-size 10 = 20.
+    const ImportResult r = importOrFail(
+        svg("<rect x=\"1in\" y=\"10mm\" width=\"50%\" height=\"2em\" font-size=\"10\"/>",
+            "width=\"200\" height=\"200\""),
+        "svg");
+    const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
+    ASSERT_EQ(fills.size(), 1u);
+    const dl::Rect box = mappedBounds(r.list, fills[0]);
+    EXPECT_FLOAT_EQ(box.x0, 96);
+    EXPECT_NEAR(box.y0, 37.795, 1e-3);
+    EXPECT_FLOAT_EQ(box.width(), 100);
+    EXPECT_FLOAT_EQ(box.height(), 20);
+}
+
+TEST(SvgFrontEnd, ViewBoxMapsOntoThePage) {
+    const ImportResult r = importOrFail(
+        svg("<rect x=\"10\" y=\"10\" width=\"10\" height=\"10\"/>",
+            "width=\"200\" height=\"100\" viewBox=\"0 0 100 100\""),
+        "svg");
+    EXPECT_EQ(r.list.page(), (dl::Rect{0, 0, 200, 100}));
+    const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
+    ASSERT_EQ(fills.size(), 1u);
+    // xMidYMid meet: scale 1, centred horizontally (+50).
+    EXPECT_EQ(mappedBounds(r.list, fills[0]), (dl::Rect{60, 10, 70, 20}));
+}
+
+TEST(SvgFrontEnd, LinearGradientIsAnAxialShadingAndStopOpacityAMask) {
+    const ImportResult r = importOrFail(
+        svg("<linearGradient id=\"g\"><stop offset=\"0\" stop-color=\"red\"/>"
+            "<stop offset=\"1\" stop-color=\"blue\" stop-opacity=\"0.5\"/></linearGradient>"
+            "<rect width=\"100\" height=\"50\" fill=\"url(#g)\"/>"),
+        "svg");
+    const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
+    ASSERT_EQ(fills.size(), 1u);
+    const dl::Paint& paint = r.list.paint(fills[0].paint);
+    ASSERT_EQ(paint.kind, dl::PaintKind::kShading);
+    EXPECT_EQ(r.list.data().shadings[paint.shading].kind, dl::ShadingKind::kAxial);
+    // objectBoundingBox: the unit square onto the rect.
+    const dl::Affine& m = r.list.transform(paint.transform);
+    EXPECT_EQ(m.apply({1, 1}), (dl::Point{100, 50}));
+    const auto groups = commandsWithTag(r.list, CommandTag::kBeginGroup);
+    ASSERT_EQ(groups.size(), 1u);
+    const dl::Group& group = r.list.data().groups[groups[0].resource];
+    ASSERT_NE(group.softMask, dl::kNone);
+    EXPECT_EQ(r.list.data().softMasks[group.softMask].kind, dl::SoftMaskKind::kLuminosity);
+}
+
+TEST(SvgFrontEnd, GradientWithoutStopsUsesTheFallbackColor) {
+    const ImportResult r = importOrFail(
+        svg("<linearGradient id=\"g\"/><rect width=\"10\" height=\"10\" fill=\"url(#g) #00ff00\"/>"),
+        "svg");
+    const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
+    ASSERT_EQ(fills.size(), 1u);
+    EXPECT_EQ(paintColor(r.list, fills[0].paint), (std::vector<float>{0, 1, 0}));
+}
+
+TEST(SvgFrontEnd, ClipPathOfOneShapeIsAClipAndOfSeveralAnAlphaMask) {
+    const ImportResult one = importOrFail(
+        svg("<clipPath id=\"c\"><circle cx=\"50\" cy=\"50\" r=\"40\"/></clipPath>"
+            "<rect width=\"100\" height=\"100\" clip-path=\"url(#c)\"/>"),
+        "svg");
+    EXPECT_EQ(commandsWithTag(one.list, CommandTag::kPushClipPath).size(), 1u);
+    EXPECT_TRUE(commandsWithTag(one.list, CommandTag::kBeginGroup).empty());
+    const ImportResult two = importOrFail(
+        svg("<clipPath id=\"c\"><rect width=\"10\" height=\"10\"/><rect x=\"50\" width=\"10\" height=\"10\"/></clipPath>"
+            "<rect width=\"100\" height=\"100\" clip-path=\"url(#c)\"/>"),
+        "svg");
+    const auto groups = commandsWithTag(two.list, CommandTag::kBeginGroup);
+    ASSERT_EQ(groups.size(), 1u);
+    const dl::Group& group = two.list.data().groups[groups[0].resource];
+    ASSERT_NE(group.softMask, dl::kNone);
+    const dl::SoftMask& mask = two.list.data().softMasks[group.softMask];
+    EXPECT_EQ(mask.kind, dl::SoftMaskKind::kAlpha);
+    EXPECT_EQ(commandsWithTag(two.list, two.list.data().subLists[mask.content], CommandTag::kFillPath).size(), 2u);
+}
+
+TEST(SvgFrontEnd, MaskOpacityAndBlendModeMakeGroups) {
+    const ImportResult r = importOrFail(
+        svg("<style>.m { mix-blend-mode: multiply }</style>"
+            "<mask id=\"m\" mask-type=\"alpha\"><rect width=\"50\" height=\"50\" fill=\"white\"/></mask>"
+            "<rect width=\"100\" height=\"100\" mask=\"url(#m)\" opacity=\"0.5\" class=\"m\"/>"),
+        "svg");
+    const auto groups = commandsWithTag(r.list, CommandTag::kBeginGroup);
+    ASSERT_EQ(groups.size(), 1u);
+    const dl::Group& group = r.list.data().groups[groups[0].resource];
+    EXPECT_TRUE(group.isolated);
+    EXPECT_FLOAT_EQ(group.opacity, 0.5f);
+    EXPECT_EQ(group.blend, dl::BlendMode::kMultiply);
+    ASSERT_NE(group.softMask, dl::kNone);
+    EXPECT_EQ(r.list.data().softMasks[group.softMask].kind, dl::SoftMaskKind::kAlpha);
+}
+
+TEST(SvgFrontEnd, UseDrawsItsTargetTranslatedAndACycleDrawsNothing) {
+    const ImportResult r = importOrFail(
+        svg("<defs><rect id=\"r\" width=\"10\" height=\"10\"/></defs><use href=\"#r\" x=\"30\" y=\"40\"/>"),
+        "svg");
+    const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
+    ASSERT_EQ(fills.size(), 1u);
+    EXPECT_EQ(mappedBounds(r.list, fills[0]), (dl::Rect{30, 40, 40, 50}));
+    const ImportResult cycle = importOrFail(
+        svg("<g id=\"a\"><use xlink:href=\"#b\"/></g><g id=\"b\"><use xlink:href=\"#a\"/></g>"), "svg");
+    EXPECT_TRUE(commandsWithTag(cycle.list, CommandTag::kFillPath).empty());
+}
+
+TEST(SvgFrontEnd, SwitchTakesTheFirstChildThatPasses) {
+    const ImportResult r = importOrFail(
+        svg("<switch><rect systemLanguage=\"x-klingon\" width=\"1\" height=\"1\" fill=\"red\"/>"
+            "<rect systemLanguage=\"en-US\" width=\"1\" height=\"1\" fill=\"#00ff00\"/>"
+            "<rect width=\"1\" height=\"1\" fill=\"blue\"/></switch>"),
+        "svg");
+    const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
+    ASSERT_EQ(fills.size(), 1u);
+    EXPECT_EQ(paintColor(r.list, fills[0].paint), (std::vector<float>{0, 1, 0}));
+}
+
+TEST(SvgFrontEnd, DataUrlPngIsAnEncodedImageAndFilesNeedAFile) {
+    // A 1x1 opaque red PNG.
+    const std::string png =
+        "iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAIAAACQd1PeAAAADElEQVR4nGP4z8AAAAMBAQDJ/pLvAAAAAElFTkSuQmCC";
+    const ImportResult r = importOrFail(
+        svg("<image width=\"10\" height=\"10\" href=\"data:image/png;base64," + png + "\"/>"
+            "<image width=\"10\" height=\"10\" href=\"picture.png\"/>"),
+        "svg");
+    const auto images = commandsWithTag(r.list, CommandTag::kDrawImage);
+    ASSERT_EQ(images.size(), 1u);
+    const dl::Image& image = r.list.data().images[images[0].resource];
+    EXPECT_EQ(image.encoding, dl::ImageEncoding::kPng);
+    EXPECT_EQ(image.width, 1u);
+    EXPECT_EQ(test::warningCount(r, "svg image: file references need a document read from a file"), 1u);
+}
+
+TEST(SvgFrontEnd, TextAndFiltersAreWarnedAndTheRestDrawn) {
+    const ImportResult r = importOrFail(
+        svg("<text x=\"1\" y=\"10\">Hi</text><rect width=\"5\" height=\"5\" filter=\"url(#f)\"/>"), "svg");
+    EXPECT_EQ(test::warningCount(r, "svg text"), 1u);
+    EXPECT_EQ(test::warningCount(r, "svg filter (drawn unfiltered)"), 1u);
+    EXPECT_EQ(commandsWithTag(r.list, CommandTag::kFillPath).size(), 1u);
+}
+
+TEST(SvgFrontEnd, SvgzIsInflated) {
+    const std::string text = svg("<rect width=\"5\" height=\"5\"/>");
+    std::vector<uint8_t> gz(text.size() + 64);
+    z_stream z{};
+    ASSERT_EQ(deflateInit2(&z, 9, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY), Z_OK);
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
+    z.avail_in = uInt(text.size());
+    z.next_out = gz.data();
+    z.avail_out = uInt(gz.size());
+    ASSERT_EQ(deflate(&z, Z_FINISH), Z_STREAM_END);
+    gz.resize(z.total_out);
+    deflateEnd(&z);
+    auto r = importDocumentFromMemory(gz, "drawing.svgz");
+    ASSERT_TRUE(r) << r.status().toString();
+    EXPECT_EQ(commandsWithTag(r->list, CommandTag::kFillPath).size(), 1u);
+}
+
+TEST(SvgFrontEnd, MalformedInputIsAParseError) {
+    for (const std::string& text : {std::string("<svg xmlns=\"http://www.w3.org/2000/svg\"><rect>"),
+                                    std::string("<html xmlns=\"http://www.w3.org/1999/xhtml\"/>"),
+                                    std::string("<svg><rect/></svg>")}) {
+        const auto r = importText(text);
+        ASSERT_FALSE(r) << text;
+        EXPECT_EQ(r.status().code(), ErrorCode::kParse) << text;
+    }
+}
+
+TEST(SvgFrontEnd, EntityExpansionBombFailsFast) {
+    std::string doctype = "<!DOCTYPE svg [<!ENTITY a0 \"aaaaaaaaaa\">";
+    for (int i = 1; i < 12; ++i)
+        doctype += "<!ENTITY a" + std::to_string(i) + " \"" +
+                   std::string("&a" + std::to_string(i - 1) + ";") + std::string(9, ' ') +
+                   "&a" + std::to_string(i - 1) + ";&a" + std::to_string(i - 1) + ";&a" +
+                   std::to_string(i - 1) + ";&a" + std::to_string(i - 1) + ";&a" +
+                   std::to_string(i - 1) + ";&a" + std::to_string(i - 1) + ";&a" +
+                   std::to_string(i - 1) + ";&a" + std::to_string(i - 1) + ";&a" +
+                   std::to_string(i - 1) + ";\">";
+    doctype += "]>";
+    const auto r = importText(doctype + svg("<desc>&a11;</desc>"));
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), ErrorCode::kParse);
+}
+
+// --- limits at limit + 1 ----------------------------------------------------------------------
+
+TEST(SvgLimits, FileSize) {
+    const std::string text = svg("<rect width=\"5\" height=\"5\"/>");
+    ImportOptions options;
+    options.svg.maxFileBytes = text.size();
+    EXPECT_TRUE(importText(text, options));
+    options.svg.maxFileBytes = text.size() - 1;
+    const auto r = importText(text, options);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), ErrorCode::kLimitExceeded);
+    EXPECT_NE(r.status().message().find("maxFileBytes"), std::string::npos);
+}
+
+TEST(SvgLimits, ElementCount) {
+    std::string body;
+    for (int i = 0; i < 9; ++i) body += "<rect width=\"1\" height=\"1\"/>";
+    ImportOptions options;
+    options.svg.maxElements = 10; // the svg and nine rects
+    EXPECT_TRUE(importText(svg(body), options));
+    const auto r = importText(svg(body + "<g/>"), options);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), ErrorCode::kLimitExceeded);
+    EXPECT_NE(r.status().message().find("maxElements"), std::string::npos);
+}
+
+TEST(SvgLimits, NestingDepth) {
+    const auto nested = [](int depth) {
+        std::string open, close;
+        for (int i = 1; i < depth; ++i) {
+            open += "<g>";
+            close += "</g>";
+        }
+        return svg(open + close);
+    };
+    ImportOptions options;
+    options.svg.maxNestingDepth = 20;
+    EXPECT_TRUE(importText(nested(20), options));
+    const auto r = importText(nested(21), options);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), ErrorCode::kLimitExceeded);
+    EXPECT_NE(r.status().message().find("maxNestingDepth"), std::string::npos);
+}
+
+TEST(SvgLimits, UseExpansionsStopABillionLaughs) {
+    // Each level uses the previous one ten times: 10^9 rects if nothing stopped it.
+    std::string defs = "<rect id=\"l0\" width=\"1\" height=\"1\"/>";
+    for (int i = 1; i <= 9; ++i) {
+        defs += "<g id=\"l" + std::to_string(i) + "\">";
+        for (int k = 0; k < 10; ++k) defs += "<use href=\"#l" + std::to_string(i - 1) + "\"/>";
+        defs += "</g>";
+    }
+    const auto r = importText(svg("<defs>" + defs + "</defs><use href=\"#l9\"/>"));
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), ErrorCode::kLimitExceeded);
+    EXPECT_NE(r.status().message().find("maxUseExpansions"), std::string::npos);
+    // At the limit: two levels of ten uses draw 100 rects through 110 expansions.
+    ImportOptions options;
+    options.svg.maxUseExpansions = 111;
+    std::string two = "<defs><rect id=\"l0\" width=\"1\" height=\"1\"/><g id=\"l1\">";
+    for (int k = 0; k < 10; ++k) two += "<use href=\"#l0\"/>";
+    two += "</g><g id=\"l2\">";
+    for (int k = 0; k < 10; ++k) two += "<use href=\"#l1\"/>";
+    two += "</g></defs><use href=\"#l2\"/>";
+    const auto ok = importText(svg(two), options);
+    ASSERT_TRUE(ok) << ok.status().toString();
+    EXPECT_EQ(commandsWithTag(ok->list, CommandTag::kFillPath).size(), 100u);
+    options.svg.maxUseExpansions = 110;
+    EXPECT_FALSE(importText(svg(two), options));
+}
+
+TEST(SvgLimits, ReferenceDepth) {
+    const auto chain = [](int n) {
+        std::string defs = "<rect id=\"u0\" width=\"1\" height=\"1\"/>";
+        for (int i = 1; i < n; ++i)
+            defs += "<use id=\"u" + std::to_string(i) + "\" href=\"#u" + std::to_string(i - 1) + "\"/>";
+        return svg("<defs>" + defs + "</defs><use href=\"#u" + std::to_string(n - 1) + "\"/>");
+    };
+    ImportOptions options;
+    options.svg.maxReferenceDepth = 8;
+    const auto ok = importText(chain(8), options);
+    ASSERT_TRUE(ok) << ok.status().toString();
+    EXPECT_EQ(commandsWithTag(ok->list, CommandTag::kFillPath).size(), 1u);
+    const auto r = importText(chain(9), options);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), ErrorCode::kLimitExceeded);
+    EXPECT_NE(r.status().message().find("maxReferenceDepth"), std::string::npos);
+}
+
+} // namespace
+} // namespace tessera::import
