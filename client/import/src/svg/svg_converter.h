@@ -157,6 +157,8 @@ class SvgConverter {
     /// The soft mask of `mask` over an element with bounding box `box`; nullopt when the
     /// element must not be drawn (an empty mask region).
     std::optional<uint32_t> maskSoftMask(uint32_t mask, const Frame& frame, const dl::Rect& box);
+    /// Whether following `mask` properties from `mask` reaches a mask being drawn.
+    bool maskChainReturns(uint32_t mask) const;
     void renderMarkers(const Element& e, const dl::PathBuilder& path, const Frame& frame);
     /// A marker at `at`; `start`: the path's first vertex (orient="auto-start-reverse").
     void renderMarker(uint32_t marker, const Frame& frame, dl::Point at, double angleDeg,

@@ -9,6 +9,7 @@
 
 #include "svg_geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <numbers>
@@ -204,7 +205,9 @@ std::optional<uint32_t> SvgConverter::maskSoftMask(uint32_t mask, const Frame& f
         std::optional<uint32_t> inner = dl::kNone;
         if (const auto id = parseFuncIri(propertyOf(m, "mask", "none"))) {
             const uint32_t other = referenced(*id, {"mask"});
-            if (other != kNoElement) inner = maskSoftMask(other, frame, box);
+            // A chain of masks on masks that comes back to one being drawn is ignored as a
+            // whole, as resvg does (masking/mask/recursive-on-self).
+            if (other != kNoElement && !maskChainReturns(other)) inner = maskSoftMask(other, frame, box);
         }
         if (inner) {
             if (*inner != dl::kNone) {
@@ -232,6 +235,16 @@ std::optional<uint32_t> SvgConverter::maskSoftMask(uint32_t mask, const Frame& f
     }
     leaveReference(mask);
     return result;
+}
+
+bool SvgConverter::maskChainReturns(uint32_t mask) const {
+    for (uint32_t i = mask, steps = 0; i != kNoElement && steps <= mSvgLimits.maxReferenceDepth; ++steps) {
+        if (std::find(mReferenceStack.begin(), mReferenceStack.end(), i) != mReferenceStack.end())
+            return true;
+        const auto id = parseFuncIri(propertyOf(mDoc.at(i), "mask", "none"));
+        i = id ? referenced(*id, {"mask"}) : kNoElement;
+    }
+    return false;
 }
 
 void SvgConverter::renderMarkers(const Element& e, const dl::PathBuilder& path, const Frame& frame) {

@@ -359,10 +359,11 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
         }
     }
     shading.domain = {float(t0), float(t1), 0, 1};
-    // The stops as a sampled function of t: 256 samples per period keep a hard stop within
-    // 1/255 of the gradient length.
+    // The stops as a sampled function of t: 1024 samples per period keep a hard stop (and a
+    // repeat's wrap) within 1/1024 of the gradient's length, under a pixel for gradients up to
+    // a thousand pixels long.
     const uint32_t periods = uint32_t(std::max(1.0, t1 - t0));
-    const uint32_t n = std::min<uint32_t>(256 * periods + 1, 1u << 16);
+    const uint32_t n = std::min<uint32_t>(1024 * periods + 1, 1u << 16);
     dl::SampledFunction color{1, 3, {float(t0), float(t1)}, {n}, {}};
     dl::SampledFunction opacity{1, 1, {float(t0), float(t1)}, {n}, {}};
     bool translucent = false;
