@@ -134,7 +134,7 @@ endif()
 
 add_test(NAME conformance.resvg
   COMMAND tessera-conformance --suite resvg ${tessera_conformance_args}
-    --include "shapes/*" "painting/stroke-*" "structure/*"
+    --include "shapes/*" "structure/*" "painting/*" "paint-servers/*" "masking/*"
     --out ${CMAKE_CURRENT_BINARY_DIR}/out-resvg
     --json ${CMAKE_CURRENT_BINARY_DIR}/conformance-resvg.json)
 
@@ -157,7 +157,7 @@ set(tessera_conformance_gpu_args
   --backend gpu --against cpu --nchannel --jobs 2)
 add_test(NAME conformance.gpu.resvg
   COMMAND tessera-conformance --suite resvg ${tessera_conformance_gpu_args}
-    --include "shapes/*" "painting/*" "structure/*" "masking/*"
+    --include "shapes/*" "structure/*" "painting/*" "paint-servers/*" "masking/*"
     --out ${CMAKE_CURRENT_BINARY_DIR}/out-gpu-resvg
     --json ${CMAKE_CURRENT_BINARY_DIR}/conformance-gpu-resvg.json)
 add_test(NAME conformance.gpu.pdfium

@@ -110,6 +110,8 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
                 return length(e, n, a, f, 0);
             },
             children);
+        for (const uint32_t child : c.children)
+            if (mDoc.at(child).name == "text" && !mDoc.at(child).foreign) mWarnings.add("svg text");
         const auto plain = [&](const ClipChild& child) {
             const Element& e = mDoc.at(child.shape);
             return !e.property("clip-path") || propertyOf(e, "clip-path", "none") == "none";
