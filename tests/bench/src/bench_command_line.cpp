@@ -27,7 +27,10 @@ void addOptions(CLI::App& app, SceneBenchConfig& config, RawBenchArgs& raw) {
     app.add_option("--iterations", config.iterations, "timed renders after one warm-up")
         ->check(CLI::Range(1u, 100000u))
         ->capture_default_str();
-    app.add_option("--engine", raw.engine, "tessera or cairo")->capture_default_str();
+    app.add_option("--engine", raw.engine, "tessera or cairo; librsvg with --import-only")
+        ->capture_default_str();
+    app.add_flag("--import-only", config.importOnly,
+                 "time the import (document to display list) instead of renders");
     app.add_option("--backend", raw.backend, "Tessera backend: cpu, gpu or auto")
         ->capture_default_str();
     app.add_flag("--json", config.json, "print one JSON object per run");
@@ -53,10 +56,18 @@ Result<SceneBenchConfig> finish(SceneBenchConfig config, const RawBenchArgs& raw
     if (raw.heightOption->count() > 0) config.height = raw.height;
     if (raw.engine == "cairo") {
         config.engine = Engine::kCairo;
+    } else if (raw.engine == "librsvg") {
+        config.engine = Engine::kLibrsvg;
+        if (!config.importOnly)
+            return Status(ErrorCode::kInvalidArgument, "--engine librsvg times parsing only: "
+                                                       "it needs --import-only");
     } else if (raw.engine != "tessera") {
         return Status(ErrorCode::kInvalidArgument,
-                      "unknown engine '" + raw.engine + "' (expected tessera or cairo)");
+                      "unknown engine '" + raw.engine + "' (expected tessera, cairo or librsvg)");
     }
+    if (config.importOnly && config.engine == Engine::kCairo)
+        return Status(ErrorCode::kInvalidArgument,
+                      "--import-only times Tessera's import or librsvg's parse, not Cairo");
     auto backend = render::parseBackendKind(raw.backend);
     if (!backend) return backend.status();
     config.backend = *backend;

@@ -1,6 +1,7 @@
 #include "tessera/bench/scene_bench.h"
 
 #include "tessera/bench/cairo_replay.h"
+#include "tessera/bench/librsvg_parse.h"
 #include "tessera/bench/timing_stats.h"
 #include "tessera/cli/document_loader.h"
 #include "tessera/cli/render_request.h"
@@ -105,12 +106,26 @@ std::string jsonEscape(const std::string& text) {
     return out;
 }
 
+/// --import-only: `iterations` timed imports (Tessera) or parses (librsvg) after a warm-up.
+Status runImports(const SceneBenchConfig& config, std::vector<double>& times) {
+    auto timed = timeFrames(config.iterations, [&]() -> Status {
+        if (config.engine == Engine::kLibrsvg) return parseWithLibrsvg(config.scene);
+        auto document = cli::loadDocument(config.scene, 1);
+        return document ? Status::ok() : document.status();
+    });
+    if (!timed) return timed.status();
+    times = std::move(timed).value();
+    return Status::ok();
+}
+
 } // namespace
 
 Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config) {
     SceneBenchResult result;
     result.scene = std::filesystem::path(config.scene).filename().string();
-    result.engine = config.engine == Engine::kCairo ? "cairo" : "tessera";
+    result.engine = config.engine == Engine::kCairo     ? "cairo"
+                    : config.engine == Engine::kLibrsvg ? "librsvg"
+                                                        : "tessera";
     if (config.cmyk)
         result.color =
             "cmyk+" + std::to_string(config.spots.size()) + (config.depth == 16 ? "/16" : "");
@@ -119,6 +134,19 @@ Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config) {
     result.threads =
         config.threads > 0 ? config.threads : std::max(1u, std::thread::hardware_concurrency());
 
+    if (config.importOnly) {
+        result.importOnly = true;
+        result.backend = "none";
+        result.threads = 1;
+        std::vector<double> times;
+        TESSERA_RETURN_IF_ERROR(runImports(config, times));
+        const TimingStats stats = summarize(times);
+        result.importMs = result.medianMs = stats.median;
+        result.minMs = stats.min;
+        result.maxMs = stats.max;
+        result.madMs = stats.mad;
+        return result;
+    }
     const auto importStart = Clock::now();
     auto document = cli::loadDocument(config.scene, 1);
     if (!document) return document.status();
@@ -155,6 +183,7 @@ std::string formatJson(const SceneBenchResult& r) {
                        "\",\"backend\":\"" + r.backend + "\",\"color\":\"" + r.color + "\"," +
                        numbers;
     if (r.prepareEach) json += ",\"prepare_each\":true";
+    if (r.importOnly) json += ",\"import_only\":true";
     if (!r.device.empty()) json += ",\"device\":\"" + jsonEscape(r.device) + "\"";
     if (r.cairoSkipped) json += ",\"cairo_skipped\":" + std::to_string(*r.cairoSkipped);
     return json + "}";
@@ -169,6 +198,13 @@ std::string formatHuman(const SceneBenchResult& r) {
                   r.height, r.threads, r.medianMs, r.minMs, r.maxMs, r.madMs, r.iterations,
                   r.importMs);
     std::string text = line;
+    if (r.importOnly) {
+        std::snprintf(line, sizeof line,
+                      "%s  %s import: median %.2f ms (min %.2f, max %.2f, mad %.2f) over %u",
+                      r.scene.c_str(), r.engine.c_str(), r.medianMs, r.minMs, r.maxMs, r.madMs,
+                      r.iterations);
+        return line;
+    }
     if (r.prepareEach) text += ", prepared each render";
     if (!r.device.empty()) text += ", on " + r.device;
     if (r.cairoSkipped) text += ", cairo skipped " + std::to_string(*r.cairoSkipped) + " commands";

@@ -15,7 +15,8 @@
 
 namespace tessera::bench {
 
-enum class Engine : uint8_t { kTessera = 0, kCairo = 1 };
+/// kLibrsvg only with importOnly: librsvg's parse of an SVG (rsvg_handle_new_from_file).
+enum class Engine : uint8_t { kTessera = 0, kCairo = 1, kLibrsvg = 2 };
 
 /// One benchmark run, as given on the command line.
 struct SceneBenchConfig {
@@ -38,6 +39,9 @@ struct SceneBenchConfig {
     uint32_t samples = 4;
     std::string gpuDevice = "auto";
     uint32_t tileSize = 256; ///< RenderOptions::tileSize
+    /// Time the import (document → display list; librsvg: file → its tree) `iterations` times
+    /// after one warm-up, and render nothing.
+    bool importOnly = false;
 };
 
 /// The measurements of one run.
@@ -50,6 +54,7 @@ struct SceneBenchResult {
     uint32_t width = 0, height = 0, threads = 0, iterations = 0;
     double importMs = 0;
     bool prepareEach = false; ///< every render prepared the list anew
+    bool importOnly = false;  ///< the timings are of imports, not renders
     double medianMs = 0, minMs = 0, maxMs = 0, madMs = 0;
     std::optional<uint32_t> cairoSkipped; ///< commands Cairo's replay did not draw
 };
