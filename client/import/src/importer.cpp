@@ -161,18 +161,21 @@ Result<ImportResult> runSvgJob(ImportJob& job, std::span<const uint8_t> bytes,
     return runJob(job, options, true);
 }
 
-/// Reads a whole file; kIo with the reason on failure.
-Result<std::vector<uint8_t>> readWholeFile(const std::string& path) {
+/// Reads a whole file of about `expectedSize` bytes (from stat) with one read when the size
+/// holds; kIo with the reason on failure.
+Result<std::vector<uint8_t>> readWholeFile(const std::string& path, size_t expectedSize) {
     std::FILE* file = std::fopen(path.c_str(), "rb");
     if (!file) return Status(ErrorCode::kIo, "cannot open " + path + ": " + std::strerror(errno));
-    std::vector<uint8_t> bytes;
-    uint8_t chunk[65536];
-    size_t n;
-    while ((n = std::fread(chunk, 1, sizeof(chunk), file)) > 0)
-        bytes.insert(bytes.end(), chunk, chunk + n);
+    std::vector<uint8_t> bytes(expectedSize + 1);
+    size_t size = 0, n;
+    while ((n = std::fread(bytes.data() + size, 1, bytes.size() - size, file)) > 0) {
+        size += n;
+        if (size == bytes.size()) bytes.resize(bytes.size() * 2); // the file grew meanwhile
+    }
     const bool readError = std::ferror(file) != 0;
     std::fclose(file);
     if (readError) return Status(ErrorCode::kIo, "cannot read " + path);
+    bytes.resize(size);
     return bytes;
 }
 
@@ -199,7 +202,7 @@ Result<ImportResult> importDocument(const std::string& path, const ImportOptions
                           "SVG file size " + std::to_string(info.st_size) +
                               " over the limit maxFileBytes = " +
                               std::to_string(options.svg.maxFileBytes));
-        auto bytes = readWholeFile(path);
+        auto bytes = readWholeFile(path, static_cast<size_t>(info.st_size));
         if (!bytes) return bytes.status();
         if (!options.svgThroughMupdf) {
             const size_t slash = path.find_last_of('/');
