@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Check: install what is missing, build, run every test (unit, conformance, acceptance), then
-# fuzz the wire decoders for a bounded time (TESSERA_FUZZ_SECONDS, default 60; 0 skips).
+# fuzz the wire decoders for a bounded time (TESSERA_FUZZ_SECONDS, default 60; 0 skips) and the
+# SVG front end (TESSERA_SVG_FUZZ_SECONDS, default 30), seeded with the resvg corpus when present.
 set -euo pipefail
 TESSERA_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$TESSERA_ROOT/deploy/lib.sh"
@@ -25,5 +26,18 @@ if [ "$fuzz_seconds" -gt 0 ]; then
         LSAN_OPTIONS="suppressions=$TESSERA_ROOT/tests/fuzz/lsan.supp" \
         "$fuzz_bin/tessera_wire_fuzz" -max_total_time="$fuzz_seconds" \
         -print_final_stats=1 "$corpus" 2>&1 | tail -n 15)
+    svg_seconds="${TESSERA_SVG_FUZZ_SECONDS:-30}"
+    svg_corpus="$TESSERA_ROOT/build/fuzz/svg-corpus"
+    rm -rf "$svg_corpus" && mkdir -p "$svg_corpus"
+    resvg="${TESSERA_SHARED_DIR:-$TESSERA_ROOT/../shared}/corpus/resvg/tests"
+    if [ -d "$resvg" ]; then
+        find "$resvg" -name '*.svg' -size -8k -exec cp {} "$svg_corpus/" \;
+    fi
+    cp "$TESSERA_ROOT/deploy/samples/"*.svg "$svg_corpus/" 2>/dev/null || true
+    tessera_log "fuzzing the SVG front end for ${svg_seconds}s ($(ls "$svg_corpus" | wc -l) seeds)"
+    (cd "$TESSERA_ROOT/build/fuzz" &&
+        LSAN_OPTIONS="suppressions=$TESSERA_ROOT/tests/fuzz/lsan.supp" \
+        "$fuzz_bin/tessera_svg_fuzz" -max_total_time="$svg_seconds" -rss_limit_mb=4096 \
+        -print_final_stats=1 "$svg_corpus" 2>&1 | tail -n 8)
 fi
 tessera_log "all tests passed"

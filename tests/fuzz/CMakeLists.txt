@@ -2,6 +2,7 @@
 # e.g. through the `fuzz` preset:
 #   cmake --preset fuzz && cmake --build build/fuzz --target tessera_wire_fuzz tessera_wire_fuzz_seeds
 #   build/fuzz/bin/tessera_wire_fuzz_seeds corpus/ && build/fuzz/bin/tessera_wire_fuzz -max_total_time=60 corpus/
+#   build/fuzz/bin/tessera_svg_fuzz -max_total_time=30 svg-corpus/   (seeds: any SVG files)
 option(TESSERA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(NOT TESSERA_FUZZ)
   return()
@@ -18,7 +19,7 @@ if(NOT "address" IN_LIST TESSERA_SANITIZE)
   message(FATAL_ERROR "TESSERA_FUZZ needs TESSERA_SANITIZE=address;undefined (use the fuzz preset)")
 endif()
 set(tessera_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
-foreach(lib tessera_wire tessera_dl)
+foreach(lib tessera_wire tessera_dl tessera_import)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link -fno-sanitize-recover=all)
 endforeach()
 
@@ -26,6 +27,12 @@ add_executable(tessera_wire_fuzz wire_fuzz.cpp)
 target_compile_options(tessera_wire_fuzz PRIVATE ${tessera_fuzz_flags})
 target_link_options(tessera_wire_fuzz PRIVATE ${tessera_fuzz_flags})
 target_link_libraries(tessera_wire_fuzz PRIVATE tessera::wire)
+
+# SVG through the SVG front end (seeded by check.sh with the resvg corpus's SVG files).
+add_executable(tessera_svg_fuzz svg_fuzz.cpp)
+target_compile_options(tessera_svg_fuzz PRIVATE ${tessera_fuzz_flags})
+target_link_options(tessera_svg_fuzz PRIVATE ${tessera_fuzz_flags})
+target_link_libraries(tessera_svg_fuzz PRIVATE tessera::import)
 
 # Writes a seed corpus of valid inputs (every message type, frame streams, the sample display
 # lists), so the fuzzer starts past the FlatBuffers verifier.

@@ -198,10 +198,10 @@ Result<ImportResult> importDocument(const std::string& path, const ImportOptions
     job.sniffed = sniffDocumentType(head);
     if (isSvgInput(path, job.sniffed)) {
         if (static_cast<uint64_t>(info.st_size) > options.svg.maxFileBytes)
-            return Status(ErrorCode::kLimitExceeded,
-                          "SVG file size " + std::to_string(info.st_size) +
-                              " over the limit maxFileBytes = " +
-                              std::to_string(options.svg.maxFileBytes));
+            return Status(
+                ErrorCode::kLimitExceeded,
+                "SVG file size " + std::to_string(info.st_size) +
+                    " over the limit maxFileBytes = " + std::to_string(options.svg.maxFileBytes));
         auto bytes = readWholeFile(path, static_cast<size_t>(info.st_size));
         if (!bytes) return bytes.status();
         if (!options.svgThroughMupdf) {

@@ -4,7 +4,6 @@
 #include "test_pdf.h"
 
 #include <gtest/gtest.h>
-
 #include <string>
 #include <zlib.h>
 
@@ -16,8 +15,10 @@ using test::commandsWithTag;
 using test::importOrFail;
 using test::paintColor;
 
-std::string svg(const std::string& body, const std::string& attributes = "width=\"100\" height=\"100\"") {
-    return "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" " +
+std::string svg(const std::string& body,
+                const std::string& attributes = "width=\"100\" height=\"100\"") {
+    return "<svg xmlns=\"http://www.w3.org/2000/svg\" "
+           "xmlns:xlink=\"http://www.w3.org/1999/xlink\" " +
            attributes + ">" + body + "</svg>";
 }
 
@@ -27,15 +28,17 @@ Result<ImportResult> importText(const std::string& text, const ImportOptions& op
 
 dl::Rect mappedBounds(const dl::DisplayList& list, const dl::Command& c) {
     dl::Rect box = dl::Rect::empty();
-    for (const dl::Point p : list.points(list.path(c.path))) box.include(list.transform(c.transform).apply(p));
+    for (const dl::Point p : list.points(list.path(c.path)))
+        box.include(list.transform(c.transform).apply(p));
     return box;
 }
 
 TEST(SvgFrontEnd, FillInheritsThroughGroupsAndCurrentColorResolvesAtUse) {
-    const ImportResult r = importOrFail(
-        svg("<g fill=\"currentColor\"><g color=\"#00ff00\"><rect width=\"10\" height=\"10\"/></g></g>"
-            "<g fill=\"#0000ff\"><rect x=\"20\" width=\"10\" height=\"10\"/></g>"),
-        "svg");
+    const ImportResult r =
+        importOrFail(svg("<g fill=\"currentColor\"><g color=\"#00ff00\"><rect width=\"10\" "
+                         "height=\"10\"/></g></g>"
+                         "<g fill=\"#0000ff\"><rect x=\"20\" width=\"10\" height=\"10\"/></g>"),
+                     "svg");
     const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
     ASSERT_EQ(fills.size(), 2u);
     EXPECT_EQ(paintColor(r.list, fills[0].paint), (std::vector<float>{0, 1, 0}));
@@ -58,10 +61,9 @@ TEST(SvgFrontEnd, LengthUnitsAndPercentages) {
 }
 
 TEST(SvgFrontEnd, ViewBoxMapsOntoThePage) {
-    const ImportResult r = importOrFail(
-        svg("<rect x=\"10\" y=\"10\" width=\"10\" height=\"10\"/>",
-            "width=\"200\" height=\"100\" viewBox=\"0 0 100 100\""),
-        "svg");
+    const ImportResult r = importOrFail(svg("<rect x=\"10\" y=\"10\" width=\"10\" height=\"10\"/>",
+                                            "width=\"200\" height=\"100\" viewBox=\"0 0 100 100\""),
+                                        "svg");
     EXPECT_EQ(r.list.page(), (dl::Rect{0, 0, 200, 100}));
     const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
     ASSERT_EQ(fills.size(), 1u);
@@ -91,38 +93,43 @@ TEST(SvgFrontEnd, LinearGradientIsAnAxialShadingAndStopOpacityAMask) {
 }
 
 TEST(SvgFrontEnd, GradientWithoutStopsUsesTheFallbackColor) {
-    const ImportResult r = importOrFail(
-        svg("<linearGradient id=\"g\"/><rect width=\"10\" height=\"10\" fill=\"url(#g) #00ff00\"/>"),
-        "svg");
+    const ImportResult r = importOrFail(svg("<linearGradient id=\"g\"/><rect width=\"10\" "
+                                            "height=\"10\" fill=\"url(#g) #00ff00\"/>"),
+                                        "svg");
     const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
     ASSERT_EQ(fills.size(), 1u);
     EXPECT_EQ(paintColor(r.list, fills[0].paint), (std::vector<float>{0, 1, 0}));
 }
 
 TEST(SvgFrontEnd, ClipPathOfOneShapeIsAClipAndOfSeveralAnAlphaMask) {
-    const ImportResult one = importOrFail(
-        svg("<clipPath id=\"c\"><circle cx=\"50\" cy=\"50\" r=\"40\"/></clipPath>"
-            "<rect width=\"100\" height=\"100\" clip-path=\"url(#c)\"/>"),
-        "svg");
+    const ImportResult one =
+        importOrFail(svg("<clipPath id=\"c\"><circle cx=\"50\" cy=\"50\" r=\"40\"/></clipPath>"
+                         "<rect width=\"100\" height=\"100\" clip-path=\"url(#c)\"/>"),
+                     "svg");
     EXPECT_EQ(commandsWithTag(one.list, CommandTag::kPushClipPath).size(), 1u);
     EXPECT_TRUE(commandsWithTag(one.list, CommandTag::kBeginGroup).empty());
-    const ImportResult two = importOrFail(
-        svg("<clipPath id=\"c\"><rect width=\"10\" height=\"10\"/><rect x=\"50\" width=\"10\" height=\"10\"/></clipPath>"
-            "<rect width=\"100\" height=\"100\" clip-path=\"url(#c)\"/>"),
-        "svg");
+    const ImportResult two =
+        importOrFail(svg("<clipPath id=\"c\"><rect width=\"10\" height=\"10\"/><rect x=\"50\" "
+                         "width=\"10\" height=\"10\"/></clipPath>"
+                         "<rect width=\"100\" height=\"100\" clip-path=\"url(#c)\"/>"),
+                     "svg");
     const auto groups = commandsWithTag(two.list, CommandTag::kBeginGroup);
     ASSERT_EQ(groups.size(), 1u);
     const dl::Group& group = two.list.data().groups[groups[0].resource];
     ASSERT_NE(group.softMask, dl::kNone);
     const dl::SoftMask& mask = two.list.data().softMasks[group.softMask];
     EXPECT_EQ(mask.kind, dl::SoftMaskKind::kAlpha);
-    EXPECT_EQ(commandsWithTag(two.list, two.list.data().subLists[mask.content], CommandTag::kFillPath).size(), 2u);
+    EXPECT_EQ(
+        commandsWithTag(two.list, two.list.data().subLists[mask.content], CommandTag::kFillPath)
+            .size(),
+        2u);
 }
 
 TEST(SvgFrontEnd, MaskOpacityAndBlendModeMakeGroups) {
     const ImportResult r = importOrFail(
         svg("<style>.m { mix-blend-mode: multiply }</style>"
-            "<mask id=\"m\" mask-type=\"alpha\"><rect width=\"50\" height=\"50\" fill=\"white\"/></mask>"
+            "<mask id=\"m\" mask-type=\"alpha\"><rect width=\"50\" height=\"50\" "
+            "fill=\"white\"/></mask>"
             "<rect width=\"100\" height=\"100\" mask=\"url(#m)\" opacity=\"0.5\" class=\"m\"/>"),
         "svg");
     const auto groups = commandsWithTag(r.list, CommandTag::kBeginGroup);
@@ -136,14 +143,16 @@ TEST(SvgFrontEnd, MaskOpacityAndBlendModeMakeGroups) {
 }
 
 TEST(SvgFrontEnd, UseDrawsItsTargetTranslatedAndACycleDrawsNothing) {
-    const ImportResult r = importOrFail(
-        svg("<defs><rect id=\"r\" width=\"10\" height=\"10\"/></defs><use href=\"#r\" x=\"30\" y=\"40\"/>"),
-        "svg");
+    const ImportResult r =
+        importOrFail(svg("<defs><rect id=\"r\" width=\"10\" height=\"10\"/></defs><use href=\"#r\" "
+                         "x=\"30\" y=\"40\"/>"),
+                     "svg");
     const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
     ASSERT_EQ(fills.size(), 1u);
     EXPECT_EQ(mappedBounds(r.list, fills[0]), (dl::Rect{30, 40, 40, 50}));
     const ImportResult cycle = importOrFail(
-        svg("<g id=\"a\"><use xlink:href=\"#b\"/></g><g id=\"b\"><use xlink:href=\"#a\"/></g>"), "svg");
+        svg("<g id=\"a\"><use xlink:href=\"#b\"/></g><g id=\"b\"><use xlink:href=\"#a\"/></g>"),
+        "svg");
     EXPECT_TRUE(commandsWithTag(cycle.list, CommandTag::kFillPath).empty());
 }
 
@@ -160,23 +169,26 @@ TEST(SvgFrontEnd, SwitchTakesTheFirstChildThatPasses) {
 
 TEST(SvgFrontEnd, DataUrlPngIsAnEncodedImageAndFilesNeedAFile) {
     // A 1x1 opaque red PNG.
-    const std::string png =
-        "iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAIAAACQd1PeAAAADElEQVR4nGP4z8AAAAMBAQDJ/pLvAAAAAElFTkSuQmCC";
-    const ImportResult r = importOrFail(
-        svg("<image width=\"10\" height=\"10\" href=\"data:image/png;base64," + png + "\"/>"
-            "<image width=\"10\" height=\"10\" href=\"picture.png\"/>"),
-        "svg");
+    const std::string png = "iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAIAAACQd1PeAAAADElEQVR4nGP4z8AAAAMBAQ"
+                            "DJ/pLvAAAAAElFTkSuQmCC";
+    const ImportResult r =
+        importOrFail(svg("<image width=\"10\" height=\"10\" href=\"data:image/png;base64," + png +
+                         "\"/>"
+                         "<image width=\"10\" height=\"10\" href=\"picture.png\"/>"),
+                     "svg");
     const auto images = commandsWithTag(r.list, CommandTag::kDrawImage);
     ASSERT_EQ(images.size(), 1u);
     const dl::Image& image = r.list.data().images[images[0].resource];
     EXPECT_EQ(image.encoding, dl::ImageEncoding::kPng);
     EXPECT_EQ(image.width, 1u);
-    EXPECT_EQ(test::warningCount(r, "svg image: file references need a document read from a file"), 1u);
+    EXPECT_EQ(test::warningCount(r, "svg image: file references need a document read from a file"),
+              1u);
 }
 
 TEST(SvgFrontEnd, TextAndFiltersAreWarnedAndTheRestDrawn) {
     const ImportResult r = importOrFail(
-        svg("<text x=\"1\" y=\"10\">Hi</text><rect width=\"5\" height=\"5\" filter=\"url(#f)\"/>"), "svg");
+        svg("<text x=\"1\" y=\"10\">Hi</text><rect width=\"5\" height=\"5\" filter=\"url(#f)\"/>"),
+        "svg");
     EXPECT_EQ(test::warningCount(r, "svg text"), 1u);
     EXPECT_EQ(test::warningCount(r, "svg filter (drawn unfiltered)"), 1u);
     EXPECT_EQ(commandsWithTag(r.list, CommandTag::kFillPath).size(), 1u);
@@ -213,8 +225,8 @@ TEST(SvgFrontEnd, EntityExpansionBombFailsFast) {
     std::string doctype = "<!DOCTYPE svg [<!ENTITY a0 \"aaaaaaaaaa\">";
     for (int i = 1; i < 12; ++i)
         doctype += "<!ENTITY a" + std::to_string(i) + " \"" +
-                   std::string("&a" + std::to_string(i - 1) + ";") + std::string(9, ' ') +
-                   "&a" + std::to_string(i - 1) + ";&a" + std::to_string(i - 1) + ";&a" +
+                   std::string("&a" + std::to_string(i - 1) + ";") + std::string(9, ' ') + "&a" +
+                   std::to_string(i - 1) + ";&a" + std::to_string(i - 1) + ";&a" +
                    std::to_string(i - 1) + ";&a" + std::to_string(i - 1) + ";&a" +
                    std::to_string(i - 1) + ";&a" + std::to_string(i - 1) + ";&a" +
                    std::to_string(i - 1) + ";&a" + std::to_string(i - 1) + ";&a" +
@@ -241,7 +253,8 @@ TEST(SvgLimits, FileSize) {
 
 TEST(SvgLimits, ElementCount) {
     std::string body;
-    for (int i = 0; i < 9; ++i) body += "<rect width=\"1\" height=\"1\"/>";
+    for (int i = 0; i < 9; ++i)
+        body += "<rect width=\"1\" height=\"1\"/>";
     ImportOptions options;
     options.svg.maxElements = 10; // the svg and nine rects
     EXPECT_TRUE(importText(svg(body), options));
@@ -274,7 +287,8 @@ TEST(SvgLimits, UseExpansionsStopABillionLaughs) {
     std::string defs = "<rect id=\"l0\" width=\"1\" height=\"1\"/>";
     for (int i = 1; i <= 9; ++i) {
         defs += "<g id=\"l" + std::to_string(i) + "\">";
-        for (int k = 0; k < 10; ++k) defs += "<use href=\"#l" + std::to_string(i - 1) + "\"/>";
+        for (int k = 0; k < 10; ++k)
+            defs += "<use href=\"#l" + std::to_string(i - 1) + "\"/>";
         defs += "</g>";
     }
     const auto r = importText(svg("<defs>" + defs + "</defs><use href=\"#l9\"/>"));
@@ -285,9 +299,11 @@ TEST(SvgLimits, UseExpansionsStopABillionLaughs) {
     ImportOptions options;
     options.svg.maxUseExpansions = 111;
     std::string two = "<defs><rect id=\"l0\" width=\"1\" height=\"1\"/><g id=\"l1\">";
-    for (int k = 0; k < 10; ++k) two += "<use href=\"#l0\"/>";
+    for (int k = 0; k < 10; ++k)
+        two += "<use href=\"#l0\"/>";
     two += "</g><g id=\"l2\">";
-    for (int k = 0; k < 10; ++k) two += "<use href=\"#l1\"/>";
+    for (int k = 0; k < 10; ++k)
+        two += "<use href=\"#l1\"/>";
     two += "</g></defs><use href=\"#l2\"/>";
     const auto ok = importText(svg(two), options);
     ASSERT_TRUE(ok) << ok.status().toString();
@@ -300,7 +316,8 @@ TEST(SvgLimits, ReferenceDepth) {
     const auto chain = [](int n) {
         std::string defs = "<rect id=\"u0\" width=\"1\" height=\"1\"/>";
         for (int i = 1; i < n; ++i)
-            defs += "<use id=\"u" + std::to_string(i) + "\" href=\"#u" + std::to_string(i - 1) + "\"/>";
+            defs +=
+                "<use id=\"u" + std::to_string(i) + "\" href=\"#u" + std::to_string(i - 1) + "\"/>";
         return svg("<defs>" + defs + "</defs><use href=\"#u" + std::to_string(n - 1) + "\"/>");
     };
     ImportOptions options;

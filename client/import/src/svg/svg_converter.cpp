@@ -4,7 +4,6 @@
 
 #include "svg_geometry.h"
 #include "svg_image.h"
-
 #include "tessera/dl/assert.h"
 
 #include <algorithm>
@@ -15,11 +14,32 @@ namespace tessera::import::svg {
 namespace {
 
 bool isNonRendering(std::string_view name) {
-    static constexpr std::string_view kNames[] = {
-        "defs",   "clipPath", "mask",  "marker", "pattern", "linearGradient", "radialGradient",
-        "symbol", "style",    "title", "desc",   "metadata", "filter",        "script",
-        "stop",   "font",     "font-face", "cursor", "view", "animate", "set",
-        "animateTransform", "animateMotion", "animateColor", "mpath", "foreignObject"};
+    static constexpr std::string_view kNames[] = {"defs",
+                                                  "clipPath",
+                                                  "mask",
+                                                  "marker",
+                                                  "pattern",
+                                                  "linearGradient",
+                                                  "radialGradient",
+                                                  "symbol",
+                                                  "style",
+                                                  "title",
+                                                  "desc",
+                                                  "metadata",
+                                                  "filter",
+                                                  "script",
+                                                  "stop",
+                                                  "font",
+                                                  "font-face",
+                                                  "cursor",
+                                                  "view",
+                                                  "animate",
+                                                  "set",
+                                                  "animateTransform",
+                                                  "animateMotion",
+                                                  "animateColor",
+                                                  "mpath",
+                                                  "foreignObject"};
     return std::find(std::begin(kNames), std::end(kNames), name) != std::end(kNames);
 }
 
@@ -30,14 +50,22 @@ bool isShape(std::string_view name) {
 
 std::optional<dl::BlendMode> blendModeNamed(std::string_view t) {
     static constexpr std::pair<std::string_view, dl::BlendMode> kModes[] = {
-        {"normal", dl::BlendMode::kNormal},        {"multiply", dl::BlendMode::kMultiply},
-        {"screen", dl::BlendMode::kScreen},        {"overlay", dl::BlendMode::kOverlay},
-        {"darken", dl::BlendMode::kDarken},        {"lighten", dl::BlendMode::kLighten},
-        {"color-dodge", dl::BlendMode::kColorDodge}, {"color-burn", dl::BlendMode::kColorBurn},
-        {"hard-light", dl::BlendMode::kHardLight}, {"soft-light", dl::BlendMode::kSoftLight},
-        {"difference", dl::BlendMode::kDifference}, {"exclusion", dl::BlendMode::kExclusion},
-        {"hue", dl::BlendMode::kHue},              {"saturation", dl::BlendMode::kSaturation},
-        {"color", dl::BlendMode::kColor},          {"luminosity", dl::BlendMode::kLuminosity}};
+        {"normal", dl::BlendMode::kNormal},
+        {"multiply", dl::BlendMode::kMultiply},
+        {"screen", dl::BlendMode::kScreen},
+        {"overlay", dl::BlendMode::kOverlay},
+        {"darken", dl::BlendMode::kDarken},
+        {"lighten", dl::BlendMode::kLighten},
+        {"color-dodge", dl::BlendMode::kColorDodge},
+        {"color-burn", dl::BlendMode::kColorBurn},
+        {"hard-light", dl::BlendMode::kHardLight},
+        {"soft-light", dl::BlendMode::kSoftLight},
+        {"difference", dl::BlendMode::kDifference},
+        {"exclusion", dl::BlendMode::kExclusion},
+        {"hue", dl::BlendMode::kHue},
+        {"saturation", dl::BlendMode::kSaturation},
+        {"color", dl::BlendMode::kColor},
+        {"luminosity", dl::BlendMode::kLuminosity}};
     for (const auto& [name, mode] : kModes)
         if (t == name) return mode;
     return std::nullopt;
@@ -63,8 +91,8 @@ SvgConverter::SvgConverter(const Document& document, const SvgLimits& svgLimits,
     : mDoc(document), mSvgLimits(svgLimits), mLimits(limits), mBuilder(builder),
       mNestingLevel(nestingLevel) {}
 
-double SvgConverter::length(const Element& e, std::string_view name, Axis axis,
-                            const Frame& frame, double fallback) const {
+double SvgConverter::length(const Element& e, std::string_view name, Axis axis, const Frame& frame,
+                            double fallback) const {
     // Geometry comes from attributes only: SVG 1.1 has no geometry properties (resvg's
     // structure/style/non-presentational-attribute).
     const std::string* text = e.attribute(name);
@@ -311,10 +339,10 @@ std::optional<dl::Affine> SvgConverter::viewBoxTransform(const Element& e, doubl
     const auto vb = parseNumberList(*text);
     if (!vb || vb->size() != 4 || (*vb)[2] <= 0 || (*vb)[3] <= 0)
         return dl::Affine::translate(float(x), float(y));
-    return fitViewBox({float((*vb)[0]), float((*vb)[1]), float((*vb)[0] + (*vb)[2]),
-                       float((*vb)[1] + (*vb)[3])},
-                      {float(x), float(y), float(x + w), float(y + h)},
-                      e.attribute("preserveAspectRatio") ? *e.attribute("preserveAspectRatio") : "");
+    return fitViewBox(
+        {float((*vb)[0]), float((*vb)[1]), float((*vb)[0] + (*vb)[2]), float((*vb)[1] + (*vb)[3])},
+        {float(x), float(y), float(x + w), float(y + h)},
+        e.attribute("preserveAspectRatio") ? *e.attribute("preserveAspectRatio") : "");
 }
 
 void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Length* useWidth,
@@ -338,7 +366,8 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Leng
         if (e.name == "symbol" && !e.attribute("width")) w = frame.viewport.width;
         if (e.name == "symbol" && !e.attribute("height")) h = frame.viewport.height;
         if (useWidth) w = resolveLength(*useWidth, Axis::kX, frame.viewport, frame.style.fontSize);
-        if (useHeight) h = resolveLength(*useHeight, Axis::kY, frame.viewport, frame.style.fontSize);
+        if (useHeight)
+            h = resolveLength(*useHeight, Axis::kY, frame.viewport, frame.style.fontSize);
         if (w <= 0 || h <= 0) return;
     }
     auto m = viewBoxTransform(e, x, y, w, h);
@@ -348,7 +377,8 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Leng
     inner.ctm = m->then(frame.ctm);
     inner.viewport = {w, h};
     if (const std::string* text = e.attribute("viewBox")) {
-        if (const auto vb = parseNumberList(*text); vb && vb->size() == 4 && (*vb)[2] > 0 && (*vb)[3] > 0)
+        if (const auto vb = parseNumberList(*text);
+            vb && vb->size() == 4 && (*vb)[2] > 0 && (*vb)[3] > 0)
             inner.viewport = {(*vb)[2], (*vb)[3]};
     }
     // SVG 1.1 §14.3.3: a nested viewport clips unless overflow is visible or auto.
@@ -357,7 +387,8 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Leng
     if (clip) {
         dl::PathBuilder rect;
         rect.rect(float(x), float(y), float(w), float(h));
-        mBuilder.pushClipPath(mBuilder.addPath(rect), transformId(frame.ctm), dl::FillRule::kNonZero);
+        mBuilder.pushClipPath(mBuilder.addPath(rect), transformId(frame.ctm),
+                              dl::FillRule::kNonZero);
     }
     if (root && &mBuilder == &mOwnBuilder) {
         // resvg paints the root's CSS background-color under the drawing (structure/svg).
@@ -366,7 +397,8 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Leng
                 dl::PathBuilder page;
                 page.rect(0, 0, float(w), float(h));
                 const float rgb[3] = {color->r, color->g, color->b};
-                mBuilder.fillPath(mBuilder.addPath(page), transformId(frame.ctm), dl::FillRule::kNonZero,
+                mBuilder.fillPath(mBuilder.addPath(page), transformId(frame.ctm),
+                                  dl::FillRule::kNonZero,
                                   mBuilder.addSolidPaint(dl::kDeviceRGB, rgb, color->a));
             }
         }
@@ -409,12 +441,12 @@ void SvgConverter::renderUse(uint32_t index, const Frame& frame) {
 void SvgConverter::renderSwitch(uint32_t index, const Frame& frame) {
     // SVG 1.1 §5.8.2: the first direct child that is a graphics element and passes its tests.
     static constexpr std::string_view kCandidates[] = {
-        "g", "svg", "use", "switch", "a", "image", "text", "foreignObject", "rect", "circle",
-        "ellipse", "line", "polyline", "polygon", "path"};
+        "g",    "svg",    "use",     "switch", "a",        "image",   "text", "foreignObject",
+        "rect", "circle", "ellipse", "line",   "polyline", "polygon", "path"};
     for (const uint32_t child : mDoc.at(index).children) {
         const Element& c = mDoc.at(child);
-        if (c.foreign ||
-            std::find(std::begin(kCandidates), std::end(kCandidates), c.name) == std::end(kCandidates))
+        if (c.foreign || std::find(std::begin(kCandidates), std::end(kCandidates), c.name) ==
+                             std::end(kCandidates))
             continue;
         if (!passesConditions(c)) continue;
         renderElement(child, frame);
@@ -435,7 +467,8 @@ bool SvgConverter::isRecursiveUse(uint32_t use, uint32_t target) const {
         for (uint32_t a = use; a != kNoElement; a = mDoc.at(a).parent)
             if (a == i) return true;
         const Element& e = mDoc.at(i);
-        for (const uint32_t c : e.children) pending.push_back(c);
+        for (const uint32_t c : e.children)
+            pending.push_back(c);
         if (e.name == "use") {
             const std::string* href = e.attribute("href");
             const auto id = href ? parseLocalIri(*href) : std::nullopt;
@@ -570,8 +603,9 @@ void SvgConverter::unionBoundingBox(uint32_t element, const Frame& frame, const 
         if (withStroke && own.x1 >= own.x0 && own.y1 >= own.y0) {
             const Style style = styleOf(element);
             if (style.stroke.kind != PaintSpec::Kind::kNone) {
-                const float half = float(resolveLength(style.strokeWidth, Axis::kOther,
-                                                       frame.viewport, style.fontSize) / 2);
+                const float half = float(
+                    resolveLength(style.strokeWidth, Axis::kOther, frame.viewport, style.fontSize) /
+                    2);
                 own = {own.x0 - half, own.y0 - half, own.x1 + half, own.y1 + half};
             }
         }
@@ -648,7 +682,8 @@ void SvgConverter::close(Opened& opened) {
 
 Style SvgConverter::styleOf(uint32_t element) const {
     std::vector<uint32_t> chain;
-    for (uint32_t i = element; i != kNoElement; i = mDoc.at(i).parent) chain.push_back(i);
+    for (uint32_t i = element; i != kNoElement; i = mDoc.at(i).parent)
+        chain.push_back(i);
     Style style;
     Viewport viewport{mRootSize.width, mRootSize.height};
     for (auto it = chain.rbegin(); it != chain.rend(); ++it)

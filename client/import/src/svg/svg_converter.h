@@ -9,18 +9,17 @@
 /// topic: structure and shapes in svg_converter.cpp, paint servers in svg_paint.cpp, clipping,
 /// masking and markers in svg_masking.cpp, images in svg_image.cpp.
 
+#include "../warnings.h"
 #include "svg_dom.h"
 #include "svg_style.h"
 #include "svg_values.h"
-
-#include "../warnings.h"
 #include "tessera/dl/builder.h"
 #include "tessera/import/importer.h"
 
 #include <array>
 #include <functional>
-#include <map>
 #include <initializer_list>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -116,8 +115,8 @@ class SvgConverter {
     /// The object bounding box (SVG 1.1 §7.11) of `element` in its own user space; empty when
     /// it draws no geometry.
     dl::Rect objectBoundingBox(uint32_t element, const Frame& frame) const;
-    void unionBoundingBox(uint32_t element, const Frame& frame, const dl::Affine& m,
-                          dl::Rect& box, uint32_t depth, bool withStroke = false) const;
+    void unionBoundingBox(uint32_t element, const Frame& frame, const dl::Affine& m, dl::Rect& box,
+                          uint32_t depth, bool withStroke = false) const;
 
     // --- painting (svg_paint.cpp)
     /// Fills (stroke null) or strokes path `pathId` (user space) with `paint`; `box` is the
@@ -152,8 +151,7 @@ class SvgConverter {
     // --- clipping, masking, markers (svg_masking.cpp)
     /// Opens what clip path `clipPath` asks for (a clip push, or a group masked by the union
     /// of its children) into `opened`; false when nothing may be drawn.
-    bool openClipPath(uint32_t clipPath, const Frame& frame, const dl::Rect& box,
-                      Opened& opened);
+    bool openClipPath(uint32_t clipPath, const Frame& frame, const dl::Rect& box, Opened& opened);
     /// The soft mask of `mask` over an element with bounding box `box`; nullopt when the
     /// element must not be drawn (an empty mask region).
     std::optional<uint32_t> maskSoftMask(uint32_t mask, const Frame& frame, const dl::Rect& box);
@@ -198,9 +196,9 @@ class SvgConverter {
     Warnings mWarnings;
     Viewport mRootSize;
     dl::Point mRootOrigin{0, 0}; ///< the drawing's top-left when it sets the page (no size)
-    std::optional<Length> mUseWidth, mUseHeight; ///< a <use>'s size for the svg it draws
+    std::optional<Length> mUseWidth, mUseHeight;           ///< a <use>'s size for the svg it draws
     std::map<std::array<float, 4>, uint32_t> mSolidPaints; ///< r, g, b, alpha → paint
-    std::vector<std::pair<StrokeSpec, uint32_t>> mStrokes;  ///< strokes added, up to 64
+    std::vector<std::pair<StrokeSpec, uint32_t>> mStrokes; ///< strokes added, up to 64
     std::vector<uint32_t> mReferenceStack;
     uint64_t mExpansions = 0;
     Status mFailure;

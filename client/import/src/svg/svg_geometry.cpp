@@ -176,8 +176,10 @@ double directionDeg(dl::Point from, dl::Point to) {
 
 double bisect(double inDeg, double outDeg) {
     double d = outDeg - inDeg;
-    while (d > 180) d -= 360;
-    while (d < -180) d += 360;
+    while (d > 180)
+        d -= 360;
+    while (d < -180)
+        d += 360;
     return inDeg + d / 2;
 }
 
@@ -227,9 +229,9 @@ std::vector<MarkerVertex> markerVertices(const dl::PathBuilder& path) {
         case dl::Verb::kCubicTo:
             s.to = pts[p + 2];
             s.startDir = tangent(s.from, pts[p], pts[p + 1], s.to);
-            s.endDir = pts[p + 1] != s.to   ? directionDeg(pts[p + 1], s.to)
-                       : pts[p] != s.to     ? directionDeg(pts[p], s.to)
-                                            : directionDeg(s.from, s.to);
+            s.endDir = pts[p + 1] != s.to ? directionDeg(pts[p + 1], s.to)
+                       : pts[p] != s.to   ? directionDeg(pts[p], s.to)
+                                          : directionDeg(s.from, s.to);
             p += 3;
             break;
         case dl::Verb::kClose:

@@ -8,7 +8,6 @@
 #include "svg_geometry.h"
 #include "svg_parse.h"
 #include "svg_raster.h"
-
 #include "tessera/dl/image_format.h"
 
 #include <cstdio>
@@ -32,7 +31,7 @@ std::optional<std::vector<uint8_t>> decodeBase64(std::string_view text) {
     uint32_t buffer = 0;
     int bits = 0;
     for (const char c : text) {
-        if (c == '=' ) break;
+        if (c == '=') break;
         if (c == ' ' || c == '\n' || c == '\r' || c == '\t') continue;
         const int v = base64Value(c);
         if (v < 0) return std::nullopt;
@@ -51,7 +50,9 @@ std::vector<uint8_t> decodePercent(std::string_view text) {
     for (size_t i = 0; i < text.size(); ++i) {
         if (text[i] == '%' && i + 2 < text.size()) {
             const auto hex = [](char c) {
-                return c >= '0' && c <= '9' ? c - '0' : (c | 32) >= 'a' && (c | 32) <= 'f' ? (c | 32) - 'a' + 10 : -1;
+                return c >= '0' && c <= '9'                 ? c - '0'
+                       : (c | 32) >= 'a' && (c | 32) <= 'f' ? (c | 32) - 'a' + 10
+                                                            : -1;
             };
             const int hi = hex(text[i + 1]), lo = hex(text[i + 2]);
             if (hi >= 0 && lo >= 0) {
@@ -92,8 +93,10 @@ Result<ImageData> loadImageData(std::string_view href, const std::string& baseDi
             return Status(ErrorCode::kUnsupported,
                           "file references need a document read from a file");
         std::string path(href.starts_with("file://") ? href.substr(7) : href);
-        if (!path.empty() && path.front() != '/') path = baseDirectory + "/" + path;
-        else return Status(ErrorCode::kUnsupported, "absolute image paths are not read");
+        if (!path.empty() && path.front() != '/')
+            path = baseDirectory + "/" + path;
+        else
+            return Status(ErrorCode::kUnsupported, "absolute image paths are not read");
         data.directory = path.substr(0, path.find_last_of('/'));
         std::FILE* file = std::fopen(path.c_str(), "rb");
         if (!file) return Status(ErrorCode::kIo, "cannot open image " + path);
@@ -106,8 +109,8 @@ Result<ImageData> loadImageData(std::string_view href, const std::string& baseDi
         std::fclose(file);
     }
     if (data.bytes.size() > maxBytes)
-        return Status(ErrorCode::kLimitExceeded, "image over the limit maxFileBytes = " +
-                                                     std::to_string(maxBytes));
+        return Status(ErrorCode::kLimitExceeded,
+                      "image over the limit maxFileBytes = " + std::to_string(maxBytes));
     return data;
 }
 
@@ -121,14 +124,16 @@ ImageKind sniffImage(const std::vector<uint8_t>& b) {
     if (b.size() >= 12 && starts("RIFF", 4) && std::memcmp(b.data() + 8, "WEBP", 4) == 0)
         return ImageKind::kWebp;
     if (starts("\x1f\x8b", 2)) return ImageKind::kSvgz;
-    const std::string_view text(reinterpret_cast<const char*>(b.data()), std::min<size_t>(b.size(), 4096));
+    const std::string_view text(reinterpret_cast<const char*>(b.data()),
+                                std::min<size_t>(b.size(), 4096));
     if (text.find("<svg") != std::string_view::npos) return ImageKind::kSvg;
     return ImageKind::kUnknown;
 }
 
 dl::Rect SvgConverter::imageViewportRect(const Element& e, const Frame& frame) const {
     const double x = length(e, "x", Axis::kX, frame, 0), y = length(e, "y", Axis::kY, frame, 0);
-    const double w = length(e, "width", Axis::kX, frame, 0), h = length(e, "height", Axis::kY, frame, 0);
+    const double w = length(e, "width", Axis::kX, frame, 0),
+                 h = length(e, "height", Axis::kY, frame, 0);
     return {float(x), float(y), float(x + w), float(y + h)};
 }
 
@@ -157,7 +162,7 @@ void SvgConverter::renderImage(uint32_t index, const Frame& frame) {
         }
         image.width = header->width;
         image.height = header->height;
-        image.space = header->colorComponents == 1 ? dl::kDeviceGray
+        image.space = header->colorComponents == 1   ? dl::kDeviceGray
                       : header->colorComponents == 4 ? dl::kDeviceCMYK
                                                      : dl::kDeviceRGB;
         image.hasAlpha = header->hasAlpha;
@@ -201,7 +206,8 @@ void SvgConverter::renderImage(uint32_t index, const Frame& frame) {
     if (!(iw > 0 && ih > 0)) return;
     // SVG 2 §12.3: auto width/height take the intrinsic size, keeping its ratio.
     double x = length(e, "x", Axis::kX, frame, 0), y = length(e, "y", Axis::kY, frame, 0);
-    double w = length(e, "width", Axis::kX, frame, -1), h = length(e, "height", Axis::kY, frame, -1);
+    double w = length(e, "width", Axis::kX, frame, -1),
+           h = length(e, "height", Axis::kY, frame, -1);
     if (w < 0 && h < 0) {
         w = iw;
         h = ih;
@@ -212,16 +218,18 @@ void SvgConverter::renderImage(uint32_t index, const Frame& frame) {
     }
     if (!(w > 0 && h > 0)) return;
     const std::string* par = e.attribute("preserveAspectRatio");
-    const dl::Affine fit = fitViewBox({0, 0, float(iw), float(ih)},
-                                      {float(x), float(y), float(x + w), float(y + h)},
-                                      par ? *par : "");
+    const dl::Affine fit =
+        fitViewBox({0, 0, float(iw), float(ih)}, {float(x), float(y), float(x + w), float(y + h)},
+                   par ? *par : "");
     dl::PathBuilder viewport;
     viewport.rect(float(x), float(y), float(w), float(h));
-    mBuilder.pushClipPath(mBuilder.addPath(viewport), transformId(frame.ctm), dl::FillRule::kNonZero);
+    mBuilder.pushClipPath(mBuilder.addPath(viewport), transformId(frame.ctm),
+                          dl::FillRule::kNonZero);
     if (nested) {
         SvgConverter inner(*nested, mSvgLimits, mLimits, mBuilder, mNestingLevel + 1);
         inner.renderDocument(fit.then(frame.ctm));
-        for (const ImportWarning& w : inner.mWarnings.sorted()) mWarnings.add(w.construct, w.count);
+        for (const ImportWarning& w : inner.mWarnings.sorted())
+            mWarnings.add(w.construct, w.count);
         if (!inner.mFailure.isOk()) fail(inner.mFailure);
     } else {
         // Image space is the unit square with row 0 at y = 1 (PDF §8.3.24).

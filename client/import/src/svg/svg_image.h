@@ -4,7 +4,6 @@
 /// document came from a file, a file relative to that document. Never the network.
 
 #include "svg_dom.h"
-
 #include "tessera/dl/status.h"
 
 #include <cstdint>

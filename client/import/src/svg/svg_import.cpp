@@ -23,11 +23,14 @@ Result<ImportResult> importSvg(std::span<const uint8_t> bytes, const std::string
         auto result = converter.convert();
         if (result && (stats.unsupportedSelectors || stats.unsupportedAtRules)) {
             if (stats.unsupportedSelectors)
-                result->warnings.push_back({"svg css: unsupported selector", stats.unsupportedSelectors});
+                result->warnings.push_back(
+                    {"svg css: unsupported selector", stats.unsupportedSelectors});
             if (stats.unsupportedAtRules)
                 result->warnings.push_back({"svg css: at-rule", stats.unsupportedAtRules});
             std::sort(result->warnings.begin(), result->warnings.end(),
-                      [](const ImportWarning& a, const ImportWarning& b) { return a.construct < b.construct; });
+                      [](const ImportWarning& a, const ImportWarning& b) {
+                          return a.construct < b.construct;
+                      });
         }
         return result;
     } catch (const std::bad_alloc&) {

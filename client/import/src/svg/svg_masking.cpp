@@ -6,13 +6,12 @@
 // clip-path intersects, as an enclosing push or group. Masks are soft masks whose content is
 // the mask's children under the mask region; mask-type alpha or luminance (SVG 2 / CSS Masking).
 #include "svg_converter.h"
-
 #include "svg_geometry.h"
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <numbers>
+#include <utility>
 
 namespace tessera::import::svg {
 namespace {
@@ -42,12 +41,11 @@ struct ClipChild {
     Frame frame;
 };
 
-static void collectClipChildren(const Document& doc, uint32_t clip, const Frame& content,
-                                const Style& clipStyle,
-                                const std::function<dl::Affine(const Element&, const Frame&)>& local,
-                                const std::function<double(const Element&, std::string_view, Axis,
-                                                           const Frame&)>& len,
-                                std::vector<ClipChild>& out) {
+static void collectClipChildren(
+    const Document& doc, uint32_t clip, const Frame& content, const Style& clipStyle,
+    const std::function<dl::Affine(const Element&, const Frame&)>& local,
+    const std::function<double(const Element&, std::string_view, Axis, const Frame&)>& len,
+    std::vector<ClipChild>& out) {
     for (const uint32_t c : doc.at(clip).children) {
         const Element& e = doc.at(c);
         if (e.foreign || propertyOf(e, "display", "inline") == "none") continue;
@@ -83,7 +81,8 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
     // §14.3.5: clipPathUnits=objectBoundingBox maps the unit square onto the box.
     dl::Affine units;
     if (propertyOf(c, "clipPathUnits", "") == "objectBoundingBox" ||
-        (c.attribute("clipPathUnits") && trim(*c.attribute("clipPathUnits")) == "objectBoundingBox")) {
+        (c.attribute("clipPathUnits") &&
+         trim(*c.attribute("clipPathUnits")) == "objectBoundingBox")) {
         if (!(box.width() > 0 && box.height() > 0)) drawable = false;
         units = {box.width(), 0, 0, box.height(), box.x0, box.y0};
     }
@@ -94,8 +93,10 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
     if (drawable) {
         if (const auto selfId = parseFuncIri(propertyOf(c, "clip-path", "none"))) {
             const uint32_t self = referenced(*selfId, {"clipPath"});
-            if (self != kNoElement) drawable = openClipPath(self, frame, box, opened);
-            else if (mDoc.find(*selfId) != kNoElement) drawable = false;
+            if (self != kNoElement)
+                drawable = openClipPath(self, frame, box, opened);
+            else if (mDoc.find(*selfId) != kNoElement)
+                drawable = false;
         }
     }
     if (drawable) {
@@ -131,7 +132,8 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
             dl::SoftMask mask;
             mask.kind = dl::SoftMaskKind::kAlpha;
             mask.content = mBuilder.beginSubList();
-            for (const ClipChild& child : children) drawClipChild(child);
+            for (const ClipChild& child : children)
+                drawClipChild(child);
             mBuilder.endSubList();
             dl::Group group;
             group.isolated = true;
@@ -200,8 +202,9 @@ std::optional<uint32_t> SvgConverter::maskSoftMask(uint32_t mask, const Frame& f
     }
     if (w > 0 && h > 0) {
         dl::SoftMask soft;
-        soft.kind = propertyOf(m, "mask-type", "luminance") == "alpha" ? dl::SoftMaskKind::kAlpha
-                                                                       : dl::SoftMaskKind::kLuminosity;
+        soft.kind = propertyOf(m, "mask-type", "luminance") == "alpha"
+                        ? dl::SoftMaskKind::kAlpha
+                        : dl::SoftMaskKind::kLuminosity;
         soft.content = mBuilder.beginSubList();
         // A mask on the mask element masks its content (CSS Masking §7.1).
         std::optional<uint32_t> inner = dl::kNone;
@@ -209,7 +212,8 @@ std::optional<uint32_t> SvgConverter::maskSoftMask(uint32_t mask, const Frame& f
             const uint32_t other = referenced(*id, {"mask"});
             // A chain of masks on masks that comes back to one being drawn is ignored as a
             // whole, as resvg does (masking/mask/recursive-on-self).
-            if (other != kNoElement && !maskChainReturns(other)) inner = maskSoftMask(other, frame, box);
+            if (other != kNoElement && !maskChainReturns(other))
+                inner = maskSoftMask(other, frame, box);
         }
         if (inner) {
             if (*inner != dl::kNone) {
@@ -225,7 +229,8 @@ std::optional<uint32_t> SvgConverter::maskSoftMask(uint32_t mask, const Frame& f
             Frame content;
             content.ctm = frame.ctm;
             if (contentBox)
-                content.ctm = dl::Affine{box.width(), 0, 0, box.height(), box.x0, box.y0}.then(frame.ctm);
+                content.ctm =
+                    dl::Affine{box.width(), 0, 0, box.height(), box.x0, box.y0}.then(frame.ctm);
             content.style = styleOf(mask);
             content.viewport = frame.viewport;
             renderChildren(mask, content);
@@ -240,7 +245,8 @@ std::optional<uint32_t> SvgConverter::maskSoftMask(uint32_t mask, const Frame& f
 }
 
 bool SvgConverter::maskChainReturns(uint32_t mask) const {
-    for (uint32_t i = mask, steps = 0; i != kNoElement && steps <= mSvgLimits.maxReferenceDepth; ++steps) {
+    for (uint32_t i = mask, steps = 0; i != kNoElement && steps <= mSvgLimits.maxReferenceDepth;
+         ++steps) {
         if (std::find(mReferenceStack.begin(), mReferenceStack.end(), i) != mReferenceStack.end())
             return true;
         const auto id = parseFuncIri(propertyOf(mDoc.at(i), "mask", "none"));
@@ -249,13 +255,15 @@ bool SvgConverter::maskChainReturns(uint32_t mask) const {
     return false;
 }
 
-void SvgConverter::renderMarkers(const Element& e, const dl::PathBuilder& path, const Frame& frame) {
+void SvgConverter::renderMarkers(const Element& e, const dl::PathBuilder& path,
+                                 const Frame& frame) {
     (void)e;
     const Style& s = frame.style;
     if (s.markerStart.empty() && s.markerMid.empty() && s.markerEnd.empty()) return;
     const std::vector<MarkerVertex> vertices = markerVertices(path);
     if (vertices.empty()) return;
-    const double strokeWidth = resolveLength(s.strokeWidth, Axis::kOther, frame.viewport, s.fontSize);
+    const double strokeWidth =
+        resolveLength(s.strokeWidth, Axis::kOther, frame.viewport, s.fontSize);
     Frame context = frame;
     context.contextFill = resolvePaint(s.fill, frame);
     context.contextStroke = resolvePaint(s.stroke, frame);
@@ -268,7 +276,8 @@ void SvgConverter::renderMarkers(const Element& e, const dl::PathBuilder& path, 
         renderMarker(marker, context, v.at, v.angle, strokeWidth, start);
     };
     place(s.markerStart, vertices.front(), true);
-    for (size_t i = 1; i + 1 < vertices.size(); ++i) place(s.markerMid, vertices[i], false);
+    for (size_t i = 1; i + 1 < vertices.size(); ++i)
+        place(s.markerMid, vertices[i], false);
     place(s.markerEnd, vertices.back(), false);
 }
 
@@ -305,7 +314,8 @@ void SvgConverter::renderMarker(uint32_t marker, const Frame& frame, dl::Point a
                                          .then(rotation(rotate))
                                          .then(dl::Affine::translate(at.x, at.y))
                                          .then(frame.ctm);
-        // overflow: inherit takes the parent's specified value (painting/overflow/inherit-on-marker).
+        // overflow: inherit takes the parent's specified value
+        // (painting/overflow/inherit-on-marker).
         std::string_view overflow = propertyOf(m, "overflow", "hidden");
         for (uint32_t p = m.parent; overflow == "inherit" && p != kNoElement; p = mDoc.at(p).parent)
             overflow = propertyOf(mDoc.at(p), "overflow", "visible");

@@ -3,7 +3,6 @@
 // domain over the painted area, stop opacity as a luminosity soft mask, and patterns (§13.3) as
 // tiling patterns.
 #include "svg_converter.h"
-
 #include "svg_geometry.h"
 
 #include <algorithm>
@@ -65,7 +64,8 @@ PaintSpec SvgConverter::resolvePaint(const PaintSpec& paint, const Frame& frame)
 
 uint32_t SvgConverter::solidPaint(const Color& color, float alpha) {
     // One paint per color and alpha: documents repeat a few colors many times.
-    const std::array<float, 4> key{color.r, color.g, color.b, std::clamp(alpha * color.a, 0.0f, 1.0f)};
+    const std::array<float, 4> key{color.r, color.g, color.b,
+                                   std::clamp(alpha * color.a, 0.0f, 1.0f)};
     const auto it = mSolidPaints.find(key);
     if (it != mSolidPaints.end()) return it->second;
     const float rgb[3] = {color.r, color.g, color.b};
@@ -108,17 +108,20 @@ std::optional<StrokeSpec> SvgConverter::strokeStyle(const Frame& frame) {
     // SVG 1.1 §11.4: a negative entry is an error and a zero sum draws a solid line.
     if (!valid || !(sum > 0) || dashes.size() > mLimits.maxDashes) dashes.clear();
     style.dashPhase =
-        dashes.empty() ? 0 : float(resolveLength(s.dashOffset, Axis::kOther, frame.viewport, s.fontSize));
+        dashes.empty()
+            ? 0
+            : float(resolveLength(s.dashOffset, Axis::kOther, frame.viewport, s.fontSize));
     if (dashes.size() % 2 == 1 && dashes.size() * 2 <= mLimits.maxDashes) {
         const size_t n = dashes.size();
-        for (size_t i = 0; i < n; ++i) dashes.push_back(dashes[i]);
+        for (size_t i = 0; i < n; ++i)
+            dashes.push_back(dashes[i]);
     }
     return StrokeSpec{style, std::move(dashes)};
 }
 
-void SvgConverter::paintPath(uint32_t pathId, const Frame& frame,
-                             const PaintSpec& spec, float opacity, const dl::Rect& box,
-                             const StrokeSpec* stroke, dl::FillRule rule) {
+void SvgConverter::paintPath(uint32_t pathId, const Frame& frame, const PaintSpec& spec,
+                             float opacity, const dl::Rect& box, const StrokeSpec* stroke,
+                             dl::FillRule rule) {
     using Kind = PaintSpec::Kind;
     const PaintSpec paint = resolvePaint(spec, frame);
     const uint32_t transform = transformId(frame.ctm);
@@ -134,7 +137,8 @@ void SvgConverter::paintPath(uint32_t pathId, const Frame& frame,
         return;
     }
     if (paint.kind != Kind::kServer) return;
-    const uint32_t server = referenced(paint.server, {"linearGradient", "radialGradient", "pattern"});
+    const uint32_t server =
+        referenced(paint.server, {"linearGradient", "radialGradient", "pattern"});
     if (server == kNoElement) {
         // SVG 1.1 §11.2: the fallback, else nothing (resvg draws nothing, as we do).
         if (paint.fallbackKind == Kind::kColor) emit(solidPaint(paint.fallbackColor, opacity));
@@ -171,10 +175,8 @@ void SvgConverter::paintPath(uint32_t pathId, const Frame& frame,
     mBuilder.endGroup();
 }
 
-std::optional<SvgConverter::ServerPaint> SvgConverter::serverPaint(uint32_t server,
-                                                                   const Frame& frame,
-                                                                   const dl::Rect& box,
-                                                                   float alpha) {
+std::optional<SvgConverter::ServerPaint>
+SvgConverter::serverPaint(uint32_t server, const Frame& frame, const dl::Rect& box, float alpha) {
     if (mDoc.at(server).name == "pattern") return patternPaint(server, frame, box, alpha);
     return gradientPaint(server, frame, box, alpha);
 }
@@ -185,7 +187,8 @@ const std::string* SvgConverter::serverAttribute(uint32_t server, std::string_vi
     // from-radialGradient).
     static constexpr std::string_view kShared[] = {"gradientUnits", "gradientTransform",
                                                    "spreadMethod", "transform-origin"};
-    const bool shared = std::find(std::begin(kShared), std::end(kShared), name) != std::end(kShared);
+    const bool shared =
+        std::find(std::begin(kShared), std::end(kShared), name) != std::end(kShared);
     const std::string& kind = mDoc.at(server).name;
     std::vector<uint32_t> seen;
     for (uint32_t i = server; i != kNoElement;) {
@@ -254,8 +257,10 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
             sc = mDoc.at(p).property("stop-color");
         if (sc) {
             const std::string_view t = trim(*sc);
-            if (t == "currentColor") color = style.color;
-            else if (const auto parsed = parseColor(t)) color = *parsed;
+            if (t == "currentColor")
+                color = style.color;
+            else if (const auto parsed = parseColor(t))
+                color = *parsed;
         }
         if (const std::string* so = s.property("stop-opacity"))
             color.a *= parseOpacity(*so).value_or(1);
@@ -275,7 +280,8 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
     const std::string* transformText = serverAttribute(gradient, "gradientTransform");
     dl::Affine gradientTransform;
     if (transformText)
-        gradientTransform = aboutOrigin(parseTransform(*transformText).value_or(dl::Affine{}), g, frame);
+        gradientTransform =
+            aboutOrigin(parseTransform(*transformText).value_or(dl::Affine{}), g, frame);
     // A transform that cannot be inverted is ignored, as resvg does
     // (radialGradient/invalid-gradientTransform).
     if (gradientTransform.determinant() == 0) gradientTransform = dl::Affine::identity();
@@ -289,7 +295,7 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
         return resolveLength(value, axis, unitViewport, frame.style.fontSize);
     };
     const std::string* spreadText = serverAttribute(gradient, "spreadMethod");
-    const Spread spread = !spreadText                    ? Spread::kPad
+    const Spread spread = !spreadText                      ? Spread::kPad
                           : trim(*spreadText) == "reflect" ? Spread::kReflect
                           : trim(*spreadText) == "repeat"  ? Spread::kRepeat
                                                            : Spread::kPad;
@@ -313,7 +319,8 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
         const double x1 = coordinate("x1", Axis::kX, 0), y1 = coordinate("y1", Axis::kY, 0);
         const double x2 = coordinate("x2", Axis::kX, 100), y2 = coordinate("y2", Axis::kY, 0);
         // SVG 1.1 §13.2.2: coincident ends paint the last stop's color.
-        if (x1 == x2 && y1 == y2) return ServerPaint{solidPaint(stops.back().color, alpha), dl::kNone};
+        if (x1 == x2 && y1 == y2)
+            return ServerPaint{solidPaint(stops.back().color, alpha), dl::kNone};
         shading.kind = dl::ShadingKind::kAxial;
         shading.coords = {float(x1), float(y1), float(x2), float(y2), 0, 0};
     }
@@ -324,8 +331,8 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
         const dl::Affine toGradient = toUser.inverse();
         const float grow = std::max(box.width(), box.height());
         const dl::Rect area{box.x0 - grow, box.y0 - grow, box.x1 + grow, box.y1 + grow};
-        const dl::Point corners[4] = {{area.x0, area.y0}, {area.x1, area.y0}, {area.x0, area.y1},
-                                      {area.x1, area.y1}};
+        const dl::Point corners[4] = {
+            {area.x0, area.y0}, {area.x1, area.y0}, {area.x0, area.y1}, {area.x1, area.y1}};
         double tMax = 1, tMin = 0;
         const auto& c = shading.coords;
         for (const dl::Point corner : corners) {
@@ -349,13 +356,21 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
             // circle at t: centre f + t (c − f), radius fr + t (r − fr)
             const float k = float(t1);
             auto& cc = shading.coords;
-            cc = {cc[0], cc[1], cc[2], cc[0] + (cc[3] - cc[0]) * k, cc[1] + (cc[4] - cc[1]) * k,
+            cc = {cc[0],
+                  cc[1],
+                  cc[2],
+                  cc[0] + (cc[3] - cc[0]) * k,
+                  cc[1] + (cc[4] - cc[1]) * k,
                   cc[2] + (cc[5] - cc[2]) * k};
         } else {
             auto& cc = shading.coords;
             const float dx = cc[2] - cc[0], dy = cc[3] - cc[1];
-            cc = {cc[0] + dx * float(t0), cc[1] + dy * float(t0), cc[0] + dx * float(t1),
-                  cc[1] + dy * float(t1), 0, 0};
+            cc = {cc[0] + dx * float(t0),
+                  cc[1] + dy * float(t0),
+                  cc[0] + dx * float(t1),
+                  cc[1] + dy * float(t1),
+                  0,
+                  0};
         }
     }
     shading.domain = {float(t0), float(t1), 0, 1};
@@ -394,10 +409,8 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
     return out;
 }
 
-std::optional<SvgConverter::ServerPaint> SvgConverter::patternPaint(uint32_t pattern,
-                                                                    const Frame& frame,
-                                                                    const dl::Rect& box,
-                                                                    float alpha) {
+std::optional<SvgConverter::ServerPaint>
+SvgConverter::patternPaint(uint32_t pattern, const Frame& frame, const dl::Rect& box, float alpha) {
     const auto attribute = [&](std::string_view name) { return serverAttribute(pattern, name); };
     const std::string* unitsText = attribute("patternUnits");
     const bool userSpace = unitsText && trim(*unitsText) == "userSpaceOnUse";
@@ -421,7 +434,8 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::patternPaint(uint32_t pat
     if (!(w > 0 && h > 0)) return std::nullopt;
     dl::Affine patternTransform;
     if (const std::string* t = attribute("patternTransform"))
-        patternTransform = aboutOrigin(parseTransform(*t).value_or(dl::Affine{}), mDoc.at(pattern), frame);
+        patternTransform =
+            aboutOrigin(parseTransform(*t).value_or(dl::Affine{}), mDoc.at(pattern), frame);
     if (patternTransform.determinant() == 0) patternTransform = dl::Affine::identity();
 
     // Cell space: the tile's top-left at the origin. Its content: a viewBox mapped onto the

@@ -5,7 +5,6 @@
 
 #include <libxml/parser.h>
 #include <libxml/tree.h>
-
 #include <memory>
 #include <string>
 #include <zlib.h>
@@ -38,8 +37,9 @@ class TreeCopier {
                           "SVG nesting depth over the limit maxNestingDepth = " +
                               std::to_string(mLimits.maxNestingDepth));
         if (mDoc.elements.size() >= mLimits.maxElements)
-            return Status(ErrorCode::kLimitExceeded, "SVG element count over the limit maxElements = " +
-                                                         std::to_string(mLimits.maxElements));
+            return Status(ErrorCode::kLimitExceeded,
+                          "SVG element count over the limit maxElements = " +
+                              std::to_string(mLimits.maxElements));
         const uint32_t index = static_cast<uint32_t>(mDoc.elements.size());
         mDoc.elements.emplace_back();
         {
@@ -69,7 +69,8 @@ class TreeCopier {
             } else if (child->type == XML_ENTITY_REF_NODE && entityDepth < 8 && child->children) {
                 xmlNode* entity = child->children; // the xmlEntity, whose children are content
                 if (entity->type == XML_ENTITY_DECL)
-                    TESSERA_RETURN_IF_ERROR(copyChildren(entity->children, index, depth, entityDepth + 1));
+                    TESSERA_RETURN_IF_ERROR(
+                        copyChildren(entity->children, index, depth, entityDepth + 1));
             }
         }
         return Status::ok();
@@ -138,9 +139,9 @@ void ignoreXmlError(void*, const char*, ...) {}
 
 Result<Document> parseDocument(std::span<const uint8_t> bytes, const SvgLimits& limits) {
     if (bytes.size() > limits.maxFileBytes)
-        return Status(ErrorCode::kLimitExceeded, "SVG file size " + std::to_string(bytes.size()) +
-                                                     " over the limit maxFileBytes = " +
-                                                     std::to_string(limits.maxFileBytes));
+        return Status(ErrorCode::kLimitExceeded,
+                      "SVG file size " + std::to_string(bytes.size()) +
+                          " over the limit maxFileBytes = " + std::to_string(limits.maxFileBytes));
     std::vector<uint8_t> inflated;
     if (bytes.size() >= 2 && bytes[0] == 0x1f && bytes[1] == 0x8b) {
         auto out = gunzip(bytes, limits.maxFileBytes);
@@ -159,13 +160,13 @@ Result<Document> parseDocument(std::span<const uint8_t> bytes, const SvgLimits& 
     if (!xml) {
         const xmlError* error = xmlGetLastError();
         std::string message = error && error->message ? error->message : "not well-formed XML";
-        while (!message.empty() && message.back() == '\n') message.pop_back();
+        while (!message.empty() && message.back() == '\n')
+            message.pop_back();
         return Status(ErrorCode::kParse, "SVG: " + message);
     }
     xmlNode* root = xmlDocGetRootElement(xml.get());
     if (!root || text(root->name) != "svg" || !inNamespace(root->ns, kSvgNamespace))
-        return Status(ErrorCode::kParse,
-                      "SVG: the root element is not <svg> in the SVG namespace");
+        return Status(ErrorCode::kParse, "SVG: the root element is not <svg> in the SVG namespace");
     Document document;
     TreeCopier copier(document, limits);
     if (Status s = copier.copy(root); !s) return s;

@@ -6,7 +6,6 @@
 /// the tree is built.
 
 #include "svg_dom.h"
-
 #include "tessera/dl/status.h"
 #include "tessera/import/importer.h"
 

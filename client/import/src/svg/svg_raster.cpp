@@ -4,7 +4,6 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
-
 #include <exception>
 #include <memory>
 #include <string>

@@ -3,8 +3,8 @@
 /// Raster formats the display list does not carry encoded (GIF, WebP): decoded here, through
 /// OpenImageIO, into raw 8-bit RGBA samples (straight alpha), the first frame of an animation.
 
-#include "tessera/dl/status.h"
 #include "tessera/dl/limits.h"
+#include "tessera/dl/status.h"
 #include "tessera/dl/types.h"
 
 #include <cstdint>

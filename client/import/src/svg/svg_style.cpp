@@ -17,8 +17,7 @@ std::optional<Kind> keywordPaint(std::string_view text) {
     return std::nullopt;
 }
 
-template <class Parse>
-void apply(const Element& e, std::string_view name, Parse parse) {
+template <class Parse> void apply(const Element& e, std::string_view name, Parse parse) {
     const std::string* value = e.property(name);
     if (!value) return;
     const std::string_view text = trim(*value);
@@ -116,11 +115,12 @@ double resolveLength(const Length& length, Axis axis, const Viewport& viewport, 
     case LengthUnit::kEm: return length.value * fontSize;
     case LengthUnit::kEx: return length.value * fontSize / 2.0;
     case LengthUnit::kPercent: {
-        const double base = axis == Axis::kX   ? viewport.width
-                            : axis == Axis::kY ? viewport.height
-                                               : std::sqrt((viewport.width * viewport.width +
-                                                            viewport.height * viewport.height) /
-                                                           2.0);
+        const double base =
+            axis == Axis::kX ? viewport.width
+            : axis == Axis::kY
+                ? viewport.height
+                : std::sqrt((viewport.width * viewport.width + viewport.height * viewport.height) /
+                            2.0);
         return length.value / 100.0 * base;
     }
     }
@@ -143,9 +143,9 @@ Style computeStyle(const Style& parent, const Element& e, const Viewport& viewpo
     Style s = parent;
     apply(e, "font-size", [&](std::string_view t) {
         if (const auto l = parseLength(t); l && l->value >= 0)
-            s.fontSize = l->unit == LengthUnit::kPercent ? parent.fontSize * l->value / 100.0
-                                                         : resolveLength(*l, Axis::kOther, viewport,
-                                                                         parent.fontSize);
+            s.fontSize = l->unit == LengthUnit::kPercent
+                             ? parent.fontSize * l->value / 100.0
+                             : resolveLength(*l, Axis::kOther, viewport, parent.fontSize);
     });
     apply(e, "color", [&](std::string_view t) {
         if (t == "currentColor") return;

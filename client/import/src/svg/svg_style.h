@@ -6,7 +6,6 @@
 
 #include "svg_dom.h"
 #include "svg_values.h"
-
 #include "tessera/dl/types.h"
 
 #include <array>
@@ -17,7 +16,14 @@ namespace tessera::import::svg {
 
 /// A fill or stroke value (SVG 1.1 §11.2 <paint>, SVG 2 context-fill / context-stroke).
 struct PaintSpec {
-    enum class Kind : uint8_t { kNone, kColor, kCurrentColor, kServer, kContextFill, kContextStroke };
+    enum class Kind : uint8_t {
+        kNone,
+        kColor,
+        kCurrentColor,
+        kServer,
+        kContextFill,
+        kContextStroke
+    };
     Kind kind = Kind::kNone;
     Color color;        ///< kColor
     std::string server; ///< kServer: the id of a gradient or pattern
@@ -60,7 +66,7 @@ struct Style {
     std::string markerStart, markerMid, markerEnd; ///< ids, empty = none
     /// Paint order of fill (0), stroke (1) and markers (2) (SVG 2 paint-order).
     std::array<uint8_t, 3> paintOrder = {0, 1, 2};
-    double fontSize = 12;   ///< user units (resvg's default medium)
+    double fontSize = 12;     ///< user units (resvg's default medium)
     bool smoothImages = true; ///< image-rendering other than optimizeSpeed / pixelated
 };
 

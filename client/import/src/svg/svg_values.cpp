@@ -3,17 +3,16 @@
 // colors, numbers and lengths are small enough to read here, with SVG++'s keyword table.
 #include "svg_values.h"
 
-#include <svgpp/parser/path_data.hpp>
-#include <svgpp/parser/transform_list.hpp>
-#include <svgpp/policy/path.hpp>
-#include <svgpp/policy/transform.hpp>
-
 #include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <svgpp/parser/path_data.hpp>
+#include <svgpp/parser/transform_list.hpp>
+#include <svgpp/policy/path.hpp>
+#include <svgpp/policy/transform.hpp>
 
 namespace tessera::import::svg {
 namespace {
@@ -83,8 +82,7 @@ class PathEvents {
 /// SVG++ error policy: a syntax error is a `false`, not an exception.
 struct QuietErrors {
     using context_type = PathEvents;
-    template <class Tag, class Value>
-    static bool parse_failed(PathEvents&, Tag, const Value&) {
+    template <class Tag, class Value> static bool parse_failed(PathEvents&, Tag, const Value&) {
         return false;
     }
 };
@@ -138,17 +136,20 @@ std::optional<double> readNumber(std::string_view& text) {
     size_t i = 0;
     if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
     const size_t digitsStart = i;
-    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])))
+        ++i;
     if (i < text.size() && text[i] == '.') {
         ++i;
-        while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+        while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])))
+            ++i;
     }
     if (i == digitsStart || (i == digitsStart + 1 && text[digitsStart] == '.')) return std::nullopt;
     if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
         size_t j = i + 1;
         if (j < text.size() && (text[j] == '+' || text[j] == '-')) ++j;
         if (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) {
-            while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) ++j;
+            while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j])))
+                ++j;
             i = j;
         }
     }
@@ -161,7 +162,8 @@ std::optional<double> readNumber(std::string_view& text) {
 }
 
 void skipSpaces(std::string_view& text) {
-    while (!text.empty() && isSpace(text.front())) text.remove_prefix(1);
+    while (!text.empty() && isSpace(text.front()))
+        text.remove_prefix(1);
 }
 
 void skipSeparator(std::string_view& text) {
@@ -235,9 +237,9 @@ std::optional<Color> parseColorFunction(std::string_view name, std::string_view 
 
 std::optional<LengthUnit> unitNamed(std::string_view unit) {
     static constexpr std::pair<std::string_view, LengthUnit> kUnits[] = {
-        {"", LengthUnit::kNone}, {"px", LengthUnit::kPx}, {"pt", LengthUnit::kPt},
-        {"pc", LengthUnit::kPc}, {"mm", LengthUnit::kMm}, {"cm", LengthUnit::kCm},
-        {"in", LengthUnit::kIn}, {"em", LengthUnit::kEm}, {"ex", LengthUnit::kEx},
+        {"", LengthUnit::kNone},    {"px", LengthUnit::kPx}, {"pt", LengthUnit::kPt},
+        {"pc", LengthUnit::kPc},    {"mm", LengthUnit::kMm}, {"cm", LengthUnit::kCm},
+        {"in", LengthUnit::kIn},    {"em", LengthUnit::kEm}, {"ex", LengthUnit::kEx},
         {"%", LengthUnit::kPercent}};
     for (const auto& [name, value] : kUnits)
         if (equalsIgnoreCase(unit, name)) return value;
@@ -260,8 +262,10 @@ std::optional<Length> readLength(std::string_view& text) {
 } // namespace
 
 std::string_view trim(std::string_view text) {
-    while (!text.empty() && isSpace(text.front())) text.remove_prefix(1);
-    while (!text.empty() && isSpace(text.back())) text.remove_suffix(1);
+    while (!text.empty() && isSpace(text.front()))
+        text.remove_prefix(1);
+    while (!text.empty() && isSpace(text.back()))
+        text.remove_suffix(1);
     return text;
 }
 
@@ -269,8 +273,8 @@ bool parsePathData(std::string_view data, dl::PathBuilder& path) {
     PathEvents events(path);
     const std::string text(data);
     return svgpp::value_parser<tag::type::path_data, svgpp::path_policy<PathPolicy>,
-                               svgpp::error_policy<QuietErrors>>::parse(tag::attribute::d(),
-                                                                        events, text,
+                               svgpp::error_policy<QuietErrors>>::parse(tag::attribute::d(), events,
+                                                                        text,
                                                                         tag::source::attribute());
 }
 
@@ -301,7 +305,8 @@ std::optional<Color> parseColor(std::string_view text) {
     }
     if (equalsIgnoreCase(text, "transparent")) return Color{0, 0, 0, 0};
     for (const NamedColor& c : kNamedColors)
-        if (equalsIgnoreCase(text, c.name)) return Color{c.r / 255.0f, c.g / 255.0f, c.b / 255.0f, 1};
+        if (equalsIgnoreCase(text, c.name))
+            return Color{c.r / 255.0f, c.g / 255.0f, c.b / 255.0f, 1};
     return std::nullopt;
 }
 
@@ -375,8 +380,8 @@ std::optional<std::string_view> parseLocalIri(std::string_view text) {
     return text.substr(1);
 }
 
-void appendArc(dl::PathBuilder& path, dl::Point from, double rx, double ry,
-               double xAxisRotationDeg, bool largeArc, bool sweep, dl::Point to) {
+void appendArc(dl::PathBuilder& path, dl::Point from, double rx, double ry, double xAxisRotationDeg,
+               bool largeArc, bool sweep, dl::Point to) {
     rx = std::fabs(rx);
     ry = std::fabs(ry);
     if (from == to) return; // F.6.2: identical endpoints omit the arc
@@ -412,11 +417,13 @@ void appendArc(dl::PathBuilder& path, dl::Point from, double rx, double ry,
     if (!sweep && delta > 0) delta -= 2 * std::numbers::pi;
     if (sweep && delta < 0) delta += 2 * std::numbers::pi;
     // One cubic per quarter turn at most (error < 3e-4 of the radius).
-    const int segments = std::max(1, int(std::ceil(std::fabs(delta) / (std::numbers::pi / 2) - 1e-7)));
+    const int segments =
+        std::max(1, int(std::ceil(std::fabs(delta) / (std::numbers::pi / 2) - 1e-7)));
     const double step = delta / segments;
     const double k = 4.0 / 3.0 * std::tan(step / 4);
     const auto point = [&](double ex, double ey) {
-        return dl::Point{float(cosPhi * ex - sinPhi * ey + cx), float(sinPhi * ex + cosPhi * ey + cy)};
+        return dl::Point{float(cosPhi * ex - sinPhi * ey + cx),
+                         float(sinPhi * ex + cosPhi * ey + cy)};
     };
     double t = theta1;
     for (int i = 0; i < segments; ++i) {

@@ -55,7 +55,8 @@ std::string_view trim(std::string_view text);
 
 /// The id inside a FuncIRI `url(#id)` or `url('#id')` (and the rest of the value after it, for
 /// paint fallbacks, in `rest`); nullopt if `text` does not start with url(.
-std::optional<std::string_view> parseFuncIri(std::string_view text, std::string_view* rest = nullptr);
+std::optional<std::string_view> parseFuncIri(std::string_view text,
+                                             std::string_view* rest = nullptr);
 /// The id of an IRI `#id` (href); nullopt when it is not a local reference.
 std::optional<std::string_view> parseLocalIri(std::string_view text);
 
