@@ -118,7 +118,9 @@ Status readPaint(ReadContext& ctx, const Json& j, const std::string& path, Paint
     r.name("blend", p.blend, 0, kBlendModeCount - 1, blendModeName);
     r.index("shading", p.shading).index("pattern", p.pattern).index("transform", p.transform);
     uint32_t mode = p.overprintMode;
-    r.boolean("overprint", p.overprint).count("overprintMode", mode);
+    r.boolean("overprint", p.overprint)
+        .boolean("antialias", p.antialias)
+        .count("overprintMode", mode);
     p.overprintMode = uint8_t(std::min<uint32_t>(mode, 255));
     if (ctx.explicitFloats) {
         r.index("firstComponent", p.firstComponent);

@@ -145,6 +145,7 @@ void writePaint(JsonTextWriter& w, const DisplayListData& d, const Paint& p, boo
     indexField(w, "pattern", p.pattern, def.pattern);
     indexField(w, "transform", p.transform, def.transform);
     boolField(w, "overprint", p.overprint, def.overprint);
+    boolField(w, "antialias", p.antialias, def.antialias);
     if (p.overprintMode != def.overprintMode) {
         w.key("overprintMode");
         w.value(uint64_t{p.overprintMode});

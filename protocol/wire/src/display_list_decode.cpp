@@ -245,6 +245,7 @@ Status decodeDisplayListTable(const fb::DisplayList& in, const DecodeLimits& lim
         for (size_t i = 0; i < out.paints.size(); ++i) {
             out.paints[i].overprint = (overprint->Get(uint32_t(i)) & 1) != 0;
             out.paints[i].overprintMode = (overprint->Get(uint32_t(i)) & 2) != 0 ? 1 : 0;
+            out.paints[i].antialias = (overprint->Get(uint32_t(i)) & 4) == 0;
         }
     }
     TESSERA_RETURN_IF_ERROR(copyVector(in.strokes(), maxRes, "maxResources", "strokes", budget,

@@ -207,12 +207,14 @@ Offset<fb::DisplayList> encodeDisplayListTable(FlatBufferBuilder& b, const dl::D
     const auto floats = vectorOrNone(b, d.floats);
     const auto paints = packed<fb::Paint>(b, d.paints);
     flatbuffers::Offset<flatbuffers::Vector<uint8_t>> overprint;
-    if (std::any_of(d.paints.begin(), d.paints.end(),
-                    [](const dl::Paint& p) { return p.overprint || p.overprintMode != 0; })) {
+    if (std::any_of(d.paints.begin(), d.paints.end(), [](const dl::Paint& p) {
+            return p.overprint || p.overprintMode != 0 || !p.antialias;
+        })) {
         std::vector<uint8_t> flags;
         flags.reserve(d.paints.size());
         for (const dl::Paint& p : d.paints)
-            flags.push_back(uint8_t((p.overprint ? 1 : 0) | (p.overprintMode != 0 ? 2 : 0)));
+            flags.push_back(uint8_t((p.overprint ? 1 : 0) | (p.overprintMode != 0 ? 2 : 0) |
+                                    (p.antialias ? 0 : 4)));
         overprint = b.CreateVector(flags);
     }
     const auto strokes = packed<fb::StrokeStyle>(b, d.strokes);

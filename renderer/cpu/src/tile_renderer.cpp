@@ -624,6 +624,7 @@ void TileRenderer::prepareInkMask() {
 
 void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& command,
                          bool antialias) {
+    antialias = antialias && !command.aliased;
     const Clip& clip = top();
     if (clip.kind == Clip::Kind::kNone || command.geometry.points.empty()) return;
     const uint8_t* clipMask = clip.kind == Clip::Kind::kMask ? clip.mask.data() : nullptr;

@@ -85,6 +85,8 @@ Status checkPaint(const dl::DisplayList& list, uint32_t index, const dl::Command
         return unsupported(index, c, "tiling pattern paint", backend);
     if (p.overprint && backend == render::BackendKind::kGpu)
         return unsupported(index, c, "overprint", backend);
+    if (!p.antialias && backend == render::BackendKind::kGpu)
+        return unsupported(index, c, "an aliased paint (antialias off)", backend);
     if (p.blend != dl::BlendMode::kNormal && backend == render::BackendKind::kGpu)
         return unsupported(index, c, std::string("blend mode ") + dl::blendModeName(p.blend),
                            backend);
@@ -287,6 +289,7 @@ void SceneGeometry::buildCommand(const render::RenderOptions& options, uint32_t 
         c.tag == dl::CommandTag::kFillPath || c.tag == dl::CommandTag::kPushClipPath;
     out.blend = c.paint != dl::kNone ? list.paint(c.paint).blend : dl::BlendMode::kNormal;
     out.keepInks = c.paint != dl::kNone ? mKeepInks[c.paint] : 0;
+    out.aliased = c.paint != dl::kNone && !list.paint(c.paint).antialias;
     if (c.tag == dl::CommandTag::kDrawImage && c.paint != dl::kNone && out.keepInks != 0) {
         // An image names the channels of its own space (OPM applies to paths and text only).
         const dl::Image& image = list.data().images[c.resource];

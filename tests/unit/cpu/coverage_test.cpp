@@ -22,6 +22,30 @@ TEST(Coverage, AxisAlignedRectAtFractionalCoordinatesHasExactArea) {
     EXPECT_NEAR(image.pixel(10, 30)[3], 0.75 * 255, 1.0);
 }
 
+TEST(Coverage, AliasedPaintCoversWholePixelsByTheirCentres) {
+    // dl::Paint::antialias off (SVG shape-rendering crispEdges): a pixel is in iff its centre
+    // is, the antialiased paint beside it keeps its fractional edge.
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    PathBuilder left, right;
+    left.rect(10.25f, 10.25f, 10.5f, 10.5f);
+    right.rect(40.25f, 10.25f, 10.5f, 10.5f);
+    const float red[] = {1, 0, 0};
+    dl::Paint aliased;
+    aliased.antialias = false;
+    const uint32_t aliasedPaint = b.addPaint(aliased, red);
+    b.fillPath(b.addPath(left), 0, FillRule::kNonZero, aliasedPaint);
+    b.fillPath(b.addPath(right), 0, FillRule::kNonZero, b.addSolidPaint(dl::kDeviceRGB, red));
+    auto list = b.build();
+    ASSERT_TRUE(list) << list.status().toString();
+    const auto image = renderCpu(*list, 64, 64);
+    // x = 10.25 .. 20.75: centres 10.5 .. 20.5 are inside, so columns 10..20 (11 pixels).
+    for (int x = 8; x < 24; ++x) {
+        const uint8_t alpha = image.pixel(x, 15)[3];
+        EXPECT_EQ(alpha, x >= 10 && x <= 20 ? 255 : 0) << x;
+    }
+    EXPECT_NEAR(image.pixel(40, 15)[3], 0.75 * 255, 1.0);
+}
+
 TEST(Coverage, RotatedSquareHasExactArea) {
     PathBuilder p;
     p.moveTo(50, 10).lineTo(90, 50).lineTo(50, 90).lineTo(10, 50).close();

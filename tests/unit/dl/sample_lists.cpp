@@ -244,6 +244,10 @@ DisplayListData everythingData() {
         overprinting.overprint = true;
         overprinting.overprintMode = 1;
         b.addPaint(overprinting, cmyk);
+        // An aliased fill (SVG shape-rendering crispEdges).
+        Paint aliased;
+        aliased.antialias = false;
+        b.addPaint(aliased, red);
         b.setPaperBackdrop(true);
     }
     const std::vector<uint32_t> shadingPaints = addShadings(b, ids);
@@ -297,7 +301,7 @@ auto tie(const PathRange& p) {
 }
 auto tie(const Paint& p) {
     return std::tie(p.kind, p.blend, p.alpha, p.space, p.firstComponent, p.shading, p.pattern,
-                    p.transform, p.overprint, p.overprintMode);
+                    p.transform, p.overprint, p.overprintMode, p.antialias);
 }
 auto tie(const StrokeStyle& s) {
     return std::tie(s.width, s.join, s.cap, s.miterLimit, s.firstDash, s.dashCount, s.dashPhase);

@@ -92,6 +92,18 @@ TEST(SvgFrontEnd, LinearGradientIsAnAxialShadingAndStopOpacityAMask) {
     EXPECT_EQ(r.list.data().softMasks[group.softMask].kind, dl::SoftMaskKind::kLuminosity);
 }
 
+TEST(SvgFrontEnd, ShapeRenderingCrispEdgesIsAnAliasedPaintAndInherits) {
+    const ImportResult r = importOrFail(
+        svg("<g shape-rendering=\"crispEdges\"><rect width=\"10\" height=\"10\" fill=\"red\"/>"
+            "<rect x=\"20\" width=\"10\" height=\"10\" fill=\"red\" "
+            "shape-rendering=\"geometricPrecision\"/></g>"),
+        "svg");
+    const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
+    ASSERT_EQ(fills.size(), 2u);
+    EXPECT_FALSE(r.list.paint(fills[0].paint).antialias);
+    EXPECT_TRUE(r.list.paint(fills[1].paint).antialias);
+}
+
 TEST(SvgFrontEnd, GradientWithoutStopsUsesTheFallbackColor) {
     const ImportResult r = importOrFail(svg("<linearGradient id=\"g\"/><rect width=\"10\" "
                                             "height=\"10\" fill=\"url(#g) #00ff00\"/>"),

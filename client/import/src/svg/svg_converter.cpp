@@ -43,11 +43,6 @@ bool isNonRendering(std::string_view name) {
     return std::find(std::begin(kNames), std::end(kNames), name) != std::end(kNames);
 }
 
-bool isShape(std::string_view name) {
-    return name == "rect" || name == "circle" || name == "ellipse" || name == "line" ||
-           name == "polyline" || name == "polygon" || name == "path";
-}
-
 std::optional<dl::BlendMode> blendModeNamed(std::string_view t) {
     static constexpr std::pair<std::string_view, dl::BlendMode> kModes[] = {
         {"normal", dl::BlendMode::kNormal},
@@ -69,11 +64,6 @@ std::optional<dl::BlendMode> blendModeNamed(std::string_view t) {
     for (const auto& [name, mode] : kModes)
         if (t == name) return mode;
     return std::nullopt;
-}
-
-std::string_view propertyOr(const Element& e, std::string_view name, std::string_view fallback) {
-    const std::string* v = e.property(name);
-    return v ? trim(*v) : fallback;
 }
 
 } // namespace
@@ -253,7 +243,7 @@ dl::Point SvgConverter::transformOrigin(std::string_view text, const Frame& fram
 void SvgConverter::renderElement(uint32_t index, const Frame& parent) {
     const Element& e = mDoc.at(index);
     if (e.foreign || isNonRendering(e.name)) return;
-    if (propertyOr(e, "display", "inline") == "none") return;
+    if (e.propertyOr("display", "inline") == "none") return;
     if (!passesConditions(e)) return;
     renderWithEffects(index, parent);
 }
@@ -266,14 +256,14 @@ void SvgConverter::renderWithEffects(uint32_t index, const Frame& parent) {
     if (local.determinant() == 0 || !local.isFinite()) return;
     frame.ctm = local.then(parent.ctm);
 
-    const float opacity = parseOpacity(propertyOr(e, "opacity", "1")).value_or(1);
+    const float opacity = parseOpacity(e.propertyOr("opacity", "1")).value_or(1);
     const dl::BlendMode blend =
-        blendModeNamed(propertyOr(e, "mix-blend-mode", "normal")).value_or(dl::BlendMode::kNormal);
-    const bool isolate = propertyOr(e, "isolation", "auto") == "isolate";
+        blendModeNamed(e.propertyOr("mix-blend-mode", "normal")).value_or(dl::BlendMode::kNormal);
+    const bool isolate = e.propertyOr("isolation", "auto") == "isolate";
     if (const std::string* filter = e.property("filter"); filter && trim(*filter) != "none")
         mWarnings.add("svg filter (drawn unfiltered)");
-    const std::optional<std::string_view> clipId = parseFuncIri(propertyOr(e, "clip-path", "none"));
-    const std::optional<std::string_view> maskId = parseFuncIri(propertyOr(e, "mask", "none"));
+    const std::optional<std::string_view> clipId = parseFuncIri(e.propertyOr("clip-path", "none"));
+    const std::optional<std::string_view> maskId = parseFuncIri(e.propertyOr("mask", "none"));
     const uint32_t clip = clipId ? referenced(*clipId, {"clipPath"}) : kNoElement;
     const uint32_t mask = maskId ? referenced(*maskId, {"mask"}) : kNoElement;
     // A clip-path or mask naming nothing usable is ignored (resvg); one naming an element that
@@ -321,7 +311,7 @@ void SvgConverter::renderContent(uint32_t index, const Frame& frame) {
         renderUse(index, frame);
     } else if (e.name == "switch") {
         renderSwitch(index, frame);
-    } else if (isShape(e.name)) {
+    } else if (isShapeElement(e.name)) {
         renderShape(index, frame);
     } else if (e.name == "image") {
         renderImage(index, frame);
@@ -382,7 +372,7 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Leng
             inner.viewport = {(*vb)[2], (*vb)[3]};
     }
     // SVG 1.1 §14.3.3: a nested viewport clips unless overflow is visible or auto.
-    const std::string_view overflow = propertyOr(e, "overflow", "hidden");
+    const std::string_view overflow = e.propertyOr("overflow", "hidden");
     const bool clip = !root && overflow != "visible" && overflow != "auto";
     if (clip) {
         dl::PathBuilder rect;
@@ -429,7 +419,7 @@ void SvgConverter::renderUse(uint32_t index, const Frame& frame) {
         // The use's width and height size the viewport (SVG 1.1 §5.6), for this one only.
         mUseWidth = e.attribute("width") ? parseLength(*e.attribute("width")) : std::nullopt;
         mUseHeight = e.attribute("height") ? parseLength(*e.attribute("height")) : std::nullopt;
-        if (propertyOr(t, "display", "inline") != "none") renderWithEffects(target, inner);
+        if (t.propertyOr("display", "inline") != "none") renderWithEffects(target, inner);
         mUseWidth.reset();
         mUseHeight.reset();
     } else {
@@ -495,7 +485,7 @@ void SvgConverter::renderShape(uint32_t index, const Frame& frame) {
         } else if (step == 1) {
             const auto stroke = strokeStyle(frame);
             if (!stroke) continue;
-            if (propertyOr(e, "vector-effect", "none") == "non-scaling-stroke") {
+            if (e.propertyOr("vector-effect", "none") == "non-scaling-stroke") {
                 // SVG 2 §13.8: the stroke is drawn in the host (page) coordinate system.
                 dl::PathBuilder mapped = transformPath(path, frame.ctm);
                 Frame page = frame;
@@ -580,7 +570,7 @@ bool SvgConverter::shapePath(const Element& e, const Frame& frame, dl::PathBuild
 dl::Rect SvgConverter::objectBoundingBox(uint32_t element, const Frame& frame) const {
     dl::Rect box = dl::Rect::empty();
     const Element& e = mDoc.at(element);
-    if (isShape(e.name)) {
+    if (isShapeElement(e.name)) {
         dl::PathBuilder path;
         if (shapePath(e, frame, path)) box = pathBounds(path);
     } else if (e.name == "image") {
@@ -596,9 +586,9 @@ void SvgConverter::unionBoundingBox(uint32_t element, const Frame& frame, const 
                                     dl::Rect& box, uint32_t depth, bool withStroke) const {
     const Element& e = mDoc.at(element);
     if (e.foreign || isNonRendering(e.name) || depth > mSvgLimits.maxReferenceDepth) return;
-    if (propertyOr(e, "display", "inline") == "none") return;
+    if (e.propertyOr("display", "inline") == "none") return;
     const dl::Affine local = localTransform(e, frame).then(m);
-    if (isShape(e.name) || e.name == "image") {
+    if (isShapeElement(e.name) || e.name == "image") {
         dl::Rect own = objectBoundingBox(element, frame);
         if (withStroke && own.x1 >= own.x0 && own.y1 >= own.y0) {
             const Style style = styleOf(element);

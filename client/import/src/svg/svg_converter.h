@@ -17,7 +17,6 @@
 #include "tessera/import/importer.h"
 
 #include <array>
-#include <functional>
 #include <initializer_list>
 #include <map>
 #include <optional>
@@ -27,8 +26,6 @@
 namespace tessera::import::svg {
 
 /// What converting one element needs from its ancestors.
-struct ClipChild;
-
 struct Frame {
     dl::Affine ctm;    ///< user space → the space of the list being written
     Style style;       ///< inherited (computed) style
@@ -46,6 +43,13 @@ struct Frame {
 struct StrokeSpec {
     dl::StrokeStyle style;
     std::vector<float> dashes;
+};
+
+/// One child of a clip path, resolved through <use>: the shape element, and the frame (user
+/// space → page, computed style) it is drawn in.
+struct ClipChild {
+    uint32_t shape;
+    Frame frame;
 };
 
 /// Clips and groups opened around one element, closed in reverse order.
@@ -141,7 +145,8 @@ class SvgConverter {
     const std::string* serverAttribute(uint32_t server, std::string_view name) const;
     /// The first element of the href chain that has children of the given kind.
     uint32_t serverWithChildren(uint32_t server, bool stops) const;
-    uint32_t solidPaint(const Color& color, float alpha);
+    /// A DeviceRGB paint of `color` at alpha × its alpha, shared with an equal one added before.
+    uint32_t solidPaint(const Color& color, float alpha, bool antialias = true);
     /// The display list's stroke for `stroke`, shared with an equal one added before.
     uint32_t strokeId(const StrokeSpec& stroke);
     std::optional<StrokeSpec> strokeStyle(const Frame& frame);
@@ -161,11 +166,14 @@ class SvgConverter {
     /// A marker at `at`; `start`: the path's first vertex (orient="auto-start-reverse").
     void renderMarker(uint32_t marker, const Frame& frame, dl::Point at, double angleDeg,
                       double strokeWidth, bool start);
+    /// The shapes a clip path is made of (SVG 1.1 §14.3.5: shapes, and uses of shapes), each in
+    /// its frame; `content` is the clip path's content frame.
+    std::vector<ClipChild> clipChildren(uint32_t clipPath, const Frame& content) const;
     /// The path of a clip path's child; false when it draws nothing (invisible, zero-size).
-    bool child0Path(const struct ClipChild& child, dl::PathBuilder& path) const;
+    bool clipChildPath(const ClipChild& child, dl::PathBuilder& path) const;
     /// Fills a clip path's child opaque (the content of a clip path's alpha mask), under the
     /// child's own clip-path.
-    void drawClipChild(const struct ClipChild& child);
+    void drawClipChild(const ClipChild& child);
 
     // --- images (svg_image.cpp)
     void renderImage(uint32_t element, const Frame& frame);
@@ -197,7 +205,7 @@ class SvgConverter {
     Viewport mRootSize;
     dl::Point mRootOrigin{0, 0}; ///< the drawing's top-left when it sets the page (no size)
     std::optional<Length> mUseWidth, mUseHeight;           ///< a <use>'s size for the svg it draws
-    std::map<std::array<float, 4>, uint32_t> mSolidPaints; ///< r, g, b, alpha → paint
+    std::map<std::array<float, 5>, uint32_t> mSolidPaints; ///< r, g, b, alpha, aa → paint
     std::vector<std::pair<StrokeSpec, uint32_t>> mStrokes; ///< strokes added, up to 64
     std::vector<uint32_t> mReferenceStack;
     uint64_t mExpansions = 0;

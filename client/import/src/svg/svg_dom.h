@@ -38,7 +38,25 @@ struct Element {
         const auto it = properties.find(key);
         return it == properties.end() ? nullptr : &it->second;
     }
+    /// The property's value without surrounding white space, or `fallback` when it is unset.
+    std::string_view propertyOr(std::string_view key, std::string_view fallback) const {
+        const std::string* value = property(key);
+        if (!value) return fallback;
+        std::string_view v = *value;
+        const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+        while (!v.empty() && space(v.front()))
+            v.remove_prefix(1);
+        while (!v.empty() && space(v.back()))
+            v.remove_suffix(1);
+        return v;
+    }
 };
+
+/// Whether `name` is one of SVG's basic shapes or path (SVG 2 §10: the shape elements).
+inline bool isShapeElement(std::string_view name) {
+    return name == "rect" || name == "circle" || name == "ellipse" || name == "line" ||
+           name == "polyline" || name == "polygon" || name == "path";
+}
 
 /// The whole tree. elements[root] is the outermost <svg>.
 struct Document {

@@ -187,7 +187,7 @@ double bisect(double inDeg, double outDeg) {
 struct Segment {
     dl::Point from, to;
     double startDir = 0, endDir = 0;
-    bool startsSubpath = false, closes = false;
+    bool startsSubpath = false;
 };
 
 /// The tangent direction from a to b, or from the next distinct point.
@@ -237,7 +237,6 @@ std::vector<MarkerVertex> markerVertices(const dl::PathBuilder& path) {
         case dl::Verb::kClose:
             s.to = start;
             s.startDir = s.endDir = directionDeg(s.from, s.to);
-            s.closes = true;
             break;
         }
         s.startsSubpath = newSubpath;

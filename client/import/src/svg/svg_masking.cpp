@@ -16,16 +16,6 @@
 namespace tessera::import::svg {
 namespace {
 
-std::string_view propertyOf(const Element& e, std::string_view name, std::string_view fallback) {
-    const std::string* v = e.property(name);
-    return v ? trim(*v) : fallback;
-}
-
-bool isShapeName(std::string_view name) {
-    return name == "rect" || name == "circle" || name == "ellipse" || name == "line" ||
-           name == "polyline" || name == "polygon" || name == "path";
-}
-
 dl::Affine rotation(double degrees) {
     const double r = degrees * std::numbers::pi / 180.0;
     const float c = float(std::cos(r)), s = float(std::sin(r));
@@ -34,43 +24,35 @@ dl::Affine rotation(double degrees) {
 
 } // namespace
 
-/// One child of a clip path, resolved through <use>: the shape element, its user space → page
-/// and its computed style.
-struct ClipChild {
-    uint32_t shape;
-    Frame frame;
-};
-
-static void collectClipChildren(
-    const Document& doc, uint32_t clip, const Frame& content, const Style& clipStyle,
-    const std::function<dl::Affine(const Element&, const Frame&)>& local,
-    const std::function<double(const Element&, std::string_view, Axis, const Frame&)>& len,
-    std::vector<ClipChild>& out) {
-    for (const uint32_t c : doc.at(clip).children) {
-        const Element& e = doc.at(c);
-        if (e.foreign || propertyOf(e, "display", "inline") == "none") continue;
+std::vector<ClipChild> SvgConverter::clipChildren(uint32_t clip, const Frame& content) const {
+    std::vector<ClipChild> out;
+    const Style clipStyle = styleOf(clip);
+    for (const uint32_t c : mDoc.at(clip).children) {
+        const Element& e = mDoc.at(c);
+        if (e.foreign || e.propertyOr("display", "inline") == "none") continue;
         Frame f = content;
         f.style = computeStyle(clipStyle, e, content.viewport);
-        f.ctm = local(e, content).then(content.ctm);
-        if (isShapeName(e.name)) {
+        f.ctm = localTransform(e, content).then(content.ctm);
+        if (isShapeElement(e.name)) {
             out.push_back({c, f});
         } else if (e.name == "use") {
             // SVG 1.1 §14.3.5: a use may only reference a shape (or text) directly.
             const std::string* href = e.attribute("href");
             const auto id = href ? parseLocalIri(*href) : std::nullopt;
-            const uint32_t target = id ? doc.find(*id) : kNoElement;
-            if (target == kNoElement || !isShapeName(doc.at(target).name)) continue;
-            const Element& t = doc.at(target);
-            if (propertyOf(t, "display", "inline") == "none") continue;
+            const uint32_t target = id ? mDoc.find(*id) : kNoElement;
+            if (target == kNoElement || !isShapeElement(mDoc.at(target).name)) continue;
+            const Element& t = mDoc.at(target);
+            if (t.propertyOr("display", "inline") == "none") continue;
             Frame tf = f;
             tf.style = computeStyle(f.style, t, content.viewport);
-            tf.ctm = local(t, f)
-                         .then(dl::Affine::translate(float(len(e, "x", Axis::kX, f)),
-                                                     float(len(e, "y", Axis::kY, f))))
+            tf.ctm = localTransform(t, f)
+                         .then(dl::Affine::translate(float(length(e, "x", Axis::kX, f, 0)),
+                                                     float(length(e, "y", Axis::kY, f, 0))))
                          .then(f.ctm);
             out.push_back({target, tf});
         }
     }
+    return out;
 }
 
 bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rect& box,
@@ -80,9 +62,7 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
     bool drawable = true;
     // §14.3.5: clipPathUnits=objectBoundingBox maps the unit square onto the box.
     dl::Affine units;
-    if (propertyOf(c, "clipPathUnits", "") == "objectBoundingBox" ||
-        (c.attribute("clipPathUnits") &&
-         trim(*c.attribute("clipPathUnits")) == "objectBoundingBox")) {
+    if (const std::string* u = c.attribute("clipPathUnits"); u && trim(*u) == "objectBoundingBox") {
         if (!(box.width() > 0 && box.height() > 0)) drawable = false;
         units = {box.width(), 0, 0, box.height(), box.x0, box.y0};
     }
@@ -91,7 +71,7 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
         own = aboutOrigin(parseTransform(*t).value_or(dl::Affine{}), c, frame);
     }
     if (drawable) {
-        if (const auto selfId = parseFuncIri(propertyOf(c, "clip-path", "none"))) {
+        if (const auto selfId = parseFuncIri(c.propertyOr("clip-path", "none"))) {
             const uint32_t self = referenced(*selfId, {"clipPath"});
             if (self != kNoElement)
                 drawable = openClipPath(self, frame, box, opened);
@@ -103,23 +83,16 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
         Frame content;
         content.ctm = units.then(own).then(frame.ctm);
         content.viewport = frame.viewport;
-        std::vector<ClipChild> children;
-        collectClipChildren(
-            mDoc, clip, content, styleOf(clip),
-            [this](const Element& e, const Frame& f) { return localTransform(e, f); },
-            [this](const Element& e, std::string_view n, Axis a, const Frame& f) {
-                return length(e, n, a, f, 0);
-            },
-            children);
+        const std::vector<ClipChild> children = clipChildren(clip, content);
         for (const uint32_t child : c.children)
             if (mDoc.at(child).name == "text" && !mDoc.at(child).foreign) mWarnings.add("svg text");
         const auto plain = [&](const ClipChild& child) {
             const Element& e = mDoc.at(child.shape);
-            return !e.property("clip-path") || propertyOf(e, "clip-path", "none") == "none";
+            return !e.property("clip-path") || e.propertyOr("clip-path", "none") == "none";
         };
         dl::PathBuilder path;
         if (children.size() == 1 && plain(children[0])) {
-            if (!child0Path(children[0], path)) path.rect(0, 0, 0, 0);
+            if (!clipChildPath(children[0], path)) path.rect(0, 0, 0, 0);
             mBuilder.pushClipPath(mBuilder.addPath(path), transformId(children[0].frame.ctm),
                                   children[0].frame.style.clipRule);
             opened.items.push_back(Opened::kClip);
@@ -146,7 +119,7 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
     return drawable && mFailure.isOk();
 }
 
-bool SvgConverter::child0Path(const ClipChild& child, dl::PathBuilder& path) const {
+bool SvgConverter::clipChildPath(const ClipChild& child, dl::PathBuilder& path) const {
     const Element& e = mDoc.at(child.shape);
     if (!child.frame.style.visible) return false;
     return shapePath(e, child.frame, path) && !path.isEmpty();
@@ -154,10 +127,10 @@ bool SvgConverter::child0Path(const ClipChild& child, dl::PathBuilder& path) con
 
 void SvgConverter::drawClipChild(const ClipChild& child) {
     dl::PathBuilder path;
-    if (!child0Path(child, path)) return;
+    if (!clipChildPath(child, path)) return;
     Opened opened;
     const Element& e = mDoc.at(child.shape);
-    if (const auto id = parseFuncIri(propertyOf(e, "clip-path", "none"))) {
+    if (const auto id = parseFuncIri(e.propertyOr("clip-path", "none"))) {
         const uint32_t clip = referenced(*id, {"clipPath"});
         if (clip != kNoElement && !openClipPath(clip, child.frame, pathBounds(path), opened)) {
             close(opened);
@@ -202,13 +175,13 @@ std::optional<uint32_t> SvgConverter::maskSoftMask(uint32_t mask, const Frame& f
     }
     if (w > 0 && h > 0) {
         dl::SoftMask soft;
-        soft.kind = propertyOf(m, "mask-type", "luminance") == "alpha"
+        soft.kind = m.propertyOr("mask-type", "luminance") == "alpha"
                         ? dl::SoftMaskKind::kAlpha
                         : dl::SoftMaskKind::kLuminosity;
         soft.content = mBuilder.beginSubList();
         // A mask on the mask element masks its content (CSS Masking §7.1).
         std::optional<uint32_t> inner = dl::kNone;
-        if (const auto id = parseFuncIri(propertyOf(m, "mask", "none"))) {
+        if (const auto id = parseFuncIri(m.propertyOr("mask", "none"))) {
             const uint32_t other = referenced(*id, {"mask"});
             // A chain of masks on masks that comes back to one being drawn is ignored as a
             // whole, as resvg does (masking/mask/recursive-on-self).
@@ -249,7 +222,7 @@ bool SvgConverter::maskChainReturns(uint32_t mask) const {
          ++steps) {
         if (std::find(mReferenceStack.begin(), mReferenceStack.end(), i) != mReferenceStack.end())
             return true;
-        const auto id = parseFuncIri(propertyOf(mDoc.at(i), "mask", "none"));
+        const auto id = parseFuncIri(mDoc.at(i).propertyOr("mask", "none"));
         i = id ? referenced(*id, {"mask"}) : kNoElement;
     }
     return false;
@@ -316,9 +289,9 @@ void SvgConverter::renderMarker(uint32_t marker, const Frame& frame, dl::Point a
                                          .then(frame.ctm);
         // overflow: inherit takes the parent's specified value
         // (painting/overflow/inherit-on-marker).
-        std::string_view overflow = propertyOf(m, "overflow", "hidden");
+        std::string_view overflow = m.propertyOr("overflow", "hidden");
         for (uint32_t p = m.parent; overflow == "inherit" && p != kNoElement; p = mDoc.at(p).parent)
-            overflow = propertyOf(mDoc.at(p), "overflow", "visible");
+            overflow = mDoc.at(p).propertyOr("overflow", "visible");
         const bool clip = overflow != "visible" && overflow != "auto";
         if (clip) {
             dl::PathBuilder rect;

@@ -62,14 +62,16 @@ PaintSpec SvgConverter::resolvePaint(const PaintSpec& paint, const Frame& frame)
     return p;
 }
 
-uint32_t SvgConverter::solidPaint(const Color& color, float alpha) {
-    // One paint per color and alpha: documents repeat a few colors many times.
-    const std::array<float, 4> key{color.r, color.g, color.b,
-                                   std::clamp(alpha * color.a, 0.0f, 1.0f)};
+uint32_t SvgConverter::solidPaint(const Color& color, float alpha, bool antialias) {
+    // One paint per color, alpha and antialiasing: documents repeat a few colors many times.
+    const std::array<float, 5> key{color.r, color.g, color.b,
+                                   std::clamp(alpha * color.a, 0.0f, 1.0f),
+                                   antialias ? 1.0f : 0.0f};
     const auto it = mSolidPaints.find(key);
     if (it != mSolidPaints.end()) return it->second;
     const float rgb[3] = {color.r, color.g, color.b};
     const uint32_t id = mBuilder.addSolidPaint(dl::kDeviceRGB, rgb, key[3]);
+    mBuilder.data().paints[id].antialias = antialias;
     mSolidPaints.emplace(key, id);
     return id;
 }
@@ -132,8 +134,9 @@ void SvgConverter::paintPath(uint32_t pathId, const Frame& frame, const PaintSpe
         else
             mBuilder.fillPath(pathId, transform, rule, paintId);
     };
+    const bool antialias = frame.style.antialias;
     if (paint.kind == Kind::kColor) {
-        emit(solidPaint(paint.color, opacity));
+        emit(solidPaint(paint.color, opacity, antialias));
         return;
     }
     if (paint.kind != Kind::kServer) return;
@@ -141,19 +144,31 @@ void SvgConverter::paintPath(uint32_t pathId, const Frame& frame, const PaintSpe
         referenced(paint.server, {"linearGradient", "radialGradient", "pattern"});
     if (server == kNoElement) {
         // SVG 1.1 §11.2: the fallback, else nothing (resvg draws nothing, as we do).
-        if (paint.fallbackKind == Kind::kColor) emit(solidPaint(paint.fallbackColor, opacity));
+        if (paint.fallbackKind == Kind::kColor)
+            emit(solidPaint(paint.fallbackColor, opacity, antialias));
         return;
     }
     // A context paint's server is laid out on the context element (SVG 2 §13.3).
     const bool fromContext = spec.kind == Kind::kContextFill || spec.kind == Kind::kContextStroke;
     Frame serverFrame = frame;
     if (fromContext) serverFrame.ctm = frame.contextCtm;
-    const auto sp = serverPaint(server, serverFrame, fromContext ? frame.contextBox : box, opacity);
+    auto sp = serverPaint(server, serverFrame, fromContext ? frame.contextBox : box, opacity);
     if (!sp) {
         // A server that paints nothing (no stops, a zero-size box): the fallback, if any, as
         // resvg does (painting/fill/invalid-FuncIRI-with-a-fallback-color).
-        if (paint.fallbackKind == Kind::kColor) emit(solidPaint(paint.fallbackColor, opacity));
+        if (paint.fallbackKind == Kind::kColor)
+            emit(solidPaint(paint.fallbackColor, opacity, antialias));
         return;
+    }
+    if (!antialias) {
+        const dl::Paint p = mBuilder.data().paints[sp->paint];
+        if (p.kind == dl::PaintKind::kSolid) { // shared through solidPaint's cache: not mutated
+            const float* c = mBuilder.data().floats.data() + p.firstComponent;
+            const Color color{c[0], c[1], c[2], 1};
+            sp->paint = solidPaint(color, p.alpha, false);
+        } else {
+            mBuilder.data().paints[sp->paint].antialias = false;
+        }
     }
     if (sp->opacityPaint == dl::kNone) {
         emit(sp->paint);

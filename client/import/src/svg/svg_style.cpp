@@ -207,6 +207,11 @@ Style computeStyle(const Style& parent, const Element& e, const Viewport& viewpo
     apply(e, "paint-order", [&](std::string_view t) {
         if (const auto v = parsePaintOrder(t)) s.paintOrder = *v;
     });
+    apply(e, "shape-rendering", [&](std::string_view t) {
+        // SVG 1.1 §15.7: crispEdges and optimizeSpeed may turn antialiasing off (resvg does).
+        if (t == "crispEdges" || t == "optimizeSpeed") s.antialias = false;
+        if (t == "auto" || t == "geometricPrecision" || t == "optimizeQuality") s.antialias = true;
+    });
     apply(e, "image-rendering", [&](std::string_view t) {
         s.smoothImages = !(t == "optimizeSpeed" || t == "pixelated" || t == "crisp-edges");
     });

@@ -68,6 +68,7 @@ struct Style {
     std::array<uint8_t, 3> paintOrder = {0, 1, 2};
     double fontSize = 12;     ///< user units (resvg's default medium)
     bool smoothImages = true; ///< image-rendering other than optimizeSpeed / pixelated
+    bool antialias = true;    ///< shape-rendering other than crispEdges / optimizeSpeed
 };
 
 /// The computed style of `element` whose parent computed `parent`. Values that do not parse

@@ -155,6 +155,10 @@ struct Paint {
     bool overprint = false;
     /// OPM (§11.7.4.4, 0 or 1): with 1 a DeviceCMYK component of 0 also leaves its channel.
     uint8_t overprintMode = 0;
+    /// False: the fill or stroke is drawn aliased, a pixel covered or not by its centre (SVG
+    /// shape-rendering crispEdges / optimizeSpeed); the render's own antialias option still
+    /// turns antialiasing off for everything.
+    bool antialias = true;
 };
 
 /// A transparency group (PDF §11.4, §11.6.6). `softMask` applies to the group's result.

@@ -47,6 +47,7 @@ struct PreparedCommand {
     /// Overprint in NChannel output (PDF 32000-1 §11.7.4): the ink channels (bit i = ink i)
     /// this paint leaves as they are, because its color space does not name them; 0 = none.
     uint64_t keepInks = 0;
+    bool aliased = false;           ///< the paint's antialias is off (dl::Paint::antialias)
     render::FlatPath geometry;      ///< device pixels; contours implicitly closed
     dl::Rect geometryBounds;        ///< device pixels, of `geometry` alone (empty: none)
     uint32_t paint = dl::kNone;     ///< fills and strokes: index into SceneGeometry's colors
