@@ -68,7 +68,7 @@ Status readColorSpace(const ReadContext& ctx, const Json& j, const std::string& 
 
 Status readSoftMask(const ReadContext& ctx, const Json& j, const std::string& path, SoftMask& m) {
     ObjectReader r(j, path);
-    r.name("kind", m.kind, 0, 1, softMaskKindName).index("content", m.content);
+    r.name("kind", m.kind, 0, 2, softMaskKindName).index("content", m.content);
     r.index("backdropSpace", m.backdropSpace).index("transfer", m.transfer);
     r.floats("backdrop", m.backdrop, ctx.limits.maxColorants, "maxColorants");
     return r.finish();

@@ -104,6 +104,7 @@ const char* softMaskKindName(SoftMaskKind kind) {
     switch (kind) {
     case SoftMaskKind::kAlpha: return "alpha";
     case SoftMaskKind::kLuminosity: return "luminosity";
+    case SoftMaskKind::kLuminance: return "luminance";
     }
     return "unknown";
 }

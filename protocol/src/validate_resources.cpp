@@ -58,7 +58,7 @@ Status validateGroup(const ValidationContext& ctx, const Group& g) {
 
 Status validateSoftMask(const ValidationContext& ctx, const SoftMask& m) {
     const DisplayListData& d = ctx.data;
-    if (static_cast<uint8_t>(m.kind) > static_cast<uint8_t>(SoftMaskKind::kLuminosity))
+    if (static_cast<uint8_t>(m.kind) > static_cast<uint8_t>(SoftMaskKind::kLuminance))
         return invalid("kind out of range");
     if (!inRange(m.content, d.subLists.size())) return invalid("content sub-list out of range");
     if (!inRange(m.backdropSpace, d.colorSpaces.size()))

@@ -530,7 +530,10 @@ void TileRenderer::renderSoftMask(uint32_t index, Layer& masked) {
     layer.y0 = 0;
     layer.x1 = mWidth;
     layer.y1 = mHeight;
-    const bool luminosity = mask.kind == dl::SoftMaskKind::kLuminosity;
+    const bool luminosity = mask.kind != dl::SoftMaskKind::kAlpha;
+    // PDF's luminosity (§11.6.5.2, the Lum of §11.3.5.3) or CSS Masking's luminance (§7.2).
+    const bool css = mask.kind == dl::SoftMaskKind::kLuminance;
+    const float kr = css ? 0.2125f : 0.3f, kg = css ? 0.7154f : 0.59f, kb = css ? 0.0721f : 0.11f;
     if (luminosity) {
         for (uint32_t y = masked.y0; y < masked.y1; ++y)
             for (uint32_t x = masked.x0; x < masked.x1; ++x)
@@ -565,7 +568,7 @@ void TileRenderer::renderSoftMask(uint32_t index, Layer& masked) {
             if (luminosity) {
                 // Over opaque BC the result is opaque: P is the color. NChannel: the process
                 // complements read as RGB through K, R = (1 − c)(1 − k) …; spots do not count.
-                const float lum = 0.3f * p[0] + 0.59f * p[1] + 0.11f * p[2];
+                const float lum = kr * p[0] + kg * p[1] + kb * p[2];
                 v = nchannel ? lum * p[3] : lum;
             }
             v = std::clamp(v, 0.0f, 1.0f);

@@ -501,7 +501,7 @@ Status SceneGeometry::prepareSoftMasks() {
         if (mSoftMaskOf[id] == dl::kNone) continue;
         const dl::SoftMask& in = d.softMasks[id];
         PreparedSoftMask& out = mSoftMasks[mSoftMaskOf[id]];
-        if (in.kind == dl::SoftMaskKind::kLuminosity) {
+        if (in.kind != dl::SoftMaskKind::kAlpha) {
             // BC, default black (§11.6.5.2, Table 144), opaque, in the working form.
             const float black = 0.0f;
             if (in.backdrop.empty())

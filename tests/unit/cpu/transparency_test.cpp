@@ -498,6 +498,20 @@ TEST(SoftMask, LuminosityIsWeightedRgb) {
     expectRgba(render(page.build()), 8, 8, {0.59f, 0.59f, 0.59f, 0.59f});
 }
 
+TEST(SoftMask, CssLuminanceUsesRec709Weights) {
+    // SVG masks (CSS Masking §7.2): green over black gives .7154, red .2125, blue .0721.
+    for (const auto& [color, weight] : {std::pair<std::array<float, 3>, float>{{0, 1, 0}, 0.7154f},
+                                        {{1, 0, 0}, 0.2125f},
+                                        {{0, 0, 1}, 0.0721f}}) {
+        Page page;
+        beginMasked(page, dl::SoftMaskKind::kLuminance, [c = color](Page& p) {
+            p.all({c[0], c[1], c[2]});
+        });
+        page.all({1, 1, 1}).end();
+        expectRgba(render(page.build()), 8, 8, {weight, weight, weight, weight});
+    }
+}
+
 TEST(SoftMask, TransferFunctionMapsTheMask) {
     // TR(x) = 1 − x inverts an alpha mask: painted content masks out, empty masks in.
     Page page;

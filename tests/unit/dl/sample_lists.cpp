@@ -255,6 +255,8 @@ DisplayListData everythingData() {
     const uint32_t maskId = b.addSoftMask(mask);
     const uint32_t alphaMask =
         b.addSoftMask({SoftMaskKind::kAlpha, ids.maskContent, kDeviceRGB, {}, kNone});
+    // CSS Masking's luminance (SVG masks) round-trips beside PDF's luminosity.
+    b.addSoftMask({SoftMaskKind::kLuminance, ids.maskContent, kDeviceGray, {}, kNone});
     const uint32_t fancy =
         b.addGroup({true, true, BlendMode::kScreen, 0.75f, maskId, kDeviceRGB, {0, 0, 50, 50}});
     const uint32_t plain = b.addGroup({});

@@ -265,7 +265,7 @@ TEST(ValidateSoftMask, Fields) {
         mutate(copy.softMasks[0]);
         expectInvalid(copy, ErrorCode::kInvalidArgument, fragment);
     };
-    bad([](SoftMask& m) { m.kind = static_cast<SoftMaskKind>(2); },
+    bad([](SoftMask& m) { m.kind = static_cast<SoftMaskKind>(3); },
         "soft mask 0: kind out of range");
     bad([](SoftMask& m) { m.content = kNone; }, "content sub-list out of range");
     bad([](SoftMask& m) { m.backdropSpace = 9; }, "backdropSpace out of range");

@@ -154,6 +154,18 @@ TEST(SvgFrontEnd, MaskOpacityAndBlendModeMakeGroups) {
     EXPECT_EQ(r.list.data().softMasks[group.softMask].kind, dl::SoftMaskKind::kAlpha);
 }
 
+TEST(SvgFrontEnd, LuminanceMaskUsesCssLuminance) {
+    const ImportResult r =
+        importOrFail(svg("<mask id=\"m\"><rect width=\"50\" height=\"50\" fill=\"white\"/></mask>"
+                         "<rect width=\"100\" height=\"100\" mask=\"url(#m)\"/>"),
+                     "svg");
+    const auto groups = commandsWithTag(r.list, CommandTag::kBeginGroup);
+    ASSERT_EQ(groups.size(), 1u);
+    const dl::Group& group = r.list.data().groups[groups[0].resource];
+    ASSERT_NE(group.softMask, dl::kNone);
+    EXPECT_EQ(r.list.data().softMasks[group.softMask].kind, dl::SoftMaskKind::kLuminance);
+}
+
 TEST(SvgFrontEnd, UseDrawsItsTargetTranslatedAndACycleDrawsNothing) {
     const ImportResult r =
         importOrFail(svg("<defs><rect id=\"r\" width=\"10\" height=\"10\"/></defs><use href=\"#r\" "

@@ -177,7 +177,7 @@ std::optional<uint32_t> SvgConverter::maskSoftMask(uint32_t mask, const Frame& f
         dl::SoftMask soft;
         soft.kind = m.propertyOr("mask-type", "luminance") == "alpha"
                         ? dl::SoftMaskKind::kAlpha
-                        : dl::SoftMaskKind::kLuminosity;
+                        : dl::SoftMaskKind::kLuminance;
         soft.content = mBuilder.beginSubList();
         // A mask on the mask element masks its content (CSS Masking §7.1).
         std::optional<uint32_t> inner = dl::kNone;

@@ -172,7 +172,9 @@ struct Group {
     Rect bounds = {};            ///< page space; empty = unbounded
 };
 
-enum class SoftMaskKind : uint8_t { kAlpha = 0, kLuminosity = 1 };
+/// kLuminosity: PDF's (§11.6.5.2), Y = 0.30 R + 0.59 G + 0.11 B of the content over the
+/// backdrop; kLuminance: CSS Masking §7.2's for SVG masks, Y = 0.2125 R + 0.7154 G + 0.0721 B.
+enum class SoftMaskKind : uint8_t { kAlpha = 0, kLuminosity = 1, kLuminance = 2 };
 
 /// A soft mask (PDF §11.6.5.2): the sub-list `content` is rendered as a group over `backdrop`
 /// (luminosity masks only) and reduced to one channel, optionally through `transfer`.
