@@ -33,14 +33,6 @@ bool equalsIgnoringAsciiCase(std::string_view a, std::string_view b) {
            });
 }
 
-std::string_view trim(std::string_view text) {
-    while (!text.empty() && isSpace(text.front()))
-        text.remove_prefix(1);
-    while (!text.empty() && isSpace(text.back()))
-        text.remove_suffix(1);
-    return text;
-}
-
 /// Index just past the string literal opening at text[start]; an unterminated string runs to
 /// the end (CSS Syntax 3 "consume a string token" ends it at a newline, but it is invalid either
 /// way).

@@ -15,6 +15,18 @@ namespace tessera::import::svg {
 
 inline constexpr uint32_t kNoElement = 0xFFFFFFFFu;
 
+/// `text` without leading and trailing XML / CSS white space (space, tab, LF, CR, FF).
+inline std::string_view trim(std::string_view text) {
+    const auto space = [](char c) {
+        return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f';
+    };
+    while (!text.empty() && space(text.front()))
+        text.remove_prefix(1);
+    while (!text.empty() && space(text.back()))
+        text.remove_suffix(1);
+    return text;
+}
+
 /// One element. Elements outside the SVG namespace are kept (so selectors and `switch` see
 /// them) with `foreign` set; their subtrees are never rendered.
 struct Element {
@@ -41,14 +53,7 @@ struct Element {
     /// The property's value without surrounding white space, or `fallback` when it is unset.
     std::string_view propertyOr(std::string_view key, std::string_view fallback) const {
         const std::string* value = property(key);
-        if (!value) return fallback;
-        std::string_view v = *value;
-        const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
-        while (!v.empty() && space(v.front()))
-            v.remove_prefix(1);
-        while (!v.empty() && space(v.back()))
-            v.remove_suffix(1);
-        return v;
+        return value ? trim(*value) : fallback;
     }
 };
 

@@ -259,15 +259,20 @@ std::optional<Length> readLength(std::string_view& text) {
     return Length{*value, *unit};
 }
 
-} // namespace
-
-std::string_view trim(std::string_view text) {
-    while (!text.empty() && isSpace(text.front()))
-        text.remove_prefix(1);
-    while (!text.empty() && isSpace(text.back()))
-        text.remove_suffix(1);
-    return text;
+/// A comma/whitespace separated list of what `read` reads; nullopt on any bad entry.
+template <class Read> auto readList(std::string_view text, Read read) {
+    std::vector<typename decltype(read(text))::value_type> out;
+    text = trim(text);
+    while (!text.empty()) {
+        const auto value = read(text);
+        if (!value) return std::optional<decltype(out)>();
+        out.push_back(*value);
+        skipSeparator(text);
+    }
+    return std::optional<decltype(out)>(std::move(out));
 }
+
+} // namespace
 
 bool parsePathData(std::string_view data, dl::PathBuilder& path) {
     PathEvents events(path);
@@ -336,27 +341,11 @@ std::optional<double> parseNumber(std::string_view text) {
 }
 
 std::optional<std::vector<double>> parseNumberList(std::string_view text) {
-    std::vector<double> out;
-    text = trim(text);
-    while (!text.empty()) {
-        const auto value = readNumber(text);
-        if (!value) return std::nullopt;
-        out.push_back(*value);
-        skipSeparator(text);
-    }
-    return out;
+    return readList(text, readNumber);
 }
 
 std::optional<std::vector<Length>> parseLengthList(std::string_view text) {
-    std::vector<Length> out;
-    text = trim(text);
-    while (!text.empty()) {
-        const auto value = readLength(text);
-        if (!value) return std::nullopt;
-        out.push_back(*value);
-        skipSeparator(text);
-    }
-    return out;
+    return readList(text, readLength);
 }
 
 std::optional<std::string_view> parseFuncIri(std::string_view text, std::string_view* rest) {

@@ -5,6 +5,7 @@
 /// compile), colors (SVG 1.1 keywords from SVG++'s table, CSS Color 3 hex, rgb(a), hsl(a)),
 /// numbers, lengths and lists. Pure functions, thread-safe, no exceptions.
 
+#include "svg_dom.h"
 #include "tessera/dl/builder.h"
 #include "tessera/dl/geometry.h"
 
@@ -49,9 +50,6 @@ std::optional<double> parseNumber(std::string_view text);
 std::optional<std::vector<double>> parseNumberList(std::string_view text);
 /// Parses a comma/whitespace separated list of lengths; nullopt on any bad entry.
 std::optional<std::vector<Length>> parseLengthList(std::string_view text);
-
-/// `text` without leading and trailing XML/CSS white space.
-std::string_view trim(std::string_view text);
 
 /// The id inside a FuncIRI `url(#id)` or `url('#id')` (and the rest of the value after it, for
 /// paint fallbacks, in `rest`); nullopt if `text` does not start with url(.
