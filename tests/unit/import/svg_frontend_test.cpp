@@ -306,6 +306,39 @@ TEST(SvgLimits, NestingDepth) {
     EXPECT_NE(r.status().message().find("maxNestingDepth"), std::string::npos);
 }
 
+TEST(SvgLimits, DrawDepth) {
+    // The svg, 19 groups and a rect are 21 elements open at once while drawing.
+    std::string open, close;
+    for (int i = 0; i < 19; ++i) {
+        open += "<g>";
+        close += "</g>";
+    }
+    const std::string text = svg(open + "<rect width=\"1\" height=\"1\"/>" + close);
+    ImportOptions options;
+    options.svg.maxDrawDepth = 21;
+    const auto ok = importText(text, options);
+    ASSERT_TRUE(ok) << ok.status().toString();
+    EXPECT_EQ(commandsWithTag(ok->list, CommandTag::kFillPath).size(), 1u);
+    options.svg.maxDrawDepth = 20;
+    const auto r = importText(text, options);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), ErrorCode::kLimitExceeded);
+    EXPECT_NE(r.status().message().find("maxDrawDepth"), std::string::npos);
+}
+
+TEST(SvgLimits, DrawnObjectsStopAtTheDisplayListsCommandLimit) {
+    std::string rects;
+    for (int i = 0; i < 5; ++i)
+        rects += "<rect width=\"1\" height=\"1\"/>";
+    ImportOptions options;
+    options.limits.maxCommands = 5;
+    EXPECT_TRUE(importText(svg(rects), options));
+    const auto r = importText(svg(rects + "<circle r=\"1\"/>"), options);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), ErrorCode::kLimitExceeded);
+    EXPECT_NE(r.status().message().find("maxCommands"), std::string::npos);
+}
+
 TEST(SvgLimits, UseExpansionsStopABillionLaughs) {
     // Each level uses the previous one ten times: 10^9 rects if nothing stopped it.
     std::string defs = "<rect id=\"l0\" width=\"1\" height=\"1\"/>";

@@ -249,6 +249,19 @@ void SvgConverter::renderElement(uint32_t index, const Frame& parent) {
 }
 
 void SvgConverter::renderWithEffects(uint32_t index, const Frame& parent) {
+    if (mDrawDepth >= mSvgLimits.maxDrawDepth) {
+        fail(Status(ErrorCode::kLimitExceeded,
+                    "SVG elements nested while drawing (references included) over the limit "
+                    "maxDrawDepth = " +
+                        std::to_string(mSvgLimits.maxDrawDepth)));
+        return;
+    }
+    ++mDrawDepth;
+    renderWithEffectsAt(index, parent);
+    --mDrawDepth;
+}
+
+void SvgConverter::renderWithEffectsAt(uint32_t index, const Frame& parent) {
     const Element& e = mDoc.at(index);
     Frame frame = parent;
     frame.style = computeStyle(parent.style, e, parent.viewport);
@@ -446,26 +459,38 @@ void SvgConverter::renderSwitch(uint32_t index, const Frame& frame) {
 
 bool SvgConverter::isRecursiveUse(uint32_t use, uint32_t target) const {
     // A use whose target contains it, or reaches it again through other uses, is an error and
-    // draws nothing (SVG 1.1 §5.6; resvg's structure/use/*recursive*).
-    std::vector<uint32_t> pending{target};
-    std::vector<uint32_t> seen;
-    while (!pending.empty() && seen.size() < 4096) {
-        const uint32_t i = pending.back();
-        pending.pop_back();
-        if (std::find(seen.begin(), seen.end(), i) != seen.end()) continue;
-        seen.push_back(i);
-        for (uint32_t a = use; a != kNoElement; a = mDoc.at(a).parent)
-            if (a == i) return true;
-        const Element& e = mDoc.at(i);
-        for (const uint32_t c : e.children)
-            pending.push_back(c);
-        if (e.name == "use") {
-            const std::string* href = e.attribute("href");
-            const auto id = href ? parseLocalIri(*href) : std::nullopt;
-            const uint32_t next = id ? mDoc.find(*id) : kNoElement;
-            if (next != kNoElement) pending.push_back(next);
+    // draws nothing (SVG 1.1 §5.6; resvg's structure/use/*recursive*). What a target's
+    // expansion reaches is found once per target.
+    auto [it, inserted] = mReach.try_emplace(target);
+    Reach& reach = it->second;
+    if (inserted) {
+        constexpr size_t kMaxReach = 1u << 16;
+        std::vector<uint32_t> pending{target};
+        std::vector<bool> seen(mDoc.elements.size(), false);
+        while (!pending.empty()) {
+            const uint32_t i = pending.back();
+            pending.pop_back();
+            if (seen[i]) continue;
+            if (reach.elements.size() >= kMaxReach) {
+                reach.complete = false;
+                break;
+            }
+            seen[i] = true;
+            reach.elements.push_back(i);
+            const Element& e = mDoc.at(i);
+            for (const uint32_t c : e.children)
+                pending.push_back(c);
+            if (e.name == "use") {
+                const std::string* href = e.attribute("href");
+                const auto id = href ? parseLocalIri(*href) : std::nullopt;
+                const uint32_t next = id ? mDoc.find(*id) : kNoElement;
+                if (next != kNoElement) pending.push_back(next);
+            }
         }
+        std::sort(reach.elements.begin(), reach.elements.end());
     }
+    for (uint32_t a = use; a != kNoElement; a = mDoc.at(a).parent)
+        if (std::binary_search(reach.elements.begin(), reach.elements.end(), a)) return true;
     return false;
 }
 
@@ -473,7 +498,7 @@ void SvgConverter::renderShape(uint32_t index, const Frame& frame) {
     const Element& e = mDoc.at(index);
     dl::PathBuilder path;
     if (!shapePath(e, frame, path) || path.isEmpty()) return;
-    if (!frame.style.visible) return;
+    if (!frame.style.visible || !countDrawn()) return;
     const dl::Rect box = pathBounds(path);
     const uint32_t pathId = mBuilder.addPath(path);
     const bool markers = true; // SVG 2 §13.7: markers apply to every shape
@@ -650,6 +675,16 @@ bool SvgConverter::enterReference(uint32_t element) {
 void SvgConverter::leaveReference([[maybe_unused]] uint32_t element) {
     TESSERA_ASSERT(!mReferenceStack.empty() && mReferenceStack.back() == element);
     mReferenceStack.pop_back();
+}
+
+bool SvgConverter::countDrawn() {
+    // Every shape or image becomes at least one command: stop before building more than the
+    // display list may hold, instead of at the final validation.
+    if (++mDrawn <= mLimits.maxCommands) return true;
+    fail(Status(ErrorCode::kLimitExceeded,
+                "SVG draws more objects than the display list's limit maxCommands = " +
+                    std::to_string(mLimits.maxCommands)));
+    return false;
 }
 
 bool SvgConverter::countExpansion() {

@@ -21,6 +21,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace tessera::import::svg {
@@ -87,6 +88,7 @@ class SvgConverter {
     void renderElement(uint32_t element, const Frame& parent);
     /// Style, transform, clip-path, mask, opacity, blend, isolation around renderContent.
     void renderWithEffects(uint32_t element, const Frame& parent);
+    void renderWithEffectsAt(uint32_t element, const Frame& parent); ///< under the depth guard
     void renderContent(uint32_t element, const Frame& frame);
     void renderUse(uint32_t element, const Frame& frame);
     /// A new viewport (svg, or symbol through use): viewBox mapping and clip.
@@ -188,6 +190,9 @@ class SvgConverter {
     void leaveReference(uint32_t element);
     /// Counts an element drawn through a reference; false (and the failure set) past the limit.
     bool countExpansion();
+    /// Counts a shape or image drawn; false (and the failure set) past the display list's
+    /// maxCommands.
+    bool countDrawn();
     void close(Opened& opened);
 
     uint32_t transformId(const dl::Affine& m) { return mBuilder.addTransform(m); }
@@ -209,6 +214,15 @@ class SvgConverter {
     std::vector<std::pair<StrokeSpec, uint32_t>> mStrokes; ///< strokes added, up to 64
     std::vector<uint32_t> mReferenceStack;
     uint64_t mExpansions = 0;
+    uint64_t mDrawn = 0;     ///< shapes and images drawn
+    uint32_t mDrawDepth = 0; ///< renderWithEffects calls open
+    /// isRecursiveUse: per use target, the elements its expansion reaches (sorted; at most
+    /// kMaxReach, then `complete` is false and the check gives up, drawing the use).
+    struct Reach {
+        std::vector<uint32_t> elements;
+        bool complete = true;
+    };
+    mutable std::unordered_map<uint32_t, Reach> mReach;
     Status mFailure;
 };
 

@@ -139,7 +139,7 @@ dl::Rect SvgConverter::imageViewportRect(const Element& e, const Frame& frame) c
 
 void SvgConverter::renderImage(uint32_t index, const Frame& frame) {
     const Element& e = mDoc.at(index);
-    if (!frame.style.visible) return;
+    if (!frame.style.visible || !countDrawn()) return;
     const std::string* href = e.attribute("href");
     if (!href) return;
     auto data = loadImageData(*href, mDoc.baseDirectory, mSvgLimits.maxFileBytes);

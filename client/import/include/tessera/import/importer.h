@@ -31,6 +31,9 @@ struct SvgLimits {
     /// of references multiplies (billion-laughs style documents).
     uint32_t maxUseExpansions = 1'000'000;
     uint32_t maxReferenceDepth = 32; ///< use → use → … and paint/clip/mask references, nested
+    /// Elements nested while drawing, through references included (each reference restarts
+    /// the file's nesting): bounds the converter's recursion, and so its stack.
+    uint32_t maxDrawDepth = 1024;
 };
 
 /// What to import and under which limits.
