@@ -3,8 +3,11 @@
 // every limit of SvgLimits at limit + 1.
 #include "test_pdf.h"
 
+#include <atomic>
 #include <gtest/gtest.h>
 #include <string>
+#include <thread>
+#include <vector>
 #include <zlib.h>
 
 namespace tessera::import {
@@ -216,6 +219,29 @@ TEST(SvgFrontEnd, TextAndFiltersAreWarnedAndTheRestDrawn) {
     EXPECT_EQ(test::warningCount(r, "svg text"), 1u);
     EXPECT_EQ(test::warningCount(r, "svg filter (drawn unfiltered)"), 1u);
     EXPECT_EQ(commandsWithTag(r.list, CommandTag::kFillPath).size(), 1u);
+}
+
+TEST(SvgFrontEnd, ImportsRunConcurrently) {
+    // The daemon's HTTP port imports from several threads at once: libxml2 is set up once and
+    // every parse has its own context.
+    const std::string text =
+        svg("<style>rect { fill: url(#g) }</style><linearGradient id=\"g\"><stop offset=\"0\"/>"
+            "<stop offset=\"1\" stop-color=\"red\"/></linearGradient>"
+            "<rect width=\"10\" height=\"10\"/><bad attr=\"&amp;\"/>");
+    std::vector<std::thread> threads;
+    std::atomic<int> good{0};
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&] {
+            for (int i = 0; i < 25; ++i) {
+                const auto r = importText(text);
+                const auto broken = importText("<svg xmlns=\"http://www.w3.org/2000/svg\"><g>");
+                if (r && commandsWithTag(r->list, CommandTag::kFillPath).size() == 1 && !broken)
+                    ++good;
+            }
+        });
+    for (std::thread& t : threads)
+        t.join();
+    EXPECT_EQ(good.load(), 100);
 }
 
 TEST(SvgFrontEnd, SvgzIsInflated) {

@@ -6,6 +6,7 @@
 #include <libxml/parser.h>
 #include <libxml/tree.h>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <zlib.h>
 
@@ -133,7 +134,9 @@ Result<std::vector<uint8_t>> gunzip(std::span<const uint8_t> bytes, uint64_t lim
     return out;
 }
 
-void ignoreXmlError(void*, const char*, ...) {}
+struct ParserContextFree {
+    void operator()(xmlParserCtxt* ctxt) const { xmlFreeParserCtxt(ctxt); }
+};
 
 } // namespace
 
@@ -151,14 +154,19 @@ Result<Document> parseDocument(std::span<const uint8_t> bytes, const SvgLimits& 
     }
     if (bytes.size() > static_cast<size_t>(INT32_MAX))
         return Status(ErrorCode::kLimitExceeded, "SVG file over 2 GiB");
-    xmlSetGenericErrorFunc(nullptr, ignoreXmlError);
+    // libxml2 wants its global state set up once before threads share it; each parse then
+    // has its own context (errors included: nothing is printed, nothing global is set).
+    static std::once_flag initialized;
+    std::call_once(initialized, [] { xmlInitParser(); });
+    std::unique_ptr<xmlParserCtxt, ParserContextFree> ctxt(xmlNewParserCtxt());
+    if (!ctxt) return Status(ErrorCode::kOutOfMemory, "cannot create an XML parser");
     const int options = XML_PARSE_NONET | XML_PARSE_NOENT | XML_PARSE_NOERROR |
                         XML_PARSE_NOWARNING | XML_PARSE_NOCDATA;
     std::unique_ptr<xmlDoc, XmlDocFree> xml(
-        xmlReadMemory(reinterpret_cast<const char*>(bytes.data()), static_cast<int>(bytes.size()),
-                      "document.svg", nullptr, options));
+        xmlCtxtReadMemory(ctxt.get(), reinterpret_cast<const char*>(bytes.data()),
+                          static_cast<int>(bytes.size()), "document.svg", nullptr, options));
     if (!xml) {
-        const xmlError* error = xmlGetLastError();
+        const xmlError* error = xmlCtxtGetLastError(ctxt.get());
         std::string message = error && error->message ? error->message : "not well-formed XML";
         while (!message.empty() && message.back() == '\n')
             message.pop_back();
