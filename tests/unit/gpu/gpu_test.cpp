@@ -735,6 +735,15 @@ TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     const Status so = renderInto(*sGpu, finish(o), Frame{}, pixels);
     EXPECT_EQ(so.code(), ErrorCode::kUnsupported);
     EXPECT_NE(so.message().find("overprint"), std::string::npos) << so.toString();
+    // An aliased paint: multisampling off for its stencil pass left partial pixels on
+    // llvmpipe, so the GPU refuses it and the daemon renders the job on the CPU.
+    dl::DisplayListBuilder a({0, 0, 64, 64});
+    dl::Paint aliased;
+    aliased.antialias = false;
+    a.fillPath(a.addPath(p), 0, dl::FillRule::kNonZero, a.addPaint(aliased, c));
+    const Status sa = renderInto(*sGpu, finish(a), Frame{}, pixels);
+    EXPECT_EQ(sa.code(), ErrorCode::kUnsupported);
+    EXPECT_NE(sa.message().find("aliased"), std::string::npos) << sa.toString();
 }
 
 // ---- Differential: generated lists, GPU vs CPU, bisected to the first differing command ----
