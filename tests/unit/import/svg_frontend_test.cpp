@@ -4,6 +4,7 @@
 #include "test_pdf.h"
 
 #include <atomic>
+#include <cstdio>
 #include <gtest/gtest.h>
 #include <string>
 #include <thread>
@@ -285,6 +286,28 @@ TEST(SvgFrontEnd, EntityExpansionBombFailsFast) {
     const auto r = importText(doctype + svg("<desc>&a11;</desc>"));
     ASSERT_FALSE(r);
     EXPECT_EQ(r.status().code(), ErrorCode::kParse);
+}
+
+TEST(SvgFrontEnd, ExternalEntitiesAreNeverLoaded) {
+    // XXE: a SYSTEM entity naming a local file must not bring the file into the document (the
+    // daemon imports SVG that clients send).
+    const std::string css = ::testing::TempDir() + "tessera_xxe.css";
+    std::FILE* f = std::fopen(css.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("rect { fill: #00ff00 }", f);
+    std::fclose(f);
+    const std::string text = "<?xml version=\"1.0\"?><!DOCTYPE svg [<!ENTITY css SYSTEM \"file://" +
+                             css + "\">]>" +
+                             svg("<style>&css;</style><rect width=\"10\" height=\"10\"/>");
+    const auto r = importText(text);
+    if (r) {
+        const auto fills = commandsWithTag(r->list, CommandTag::kFillPath);
+        ASSERT_EQ(fills.size(), 1u);
+        EXPECT_EQ(paintColor(r->list, fills[0].paint), (std::vector<float>{0, 0, 0}));
+    } else {
+        EXPECT_EQ(r.status().code(), ErrorCode::kParse);
+    }
+    std::remove(css.c_str());
 }
 
 // --- limits at limit + 1 ----------------------------------------------------------------------

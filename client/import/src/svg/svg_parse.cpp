@@ -1,6 +1,7 @@
-// libxml2 reading: the whole document into libxml2's tree (with XML_PARSE_NONET, entities
-// substituted under libxml2's own entity-amplification limits), then copied into our Document
-// element by element with the limits checked, then freed.
+// libxml2 reading: the whole document into libxml2's tree (internal entities substituted under
+// libxml2's own entity-amplification limits; external entities and DTDs never loaded, by the
+// entity loader this file installs), then copied into our Document element by element with the
+// limits checked, then freed.
 #include "svg_parse.h"
 
 #include <libxml/parser.h>
@@ -134,6 +135,12 @@ Result<std::vector<uint8_t>> gunzip(std::span<const uint8_t> bytes, uint64_t lim
     return out;
 }
 
+/// libxml2's hook for external entities and DTDs: refuses every one, so that a document can
+/// never make the importer read a file or fetch a URL (XXE). Internal entities still expand.
+xmlParserInputPtr refuseExternalEntity(const char*, const char*, xmlParserCtxtPtr) {
+    return nullptr;
+}
+
 struct ParserContextFree {
     void operator()(xmlParserCtxt* ctxt) const { xmlFreeParserCtxt(ctxt); }
 };
@@ -157,7 +164,10 @@ Result<Document> parseDocument(std::span<const uint8_t> bytes, const SvgLimits& 
     // libxml2 wants its global state set up once before threads share it; each parse then
     // has its own context (errors included: nothing is printed, nothing global is set).
     static std::once_flag initialized;
-    std::call_once(initialized, [] { xmlInitParser(); });
+    std::call_once(initialized, [] {
+        xmlInitParser();
+        xmlSetExternalEntityLoader(refuseExternalEntity);
+    });
     std::unique_ptr<xmlParserCtxt, ParserContextFree> ctxt(xmlNewParserCtxt());
     if (!ctxt) return Status(ErrorCode::kOutOfMemory, "cannot create an XML parser");
     const int options = XML_PARSE_NONET | XML_PARSE_NOENT | XML_PARSE_NOERROR |
