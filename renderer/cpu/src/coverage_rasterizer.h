@@ -48,7 +48,7 @@ class CoverageRasterizer {
 
   private:
     void addLine(float x0, float y0, float x1, float y1);
-    void addClippedLine(float x0, float y0, float x1, float y1);
+    void addClippedLine(double x0, double y0, double x1, double y1);
     void accumulate(float x0, float y0, float x1, float y1);
     void markCells(uint32_t row, uint32_t from, uint32_t to);
     template <bool kEvenOdd> void sweepRows(bool antialias, CoverageSink& sink);

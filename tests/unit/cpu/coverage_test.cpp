@@ -46,6 +46,33 @@ TEST(Coverage, AliasedPaintCoversWholePixelsByTheirCentres) {
     EXPECT_NEAR(image.pixel(40, 15)[3], 0.75 * 255, 1.0);
 }
 
+TEST(Coverage, PathsNearTheFloatRangeDoNotBreakTheRaster) {
+    // Edges reaching 1e37 device pixels still cover the page exactly (the raster clips them in
+    // double); an ellipse that the device transform pushes past the float range (3e38 × 30)
+    // draws nothing there, and neither it nor an edge whose height is far below a float's step
+    // at its width breaks the raster.
+    const float red[] = {1, 0, 0};
+    const auto render = [&](float radius, bool sliver) {
+        dl::DisplayListBuilder b({0, 0, 10, 10});
+        PathBuilder p;
+        p.ellipse(0, 0, radius, radius);
+        b.fillPath(b.addPath(p), 0, FillRule::kNonZero, b.addSolidPaint(dl::kDeviceRGB, red));
+        if (sliver) {
+            PathBuilder s;
+            s.moveTo(0, 5).lineTo(1e30f, 5.0000001f).lineTo(0, 5.0000002f).close();
+            b.fillPath(b.addPath(s), 0, FillRule::kNonZero, b.addSolidPaint(dl::kDeviceRGB, red));
+        }
+        auto list = b.build();
+        EXPECT_TRUE(list) << list.status().toString();
+        return renderCpu(*list, 300, 300, 1, 256, dl::Affine::scale(30, 30));
+    };
+    const auto within = render(3e35f, true);
+    EXPECT_EQ(within.pixel(150, 150)[3], 255);
+    EXPECT_EQ(within.pixel(299, 299)[3], 255);
+    const auto past = render(3e38f, true);
+    EXPECT_EQ(past.width(), 300u);
+}
+
 TEST(Coverage, RotatedSquareHasExactArea) {
     PathBuilder p;
     p.moveTo(50, 10).lineTo(90, 50).lineTo(50, 90).lineTo(10, 50).close();

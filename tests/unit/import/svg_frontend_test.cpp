@@ -310,6 +310,20 @@ TEST(SvgFrontEnd, ExternalEntitiesAreNeverLoaded) {
     std::remove(css.c_str());
 }
 
+TEST(SvgFrontEnd, CoordinatesPastFloatRangeLeaveOnlyTheirShapeOut) {
+    const ImportResult r =
+        importOrFail(svg("<rect width=\"1e39\" height=\"5\"/><path d=\"M 0 0 L 1e300 5 L 0 5 Z\"/>"
+                         "<rect width=\"5\" height=\"5\" transform=\"scale(1e30) scale(1e30)\"/>"
+                         "<rect width=\"5\" height=\"5\" fill=\"#00ff00\"/>"),
+                     "svg");
+    const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
+    ASSERT_EQ(fills.size(), 1u);
+    EXPECT_EQ(paintColor(r.list, fills[0].paint), (std::vector<float>{0, 1, 0}));
+    // The rect's size is refused with the shape's other attributes; the path's points are
+    // checked once parsed, and warned about.
+    EXPECT_EQ(test::warningCount(r, "svg: coordinates out of range (shape not drawn)"), 1u);
+}
+
 // --- limits at limit + 1 ----------------------------------------------------------------------
 
 TEST(SvgLimits, FileSize) {

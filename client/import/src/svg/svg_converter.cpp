@@ -268,6 +268,10 @@ void SvgConverter::renderWithEffectsAt(uint32_t index, const Frame& parent) {
     const dl::Affine local = localTransform(e, parent);
     if (local.determinant() == 0 || !local.isFinite()) return;
     frame.ctm = local.then(parent.ctm);
+    if (!frame.ctm.isFinite() || frame.ctm.determinant() == 0) {
+        mWarnings.add("svg: transform out of range (element not drawn)");
+        return;
+    }
 
     const float opacity = parseOpacity(e.propertyOr("opacity", "1")).value_or(1);
     const dl::BlendMode blend =
@@ -371,7 +375,7 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Leng
         if (useWidth) w = resolveLength(*useWidth, Axis::kX, frame.viewport, frame.style.fontSize);
         if (useHeight)
             h = resolveLength(*useHeight, Axis::kY, frame.viewport, frame.style.fontSize);
-        if (w <= 0 || h <= 0) return;
+        if (w <= 0 || h <= 0 || !inFloatRange({x, y, w, h})) return;
     }
     auto m = viewBoxTransform(e, x, y, w, h);
     if (!m) return;
@@ -500,6 +504,13 @@ void SvgConverter::renderShape(uint32_t index, const Frame& frame) {
     if (!shapePath(e, frame, path) || path.isEmpty()) return;
     if (!frame.style.visible || !countDrawn()) return;
     const dl::Rect box = pathBounds(path);
+    // Coordinates past float range (1e39 in the file) leave the shape out rather than the
+    // display list invalid.
+    if (!std::isfinite(box.x0) || !std::isfinite(box.y0) || !std::isfinite(box.x1) ||
+        !std::isfinite(box.y1)) {
+        mWarnings.add("svg: coordinates out of range (shape not drawn)");
+        return;
+    }
     const uint32_t pathId = mBuilder.addPath(path);
     const bool markers = true; // SVG 2 §13.7: markers apply to every shape
     for (const uint8_t step : frame.style.paintOrder) {
@@ -535,7 +546,7 @@ bool SvgConverter::shapePath(const Element& e, const Frame& frame, dl::PathBuild
     if (e.name == "rect") {
         const double x = len("x", Axis::kX), y = len("y", Axis::kY);
         const double w = len("width", Axis::kX), h = len("height", Axis::kY);
-        if (!(w > 0 && h > 0)) return false;
+        if (!(w > 0 && h > 0) || !inFloatRange({x, y, x + w, y + h})) return false;
         // SVG 2 §10.2: auto rx/ry take each other's value; both clamp to half the side.
         const auto radius = [&](std::string_view name, Axis axis) -> std::optional<double> {
             const std::string* t = e.attribute(name);

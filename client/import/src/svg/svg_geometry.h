@@ -6,10 +6,19 @@
 #include "tessera/dl/builder.h"
 #include "tessera/dl/geometry.h"
 
+#include <initializer_list>
 #include <string_view>
 #include <vector>
 
 namespace tessera::import::svg {
+
+/// Whether every value is a finite number a float holds (|v| < 1e30): a rectangle made of them
+/// is a valid display-list path.
+inline bool inFloatRange(std::initializer_list<double> values) {
+    for (const double v : values)
+        if (!(v > -1e30 && v < 1e30)) return false;
+    return true;
+}
 
 /// The viewBox → viewport transform of SVG 1.1 §7.8 for a preserveAspectRatio value ("" =
 /// xMidYMid meet; "none" stretches).

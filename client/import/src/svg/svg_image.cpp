@@ -216,7 +216,7 @@ void SvgConverter::renderImage(uint32_t index, const Frame& frame) {
     } else if (h < 0) {
         h = w * ih / iw;
     }
-    if (!(w > 0 && h > 0)) return;
+    if (!(w > 0 && h > 0) || !inFloatRange({x, y, x + w, y + h})) return;
     const std::string* par = e.attribute("preserveAspectRatio");
     const dl::Affine fit =
         fitViewBox({0, 0, float(iw), float(ih)}, {float(x), float(y), float(x + w), float(y + h)},

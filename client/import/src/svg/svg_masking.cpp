@@ -69,6 +69,8 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
     dl::Affine own;
     if (const std::string* t = c.attribute("transform")) {
         own = aboutOrigin(parseTransform(*t).value_or(dl::Affine{}), c, frame);
+        // A clip path mapped out of range clips everything away.
+        if (!own.isFinite() || own.determinant() == 0) drawable = false;
     }
     if (drawable) {
         if (const auto selfId = parseFuncIri(c.propertyOr("clip-path", "none"))) {
@@ -173,7 +175,7 @@ std::optional<uint32_t> SvgConverter::maskSoftMask(uint32_t mask, const Frame& f
         w *= box.width();
         h *= box.height();
     }
-    if (w > 0 && h > 0) {
+    if (w > 0 && h > 0 && inFloatRange({x, y, x + w, y + h})) {
         dl::SoftMask soft;
         soft.kind = m.propertyOr("mask-type", "luminance") == "alpha"
                         ? dl::SoftMaskKind::kAlpha
@@ -269,7 +271,7 @@ void SvgConverter::renderMarker(uint32_t marker, const Frame& frame, dl::Point a
     const double scale = attr("markerUnits") == "userSpaceOnUse" ? 1.0 : strokeWidth;
     const double mw = length(m, "markerWidth", Axis::kX, frame, 3);
     const double mh = length(m, "markerHeight", Axis::kY, frame, 3);
-    if (mw > 0 && mh > 0 && scale > 0) {
+    if (mw > 0 && mh > 0 && scale > 0 && inFloatRange({mw, mh, scale})) {
         double rotate = 0;
         const std::string_view orient = attr("orient");
         if (orient == "auto") {

@@ -92,7 +92,7 @@ std::optional<StrokeSpec> SvgConverter::strokeStyle(const Frame& frame) {
     const Style& s = frame.style;
     if (s.stroke.kind == PaintSpec::Kind::kNone) return std::nullopt;
     const double width = resolveLength(s.strokeWidth, Axis::kOther, frame.viewport, s.fontSize);
-    if (!(width > 0)) return std::nullopt;
+    if (!(width > 0) || !inFloatRange({width})) return std::nullopt;
     dl::StrokeStyle style;
     style.width = float(width);
     style.cap = s.lineCap;
@@ -103,16 +103,15 @@ std::optional<StrokeSpec> SvgConverter::strokeStyle(const Frame& frame) {
     bool valid = true;
     for (const Length& l : s.dashArray) {
         const double d = resolveLength(l, Axis::kOther, frame.viewport, s.fontSize);
-        if (d < 0) valid = false;
+        if (d < 0 || !inFloatRange({d})) valid = false;
         sum += d;
         dashes.push_back(float(d));
     }
     // SVG 1.1 §11.4: a negative entry is an error and a zero sum draws a solid line.
-    if (!valid || !(sum > 0) || dashes.size() > mLimits.maxDashes) dashes.clear();
-    style.dashPhase =
-        dashes.empty()
-            ? 0
-            : float(resolveLength(s.dashOffset, Axis::kOther, frame.viewport, s.fontSize));
+    const double offset = resolveLength(s.dashOffset, Axis::kOther, frame.viewport, s.fontSize);
+    if (!valid || !(sum > 0) || !inFloatRange({sum, offset}) || dashes.size() > mLimits.maxDashes)
+        dashes.clear();
+    style.dashPhase = dashes.empty() ? 0 : float(offset);
     if (dashes.size() % 2 == 1 && dashes.size() * 2 <= mLimits.maxDashes) {
         const size_t n = dashes.size();
         for (size_t i = 0; i < n; ++i)
@@ -299,7 +298,8 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
             aboutOrigin(parseTransform(*transformText).value_or(dl::Affine{}), g, frame);
     // A transform that cannot be inverted is ignored, as resvg does
     // (radialGradient/invalid-gradientTransform).
-    if (gradientTransform.determinant() == 0) gradientTransform = dl::Affine::identity();
+    if (!gradientTransform.isFinite() || gradientTransform.determinant() == 0)
+        gradientTransform = dl::Affine::identity();
     const dl::Affine toUser = gradientTransform.then(units);
     if (toUser.determinant() == 0) return std::nullopt;
     const Viewport unitViewport = userSpace ? frame.viewport : Viewport{1, 1};
@@ -339,6 +339,9 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
         shading.kind = dl::ShadingKind::kAxial;
         shading.coords = {float(x1), float(y1), float(x2), float(y2), 0, 0};
     }
+    // Coordinates past the float range paint nothing (the fallback, if any).
+    for (const float c : shading.coords)
+        if (!inFloatRange({double(c)})) return std::nullopt;
     // Reflect and repeat: extend the domain over the box (in gradient space), so the sampled
     // function carries every period the painted area reaches.
     double t0 = 0, t1 = 1;
@@ -446,12 +449,13 @@ SvgConverter::patternPaint(uint32_t pattern, const Frame& frame, const dl::Rect&
         w *= box.width();
         h *= box.height();
     }
-    if (!(w > 0 && h > 0)) return std::nullopt;
+    if (!(w > 0 && h > 0) || !inFloatRange({x, y, w, h})) return std::nullopt;
     dl::Affine patternTransform;
     if (const std::string* t = attribute("patternTransform"))
         patternTransform =
             aboutOrigin(parseTransform(*t).value_or(dl::Affine{}), mDoc.at(pattern), frame);
-    if (patternTransform.determinant() == 0) patternTransform = dl::Affine::identity();
+    if (!patternTransform.isFinite() || patternTransform.determinant() == 0)
+        patternTransform = dl::Affine::identity();
 
     // Cell space: the tile's top-left at the origin. Its content: a viewBox mapped onto the
     // tile, else user units or bounding-box units (patternContentUnits) from that origin.

@@ -179,7 +179,7 @@ Style computeStyle(const Style& parent, const Element& e, const Viewport& viewpo
         if (const auto v = parseJoin(t)) s.lineJoin = *v;
     });
     apply(e, "stroke-miterlimit", [&](std::string_view t) {
-        if (const auto v = parseNumber(t); v && *v >= 1) s.miterLimit = float(*v);
+        if (const auto v = parseNumber(t); v && *v >= 1 && *v < 1e30) s.miterLimit = float(*v);
     });
     apply(e, "stroke-dasharray", [&](std::string_view t) {
         if (t == "none") {

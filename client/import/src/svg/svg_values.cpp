@@ -294,8 +294,8 @@ std::optional<dl::Affine> parseTransform(std::string_view text) {
                             svgpp::error_policy<QuietErrors>>::parse(tag::attribute::transform(),
                                                                      events, copy,
                                                                      tag::source::attribute());
-    if (!ok || !events.matrix().isFinite()) return std::nullopt;
-    return events.matrix();
+    if (!ok) return std::nullopt;
+    return events.matrix(); // may be non-finite (scale(1e30) twice): the caller leaves it out
 }
 
 std::optional<Color> parseColor(std::string_view text) {

@@ -21,7 +21,8 @@ namespace tessera::import::svg {
 /// parsed.
 bool parsePathData(std::string_view data, dl::PathBuilder& path);
 
-/// Parses a transform list ("translate(10) rotate(30 5 5)"); nullopt on a syntax error.
+/// Parses a transform list ("translate(10) rotate(30 5 5)"); nullopt on a syntax error. The
+/// product may be non-finite when its numbers are huge.
 std::optional<dl::Affine> parseTransform(std::string_view text);
 
 /// A color with straight alpha, components in [0, 1].
