@@ -26,7 +26,14 @@ void CoverageRasterizer::reset(uint32_t width, uint32_t height) {
     mMaxRow = -1;
 }
 
-void CoverageRasterizer::addPath(const render::FlatPath& path, float originX, float originY) {
+void CoverageRasterizer::addPath(const render::FlatPath& path, float originX, float originY,
+                                 const dl::Rect& bounds) {
+    // A path within a million pixels of the page (all of them, in practice) clips its edges in
+    // float; one reaching further, or with non-finite points, in double (addFarPath), where
+    // float differences would overflow.
+    constexpr float kNear = 1e6f;
+    if (!(bounds.x0 > -kNear && bounds.y0 > -kNear && bounds.x1 < kNear && bounds.y1 < kNear))
+        return addFarPath(path, originX, originY);
     uint32_t begin = 0;
     for (uint32_t end : path.contourEnds) {
         if (end - begin >= 2) {
@@ -41,19 +48,83 @@ void CoverageRasterizer::addPath(const render::FlatPath& path, float originX, fl
     }
 }
 
-void CoverageRasterizer::addLine(float fx0, float fy0, float fx1, float fy1) {
-    // Clipping runs in double: device coordinates may be far outside the tile (a path near the
-    // float range scaled onto the page), where float differences overflow. Beyond ±1e15 a
-    // coordinate is held at that bound (an infinite one included), which keeps every edge's
-    // effect on the tile within a pixel's fraction of 1e-15 of its own; NaN drops the edge.
+void CoverageRasterizer::addFarPath(const render::FlatPath& path, float originX, float originY) {
+    uint32_t begin = 0;
+    for (uint32_t end : path.contourEnds) {
+        if (end - begin >= 2) {
+            const dl::Point* p = &path.points[begin];
+            const uint32_t n = end - begin;
+            for (uint32_t i = 0; i < n; ++i) {
+                const dl::Point a = p[i], b = p[i + 1 == n ? 0 : i + 1];
+                farLine(a.x - originX, a.y - originY, b.x - originX, b.y - originY);
+            }
+        }
+        begin = end;
+    }
+}
+
+void CoverageRasterizer::addLine(float x0, float y0, float x1, float y1) {
+    const float w = float(mWidth), h = float(mHeight);
+    if (y0 == y1 || std::max(y0, y1) <= 0.0f || std::min(y0, y1) >= h) return;
+    if (std::min(x0, x1) >= w) return; // right of the tile: no pixel's prefix sum sees it
+    // Clip to the tile's rows.
+    if (y0 < 0.0f || y0 > h || y1 < 0.0f || y1 > h) {
+        const float dxdy = (x1 - x0) / (y1 - y0);
+        auto clampY = [&](float& x, float& y) {
+            const float yc = std::clamp(y, 0.0f, h);
+            x += (yc - y) * dxdy;
+            y = yc;
+        };
+        clampY(x0, y0);
+        clampY(x1, y1);
+        if (y0 == y1) return;
+    }
+    addClippedLine(x0, y0, x1, y1);
+}
+
+void CoverageRasterizer::addClippedLine(float x0, float y0, float x1, float y1) {
+    const float w = float(mWidth);
+    if (x0 >= 0.0f && x1 >= 0.0f && x0 <= w && x1 <= w) return accumulate(x0, y0, x1, y1);
+    if (std::max(x0, x1) <= 0.0f) return accumulate(0.0f, y0, 0.0f, y1);
+    // Split where the edge crosses x = 0 and x = w. Left of the tile the edge still changes the
+    // winding of every pixel to its right, so it becomes a vertical edge on the border; right
+    // of the tile it affects nothing.
+    const float dydx = (y1 - y0) / (x1 - x0);
+    if ((x0 < 0.0f) != (x1 < 0.0f)) {
+        const float ym = y0 + (0.0f - x0) * dydx;
+        if (x0 < 0.0f) {
+            accumulate(0.0f, y0, 0.0f, ym);
+            x0 = 0.0f, y0 = ym;
+        } else {
+            addClippedLine(x0, y0, 0.0f, ym);
+            accumulate(0.0f, ym, 0.0f, y1);
+            return;
+        }
+    }
+    if ((x0 > w) != (x1 > w)) {
+        const float ym = y0 + (w - x0) * dydx;
+        if (x0 > w)
+            x0 = w, y0 = ym;
+        else
+            x1 = w, y1 = ym;
+    } else if (x0 > w) {
+        return;
+    }
+    accumulate(x0, y0, x1, y1);
+}
+
+void CoverageRasterizer::farLine(float fx0, float fy0, float fx1, float fy1) {
+    // Device coordinates far outside the tile (a path near the float range scaled onto the
+    // page) overflow float differences: clip in double. Beyond ±1e15 a coordinate is held at
+    // that bound (an infinite one included), which keeps every edge's effect on the tile
+    // within 1e-15 of a pixel of its own; NaN drops the edge.
     constexpr double kFar = 1e15;
     if (std::isnan(fx0) || std::isnan(fy0) || std::isnan(fx1) || std::isnan(fy1)) return;
     double x0 = std::clamp(double(fx0), -kFar, kFar), y0 = std::clamp(double(fy0), -kFar, kFar);
     double x1 = std::clamp(double(fx1), -kFar, kFar), y1 = std::clamp(double(fy1), -kFar, kFar);
     const double w = mWidth, h = mHeight;
     if (y0 == y1 || std::max(y0, y1) <= 0.0 || std::min(y0, y1) >= h) return;
-    if (std::min(x0, x1) >= w) return; // right of the tile: no pixel's prefix sum sees it
-    // Clip to the tile's rows.
+    if (std::min(x0, x1) >= w) return;
     if (y0 < 0.0 || y0 > h || y1 < 0.0 || y1 > h) {
         const double dxdy = (x1 - x0) / (y1 - y0);
         auto clampY = [&](double& x, double& y) {
@@ -75,9 +146,7 @@ void CoverageRasterizer::addClippedLine(double x0, double y0, double x1, double 
     };
     if (x0 >= 0.0 && x1 >= 0.0 && x0 <= w && x1 <= w) return add(x0, y0, x1, y1);
     if (std::max(x0, x1) <= 0.0) return add(0.0, y0, 0.0, y1);
-    // Split where the edge crosses x = 0 and x = w. Left of the tile the edge still changes the
-    // winding of every pixel to its right, so it becomes a vertical edge on the border; right
-    // of the tile it affects nothing.
+    // As the float version, in double (farLine's edges).
     const double dydx = (y1 - y0) / (x1 - x0);
     if ((x0 < 0.0) != (x1 < 0.0)) {
         const double ym = y0 + (0.0 - x0) * dydx;
@@ -133,7 +202,7 @@ void CoverageRasterizer::accumulate(float x0, float y0, float x1, float y1) {
     const float dxdy = (x1 - x0) / (y1 - y0);
     // An edge whose height is too small for its slope to be a float covers no area worth a
     // level (and would make its x NaN).
-    if (!std::isfinite(dxdy)) return;
+    if (!(std::fabs(dxdy) < 3e38f)) return;
     const int32_t rowBegin = int32_t(y0);
     const int32_t rowEnd = std::min(int32_t(mHeight), int32_t(std::ceil(y1)));
     mMinRow = std::min(mMinRow, rowBegin);

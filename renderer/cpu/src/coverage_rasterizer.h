@@ -36,8 +36,10 @@ class CoverageRasterizer {
 
     /// Adds the contours of `path` (device pixels, each contour implicitly closed), translated
     /// by (−originX, −originY) so that the tile's top-left pixel corner is (0, 0). Geometry
-    /// outside the tile is clipped exactly: to the left it still adds winding.
-    void addPath(const render::FlatPath& path, float originX, float originY);
+    /// outside the tile is clipped exactly: to the left it still adds winding. `bounds`: the
+    /// path's device bounds, which choose float clipping or (far out) double.
+    void addPath(const render::FlatPath& path, float originX, float originY,
+                 const dl::Rect& bounds);
 
     /// Sweeps every touched row, reports coverage to `sink`, and leaves the area empty again.
     /// With `antialias` false, coverage is thresholded at one half.
@@ -47,8 +49,13 @@ class CoverageRasterizer {
     bool isEmpty() const { return mMinRow > mMaxRow; }
 
   private:
+    [[gnu::noinline]] void addFarPath(const render::FlatPath& path, float originX, float originY);
     void addLine(float x0, float y0, float x1, float y1);
-    void addClippedLine(double x0, double y0, double x1, double y1);
+    /// addLine for paths that reach far outside the page (or hold non-finite points): clipped
+    /// in double, coordinates held within ±1e15, NaN edges dropped.
+    void farLine(float x0, float y0, float x1, float y1);
+    void addClippedLine(float x0, float y0, float x1, float y1);
+    void addClippedLine(double x0, double y0, double x1, double y1); ///< farLine's
     void accumulate(float x0, float y0, float x1, float y1);
     void markCells(uint32_t row, uint32_t from, uint32_t to);
     template <bool kEvenOdd> void sweepRows(bool antialias, CoverageSink& sink);

@@ -320,7 +320,7 @@ void TileRenderer::pushClip(const PreparedCommand& command, uint32_t width, uint
     std::memset(clip.mask.data(), 0, clip.mask.size());
     const uint8_t* parentMask = parent.kind == Clip::Kind::kMask ? parent.mask.data() : nullptr;
     ClipSink sink(clip.mask.data(), parentMask, width);
-    mRaster.addPath(command.geometry, mOriginX, mOriginY);
+    mRaster.addPath(command.geometry, mOriginX, mOriginY, command.geometryBounds);
     mRaster.sweep(command.rule, antialias, sink);
     if (!sink.any())
         clip.kind = Clip::Kind::kNone;
@@ -638,14 +638,14 @@ void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& c
         // A transparent object still knocks out what is under it in a knockout group.
         const bool knockout = mLayerDepth > 0 && mLayers[mLayerDepth - 1].knockout;
         if (color != nullptr && isTransparent(color) && !knockout) return;
-        mRaster.addPath(command.geometry, mOriginX, mOriginY);
+        mRaster.addPath(command.geometry, mOriginX, mOriginY, command.geometryBounds);
         GeneralSink sink(*this, command.blend, command.keepInks, color, shading, mOriginX, mOriginY,
                          clipMask, mWidth, mShadeRow, mSourceRow, mShapeRow);
         mRaster.sweep(command.rule, antialias, sink);
         return;
     }
     if (const RowSource* shading = geometry.rowSource(command)) {
-        mRaster.addPath(command.geometry, mOriginX, mOriginY);
+        mRaster.addPath(command.geometry, mOriginX, mOriginY, command.geometryBounds);
         withPixels(mFormat, mChannels, [&]<typename Pixels>() {
             ShadedSink<Pixels> sink(surface(), surfaceStride(), mPixelBytes, mChannels, *shading,
                                     mOriginX, mOriginY, clipMask, mWidth, mShadeRow);
@@ -656,7 +656,7 @@ void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& c
     if (command.paint == dl::kNone) return; // an image that paints nothing
     const uint8_t* color = geometry.color(command.paint);
     if (isTransparent(color)) return;
-    mRaster.addPath(command.geometry, mOriginX, mOriginY);
+    mRaster.addPath(command.geometry, mOriginX, mOriginY, command.geometryBounds);
     withPixels(mFormat, mChannels, [&]<typename Pixels>() {
         SolidSink<Pixels> sink(surface(), surfaceStride(), mPixelBytes, mChannels, color,
                                clip.kind == Clip::Kind::kMask ? clip.mask.data() : nullptr, mWidth);
