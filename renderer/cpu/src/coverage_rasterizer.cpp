@@ -34,21 +34,15 @@ void CoverageRasterizer::addPath(const render::FlatPath& path, float originX, fl
     constexpr float kNear = 1e6f;
     if (!(bounds.x0 > -kNear && bounds.y0 > -kNear && bounds.x1 < kNear && bounds.y1 < kNear))
         return addFarPath(path, originX, originY);
-    uint32_t begin = 0;
-    for (uint32_t end : path.contourEnds) {
-        if (end - begin >= 2) {
-            const dl::Point* p = &path.points[begin];
-            const uint32_t n = end - begin;
-            for (uint32_t i = 0; i < n; ++i) {
-                const dl::Point a = p[i], b = p[i + 1 == n ? 0 : i + 1];
-                addLine(a.x - originX, a.y - originY, b.x - originX, b.y - originY);
-            }
-        }
-        begin = end;
-    }
+    addEdges<false>(path, originX, originY);
 }
 
 void CoverageRasterizer::addFarPath(const render::FlatPath& path, float originX, float originY) {
+    addEdges<true>(path, originX, originY);
+}
+
+template <bool kFar>
+void CoverageRasterizer::addEdges(const render::FlatPath& path, float originX, float originY) {
     uint32_t begin = 0;
     for (uint32_t end : path.contourEnds) {
         if (end - begin >= 2) {
@@ -56,22 +50,34 @@ void CoverageRasterizer::addFarPath(const render::FlatPath& path, float originX,
             const uint32_t n = end - begin;
             for (uint32_t i = 0; i < n; ++i) {
                 const dl::Point a = p[i], b = p[i + 1 == n ? 0 : i + 1];
-                farLine(a.x - originX, a.y - originY, b.x - originX, b.y - originY);
+                const float x0 = a.x - originX, y0 = a.y - originY;
+                const float x1 = b.x - originX, y1 = b.y - originY;
+                if constexpr (kFar) {
+                    // Beyond ±1e15 a coordinate is held at that bound (an infinite one
+                    // included), which keeps every edge's effect on the tile within 1e-15 of a
+                    // pixel of its own; NaN drops the edge.
+                    if (std::isnan(x0) || std::isnan(y0) || std::isnan(x1) || std::isnan(y1))
+                        continue;
+                    const auto held = [](float v) { return std::clamp(double(v), -1e15, 1e15); };
+                    clipToRows(held(x0), held(y0), held(x1), held(y1));
+                } else {
+                    clipToRows(x0, y0, x1, y1);
+                }
             }
         }
         begin = end;
     }
 }
 
-void CoverageRasterizer::addLine(float x0, float y0, float x1, float y1) {
-    const float w = float(mWidth), h = float(mHeight);
-    if (y0 == y1 || std::max(y0, y1) <= 0.0f || std::min(y0, y1) >= h) return;
+template <typename T> void CoverageRasterizer::clipToRows(T x0, T y0, T x1, T y1) {
+    const T w = T(mWidth), h = T(mHeight);
+    if (y0 == y1 || std::max(y0, y1) <= T(0) || std::min(y0, y1) >= h) return;
     if (std::min(x0, x1) >= w) return; // right of the tile: no pixel's prefix sum sees it
     // Clip to the tile's rows.
-    if (y0 < 0.0f || y0 > h || y1 < 0.0f || y1 > h) {
-        const float dxdy = (x1 - x0) / (y1 - y0);
-        auto clampY = [&](float& x, float& y) {
-            const float yc = std::clamp(y, 0.0f, h);
+    if (y0 < T(0) || y0 > h || y1 < T(0) || y1 > h) {
+        const T dxdy = (x1 - x0) / (y1 - y0);
+        auto clampY = [&](T& x, T& y) {
+            const T yc = std::clamp(y, T(0), h);
             x += (yc - y) * dxdy;
             y = yc;
         };
@@ -79,88 +85,33 @@ void CoverageRasterizer::addLine(float x0, float y0, float x1, float y1) {
         clampY(x1, y1);
         if (y0 == y1) return;
     }
-    addClippedLine(x0, y0, x1, y1);
+    clipToColumns(x0, y0, x1, y1);
 }
 
-void CoverageRasterizer::addClippedLine(float x0, float y0, float x1, float y1) {
-    const float w = float(mWidth);
-    if (x0 >= 0.0f && x1 >= 0.0f && x0 <= w && x1 <= w) return accumulate(x0, y0, x1, y1);
-    if (std::max(x0, x1) <= 0.0f) return accumulate(0.0f, y0, 0.0f, y1);
+template <typename T> void CoverageRasterizer::clipToColumns(T x0, T y0, T x1, T y1) {
+    const T w = T(mWidth);
+    const auto add = [this](T ax, T ay, T bx, T by) {
+        accumulate(float(ax), float(ay), float(bx), float(by));
+    };
+    if (x0 >= T(0) && x1 >= T(0) && x0 <= w && x1 <= w) return add(x0, y0, x1, y1);
+    if (std::max(x0, x1) <= T(0)) return add(T(0), y0, T(0), y1);
     // Split where the edge crosses x = 0 and x = w. Left of the tile the edge still changes the
     // winding of every pixel to its right, so it becomes a vertical edge on the border; right
     // of the tile it affects nothing.
-    const float dydx = (y1 - y0) / (x1 - x0);
-    if ((x0 < 0.0f) != (x1 < 0.0f)) {
-        const float ym = y0 + (0.0f - x0) * dydx;
-        if (x0 < 0.0f) {
-            accumulate(0.0f, y0, 0.0f, ym);
-            x0 = 0.0f, y0 = ym;
+    const T dydx = (y1 - y0) / (x1 - x0);
+    if ((x0 < T(0)) != (x1 < T(0))) {
+        const T ym = y0 + (T(0) - x0) * dydx;
+        if (x0 < T(0)) {
+            add(T(0), y0, T(0), ym);
+            x0 = T(0), y0 = ym;
         } else {
-            addClippedLine(x0, y0, 0.0f, ym);
-            accumulate(0.0f, ym, 0.0f, y1);
+            clipToColumns(x0, y0, T(0), ym);
+            add(T(0), ym, T(0), y1);
             return;
         }
     }
     if ((x0 > w) != (x1 > w)) {
-        const float ym = y0 + (w - x0) * dydx;
-        if (x0 > w)
-            x0 = w, y0 = ym;
-        else
-            x1 = w, y1 = ym;
-    } else if (x0 > w) {
-        return;
-    }
-    accumulate(x0, y0, x1, y1);
-}
-
-void CoverageRasterizer::farLine(float fx0, float fy0, float fx1, float fy1) {
-    // Device coordinates far outside the tile (a path near the float range scaled onto the
-    // page) overflow float differences: clip in double. Beyond ±1e15 a coordinate is held at
-    // that bound (an infinite one included), which keeps every edge's effect on the tile
-    // within 1e-15 of a pixel of its own; NaN drops the edge.
-    constexpr double kFar = 1e15;
-    if (std::isnan(fx0) || std::isnan(fy0) || std::isnan(fx1) || std::isnan(fy1)) return;
-    double x0 = std::clamp(double(fx0), -kFar, kFar), y0 = std::clamp(double(fy0), -kFar, kFar);
-    double x1 = std::clamp(double(fx1), -kFar, kFar), y1 = std::clamp(double(fy1), -kFar, kFar);
-    const double w = mWidth, h = mHeight;
-    if (y0 == y1 || std::max(y0, y1) <= 0.0 || std::min(y0, y1) >= h) return;
-    if (std::min(x0, x1) >= w) return;
-    if (y0 < 0.0 || y0 > h || y1 < 0.0 || y1 > h) {
-        const double dxdy = (x1 - x0) / (y1 - y0);
-        auto clampY = [&](double& x, double& y) {
-            const double yc = std::clamp(y, 0.0, h);
-            x += (yc - y) * dxdy;
-            y = yc;
-        };
-        clampY(x0, y0);
-        clampY(x1, y1);
-        if (y0 == y1) return;
-    }
-    addClippedLine(x0, y0, x1, y1);
-}
-
-void CoverageRasterizer::addClippedLine(double x0, double y0, double x1, double y1) {
-    const double w = mWidth;
-    const auto add = [this](double ax, double ay, double bx, double by) {
-        accumulate(float(ax), float(ay), float(bx), float(by));
-    };
-    if (x0 >= 0.0 && x1 >= 0.0 && x0 <= w && x1 <= w) return add(x0, y0, x1, y1);
-    if (std::max(x0, x1) <= 0.0) return add(0.0, y0, 0.0, y1);
-    // As the float version, in double (farLine's edges).
-    const double dydx = (y1 - y0) / (x1 - x0);
-    if ((x0 < 0.0) != (x1 < 0.0)) {
-        const double ym = y0 + (0.0 - x0) * dydx;
-        if (x0 < 0.0) {
-            add(0.0, y0, 0.0, ym);
-            x0 = 0.0, y0 = ym;
-        } else {
-            addClippedLine(x0, y0, 0.0, ym);
-            add(0.0, ym, 0.0, y1);
-            return;
-        }
-    }
-    if ((x0 > w) != (x1 > w)) {
-        const double ym = y0 + (w - x0) * dydx;
+        const T ym = y0 + (w - x0) * dydx;
         if (x0 > w)
             x0 = w, y0 = ym;
         else

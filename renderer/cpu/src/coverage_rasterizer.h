@@ -49,13 +49,14 @@ class CoverageRasterizer {
     bool isEmpty() const { return mMinRow > mMaxRow; }
 
   private:
+    /// addPath for paths that reach far outside the page (or hold non-finite points): edges
+    /// clipped in double.
     [[gnu::noinline]] void addFarPath(const render::FlatPath& path, float originX, float originY);
-    void addLine(float x0, float y0, float x1, float y1);
-    /// addLine for paths that reach far outside the page (or hold non-finite points): clipped
-    /// in double, coordinates held within ±1e15, NaN edges dropped.
-    void farLine(float x0, float y0, float x1, float y1);
-    void addClippedLine(float x0, float y0, float x1, float y1);
-    void addClippedLine(double x0, double y0, double x1, double y1); ///< farLine's
+    template <bool kFar> void addEdges(const render::FlatPath& path, float originX, float originY);
+    /// Clips an edge to the tile's rows, then (clipToColumns) its columns, and accumulates it;
+    /// in float for addPath's edges, in double for addFarPath's.
+    template <typename T> void clipToRows(T x0, T y0, T x1, T y1);
+    template <typename T> void clipToColumns(T x0, T y0, T x1, T y1);
     void accumulate(float x0, float y0, float x1, float y1);
     void markCells(uint32_t row, uint32_t from, uint32_t to);
     template <bool kEvenOdd> void sweepRows(bool antialias, CoverageSink& sink);
