@@ -114,8 +114,9 @@ TEST(SvgCssDeclarations, SemicolonsInStringsAndFunctionsDoNotSplit) {
 // --- presentation attributes ------------------------------------------------------------------
 
 TEST(SvgCssPresentation, KnowsTheListAndNotShorthandsOrTransform) {
-    for (const char* name : {"fill", "stroke-dasharray", "opacity", "font-family", "text-anchor", "marker-end", "transform-origin",
-                             "stop-color", "paint-order", "writing-mode", "line-height"})
+    for (const char* name :
+         {"fill", "stroke-dasharray", "opacity", "font-family", "text-anchor", "marker-end",
+          "transform-origin", "stop-color", "paint-order", "writing-mode", "line-height"})
         EXPECT_TRUE(isPresentationAttribute(name)) << name;
     for (const char* name :
          {"transform", "marker", "font", "height", "x", "d", "style", "class", "Fill", "", "fill ",
