@@ -338,6 +338,29 @@ TEST(SvgLimits, FileSize) {
     EXPECT_NE(r.status().message().find("maxFileBytes"), std::string::npos);
 }
 
+TEST(SvgLimits, FileSizeOnceInflated) {
+    // A .svgz small on the wire is held to maxFileBytes once inflated.
+    const std::string text = svg("<rect width=\"5\" height=\"5\"/>" + std::string(4000, ' '));
+    std::vector<uint8_t> gz(text.size() + 64);
+    z_stream z{};
+    ASSERT_EQ(deflateInit2(&z, 9, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY), Z_OK);
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
+    z.avail_in = uInt(text.size());
+    z.next_out = gz.data();
+    z.avail_out = uInt(gz.size());
+    ASSERT_EQ(deflate(&z, Z_FINISH), Z_STREAM_END);
+    gz.resize(z.total_out);
+    deflateEnd(&z);
+    ImportOptions options;
+    options.svg.maxFileBytes = text.size();
+    EXPECT_TRUE(importDocumentFromMemory(gz, "drawing.svgz", options));
+    options.svg.maxFileBytes = text.size() - 1;
+    const auto r = importDocumentFromMemory(gz, "drawing.svgz", options);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), ErrorCode::kLimitExceeded);
+    EXPECT_NE(r.status().message().find("inflated"), std::string::npos);
+}
+
 TEST(SvgLimits, ElementCount) {
     std::string body;
     for (int i = 0; i < 9; ++i)

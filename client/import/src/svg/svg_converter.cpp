@@ -43,26 +43,14 @@ bool isNonRendering(std::string_view name) {
     return std::find(std::begin(kNames), std::end(kNames), name) != std::end(kNames);
 }
 
-std::optional<dl::BlendMode> blendModeNamed(std::string_view t) {
-    static constexpr std::pair<std::string_view, dl::BlendMode> kModes[] = {
-        {"normal", dl::BlendMode::kNormal},
-        {"multiply", dl::BlendMode::kMultiply},
-        {"screen", dl::BlendMode::kScreen},
-        {"overlay", dl::BlendMode::kOverlay},
-        {"darken", dl::BlendMode::kDarken},
-        {"lighten", dl::BlendMode::kLighten},
-        {"color-dodge", dl::BlendMode::kColorDodge},
-        {"color-burn", dl::BlendMode::kColorBurn},
-        {"hard-light", dl::BlendMode::kHardLight},
-        {"soft-light", dl::BlendMode::kSoftLight},
-        {"difference", dl::BlendMode::kDifference},
-        {"exclusion", dl::BlendMode::kExclusion},
-        {"hue", dl::BlendMode::kHue},
-        {"saturation", dl::BlendMode::kSaturation},
-        {"color", dl::BlendMode::kColor},
-        {"luminosity", dl::BlendMode::kLuminosity}};
-    for (const auto& [name, mode] : kModes)
-        if (t == name) return mode;
+/// A CSS <blend-mode> ("color-dodge") as the display list's mode, whose names are the same
+/// words in camel case ("colorDodge").
+std::optional<dl::BlendMode> blendModeNamed(std::string_view css) {
+    std::string camel;
+    for (size_t i = 0; i < css.size(); ++i)
+        camel += css[i] == '-' && i + 1 < css.size() ? char(std::toupper(css[++i])) : css[i];
+    for (int m = 0; m < dl::kBlendModeCount; ++m)
+        if (camel == dl::blendModeName(dl::BlendMode(m))) return dl::BlendMode(m);
     return std::nullopt;
 }
 
@@ -323,7 +311,7 @@ void SvgConverter::renderContent(uint32_t index, const Frame& frame) {
     if (e.name == "g" || e.name == "a") {
         renderChildren(index, frame);
     } else if (e.name == "svg" || e.name == "symbol") {
-        renderViewport(index, frame, nullptr, nullptr);
+        renderViewport(index, frame);
     } else if (e.name == "use") {
         renderUse(index, frame);
     } else if (e.name == "switch") {
@@ -339,8 +327,8 @@ void SvgConverter::renderContent(uint32_t index, const Frame& frame) {
     }
 }
 
-std::optional<dl::Affine> SvgConverter::viewBoxTransform(const Element& e, double x, double y,
-                                                         double w, double h) const {
+dl::Affine SvgConverter::viewBoxTransform(const Element& e, double x, double y, double w,
+                                          double h) const {
     const std::string* text = e.attribute("viewBox");
     if (!text) return dl::Affine::translate(float(x), float(y));
     const auto vb = parseNumberList(*text);
@@ -352,16 +340,13 @@ std::optional<dl::Affine> SvgConverter::viewBoxTransform(const Element& e, doubl
         e.attribute("preserveAspectRatio") ? *e.attribute("preserveAspectRatio") : "");
 }
 
-void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Length* useWidth,
-                                  const Length* useHeight) {
+void SvgConverter::renderViewport(uint32_t index, const Frame& frame) {
     const Element& e = mDoc.at(index);
     const bool root = index == mDoc.root;
     double x = 0, y = 0, w = 0, h = 0;
     // A <use> of this svg sets its width and height (SVG 1.1 §5.6); only for this one.
-    const std::optional<Length> usedWidth = std::exchange(mUseWidth, std::nullopt);
-    const std::optional<Length> usedHeight = std::exchange(mUseHeight, std::nullopt);
-    if (!useWidth && usedWidth) useWidth = &*usedWidth;
-    if (!useHeight && usedHeight) useHeight = &*usedHeight;
+    const std::optional<Length> useWidth = std::exchange(mUseWidth, std::nullopt);
+    const std::optional<Length> useHeight = std::exchange(mUseHeight, std::nullopt);
     if (root) {
         w = mRootSize.width;
         h = mRootSize.height;
@@ -377,11 +362,10 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Leng
             h = resolveLength(*useHeight, Axis::kY, frame.viewport, frame.style.fontSize);
         if (w <= 0 || h <= 0 || !inFloatRange({x, y, w, h})) return;
     }
-    auto m = viewBoxTransform(e, x, y, w, h);
-    if (!m) return;
-    if (root) m = dl::Affine::translate(-mRootOrigin.x, -mRootOrigin.y).then(*m);
+    dl::Affine m = viewBoxTransform(e, x, y, w, h);
+    if (root) m = dl::Affine::translate(-mRootOrigin.x, -mRootOrigin.y).then(m);
     Frame inner = frame;
-    inner.ctm = m->then(frame.ctm);
+    inner.ctm = m.then(frame.ctm);
     inner.viewport = {w, h};
     if (const std::string* text = e.attribute("viewBox")) {
         if (const auto vb = parseNumberList(*text);
@@ -403,10 +387,8 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Leng
             if (const auto color = parseColor(*bg); color && color->a > 0) {
                 dl::PathBuilder page;
                 page.rect(0, 0, float(w), float(h));
-                const float rgb[3] = {color->r, color->g, color->b};
                 mBuilder.fillPath(mBuilder.addPath(page), transformId(frame.ctm),
-                                  dl::FillRule::kNonZero,
-                                  mBuilder.addSolidPaint(dl::kDeviceRGB, rgb, color->a));
+                                  dl::FillRule::kNonZero, solidPaint(*color, 1));
             }
         }
     }
@@ -416,12 +398,9 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame, const Leng
 
 void SvgConverter::renderUse(uint32_t index, const Frame& frame) {
     const Element& e = mDoc.at(index);
-    const std::string* href = e.attribute("href");
-    const auto id = href ? parseLocalIri(*href) : std::nullopt;
-    const uint32_t target = id ? mDoc.find(*id) : kNoElement;
+    const uint32_t target = hrefTarget(e);
     if (target == kNoElement || mDoc.at(target).foreign || isRecursiveUse(index, target)) return;
-    if (!enterReference(target)) return;
-    if (!countExpansion()) return;
+    if (!countExpansion() || !enterReference(target)) return;
     Frame inner = frame;
     // SVG 2 §13.3: inside a use, context-fill and context-stroke are the use's paints.
     inner.contextFill = resolvePaint(frame.style.fill, frame);
@@ -466,35 +445,32 @@ bool SvgConverter::isRecursiveUse(uint32_t use, uint32_t target) const {
     // draws nothing (SVG 1.1 §5.6; resvg's structure/use/*recursive*). What a target's
     // expansion reaches is found once per target.
     auto [it, inserted] = mReach.try_emplace(target);
-    Reach& reach = it->second;
+    std::vector<uint32_t>& reach = it->second;
     if (inserted) {
+        // At most kMaxReach elements: past that the check gives up and the use is drawn
+        // (enterReference and maxUseExpansions still stop any recursion).
         constexpr size_t kMaxReach = 1u << 16;
         std::vector<uint32_t> pending{target};
-        std::vector<bool> seen(mDoc.elements.size(), false);
-        while (!pending.empty()) {
+        mReachSeen.resize(mDoc.elements.size(), 0);
+        while (!pending.empty() && reach.size() < kMaxReach) {
             const uint32_t i = pending.back();
             pending.pop_back();
-            if (seen[i]) continue;
-            if (reach.elements.size() >= kMaxReach) {
-                reach.complete = false;
-                break;
-            }
-            seen[i] = true;
-            reach.elements.push_back(i);
+            if (mReachSeen[i]) continue;
+            mReachSeen[i] = 1;
+            reach.push_back(i);
             const Element& e = mDoc.at(i);
             for (const uint32_t c : e.children)
                 pending.push_back(c);
-            if (e.name == "use") {
-                const std::string* href = e.attribute("href");
-                const auto id = href ? parseLocalIri(*href) : std::nullopt;
-                const uint32_t next = id ? mDoc.find(*id) : kNoElement;
-                if (next != kNoElement) pending.push_back(next);
-            }
+            if (e.name == "use")
+                if (const uint32_t next = hrefTarget(e); next != kNoElement)
+                    pending.push_back(next);
         }
-        std::sort(reach.elements.begin(), reach.elements.end());
+        for (const uint32_t i : reach)
+            mReachSeen[i] = 0; // clean for the next target
+        std::sort(reach.begin(), reach.end());
     }
     for (uint32_t a = use; a != kNoElement; a = mDoc.at(a).parent)
-        if (std::binary_search(reach.elements.begin(), reach.elements.end(), a)) return true;
+        if (std::binary_search(reach.begin(), reach.end(), a)) return true;
     return false;
 }
 
@@ -506,13 +482,11 @@ void SvgConverter::renderShape(uint32_t index, const Frame& frame) {
     const dl::Rect box = pathBounds(path);
     // Coordinates past float range (1e39 in the file) leave the shape out rather than the
     // display list invalid.
-    if (!std::isfinite(box.x0) || !std::isfinite(box.y0) || !std::isfinite(box.x1) ||
-        !std::isfinite(box.y1)) {
+    if (!inFloatRange({box.x0, box.y0, box.x1, box.y1})) {
         mWarnings.add("svg: coordinates out of range (shape not drawn)");
         return;
     }
     const uint32_t pathId = mBuilder.addPath(path);
-    const bool markers = true; // SVG 2 §13.7: markers apply to every shape
     for (const uint8_t step : frame.style.paintOrder) {
         if (step == 0) {
             if (e.name == "line") continue; // a line encloses no area (SVG 2 §10.5)
@@ -533,8 +507,8 @@ void SvgConverter::renderShape(uint32_t index, const Frame& frame) {
                 paintPath(pathId, frame, frame.style.stroke, frame.style.strokeOpacity, box,
                           &*stroke, dl::FillRule::kNonZero);
             }
-        } else if (markers) {
-            renderMarkers(e, path, frame);
+        } else { // SVG 2 §13.7: markers apply to every shape
+            renderMarkers(path, frame);
         }
     }
 }
@@ -642,9 +616,7 @@ void SvgConverter::unionBoundingBox(uint32_t element, const Frame& frame, const 
             box.include({mapped.x1, mapped.y1});
         }
     } else if (e.name == "use") {
-        const std::string* href = e.attribute("href");
-        const auto id = href ? parseLocalIri(*href) : std::nullopt;
-        const uint32_t target = id ? mDoc.find(*id) : kNoElement;
+        const uint32_t target = hrefTarget(e);
         if (target == kNoElement) return;
         const dl::Affine shifted = dl::Affine::translate(float(length(e, "x", Axis::kX, frame, 0)),
                                                          float(length(e, "y", Axis::kY, frame, 0)))
@@ -659,6 +631,12 @@ void SvgConverter::unionBoundingBox(uint32_t element, const Frame& frame, const 
         for (const uint32_t child : e.children)
             unionBoundingBox(child, frame, local, box, depth + 1, withStroke);
     }
+}
+
+uint32_t SvgConverter::hrefTarget(const Element& e) const {
+    const std::string* href = e.attribute("href");
+    const auto id = href ? parseLocalIri(*href) : std::nullopt;
+    return id ? mDoc.find(*id) : kNoElement;
 }
 
 uint32_t SvgConverter::referenced(std::string_view id,

@@ -92,8 +92,7 @@ class SvgConverter {
     void renderContent(uint32_t element, const Frame& frame);
     void renderUse(uint32_t element, const Frame& frame);
     /// A new viewport (svg, or symbol through use): viewBox mapping and clip.
-    void renderViewport(uint32_t element, const Frame& frame, const Length* useWidth,
-                        const Length* useHeight);
+    void renderViewport(uint32_t element, const Frame& frame);
     void renderSwitch(uint32_t element, const Frame& frame);
     bool isRecursiveUse(uint32_t use, uint32_t target) const;
     void renderShape(uint32_t element, const Frame& frame);
@@ -106,8 +105,7 @@ class SvgConverter {
     dl::Affine aboutOrigin(const dl::Affine& m, const Element& e, const Frame& frame) const;
     /// viewBox + preserveAspectRatio mapping onto the viewport (x, y, w, h); a translation to
     /// (x, y) without a valid viewBox.
-    std::optional<dl::Affine> viewBoxTransform(const Element& e, double x, double y, double w,
-                                               double h) const;
+    dl::Affine viewBoxTransform(const Element& e, double x, double y, double w, double h) const;
     /// A length attribute (or property) of `e` in user units; `fallback` when absent or invalid.
     double length(const Element& e, std::string_view name, Axis axis, const Frame& frame,
                   double fallback) const;
@@ -145,8 +143,11 @@ class SvgConverter {
                                             const dl::Rect& box, float alpha);
     /// The value of a gradient or pattern attribute, following href (SVG 1.1 §13.2.2).
     const std::string* serverAttribute(uint32_t server, std::string_view name) const;
-    /// The first element of the href chain that has children of the given kind.
-    uint32_t serverWithChildren(uint32_t server, bool stops) const;
+    /// The server and the ones its href chain inherits from, in order, without cycles.
+    std::vector<uint32_t> hrefChain(uint32_t server) const;
+    /// The first element of the href chain with children of its own (stops for a gradient,
+    /// content for a pattern).
+    uint32_t serverWithChildren(uint32_t server) const;
     /// A DeviceRGB paint of `color` at alpha × its alpha, shared with an equal one added before.
     uint32_t solidPaint(const Color& color, float alpha, bool antialias = true);
     /// The display list's stroke for `stroke`, shared with an equal one added before.
@@ -164,7 +165,7 @@ class SvgConverter {
     std::optional<uint32_t> maskSoftMask(uint32_t mask, const Frame& frame, const dl::Rect& box);
     /// Whether following `mask` properties from `mask` reaches a mask being drawn.
     bool maskChainReturns(uint32_t mask) const;
-    void renderMarkers(const Element& e, const dl::PathBuilder& path, const Frame& frame);
+    void renderMarkers(const dl::PathBuilder& path, const Frame& frame);
     /// A marker at `at`; `start`: the path's first vertex (orient="auto-start-reverse").
     void renderMarker(uint32_t marker, const Frame& frame, dl::Point at, double angleDeg,
                       double strokeWidth, bool start);
@@ -182,6 +183,8 @@ class SvgConverter {
     dl::Rect imageViewportRect(const Element& e, const Frame& frame) const;
 
     // --- references
+    /// The element e's href (a local IRI) names, or kNoElement.
+    uint32_t hrefTarget(const Element& e) const;
     /// The non-foreign element `id` names if its name is one of `names`; else kNoElement.
     uint32_t referenced(std::string_view id, std::initializer_list<std::string_view> names) const;
     /// Enters a reference (use, clip, mask, pattern, marker): false when it recurses (the
@@ -216,13 +219,10 @@ class SvgConverter {
     uint64_t mExpansions = 0;
     uint64_t mDrawn = 0;     ///< shapes and images drawn
     uint32_t mDrawDepth = 0; ///< renderWithEffects calls open
-    /// isRecursiveUse: per use target, the elements its expansion reaches (sorted; at most
-    /// kMaxReach, then `complete` is false and the check gives up, drawing the use).
-    struct Reach {
-        std::vector<uint32_t> elements;
-        bool complete = true;
-    };
-    mutable std::unordered_map<uint32_t, Reach> mReach;
+    /// isRecursiveUse: per use target, the elements its expansion reaches (sorted), and a
+    /// marker per element for the search, left all zero between searches.
+    mutable std::unordered_map<uint32_t, std::vector<uint32_t>> mReach;
+    mutable std::vector<uint8_t> mReachSeen;
     Status mFailure;
 };
 

@@ -37,9 +37,7 @@ std::vector<ClipChild> SvgConverter::clipChildren(uint32_t clip, const Frame& co
             out.push_back({c, f});
         } else if (e.name == "use") {
             // SVG 1.1 §14.3.5: a use may only reference a shape (or text) directly.
-            const std::string* href = e.attribute("href");
-            const auto id = href ? parseLocalIri(*href) : std::nullopt;
-            const uint32_t target = id ? mDoc.find(*id) : kNoElement;
+            const uint32_t target = hrefTarget(e);
             if (target == kNoElement || !isShapeElement(mDoc.at(target).name)) continue;
             const Element& t = mDoc.at(target);
             if (t.propertyOr("display", "inline") == "none") continue;
@@ -139,9 +137,8 @@ void SvgConverter::drawClipChild(const ClipChild& child) {
             return;
         }
     }
-    static constexpr float kBlack[3] = {0, 0, 0};
     mBuilder.fillPath(mBuilder.addPath(path), transformId(child.frame.ctm),
-                      child.frame.style.clipRule, mBuilder.addSolidPaint(dl::kDeviceRGB, kBlack));
+                      child.frame.style.clipRule, solidPaint(Color{0, 0, 0, 1}, 1));
     close(opened);
 }
 
@@ -230,9 +227,7 @@ bool SvgConverter::maskChainReturns(uint32_t mask) const {
     return false;
 }
 
-void SvgConverter::renderMarkers(const Element& e, const dl::PathBuilder& path,
-                                 const Frame& frame) {
-    (void)e;
+void SvgConverter::renderMarkers(const dl::PathBuilder& path, const Frame& frame) {
     const Style& s = frame.style;
     if (s.markerStart.empty() && s.markerMid.empty() && s.markerEnd.empty()) return;
     const std::vector<MarkerVertex> vertices = markerVertices(path);
@@ -281,7 +276,7 @@ void SvgConverter::renderMarker(uint32_t marker, const Frame& frame, dl::Point a
         } else if (!orient.empty()) {
             rotate = parseAngle(orient).value_or(0);
         }
-        const dl::Affine viewBox = viewBoxTransform(m, 0, 0, mw, mh).value_or(dl::Affine{});
+        const dl::Affine viewBox = viewBoxTransform(m, 0, 0, mw, mh);
         const dl::Point ref = viewBox.apply({float(length(m, "refX", Axis::kX, frame, 0)),
                                              float(length(m, "refY", Axis::kY, frame, 0))});
         const dl::Affine placement = dl::Affine::translate(-ref.x, -ref.y)

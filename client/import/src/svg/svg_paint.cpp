@@ -151,23 +151,13 @@ void SvgConverter::paintPath(uint32_t pathId, const Frame& frame, const PaintSpe
     const bool fromContext = spec.kind == Kind::kContextFill || spec.kind == Kind::kContextStroke;
     Frame serverFrame = frame;
     if (fromContext) serverFrame.ctm = frame.contextCtm;
-    auto sp = serverPaint(server, serverFrame, fromContext ? frame.contextBox : box, opacity);
+    const auto sp = serverPaint(server, serverFrame, fromContext ? frame.contextBox : box, opacity);
     if (!sp) {
         // A server that paints nothing (no stops, a zero-size box): the fallback, if any, as
         // resvg does (painting/fill/invalid-FuncIRI-with-a-fallback-color).
         if (paint.fallbackKind == Kind::kColor)
             emit(solidPaint(paint.fallbackColor, opacity, antialias));
         return;
-    }
-    if (!antialias) {
-        const dl::Paint p = mBuilder.data().paints[sp->paint];
-        if (p.kind == dl::PaintKind::kSolid) { // shared through solidPaint's cache: not mutated
-            const float* c = mBuilder.data().floats.data() + p.firstComponent;
-            const Color color{c[0], c[1], c[2], 1};
-            sp->paint = solidPaint(color, p.alpha, false);
-        } else {
-            mBuilder.data().paints[sp->paint].antialias = false;
-        }
     }
     if (sp->opacityPaint == dl::kNone) {
         emit(sp->paint);
@@ -195,6 +185,23 @@ SvgConverter::serverPaint(uint32_t server, const Frame& frame, const dl::Rect& b
     return gradientPaint(server, frame, box, alpha);
 }
 
+std::vector<uint32_t> SvgConverter::hrefChain(uint32_t server) const {
+    // SVG 1.1 §13.2.2, §13.3: a gradient inherits from gradients, a pattern from patterns;
+    // a cycle (or a chain over 64) ends the chain.
+    const bool pattern = mDoc.at(server).name == "pattern";
+    std::vector<uint32_t> chain;
+    for (uint32_t i = server; i != kNoElement && chain.size() <= 64;) {
+        if (std::find(chain.begin(), chain.end(), i) != chain.end()) break;
+        chain.push_back(i);
+        const std::string* href = mDoc.at(i).attribute("href");
+        const auto id = href ? parseLocalIri(*href) : std::nullopt;
+        i = !id       ? kNoElement
+            : pattern ? referenced(*id, {"pattern"})
+                      : referenced(*id, {"linearGradient", "radialGradient"});
+    }
+    return chain;
+}
+
 const std::string* SvgConverter::serverAttribute(uint32_t server, std::string_view name) const {
     // Geometry comes only from gradients of the same kind (SVG 1.1 §13.2.2: a linear gradient
     // has no r); units, transform and spread from any (linearGradient/attributes-via-xlink-href-
@@ -204,36 +211,19 @@ const std::string* SvgConverter::serverAttribute(uint32_t server, std::string_vi
     const bool shared =
         std::find(std::begin(kShared), std::end(kShared), name) != std::end(kShared);
     const std::string& kind = mDoc.at(server).name;
-    std::vector<uint32_t> seen;
-    for (uint32_t i = server; i != kNoElement;) {
-        if (std::find(seen.begin(), seen.end(), i) != seen.end() || seen.size() > 64) break;
-        seen.push_back(i);
+    for (const uint32_t i : hrefChain(server)) {
         const Element& e = mDoc.at(i);
         if (const std::string* v = e.attribute(name); v && (shared || e.name == kind)) return v;
-        const std::string* href = e.attribute("href");
-        const auto id = href ? parseLocalIri(*href) : std::nullopt;
-        const bool pattern = e.name == "pattern";
-        i = id ? (pattern ? referenced(*id, {"pattern"})
-                          : referenced(*id, {"linearGradient", "radialGradient"}))
-               : kNoElement;
     }
     return nullptr;
 }
 
-uint32_t SvgConverter::serverWithChildren(uint32_t server, bool stops) const {
-    std::vector<uint32_t> seen;
-    for (uint32_t i = server; i != kNoElement;) {
-        if (std::find(seen.begin(), seen.end(), i) != seen.end() || seen.size() > 64) break;
-        seen.push_back(i);
-        const Element& e = mDoc.at(i);
-        for (const uint32_t c : e.children)
+uint32_t SvgConverter::serverWithChildren(uint32_t server) const {
+    // A gradient's stops, a pattern's content (any non-foreign child).
+    const bool stops = mDoc.at(server).name != "pattern";
+    for (const uint32_t i : hrefChain(server))
+        for (const uint32_t c : mDoc.at(i).children)
             if (!mDoc.at(c).foreign && (!stops || mDoc.at(c).name == "stop")) return i;
-        const std::string* href = e.attribute("href");
-        const auto id = href ? parseLocalIri(*href) : std::nullopt;
-        i = id ? (stops ? referenced(*id, {"linearGradient", "radialGradient"})
-                        : referenced(*id, {"pattern"}))
-               : kNoElement;
-    }
     return kNoElement;
 }
 
@@ -245,22 +235,16 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
     const bool radial = g.name == "radialGradient";
     // Stops (SVG 1.1 §13.2.4): offsets clamped to [0, 1] and to at least the previous one.
     std::vector<Stop> stops;
-    const uint32_t owner = serverWithChildren(gradient, true);
+    const uint32_t owner = serverWithChildren(gradient);
     if (owner == kNoElement) return std::nullopt;
+    const Style ownerStyle = styleOf(owner);
     for (const uint32_t c : mDoc.at(owner).children) {
         const Element& s = mDoc.at(c);
         if (s.foreign || s.name != "stop") continue;
-        const Style style = styleOf(c);
-        double offset = 0;
-        if (const std::string* o = s.attribute("offset")) {
-            std::string_view t = trim(*o);
-            double scale = 1;
-            if (!t.empty() && t.back() == '%') {
-                t.remove_suffix(1);
-                scale = 0.01;
-            }
-            offset = std::clamp(parseNumber(t).value_or(0) * scale, 0.0, 1.0);
-        }
+        const Style style = computeStyle(ownerStyle, s, frame.viewport);
+        // A number or a percentage, clamped to [0, 1]: opacity's grammar.
+        const std::string* o = s.attribute("offset");
+        double offset = o ? parseOpacity(*o).value_or(0) : 0;
         if (!stops.empty()) offset = std::max(offset, stops.back().offset);
         Color color{0, 0, 0, 1};
         const std::string* sc = s.property("stop-color");
@@ -281,7 +265,8 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
         stops.push_back({offset, color});
     }
     if (stops.empty()) return std::nullopt;
-    if (stops.size() == 1) return ServerPaint{solidPaint(stops[0].color, alpha), dl::kNone};
+    if (stops.size() == 1)
+        return ServerPaint{solidPaint(stops[0].color, alpha, frame.style.antialias), dl::kNone};
 
     const std::string* unitsText = serverAttribute(gradient, "gradientUnits");
     const bool userSpace = unitsText && trim(*unitsText) == "userSpaceOnUse";
@@ -324,7 +309,9 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
         const double fx = serverAttribute(gradient, "fx") ? coordinate("fx", Axis::kX, 50) : cx;
         const double fy = serverAttribute(gradient, "fy") ? coordinate("fy", Axis::kY, 50) : cy;
         double fr = std::max(0.0, coordinate("fr", Axis::kOther, 0));
-        if (!(r > 0)) return ServerPaint{solidPaint(stops.back().color, alpha), dl::kNone};
+        if (!(r > 0))
+            return ServerPaint{solidPaint(stops.back().color, alpha, frame.style.antialias),
+                               dl::kNone};
         // A focal circle as large as the end circle leaves no ramp between them: the first stop
         // inside, the last outside (radialGradient/fr=0.5).
         if (fr >= r) fr = r * (1 - 1.0 / 1024);
@@ -335,7 +322,8 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
         const double x2 = coordinate("x2", Axis::kX, 100), y2 = coordinate("y2", Axis::kY, 0);
         // SVG 1.1 §13.2.2: coincident ends paint the last stop's color.
         if (x1 == x2 && y1 == y2)
-            return ServerPaint{solidPaint(stops.back().color, alpha), dl::kNone};
+            return ServerPaint{solidPaint(stops.back().color, alpha, frame.style.antialias),
+                               dl::kNone};
         shading.kind = dl::ShadingKind::kAxial;
         shading.coords = {float(x1), float(y1), float(x2), float(y2), 0, 0};
     }
@@ -411,6 +399,7 @@ std::optional<SvgConverter::ServerPaint> SvgConverter::gradientPaint(uint32_t gr
     dl::Paint paint;
     paint.kind = dl::PaintKind::kShading;
     paint.alpha = std::clamp(alpha, 0.0f, 1.0f);
+    paint.antialias = frame.style.antialias;
     paint.transform = transformId(toUser.then(frame.ctm));
     dl::Shading gray = shading;
     paint.shading = mBuilder.addShading(std::move(shading));
@@ -460,7 +449,7 @@ SvgConverter::patternPaint(uint32_t pattern, const Frame& frame, const dl::Rect&
     // Cell space: the tile's top-left at the origin. Its content: a viewBox mapped onto the
     // tile, else user units or bounding-box units (patternContentUnits) from that origin.
     dl::Affine content;
-    const uint32_t owner = serverWithChildren(pattern, false);
+    const uint32_t owner = serverWithChildren(pattern);
     const std::string* viewBoxText = attribute("viewBox");
     const auto vb = viewBoxText ? parseNumberList(*viewBoxText) : std::nullopt;
     if (vb && vb->size() == 4 && (*vb)[2] > 0 && (*vb)[3] > 0) {
@@ -491,6 +480,7 @@ SvgConverter::patternPaint(uint32_t pattern, const Frame& frame, const dl::Rect&
     dl::Paint paint;
     paint.kind = dl::PaintKind::kPattern;
     paint.alpha = std::clamp(alpha, 0.0f, 1.0f);
+    paint.antialias = frame.style.antialias;
     paint.pattern = mBuilder.addPattern(std::move(tiling));
     return ServerPaint{mBuilder.addPaint(paint), dl::kNone};
 }
