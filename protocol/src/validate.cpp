@@ -140,6 +140,32 @@ Status validateStrokes(const ValidationContext& ctx) {
     return Status::ok();
 }
 
+/// DisplayList::memoryBytes(): every array of `d` and what its records own.
+uint64_t memoryBytes(const DisplayListData& d) {
+    const auto array = [](const auto& v) { return uint64_t(v.capacity()) * sizeof(v[0]); };
+    uint64_t n = sizeof(d) + array(d.commands) + array(d.subLists) + array(d.verbs) +
+                 array(d.points) + array(d.paths) + array(d.transforms) + array(d.floats) +
+                 array(d.paints) + array(d.strokes) + array(d.groups) + array(d.colorSpaces) +
+                 array(d.functions) + array(d.iccProfiles) + array(d.softMasks) +
+                 array(d.images) + array(d.shadings) + array(d.patterns);
+    for (const ColorSpace& cs : d.colorSpaces) {
+        n += array(cs.colorants);
+        for (const std::string& s : cs.colorants)
+            n += s.capacity();
+    }
+    for (const SampledFunction& f : d.functions)
+        n += array(f.domain) + array(f.size) + array(f.samples);
+    for (const IccProfile& p : d.iccProfiles)
+        n += array(p.bytes);
+    for (const SoftMask& m : d.softMasks)
+        n += array(m.backdrop);
+    for (const Image& im : d.images)
+        n += array(im.pixels) + array(im.decode);
+    for (const Shading& s : d.shadings)
+        n += array(s.meshPoints) + array(s.meshColors) + array(s.background);
+    return n;
+}
+
 } // namespace detail
 
 Result<DisplayList> validate(DisplayListData data, const Limits& limits) {
@@ -156,8 +182,9 @@ Result<DisplayList> validate(DisplayListData data, const Limits& limits) {
         TESSERA_RETURN_IF_ERROR(check(ctx));
     uint32_t mainNesting = 0;
     TESSERA_RETURN_IF_ERROR(validateCommandLists(ctx, mainNesting));
+    const uint64_t bytes = memoryBytes(data);
     return DisplayList(std::make_shared<const DisplayListData>(std::move(data)), mainNesting,
-                       limits);
+                       limits, bytes);
 }
 
 } // namespace tessera::dl

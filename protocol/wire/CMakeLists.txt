@@ -38,6 +38,7 @@ add_library(tessera_wire
   src/frame.cpp
   src/sha256.cpp
   src/resource_store.cpp
+  src/list_cache.cpp
   src/codec_internal.cpp
   src/messages.cpp
   src/params_codec.cpp

@@ -5,6 +5,7 @@ add_library(tessera_server_core
   src/buffer_pool.cpp
   src/job_plan.cpp
   src/job_queue.cpp
+  src/prepared_cache.cpp
   src/renderer_factory.cpp
   src/scheduler.cpp
   src/scheduler_threads.cpp

@@ -25,11 +25,12 @@ Status protocolError(const std::string& peer, const std::string& what) {
 } // namespace
 
 Result<EncodedJob> encodeJob(const wire::JobParams& params, const dl::DisplayList& list,
-                             std::vector<wire::ResourceRef> resources) {
+                             std::vector<wire::ResourceRef> resources, uint16_t version) {
     wire::SubmitJob job{params, list, std::move(resources)};
-    auto payload = wire::encode(job);
+    auto payload = wire::encode(job, version);
     if (!payload) return payload.status();
-    return EncodedJob(std::make_shared<const std::vector<uint8_t>>(std::move(payload).value()));
+    return EncodedJob{std::make_shared<const std::vector<uint8_t>>(std::move(payload).value()),
+                      version};
 }
 
 Connection::Connection(SocketStream stream, wire::FrameReader frames, wire::Welcome welcome,
@@ -119,23 +120,32 @@ Result<wire::Sha256Digest> Connection::upload(wire::ResourceKind kind, std::vect
     return ack->hash;
 }
 
-Result<uint64_t> Connection::start(EncodedJob job, JobHandlers handlers) {
+Result<uint64_t> Connection::start(EncodedJob encoded, JobHandlers handlers) {
+    if (encoded.payload == nullptr)
+        return Status(ErrorCode::kInvalidArgument, "an EncodedJob without a payload");
+    // Version 1 lists are understood by every server; version 2's form only from 2.
+    if (encoded.version >= 2 && mWelcome.version < 2)
+        return Status(ErrorCode::kInvalidArgument,
+                      "job encoded for protocol " + std::to_string(encoded.version) + ", but " +
+                          mPeerName + " speaks " + std::to_string(mWelcome.version) +
+                          ": encode it with welcome().version");
     if (isDraining())
         return Status(ErrorCode::kUnavailable,
                       mPeerName + " is draining: submit elsewhere or later");
-    if (job->size() > mWelcome.maxFrameBytes)
+    const std::vector<uint8_t>& job = *encoded.payload;
+    if (job.size() > mWelcome.maxFrameBytes)
         return Status(ErrorCode::kLimitExceeded,
-                      "job of " + std::to_string(job->size()) + " bytes is over the server's " +
+                      "job of " + std::to_string(job.size()) + " bytes is over the server's " +
                           "maxFrameBytes " + std::to_string(mWelcome.maxFrameBytes));
     const uint64_t id = nextRequestId();
     wire::FrameHeader header;
     header.version = mWelcome.version;
     header.type = uint16_t(wire::MessageType::kSubmitJob);
-    header.payloadBytes = uint32_t(job->size());
+    header.payloadBytes = uint32_t(job.size());
     header.requestId = id;
     const auto prefix = wire::encodeFrameHeader(header);
     addPending(id, wire::MessageType::kSubmitJob, std::move(handlers));
-    if (Status sent = sendFrame(prefix, *job); !sent) {
+    if (Status sent = sendFrame(prefix, job); !sent) {
         std::lock_guard lock(mMutex);
         mPending.erase(id);
         return sent;
@@ -145,7 +155,7 @@ Result<uint64_t> Connection::start(EncodedJob job, JobHandlers handlers) {
 
 Result<uint64_t> Connection::start(const wire::JobParams& params, const dl::DisplayList& list,
                                    JobHandlers handlers) {
-    auto job = encodeJob(params, list);
+    auto job = encodeJob(params, list, {}, mWelcome.version);
     if (!job) return job.status();
     return start(std::move(job).value(), std::move(handlers));
 }

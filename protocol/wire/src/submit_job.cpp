@@ -4,6 +4,9 @@
 
 #include "display_list_codec.h"
 #include "params_codec.h"
+#include "tessera/wire/list_cache.h"
+
+#include <optional>
 
 namespace tessera::wire {
 namespace {
@@ -133,29 +136,67 @@ Result<dl::DisplayList> validated(dl::DisplayListData data, const DecodeLimits& 
     return dl::validate(std::move(data), limits.displayList);
 }
 
+/// The list table of a SubmitJob (either form), its resources resolved, validated.
+Result<dl::DisplayList> decodeListTable(const fb::DisplayList& table,
+                                        const std::vector<ResourceRef>& refs,
+                                        const DecodeLimits& limits, ResourceStore* store,
+                                        DecodeBudget& budget) {
+    dl::DisplayListData data;
+    TESSERA_RETURN_IF_ERROR(detail::decodeDisplayListTable(table, limits, budget, data));
+    // Each reference names one image or profile: more than they are is an error.
+    const uint64_t resources = uint64_t{data.images.size()} + data.iccProfiles.size();
+    if (refs.size() > resources)
+        return limitExceeded("one per image and profile", resources, refs.size(), "resources");
+    TESSERA_RETURN_IF_ERROR(resolveReferences(refs, limits, store, data));
+    return validated(std::move(data), limits);
+}
+
+/// Version 2's form: the list's own buffer, decoded once per distinct bytes and references.
+Result<dl::DisplayList> decodeListBytes(std::span<const uint8_t> bytes,
+                                        const std::vector<ResourceRef>& refs,
+                                        const DecodeLimits& limits, ResourceStore* store,
+                                        DisplayListCache* cache) {
+    if (cache != nullptr) {
+        if (std::optional<dl::DisplayList> kept = cache->find(bytes, refs)) return *kept;
+    }
+    const detail::AlignedPayload aligned(bytes);
+    Result<const fb::DisplayList*> root =
+        verifyPayload<fb::DisplayList>(aligned.bytes(), "SubmitJob.display_list_bytes", limits);
+    if (!root.isOk()) return root.status();
+    DecodeBudget budget(bytes.size());
+    Result<dl::DisplayList> list = decodeListTable(**root, refs, limits, store, budget);
+    if (list.isOk() && cache != nullptr) cache->insert(bytes, refs, *list);
+    return list;
+}
+
 Result<SubmitJob> decodeJob(std::span<const uint8_t> payload, const DecodeLimits& limits,
-                            ResourceStore* store) {
+                            ResourceStore* store, DisplayListCache* cache) {
     const detail::AlignedPayload aligned(payload);
     Result<const fb::SubmitJob*> root =
         verifyPayload<fb::SubmitJob>(aligned.bytes(), "SubmitJob", limits);
     if (!root.isOk()) return root.status();
     const fb::SubmitJob& in = **root;
     if (in.params() == nullptr) return Status(ErrorCode::kProtocol, "SubmitJob without params");
-    if (in.display_list() == nullptr)
-        return Status(ErrorCode::kProtocol, "SubmitJob without a display list");
+    if ((in.display_list() == nullptr) == (in.display_list_bytes() == nullptr))
+        return Status(ErrorCode::kProtocol,
+                      in.display_list() == nullptr
+                          ? "SubmitJob without a display list"
+                          : "SubmitJob with both display_list and display_list_bytes");
     DecodeBudget budget(payload.size());
     JobParams params;
     TESSERA_RETURN_IF_ERROR(withContext(
         detail::decodeJobParams(*in.params(), limits.job, budget, params), "job parameters: "));
-    dl::DisplayListData data;
-    TESSERA_RETURN_IF_ERROR(
-        detail::decodeDisplayListTable(*in.display_list(), limits, budget, data));
+    // Bounded by the most a list may hold; decodeListTable checks them against the list's own.
     std::vector<ResourceRef> refs;
-    const uint64_t maxRefs = uint64_t{data.images.size()} + data.iccProfiles.size();
-    TESSERA_RETURN_IF_ERROR(detail::copyVector(in.resources(), maxRefs, "one per image and profile",
+    const uint64_t maxRefs = 2 * uint64_t{limits.displayList.maxResources};
+    TESSERA_RETURN_IF_ERROR(detail::copyVector(in.resources(), maxRefs,
+                                               "twice maxResources (one per image and profile)",
                                                "resources", budget, refs, unpack));
-    TESSERA_RETURN_IF_ERROR(resolveReferences(refs, limits, store, data));
-    Result<dl::DisplayList> list = validated(std::move(data), limits);
+    Result<dl::DisplayList> list =
+        in.display_list() != nullptr
+            ? decodeListTable(*in.display_list(), refs, limits, store, budget)
+            : decodeListBytes({in.display_list_bytes()->data(), in.display_list_bytes()->size()},
+                              refs, limits, store, cache);
     if (!list.isOk()) return list.status();
     return SubmitJob{std::move(params), std::move(list).value(), std::move(refs)};
 }
@@ -179,29 +220,43 @@ Status checkEncodable(uint64_t bound, const char* what) {
 
 } // namespace
 
-Result<std::vector<uint8_t>> encode(const SubmitJob& job) {
+Result<std::vector<uint8_t>> encode(const SubmitJob& job, uint16_t version) {
     const dl::DisplayListData& d = job.displayList.data();
     detail::OmittedBytes omitted;
     TESSERA_RETURN_IF_ERROR(checkReferences(job.resources, d, omitted));
     const uint64_t bound = jobSizeBound(job);
     TESSERA_RETURN_IF_ERROR(checkEncodable(bound, "SubmitJob"));
     return detail::catchAllocationFailure("encoding a job", [&]() -> Result<std::vector<uint8_t>> {
+        // Version 2: the list first, as a buffer of its own, then copied in whole.
+        std::optional<FlatBufferBuilder> listBuilder;
+        if (version >= 2) {
+            listBuilder.emplace(static_cast<size_t>(detail::encodedSizeBound(d)));
+            listBuilder->Finish(detail::encodeDisplayListTable(*listBuilder, d, omitted));
+        }
         FlatBufferBuilder b(static_cast<size_t>(bound));
+        flatbuffers::Offset<flatbuffers::Vector<uint8_t>> listBytes = 0;
+        flatbuffers::Offset<fb::DisplayList> list = 0;
+        if (listBuilder) {
+            // 8-byte aligned, as the list's own 8-byte fields need: decoded in place.
+            b.ForceVectorAlignment(listBuilder->GetSize(), 1, 8);
+            listBytes = b.CreateVector(listBuilder->GetBufferPointer(), listBuilder->GetSize());
+        } else {
+            list = detail::encodeDisplayListTable(b, d, omitted);
+        }
         const auto params = detail::encodeJobParams(b, job.params);
-        const auto list = detail::encodeDisplayListTable(b, d, omitted);
         flatbuffers::Offset<flatbuffers::Vector<const fb::ResourceRef*>> refs = 0;
         if (!job.resources.empty())
             refs = b.CreateVectorOfNativeStructs<fb::ResourceRef, ResourceRef>(
                 job.resources.data(), job.resources.size(), &pack);
-        b.Finish(fb::CreateSubmitJob(b, params, list, refs));
+        b.Finish(fb::CreateSubmitJob(b, params, list, refs, listBytes));
         return detail::finishedBytes(b);
     });
 }
 
 Result<SubmitJob> decodeSubmitJob(std::span<const uint8_t> payload, const DecodeLimits& limits,
-                                  ResourceStore* store) {
-    return detail::catchAllocationFailure("decoding a job",
-                                          [&] { return decodeJob(payload, limits, store); });
+                                  ResourceStore* store, DisplayListCache* cache) {
+    return detail::catchAllocationFailure(
+        "decoding a job", [&] { return decodeJob(payload, limits, store, cache); });
 }
 
 Result<std::vector<uint8_t>> encodeDisplayList(const dl::DisplayList& list) {

@@ -27,6 +27,7 @@ class PatternRows final : public scene::RowSource {
             sample(p.x, p.y, out + size_t(i) * mPixelBytes);
         }
     }
+    uint64_t bytes() const override { return sizeof(*this) + mPeriod.capacity(); }
 
   private:
     static float wrap(float v, uint32_t n) {

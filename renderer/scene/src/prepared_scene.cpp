@@ -35,6 +35,7 @@ class MaskedRowSource final : public RowSource {
         else
             scale<uint8_t>(out, coverage.data(), count);
     }
+    uint64_t bytes() const override { return sizeof(*this) + mMask->bytes(); }
 
   private:
     template <typename T> void scale(uint8_t* out, const uint8_t* coverage, uint32_t count) const {
@@ -172,9 +173,40 @@ SceneGeometry::SceneGeometry(const dl::DisplayList& list, const render::RenderOp
 
 bool SceneGeometry::matches(const dl::DisplayList& list, const render::RenderOptions& options,
                             const render::PixelLayout& layout) const {
+    // Profiles compare by their bytes: each daemon job plans its own copy of the same profile.
+    const bool sameProfile = mProfile == options.outputProfile ||
+                             (mProfile != nullptr && options.outputProfile != nullptr &&
+                              *mProfile == *options.outputProfile);
     return &mList.data() == &list.data() && mTolerance == options.flatteningTolerance &&
-           mTransform == options.pageToDevice && mProfile == options.outputProfile &&
+           mTransform == options.pageToDevice && sameProfile &&
            mDisplaySpace == options.displaySpace && mLayout == layout;
+}
+
+uint64_t SceneGeometry::bytes() const {
+    uint64_t n = sizeof(*this) + mCommands.capacity() * sizeof(PreparedCommand) +
+                 mSource.capacity() * sizeof(uint32_t) + mColors.capacity() +
+                 (mSoftMaskOf.capacity() + mShadingOf.capacity() + mMeshOf.capacity() +
+                  mPatternOf.capacity()) *
+                     sizeof(uint32_t) +
+                 mKeepInks.capacity() * sizeof(uint64_t) +
+                 mSoftMasks.capacity() * sizeof(PreparedSoftMask);
+    for (const PreparedCommand& c : mCommands)
+        n += c.geometry.points.capacity() * sizeof(dl::Point) +
+             c.geometry.contourEnds.capacity() * sizeof(uint32_t) +
+             c.geometry.contourClosed.capacity();
+    for (const PreparedSoftMask& m : mSoftMasks)
+        n += m.backdrop.capacity() + m.transfer.capacity() * sizeof(float);
+    for (const ShadingPaint& s : mShadings)
+        n += s.bytes();
+    const auto sources = [&n](const auto& all) {
+        for (const auto& source : all)
+            if (source) n += source->bytes();
+    };
+    sources(mMeshes);
+    sources(mPatterns);
+    sources(mImages);
+    sources(mMaskedPaints);
+    return n;
 }
 
 Status SceneGeometry::convertColors() {

@@ -52,6 +52,8 @@ const Setting kSettings[] = {
     {"server.max_connections", TESSERA_FIELD(maxConnections), 1, 1u << 20},
     {"server.io_threads", TESSERA_FIELD(ioThreads), 0, 64},
     {"server.resource_cache_mib", TESSERA_FIELD(resourceCacheMiB), 0, 1u << 20},
+    {"server.list_cache_mib", TESSERA_FIELD(listCacheMiB), 0, 1u << 20},
+    {"server.prepared_cache_mib", TESSERA_FIELD(preparedCacheMiB), 0, 1u << 20},
     {"server.drain_grace_seconds", TESSERA_FIELD(drainGraceSeconds), 0, 3600},
     {"server.watchdog_seconds", TESSERA_FIELD(watchdogSeconds), 0, 3600},
     {"log.level", TESSERA_FIELD(logLevel), 0, 0, "trace debug info warn error"},

@@ -118,6 +118,8 @@ std::string toToml(const DaemonConfig& c) {
     o << "\n[server]\nmax_frame_bytes = " << c.maxFrameBytes
       << "\nmax_connections = " << c.maxConnections << "\nio_threads = " << c.ioThreads
       << "\nresource_cache_mib = " << c.resourceCacheMiB
+      << "\nlist_cache_mib = " << c.listCacheMiB
+      << "\nprepared_cache_mib = " << c.preparedCacheMiB
       << "\ndrain_grace_seconds = " << c.drainGraceSeconds
       << "\nwatchdog_seconds = " << c.watchdogSeconds << "\n";
     o << "\n[log]\nlevel = \"" << c.logLevel << "\"\nformat = \"" << c.logFormat << "\"\n";

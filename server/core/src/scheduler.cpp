@@ -61,6 +61,7 @@ Scheduler::Core::Core(SchedulerConfig config, std::shared_ptr<RendererFactory> f
     : mConfig(std::move(config)), mFactory(std::move(factory)),
       mTileBuffers(std::make_shared<BufferPool>(mConfig.recycledTileBuffers,
                                                 size_t(mConfig.recycledTileBytes))),
+      mPreparedCache(mConfig.preparedCache),
       mQueue(usableQueueConfig(mConfig.queue)) {}
 
 Status Scheduler::Core::start() {
@@ -353,6 +354,7 @@ void Scheduler::Core::stop() {
 SchedulerMetricsSnapshot Scheduler::Core::metrics() const {
     SchedulerMetricsSnapshot out;
     mMetrics.fillCounters(out);
+    out.preparedCache = mPreparedCache.stats();
     Lock lock(mMutex);
     for (uint32_t c = 0; c < wire::kPriorityClassCount; ++c) {
         out.queuedJobs[c] = mQueue.queuedJobs(wire::PriorityClass(c));

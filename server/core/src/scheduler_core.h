@@ -40,8 +40,9 @@ struct ScheduledJob {
     std::atomic<bool> useCpu = false;        ///< the preferred renderer failed a tile
     std::atomic<bool> firstTileSeen = false; ///< first-tile latency recorded
 
-    // Guarded by prepareMutex: what each backend prepared of `list` (Renderer::prepare), built
-    // by the job's first tile on that backend and shared by the rest, on any worker.
+    // Guarded by prepareMutex: what each backend prepared of `list` (Renderer::prepare), got
+    // by the job's first tile on that backend (from Core::mPreparedCache) and shared by the
+    // rest, on any worker.
     std::mutex prepareMutex;
     struct Prepared {
         bool done = false;
@@ -114,6 +115,10 @@ class Scheduler::Core {
                       TileResult& result);
     void deliverTiles(ScheduledJob& job, std::vector<TileResult>& results);
     void finishTile(ScheduledJob& job);
+    /// Renders with the job's preparation for `renderer` (made by its first tile there, or
+    /// kept from an earlier job of the same list).
+    Status renderWith(ScheduledJob& job, render::Renderer& renderer,
+                      const render::RenderTarget& target, render::RenderOptions options);
     void timerLoop();
     void expireDeadlines(Clock::time_point now, std::vector<PendingCompletion>& out);
     void recordTileTime(Clock::duration elapsed);
@@ -122,6 +127,7 @@ class Scheduler::Core {
     const std::shared_ptr<RendererFactory> mFactory;
     SchedulerMetrics mMetrics;
     const std::shared_ptr<BufferPool> mTileBuffers;      ///< tile pixels, recycled
+    PreparedCache mPreparedCache;                        ///< preparations across jobs
     std::atomic<int64_t> mTileNanosAverage = 10'000'000; ///< moving average, for retry hints
 
     mutable std::mutex mMutex;

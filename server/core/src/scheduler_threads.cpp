@@ -30,16 +30,22 @@ render::Renderer* pickRenderer(const ScheduledJob& job, const WorkerRenderers& r
     return preferred;
 }
 
+} // namespace
+
 /// Renders `options`' region of `job` with `renderer`, from the job's prepared list for that
-/// backend; the first tile to get here prepares it while later ones wait, so a job's geometry is
-/// built once however its tiles are spread over the workers.
-Status renderWith(ScheduledJob& job, render::Renderer& renderer, const render::RenderTarget& target,
-                  render::RenderOptions options) {
+/// backend; the first tile to get here gets it (kept from an earlier job, or prepared now)
+/// while later ones wait, so a job's geometry is built at most once however its tiles are
+/// spread over the workers.
+Status Scheduler::Core::renderWith(ScheduledJob& job, render::Renderer& renderer,
+                                   const render::RenderTarget& target,
+                                   render::RenderOptions options) {
     {
         std::lock_guard<std::mutex> lock(job.prepareMutex);
         ScheduledJob::Prepared& slot = job.prepared[size_t(renderer.kind())];
         if (!slot.done) {
-            auto prepared = renderer.prepare(job.list, options, render::PixelLayout::of(target));
+            const render::PixelLayout layout = render::PixelLayout::of(target);
+            auto prepared = mPreparedCache.get(job.list, renderer.kind(), options, layout,
+                                               [&] { return renderer.prepare(job.list, options, layout); });
             if (!prepared) return prepared.status();
             slot.list = std::move(prepared).value();
             slot.done = true;
@@ -48,8 +54,6 @@ Status renderWith(ScheduledJob& job, render::Renderer& renderer, const render::R
     }
     return renderer.render(job.list, target, options);
 }
-
-} // namespace
 
 // ---- Workers -------------------------------------------------------------------------------
 

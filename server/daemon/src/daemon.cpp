@@ -20,7 +20,8 @@ wire::JobLimits jobLimitsFor(const DaemonConfig& config) {
 SessionContext::SessionContext(const DaemonConfig& daemonConfig, const DaemonTuning& daemonTuning,
                                Scheduler& daemonScheduler)
     : config(daemonConfig), tuning(daemonTuning), scheduler(daemonScheduler),
-      resources(uint64_t(daemonConfig.resourceCacheMiB) << 20) {
+      resources(uint64_t(daemonConfig.resourceCacheMiB) << 20),
+      lists({uint64_t(daemonConfig.listCacheMiB) << 20}) {
     frameLimits.maxFrameBytes = config.maxFrameBytes;
     decodeLimits.displayList = config.limits;
     decodeLimits.job = jobLimitsFor(config);
@@ -66,6 +67,7 @@ Status Daemon::Impl::buildScheduler() {
     config.queue.classes[batch] = {mConfig.batchWeight, mConfig.batchQueueJobs};
     config.jobLimits = jobLimitsFor(mConfig);
     config.maxTilesPerClaim = mConfig.tilesPerClaim;
+    config.preparedCache.byteBudget = uint64_t(mConfig.preparedCacheMiB) << 20;
     std::shared_ptr<RendererFactory> factory = mTuning.rendererFactory;
     if (!factory) {
         render::RendererConfig renderers;
@@ -221,6 +223,10 @@ DaemonCounters Daemon::Impl::stats() const {
     s.protocolErrors = c.protocolErrors;
     s.resourceBytes = mContext->resources.bytesUsed();
     s.resourceCount = mContext->resources.size();
+    const wire::DisplayListCache::Stats lists = mContext->lists.stats();
+    s.listCacheHits = lists.hits, s.listCacheMisses = lists.misses;
+    s.listCacheEvictions = lists.evictions, s.listCacheBytes = lists.bytes;
+    s.listCacheEntries = lists.entries;
     return s;
 }
 

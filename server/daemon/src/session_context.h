@@ -5,6 +5,7 @@
 /// Owned by the daemon; outlives every session (the io_context holding them is destroyed first).
 
 #include "tessera/server/daemon.h"
+#include "tessera/wire/list_cache.h"
 #include "tessera/wire/messages.h"
 #include "tessera/wire/resource_store.h"
 #include "tessera/wire/submit_job.h"
@@ -35,6 +36,7 @@ struct SessionContext {
     const DaemonTuning& tuning;
     Scheduler& scheduler;
     wire::LruResourceStore resources;
+    wire::DisplayListCache lists; ///< decoded lists of protocol 2 jobs, by their bytes
     wire::FrameLimits frameLimits;
     wire::DecodeLimits decodeLimits;
     wire::Welcome welcome; ///< version is set per session

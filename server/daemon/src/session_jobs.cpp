@@ -24,7 +24,8 @@ bool Session::handleSubmit(wire::Frame& frame) {
         return true;
     }
     Result<wire::SubmitJob> decoded =
-        wire::decodeSubmitJob(frame.payload, mContext.decodeLimits, &mContext.resources);
+        wire::decodeSubmitJob(frame.payload, mContext.decodeLimits, &mContext.resources,
+                              &mContext.lists);
     frame.payload = {}; // the decoded list holds its own copy; free the frame now
     if (!decoded.isOk()) {
         // A payload that is not a SubmitJob table breaks the protocol; bad content does not.

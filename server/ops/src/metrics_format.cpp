@@ -116,6 +116,19 @@ void addSchedulerFamilies(const SchedulerMetricsSnapshot& s, std::vector<MetricF
                          double(s.busyWorkers)));
     out.push_back(single("tessera_accepting", "1 while the scheduler accepts jobs.", gauge,
                          s.accepting ? 1.0 : 0.0));
+    const PreparedCache::Stats& p = s.preparedCache;
+    out.push_back(single("tessera_prepared_cache_hits_total",
+                         "Jobs that rendered from geometry an earlier job prepared.", counter,
+                         double(p.hits)));
+    out.push_back(single("tessera_prepared_cache_misses_total",
+                         "Jobs that prepared their geometry.", counter, double(p.misses)));
+    out.push_back(single("tessera_prepared_cache_evictions_total",
+                         "Prepared geometry dropped for room.", counter, double(p.evictions)));
+    out.push_back(single("tessera_prepared_cache_bytes",
+                         "Bytes held by the prepared-geometry cache (with their lists).", gauge,
+                         double(p.bytes)));
+    out.push_back(single("tessera_prepared_cache_entries", "Preparations kept.", gauge,
+                         double(p.entries)));
     out.push_back(latency("tessera_first_tile_latency_seconds", "Receipt to first tile delivered.",
                           s.firstTileLatency));
     out.push_back(
@@ -144,6 +157,18 @@ void addDaemonFamilies(const DaemonCounters& d, std::vector<MetricFamily>& out) 
                          double(d.resourceBytes)));
     out.push_back(single("tessera_resource_cache_entries", "Resources in the resource cache.",
                          gauge, double(d.resourceCount)));
+    out.push_back(single("tessera_list_cache_hits_total",
+                         "Jobs whose display list was kept decoded from an earlier job.", counter,
+                         double(d.listCacheHits)));
+    out.push_back(single("tessera_list_cache_misses_total",
+                         "Jobs (protocol 2) whose display list was decoded.", counter,
+                         double(d.listCacheMisses)));
+    out.push_back(single("tessera_list_cache_evictions_total",
+                         "Decoded lists dropped for room.", counter, double(d.listCacheEvictions)));
+    out.push_back(single("tessera_list_cache_bytes", "Bytes held by the decoded-list cache.",
+                         gauge, double(d.listCacheBytes)));
+    out.push_back(single("tessera_list_cache_entries", "Lists in the decoded-list cache.", gauge,
+                         double(d.listCacheEntries)));
 }
 
 /// Each worker's preferred backend: `tessera_backend_info{worker, backend, <facts>} 1`, and its

@@ -56,7 +56,8 @@ TEST(FrameHeader, ChecksEveryField) {
     expectError(checkFrameHeader(h, {}), ErrorCode::kProtocol, "bad frame magic 0x41525355");
     h = good;
     h.version = kMaxProtocolVersion + 1;
-    expectError(checkFrameHeader(h, {}), ErrorCode::kProtocol, "unsupported protocol version 2");
+    expectError(checkFrameHeader(h, {}), ErrorCode::kProtocol,
+                "unsupported protocol version " + std::to_string(kMaxProtocolVersion + 1));
     h.version = 0;
     expectError(checkFrameHeader(h, {}), ErrorCode::kProtocol, "unsupported protocol version 0");
     h = good;

@@ -116,16 +116,21 @@ class DisplayList {
     /// The limits validate() checked the list against. Decoders of encoded images check the
     /// decoded sizes against the same ones.
     const Limits& limits() const { return mLimits; }
+    /// The memory the list's data holds, bytes (its arrays and resources; computed by
+    /// validate()): what caches of lists budget with.
+    uint64_t memoryBytes() const { return mMemoryBytes; }
 
   private:
     friend Result<DisplayList> validate(DisplayListData, const Limits&);
     DisplayList(std::shared_ptr<const DisplayListData> data, uint32_t maxNesting,
-                const Limits& limits)
-        : mData(std::move(data)), mMaxNesting(maxNesting), mLimits(limits) {}
+                const Limits& limits, uint64_t memoryBytes)
+        : mData(std::move(data)), mMaxNesting(maxNesting), mLimits(limits),
+          mMemoryBytes(memoryBytes) {}
 
     std::shared_ptr<const DisplayListData> mData;
     uint32_t mMaxNesting = 0;
     Limits mLimits;
+    uint64_t mMemoryBytes = 0;
 };
 
 } // namespace tessera::dl

@@ -63,12 +63,20 @@ struct JobResult {
 
 /// An encoded SubmitJob payload, reusable for many submissions (the request id lives in the
 /// frame header, not the payload). Immutable; share it between threads freely.
-using EncodedJob = std::shared_ptr<const std::vector<uint8_t>>;
+struct EncodedJob {
+    std::shared_ptr<const std::vector<uint8_t>> payload;
+    /// The protocol version it was encoded for: from 2 the list travels in the form the
+    /// server keeps decoded (a job sent again with the same list skips decoding and shares
+    /// its prepared geometry); a server that speaks only 1 refuses such a job.
+    uint16_t version = wire::kMaxProtocolVersion;
+};
 
-/// Encodes `params` + `list` once. Errors: those of wire::encode(SubmitJob).
+/// Encodes `params` + `list` once, for protocol `version` (Connection::welcome().version, or
+/// the newest for a server known to speak it). Errors: those of wire::encode(SubmitJob).
 [[nodiscard]] Result<EncodedJob> encodeJob(const wire::JobParams& params,
                                            const dl::DisplayList& list,
-                                           std::vector<wire::ResourceRef> resources = {});
+                                           std::vector<wire::ResourceRef> resources = {},
+                                           uint16_t version = wire::kMaxProtocolVersion);
 
 /// A connected, greeted session. Thread-safe: every method may be called from any thread;
 /// several threads may have jobs in flight at once. Destruction closes the socket (the server
@@ -99,7 +107,8 @@ class Connection {
 
     /// Sends a job and returns its request id at once; answers go to `handlers` until wait()
     /// collects the result. Errors: kIo (connection gone), kUnavailable (server draining),
-    /// and encodeJob()'s.
+    /// kInvalidArgument (a job encoded for a newer protocol than the server speaks), and
+    /// encodeJob()'s.
     [[nodiscard]] Result<uint64_t> start(EncodedJob job, JobHandlers handlers = {});
     [[nodiscard]] Result<uint64_t> start(const wire::JobParams& params, const dl::DisplayList& list,
                                          JobHandlers handlers = {});

@@ -33,7 +33,7 @@ inline constexpr uint32_t kFrameMagic = 0x41525354u;
 inline constexpr size_t kFrameHeaderBytes = 24;
 /// The versions this build speaks, lowest first. Frame headers must carry one of them.
 inline constexpr uint16_t kMinProtocolVersion = 1;
-inline constexpr uint16_t kMaxProtocolVersion = 1;
+inline constexpr uint16_t kMaxProtocolVersion = 2;
 /// The version of Hello and Welcome frames (and of an Error refusing a Hello), always accepted
 /// for those types.
 inline constexpr uint16_t kHandshakeVersion = 1;

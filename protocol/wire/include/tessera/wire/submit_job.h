@@ -55,20 +55,28 @@ struct DecodeLimits {
     uint64_t maxResolvedBytes = 1ull << 30;
 };
 
-/// The SubmitJob payload. Images and profiles named in `job.resources` are written without
+/// The SubmitJob payload for protocol `version`: from 2 the list travels as a buffer of its
+/// own (display_list_bytes, which servers keep decoded by its bytes), before that as a table
+/// of the job's buffer. Images and profiles named in `job.resources` are written without
 /// their bytes (the display list still holds them; the encoder does not re-hash them).
 /// Errors: kInvalidArgument for a reference out of range or given twice; kLimitExceeded when
 /// the payload would not fit one FlatBuffers buffer (2 GiB); kOutOfMemory.
-[[nodiscard]] Result<std::vector<uint8_t>> encode(const SubmitJob& job);
+[[nodiscard]] Result<std::vector<uint8_t>> encode(const SubmitJob& job,
+                                                  uint16_t version = kMaxProtocolVersion);
 
-/// Decodes a SubmitJob payload (see the file comment). References resolve through `store`;
-/// with no store, any reference fails with kNotFound. Errors: kProtocol (not a valid
-/// FlatBuffers SubmitJob), kLimitExceeded (over a named limit), kInvalidArgument / kUnbalanced
-/// (what validate() or validateJobParams() report), kNotFound (a hash not in the store),
-/// kOutOfMemory.
+class DisplayListCache;
+
+/// Decodes a SubmitJob payload of either form (see the file comment). References resolve
+/// through `store`; with no store, any reference fails with kNotFound. A list in
+/// display_list_bytes form is looked up in `cache` (when given) by its bytes and references
+/// and, when decoded here, kept there. Errors: kProtocol (not a valid FlatBuffers SubmitJob,
+/// or not exactly one form of list), kLimitExceeded (over a named limit), kInvalidArgument /
+/// kUnbalanced (what validate() or validateJobParams() report), kNotFound (a hash not in the
+/// store), kOutOfMemory.
 [[nodiscard]] Result<SubmitJob> decodeSubmitJob(std::span<const uint8_t> payload,
                                                 const DecodeLimits& limits = {},
-                                                ResourceStore* store = nullptr);
+                                                ResourceStore* store = nullptr,
+                                                DisplayListCache* cache = nullptr);
 
 /// The display list alone, as the payload of a FlatBuffers DisplayList table: for tools, tests
 /// and fuzzing. Same checks as the SubmitJob codecs, without params or references.

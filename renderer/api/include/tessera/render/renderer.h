@@ -79,6 +79,9 @@ class PreparedList {
   public:
     virtual ~PreparedList() = default;
     virtual BackendKind kind() const = 0;
+    /// The memory it holds beyond the list's own, bytes (an estimate within a small factor):
+    /// what a cache of preparations budgets with.
+    virtual uint64_t bytes() const = 0;
 };
 
 /// What a backend can do.

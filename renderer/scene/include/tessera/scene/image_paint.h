@@ -37,6 +37,9 @@ class ImagePaint final : public RowSource {
           render::PixelFormat format, uint32_t pixelBytes);
 
     void shadeRow(float x, float y, uint32_t count, uint8_t* out) const override;
+    uint64_t bytes() const override {
+        return sizeof(*this) + mTexels.capacity() + mMaskColor.capacity();
+    }
 
     Filter filter() const { return mFilter; }
     uint32_t textureWidth() const { return mWidth; }

@@ -58,6 +58,12 @@ class MeshPaint final : public RowSource {
     /// (centres at +0.5) into `out` (count × pixelBytes bytes). Pixels no triangle covers, or
     /// outside the shading's BBox, are transparent. Thread-safe (const, no shared scratch).
     void shadeRow(float x, float y, uint32_t count, uint8_t* out) const override;
+    uint64_t bytes() const override {
+        return sizeof(*this) + mFixed.capacity() * sizeof(int32_t) +
+               mValues.capacity() * sizeof(float) + mTriangles.capacity() * sizeof(Triangle) +
+               (mGrid.offsets.capacity() + mGrid.entries.capacity()) * sizeof(uint32_t) +
+               mTable.capacity();
+    }
 
     /// Device-space bounds of the mesh (union of its triangles; cut to the shading's BBox if it
     /// has one). Empty only when it paints nothing at all (every triangle degenerate, or the

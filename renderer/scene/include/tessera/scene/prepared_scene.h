@@ -107,6 +107,7 @@ class SceneGeometry final : public render::PreparedList {
 
     /// The backend it was prepared for (both draw from the same preparation).
     render::BackendKind kind() const override { return mKind; }
+    uint64_t bytes() const override;
     /// True when this was built from `list` with `options`' transform, tolerance and output
     /// profile, for `layout`.
     bool matches(const dl::DisplayList& list, const render::RenderOptions& options,

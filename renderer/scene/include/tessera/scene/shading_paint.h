@@ -32,6 +32,7 @@ class ShadingPaint final : public RowSource {
     /// (centres at +0.5) into `out` (count × pixelBytes bytes). Pixels the shading does not
     /// paint (outside its domain without Extend, outside its BBox) are transparent.
     void shadeRow(float x, float y, uint32_t count, uint8_t* out) const override;
+    uint64_t bytes() const override { return sizeof(*this) + mTable.capacity(); }
 
     /// Device-space bounds of what it paints (its BBox, else unbounded: empty = none known).
     const dl::Rect& deviceBounds() const { return mDeviceBounds; }

@@ -56,6 +56,10 @@ struct DaemonConfig {
     /// hardware threads, at least 1. Rendering never runs on them.
     uint32_t ioThreads = 0;
     uint32_t resourceCacheMiB = 512;
+    /// Decoded display lists kept by their bytes (wire::DisplayListCache); 0 = none.
+    uint32_t listCacheMiB = 256;
+    /// Preparations kept across jobs of one list and transform (PreparedCache); 0 = none.
+    uint32_t preparedCacheMiB = 256;
     uint32_t drainGraceSeconds = 30;
     uint32_t watchdogSeconds = 0;   ///< 0 = take WATCHDOG_USEC from systemd, if any
     std::string logLevel = "info";  ///< trace, debug, info, warn, error

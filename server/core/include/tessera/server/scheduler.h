@@ -22,6 +22,7 @@
 #include "tessera/server/buffer_pool.h"
 #include "tessera/server/job_plan.h"
 #include "tessera/server/job_queue.h"
+#include "tessera/server/prepared_cache.h"
 #include "tessera/server/renderer_factory.h"
 #include "tessera/server/scheduler_metrics.h"
 #include "tessera/wire/job_params.h"
@@ -112,6 +113,8 @@ struct SchedulerConfig {
     /// where one tile at a time costs a wakeup of the socket thread and of the client per tile.
     /// With fewer jobs than workers, tiles go one at a time, spread over the workers.
     uint32_t maxTilesPerClaim = 4;
+    /// Preparations kept across jobs of the same list and transform (PreparedCache).
+    PreparedCacheConfig preparedCache;
 };
 
 /// A renderer set of one worker, as started: for logs and /readyz.

@@ -5,6 +5,7 @@
 /// dependency here — the ops port formats it.
 
 #include "tessera/render/renderer.h"
+#include "tessera/server/prepared_cache.h"
 #include "tessera/wire/job_params.h"
 
 #include <array>
@@ -70,6 +71,7 @@ struct SchedulerMetricsSnapshot {
     uint32_t workers = 0;
     uint32_t busyWorkers = 0; ///< rendering a tile now
     bool accepting = false;   ///< started and neither draining nor stopped
+    PreparedCache::Stats preparedCache; ///< preparations kept across jobs
 
     /// Each worker's preferred renderer's report (Renderer::report()), for workers that have one.
     struct WorkerBackend {

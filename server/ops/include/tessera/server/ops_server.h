@@ -21,6 +21,9 @@ struct DaemonCounters {
     uint64_t connectionsOpen = 0, connectionsTotal = 0, handshakeFailures = 0;
     uint64_t framesIn = 0, framesOut = 0, bytesIn = 0, bytesOut = 0, protocolErrors = 0;
     uint64_t resourceBytes = 0, resourceCount = 0;
+    /// wire::DisplayListCache: decoded lists kept by their bytes.
+    uint64_t listCacheHits = 0, listCacheMisses = 0, listCacheEvictions = 0;
+    uint64_t listCacheBytes = 0, listCacheEntries = 0;
 };
 
 /// What the ops port asks the daemon. Each function is called on an I/O thread and must be

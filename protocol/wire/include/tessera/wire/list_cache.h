@@ -1,0 +1,75 @@
+#pragma once
+/// \file
+/// Decoded display lists kept by their encoded bytes. From protocol version 2 a SubmitJob
+/// carries its list as the bytes of one DisplayList buffer; a later job with the same bytes
+/// and the same resource references gets the list decoded and validated before — the same
+/// shared object, so the scheduler's PreparedCache can share its geometry too — instead of
+/// decoding it again. A hit compares the bytes in full (a hash only picks the candidate), so
+/// it can never return another list. Bounded by a byte budget (the kept bytes plus the list's
+/// memoryBytes()) and an entry count, evicting the least recently used; a list over the
+/// budget is not kept. Thread-safe.
+
+#include "tessera/dl/display_list.h"
+#include "tessera/wire/submit_job.h"
+
+#include <cstdint>
+#include <list>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+namespace tessera::wire {
+
+struct DisplayListCacheConfig {
+    uint64_t byteBudget = 256ull << 20; ///< 0 = keep none
+    uint32_t maxEntries = 1024;
+};
+
+class DisplayListCache {
+  public:
+    explicit DisplayListCache(DisplayListCacheConfig config) : mConfig(config) {}
+
+    /// The list decoded from exactly `bytes` with exactly `refs`, or nullopt.
+    std::optional<dl::DisplayList> find(std::span<const uint8_t> bytes,
+                                        std::span<const ResourceRef> refs);
+    /// Keeps `list`, decoded from `bytes` with `refs` (within the budget).
+    void insert(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs,
+                const dl::DisplayList& list);
+
+    struct Stats {
+        uint64_t hits = 0, misses = 0, evictions = 0;
+        uint64_t bytes = 0; ///< kept bytes and the kept lists' memory
+        uint32_t entries = 0;
+    };
+    Stats stats() const;
+
+  private:
+    struct Entry {
+        uint64_t hash;
+        std::vector<uint8_t> bytes;
+        std::vector<ResourceRef> refs;
+        dl::DisplayList list;
+        uint64_t cost;
+    };
+    using Order = std::list<Entry>; ///< most recently used first
+
+    static uint64_t hashOf(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs);
+    Order::iterator lookup(uint64_t hash, std::span<const uint8_t> bytes,
+                           std::span<const ResourceRef> refs); ///< needs mMutex
+    void evict();                                             ///< needs mMutex
+
+    const DisplayListCacheConfig mConfig;
+    mutable std::mutex mMutex;
+    Order mOrder;
+    std::unordered_multimap<uint64_t, Order::iterator> mIndex;
+    uint64_t mBytes = 0;
+    uint64_t mHits = 0, mMisses = 0, mEvictions = 0;
+};
+
+/// A fast 64-bit hash of `bytes` (not cryptographic: for picking candidates only), several
+/// GB/s. `seed` chains hashes of several spans.
+uint64_t fastHash(std::span<const uint8_t> bytes, uint64_t seed = 0);
+
+} // namespace tessera::wire

@@ -1,0 +1,98 @@
+#include "tessera/server/prepared_cache.h"
+
+#include <algorithm>
+
+namespace tessera::server {
+
+bool PreparedCache::Key::matches(const dl::DisplayList& l, render::BackendKind b,
+                                 const render::RenderOptions& o,
+                                 const render::PixelLayout& p) const {
+    if (&list.data() != &l.data() || backend != b || !(transform == o.pageToDevice) ||
+        tolerance != o.flatteningTolerance || !(layout == p) || displaySpace != o.displaySpace)
+        return false;
+    // A profile is compared by its bytes: each job plans its own copy.
+    if (profile == nullptr || o.outputProfile == nullptr)
+        return profile == nullptr && o.outputProfile == nullptr;
+    return profile == o.outputProfile || *profile == *o.outputProfile;
+}
+
+Result<std::shared_ptr<const render::PreparedList>>
+PreparedCache::get(const dl::DisplayList& list, render::BackendKind backend,
+                   const render::RenderOptions& options, const render::PixelLayout& layout,
+                   const PrepareFn& prepare) {
+    std::shared_ptr<Slot> slot;
+    {
+        std::lock_guard<std::mutex> lock(mMutex);
+        auto it = std::find_if(mOrder.begin(), mOrder.end(), [&](const Entry& e) {
+            return e.key.matches(list, backend, options, layout);
+        });
+        if (it != mOrder.end()) {
+            mOrder.splice(mOrder.begin(), mOrder, it);
+            slot = it->slot;
+            ++mHits;
+        } else {
+            ++mMisses;
+            if (mConfig.byteBudget == 0 || mConfig.maxEntries == 0) return prepare();
+            slot = std::make_shared<Slot>();
+            mOrder.push_front(Entry{Key{list, backend, options.pageToDevice,
+                                        options.flatteningTolerance, layout, options.outputProfile,
+                                        options.displaySpace},
+                                    slot});
+        }
+    }
+    std::unique_lock<std::mutex> making(slot->mutex);
+    if (slot->done) return slot->prepared;
+    // The first to get here makes it; so does a later one after the first one failed.
+    Result<std::shared_ptr<const render::PreparedList>> made = prepare();
+    if (!made.isOk()) {
+        making.unlock();
+        erase(slot);
+        return made;
+    }
+    slot->prepared = *made;
+    slot->done = true;
+    making.unlock();
+    // An entry keeps its list alive too: both count.
+    const uint64_t bytes = list.memoryBytes() + (*made == nullptr ? 0 : (*made)->bytes());
+    std::lock_guard<std::mutex> lock(mMutex);
+    auto it = std::find_if(mOrder.begin(), mOrder.end(),
+                           [&](const Entry& e) { return e.slot == slot; });
+    if (it == mOrder.end()) return made;
+    if (bytes > mConfig.byteBudget) {
+        mOrder.erase(it); // used by this job alone
+        return made;
+    }
+    it->bytes = bytes;
+    it->made = true;
+    mBytes += bytes;
+    evict();
+    return made;
+}
+
+void PreparedCache::evict() {
+    auto it = mOrder.end();
+    while ((mBytes > mConfig.byteBudget || mOrder.size() > mConfig.maxEntries) &&
+           it != mOrder.begin()) {
+        --it;
+        if (!it->made) continue; // being made: its maker accounts for it
+        mBytes -= it->bytes;
+        ++mEvictions;
+        it = mOrder.erase(it);
+    }
+}
+
+void PreparedCache::erase(const std::shared_ptr<Slot>& slot) {
+    std::lock_guard<std::mutex> lock(mMutex);
+    auto it = std::find_if(mOrder.begin(), mOrder.end(),
+                           [&](const Entry& e) { return e.slot == slot; });
+    if (it == mOrder.end()) return;
+    mBytes -= it->bytes;
+    mOrder.erase(it);
+}
+
+PreparedCache::Stats PreparedCache::stats() const {
+    std::lock_guard<std::mutex> lock(mMutex);
+    return {mHits, mMisses, mEvictions, mBytes, uint32_t(mOrder.size())};
+}
+
+} // namespace tessera::server
