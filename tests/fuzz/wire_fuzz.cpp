@@ -8,6 +8,7 @@
 // Each decoder must return a value or an error; a crash, a sanitizer report, a leak or a
 // decoded display list that breaks its invariants is a finding.
 #include "tessera/wire/frame.h"
+#include "tessera/wire/list_cache.h"
 #include "tessera/wire/messages.h"
 #include "tessera/wire/submit_job.h"
 #include "tessera/wire/tile.h"
@@ -28,6 +29,12 @@ LruResourceStore& store() {
         return created;
     }();
     return *s;
+}
+
+/// A small cache of decoded lists, so that inputs reach its eviction too.
+DisplayListCache& lists() {
+    static auto* cache = new DisplayListCache({1 << 20, 8});
+    return *cache;
 }
 
 /// Small limits so the fuzzer reaches them.
@@ -65,12 +72,18 @@ void decodePayload(uint16_t type, std::span<const uint8_t> payload) {
     case MessageType::kHello: (void)decodeHello(payload); break;
     case MessageType::kWelcome: (void)decodeWelcome(payload); break;
     case MessageType::kSubmitJob: {
-        auto job = decodeSubmitJob(payload, smallLimits(), &store());
+        auto job = decodeSubmitJob(payload, smallLimits(), &store(), &lists());
         if (job.isOk()) {
             checkList(job->displayList);
             check(validateJobParams(job->params, smallLimits().job).isOk());
-            // What decodes must encode again.
-            check(encode(*job).isOk());
+            // What decodes must encode again, in both forms.
+            check(encode(*job, 1).isOk());
+            check(encode(*job, 2).isOk());
+            // And decode the same again, whether the cache kept the list or not.
+            auto again = decodeSubmitJob(payload, smallLimits(), &store(), &lists());
+            check(again.isOk());
+            check(again->displayList.data().commands.size() ==
+                  job->displayList.data().commands.size());
         }
         break;
     }

@@ -74,6 +74,11 @@ void writeLists(const std::filesystem::path& dir) {
           value(encode(SubmitJob{params, simple, {}})));
     write(dir, "job-everything", selectorOf(MessageType::kSubmitJob),
           value(encode(SubmitJob{{}, everything, {}})));
+    // Protocol 1's form: the list as a table of the job's buffer.
+    write(dir, "job-simple-v1", selectorOf(MessageType::kSubmitJob),
+          value(encode(SubmitJob{params, simple, {}}, 1)));
+    write(dir, "job-everything-v1", selectorOf(MessageType::kSubmitJob),
+          value(encode(SubmitJob{{}, everything, {}}, 1)));
     // The everything list names its ICC profile by the hash the fuzzer's store holds.
     const std::vector<ResourceRef> refs = {
         {ResourceKind::kIccProfile, 0, sha256(std::vector<uint8_t>(5, 0x01))}};

@@ -67,10 +67,10 @@ DisplayListCache::Order::iterator DisplayListCache::lookup(uint64_t hash,
 
 std::optional<dl::DisplayList> DisplayListCache::find(std::span<const uint8_t> bytes,
                                                       std::span<const ResourceRef> refs) {
-    if (mConfig.byteBudget == 0 || mConfig.maxEntries == 0) return std::nullopt;
-    const uint64_t hash = hashOf(bytes, refs);
+    const bool keeps = mConfig.byteBudget != 0 && mConfig.maxEntries != 0;
+    const uint64_t hash = keeps ? hashOf(bytes, refs) : 0;
     std::lock_guard<std::mutex> lock(mMutex);
-    auto it = lookup(hash, bytes, refs);
+    auto it = keeps ? lookup(hash, bytes, refs) : mOrder.end();
     if (it == mOrder.end()) {
         ++mMisses;
         return std::nullopt;

@@ -255,8 +255,8 @@ Result<std::vector<uint8_t>> encode(const SubmitJob& job, uint16_t version) {
 
 Result<SubmitJob> decodeSubmitJob(std::span<const uint8_t> payload, const DecodeLimits& limits,
                                   ResourceStore* store, DisplayListCache* cache) {
-    return detail::catchAllocationFailure(
-        "decoding a job", [&] { return decodeJob(payload, limits, store, cache); });
+    return detail::catchAllocationFailure("decoding a job",
+                                          [&] { return decodeJob(payload, limits, store, cache); });
 }
 
 Result<std::vector<uint8_t>> encodeDisplayList(const dl::DisplayList& list) {

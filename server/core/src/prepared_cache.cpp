@@ -20,43 +20,62 @@ Result<std::shared_ptr<const render::PreparedList>>
 PreparedCache::get(const dl::DisplayList& list, render::BackendKind backend,
                    const render::RenderOptions& options, const render::PixelLayout& layout,
                    const PrepareFn& prepare) {
-    std::shared_ptr<Slot> slot;
+    for (;;) {
+        std::shared_ptr<Slot> slot;
+        {
+            std::lock_guard<std::mutex> lock(mMutex);
+            auto it = std::find_if(mOrder.begin(), mOrder.end(), [&](const Entry& e) {
+                return e.key.matches(list, backend, options, layout);
+            });
+            if (it != mOrder.end()) {
+                mOrder.splice(mOrder.begin(), mOrder, it);
+                slot = it->slot;
+            } else if (mConfig.byteBudget == 0 || mConfig.maxEntries == 0) {
+                ++mMisses;
+                return prepare();
+            } else {
+                slot = std::make_shared<Slot>();
+                mOrder.push_front(
+                    Entry{Key{list, backend, options.pageToDevice, options.flatteningTolerance,
+                              layout, options.outputProfile, options.displaySpace},
+                          slot});
+            }
+        }
+        std::unique_lock<std::mutex> making(slot->mutex);
+        if (slot->done) {
+            std::lock_guard<std::mutex> lock(mMutex);
+            ++mHits;
+            return slot->prepared;
+        }
+        // Its maker failed (and dropped the entry) while this one waited: start over, so that
+        // what this one makes is kept.
+        if (slot->failed) continue;
+        return make(*slot, std::move(making), list, prepare);
+    }
+}
+
+Result<std::shared_ptr<const render::PreparedList>>
+PreparedCache::make(Slot& slot, std::unique_lock<std::mutex> making, const dl::DisplayList& list,
+                    const PrepareFn& prepare) {
     {
         std::lock_guard<std::mutex> lock(mMutex);
-        auto it = std::find_if(mOrder.begin(), mOrder.end(), [&](const Entry& e) {
-            return e.key.matches(list, backend, options, layout);
-        });
-        if (it != mOrder.end()) {
-            mOrder.splice(mOrder.begin(), mOrder, it);
-            slot = it->slot;
-            ++mHits;
-        } else {
-            ++mMisses;
-            if (mConfig.byteBudget == 0 || mConfig.maxEntries == 0) return prepare();
-            slot = std::make_shared<Slot>();
-            mOrder.push_front(Entry{Key{list, backend, options.pageToDevice,
-                                        options.flatteningTolerance, layout, options.outputProfile,
-                                        options.displaySpace},
-                                    slot});
-        }
+        ++mMisses;
     }
-    std::unique_lock<std::mutex> making(slot->mutex);
-    if (slot->done) return slot->prepared;
-    // The first to get here makes it; so does a later one after the first one failed.
     Result<std::shared_ptr<const render::PreparedList>> made = prepare();
     if (!made.isOk()) {
+        slot.failed = true;
         making.unlock();
         erase(slot);
         return made;
     }
-    slot->prepared = *made;
-    slot->done = true;
+    slot.prepared = *made;
+    slot.done = true;
     making.unlock();
     // An entry keeps its list alive too: both count.
     const uint64_t bytes = list.memoryBytes() + (*made == nullptr ? 0 : (*made)->bytes());
     std::lock_guard<std::mutex> lock(mMutex);
     auto it = std::find_if(mOrder.begin(), mOrder.end(),
-                           [&](const Entry& e) { return e.slot == slot; });
+                           [&](const Entry& e) { return e.slot.get() == &slot; });
     if (it == mOrder.end()) return made;
     if (bytes > mConfig.byteBudget) {
         mOrder.erase(it); // used by this job alone
@@ -81,10 +100,10 @@ void PreparedCache::evict() {
     }
 }
 
-void PreparedCache::erase(const std::shared_ptr<Slot>& slot) {
+void PreparedCache::erase(const Slot& slot) {
     std::lock_guard<std::mutex> lock(mMutex);
     auto it = std::find_if(mOrder.begin(), mOrder.end(),
-                           [&](const Entry& e) { return e.slot == slot; });
+                           [&](const Entry& e) { return e.slot.get() == &slot; });
     if (it == mOrder.end()) return;
     mBytes -= it->bytes;
     mOrder.erase(it);

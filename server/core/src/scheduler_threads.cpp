@@ -44,8 +44,9 @@ Status Scheduler::Core::renderWith(ScheduledJob& job, render::Renderer& renderer
         ScheduledJob::Prepared& slot = job.prepared[size_t(renderer.kind())];
         if (!slot.done) {
             const render::PixelLayout layout = render::PixelLayout::of(target);
-            auto prepared = mPreparedCache.get(job.list, renderer.kind(), options, layout,
-                                               [&] { return renderer.prepare(job.list, options, layout); });
+            auto prepared = mPreparedCache.get(job.list, renderer.kind(), options, layout, [&] {
+                return renderer.prepare(job.list, options, layout);
+            });
             if (!prepared) return prepared.status();
             slot.list = std::move(prepared).value();
             slot.done = true;

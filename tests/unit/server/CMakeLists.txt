@@ -5,6 +5,7 @@ add_executable(tessera_server_tests
   scheduler_test.cpp
   scheduler_fallback_test.cpp
   scheduler_stress_test.cpp
+  prepared_cache_test.cpp
 )
 target_link_libraries(tessera_server_tests PRIVATE tessera::server_core tessera::render_cpu
   tessera::render_gpu tessera::dl

@@ -5,6 +5,8 @@
 
 #include "test_renderers.h"
 
+#include <algorithm>
+#include <cstring>
 #include <gtest/gtest.h>
 #include <thread>
 
@@ -445,6 +447,100 @@ TEST_F(SchedulerTest, CallbacksMaySubmitAndCancel) {
     ASSERT_TRUE(scheduler->submit(1, sizedParams(64, 16, 16), mList, first).status.isOk());
     EXPECT_TRUE(firstDone.waitDone().status.isOk());
     EXPECT_TRUE(second.waitDone().status.isOk());
+}
+
+/// The tiles of a job, by index (as many as `plan` has).
+std::vector<TileResult> tilesByIndex(const JobWatcher& watcher, const JobPlan& plan) {
+    std::vector<TileResult> tiles = watcher.tiles();
+    std::sort(tiles.begin(), tiles.end(),
+              [](const TileResult& a, const TileResult& b) { return a.tile < b.tile; });
+    EXPECT_EQ(tiles.size(), plan.tileCount());
+    return tiles;
+}
+
+/// The pixels of `tile` at output pixel (x, y) (inside the tile), as one RGBA word.
+uint32_t pixelAt(const TileResult& tile, uint32_t x, uint32_t y) {
+    uint32_t v;
+    std::memcpy(&v,
+                tile.pixels.data() + (y - uint32_t(tile.rect.y)) * tile.strideBytes +
+                    (x - uint32_t(tile.rect.x)) * 4u,
+                4);
+    return v;
+}
+
+TEST(SchedulerPreparedCache, JobsOfOneListAndTransformShareOnePreparation) {
+    auto factory = std::make_shared<LambdaRendererFactory>([](uint32_t) -> Result<WorkerRenderers> {
+        WorkerRenderers r;
+        r.cpu = cpu::createCpuRenderer(1);
+        return r;
+    });
+    SchedulerConfig config;
+    config.workers = 2;
+    Scheduler scheduler(config, factory);
+    ASSERT_TRUE(scheduler.start().isOk());
+    const dl::DisplayList list = sampleList();
+
+    const auto run = [&](const wire::JobParams& params, JobPlan& plan) {
+        JobWatcher watcher;
+        SubmitOutcome outcome = scheduler.submit(1, params, list, watcher.callbacks());
+        EXPECT_TRUE(outcome.status.isOk()) << outcome.status.toString();
+        const JobCompletion done = watcher.waitDone();
+        EXPECT_TRUE(done.status.isOk()) << done.status.toString();
+        plan = outcome.plan;
+        return tilesByIndex(watcher, plan);
+    };
+    JobPlan plan1, plan2, plan3, plan4;
+    const std::vector<TileResult> first = run(sizedParams(96, 80, 32), plan1);
+    ASSERT_EQ(first.size(), 9u);
+    PreparedCache::Stats s = scheduler.metrics().preparedCache;
+    EXPECT_EQ(s.hits, 0u);
+    EXPECT_EQ(s.misses, 1u);
+    EXPECT_EQ(s.entries, 1u);
+    EXPECT_GT(s.bytes, list.memoryBytes()); // the CPU backend's geometry and the list
+
+    const std::vector<TileResult> second = run(sizedParams(96, 80, 32), plan2);
+    ASSERT_EQ(second.size(), first.size());
+    for (size_t i = 0; i < first.size(); ++i) {
+        EXPECT_EQ(second[i].rect.x, first[i].rect.x);
+        EXPECT_EQ(second[i].rect.y, first[i].rect.y);
+        ASSERT_EQ(second[i].pixels.size(), first[i].pixels.size()) << "tile " << i;
+        EXPECT_EQ(
+            std::memcmp(second[i].pixels.data(), first[i].pixels.data(), first[i].pixels.size()), 0)
+            << "tile " << i;
+    }
+    // Not blank: the shapes were drawn.
+    EXPECT_NE(pixelAt(first[0], 10, 10), 0u);
+    s = scheduler.metrics().preparedCache;
+    EXPECT_GE(s.hits, 1u);
+    EXPECT_EQ(s.misses, 1u);
+    EXPECT_EQ(s.entries, 1u);
+
+    // Another output size is another transform.
+    const std::vector<TileResult> third = run(sizedParams(48, 40, 32), plan3);
+    ASSERT_EQ(third.size(), 4u);
+    s = scheduler.metrics().preparedCache;
+    EXPECT_EQ(s.misses, 2u);
+    EXPECT_EQ(s.entries, 2u);
+    const uint64_t hitsBefore = s.hits;
+
+    // A region of the first output: the same transform, so the same preparation, and the
+    // same pixels where they overlap.
+    wire::JobParams region = sizedParams(96, 80, 32);
+    region.region = {20, 10, 50, 40};
+    const std::vector<TileResult> fourth = run(region, plan4);
+    ASSERT_FALSE(fourth.empty());
+    s = scheduler.metrics().preparedCache;
+    EXPECT_EQ(s.hits, hitsBefore + 1);
+    EXPECT_EQ(s.misses, 2u);
+    uint32_t compared = 0;
+    for (const TileResult& t : fourth)
+        for (uint32_t y = uint32_t(t.rect.y); y < uint32_t(t.rect.y) + t.rect.height; ++y)
+            for (uint32_t x = uint32_t(t.rect.x); x < uint32_t(t.rect.x) + t.rect.width; ++x) {
+                const TileResult& whole = first[(y / 32) * 3 + x / 32];
+                ASSERT_EQ(pixelAt(t, x, y), pixelAt(whole, x, y)) << x << ", " << y;
+                ++compared;
+            }
+    EXPECT_EQ(compared, 50u * 40u);
 }
 
 } // namespace

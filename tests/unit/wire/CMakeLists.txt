@@ -10,6 +10,7 @@ add_executable(tessera_wire_tests
   decode_limits_test.cpp
   render_roundtrip_test.cpp
   garbage_test.cpp
+  list_cache_test.cpp
   wire_test_util.cpp
   ../dl/sample_lists.cpp
 )

@@ -5,9 +5,14 @@
 /// and the same resource references gets the list decoded and validated before — the same
 /// shared object, so the scheduler's PreparedCache can share its geometry too — instead of
 /// decoding it again. A hit compares the bytes in full (a hash only picks the candidate), so
-/// it can never return another list. Bounded by a byte budget (the kept bytes plus the list's
-/// memoryBytes()) and an entry count, evicting the least recently used; a list over the
-/// budget is not kept. Thread-safe.
+/// it can never return another list. Bounded by a byte budget (the kept bytes and references
+/// plus the list's memoryBytes()) and an entry count, evicting the least recently used; a list
+/// over the budget is not kept. Thread-safe.
+///
+/// A hit is the list as it was decoded: it is not checked against the decode limits again and
+/// its references are not looked up again (resources are named by their content, so an
+/// evicted resource still has those bytes). Use one cache with one DecodeLimits, as a server
+/// does.
 
 #include "tessera/dl/display_list.h"
 #include "tessera/wire/submit_job.h"
@@ -58,7 +63,7 @@ class DisplayListCache {
     static uint64_t hashOf(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs);
     Order::iterator lookup(uint64_t hash, std::span<const uint8_t> bytes,
                            std::span<const ResourceRef> refs); ///< needs mMutex
-    void evict();                                             ///< needs mMutex
+    void evict();                                              ///< needs mMutex
 
     const DisplayListCacheConfig mConfig;
     mutable std::mutex mMutex;

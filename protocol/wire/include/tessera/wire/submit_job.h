@@ -69,7 +69,8 @@ class DisplayListCache;
 /// Decodes a SubmitJob payload of either form (see the file comment). References resolve
 /// through `store`; with no store, any reference fails with kNotFound. A list in
 /// display_list_bytes form is looked up in `cache` (when given) by its bytes and references
-/// and, when decoded here, kept there. Errors: kProtocol (not a valid FlatBuffers SubmitJob,
+/// and, when decoded here, kept there; a hit is neither checked against `limits` nor resolved
+/// through `store` again (one cache goes with one `limits`: DisplayListCache). Errors: kProtocol (not a valid FlatBuffers SubmitJob,
 /// or not exactly one form of list), kLimitExceeded (over a named limit), kInvalidArgument /
 /// kUnbalanced (what validate() or validateJobParams() report), kNotFound (a hash not in the
 /// store), kOutOfMemory.

@@ -7,9 +7,10 @@
 /// makes byte-identical submissions share one (wire::DisplayListCache).
 ///
 /// Bounded by a byte budget (render::PreparedList::bytes() plus the list's memoryBytes(), which
-/// an entry keeps alive) and an entry count, evicting the least recently used. A preparation larger than the budget is used by its job and not kept.
-/// Two jobs that need the same preparation at once wait for one to make it; a failed
-/// preparation is not kept (the next job tries again). Thread-safe.
+/// an entry keeps alive) and an entry count, evicting the least recently used. A preparation larger
+/// than the budget is used by its job and not kept. Two jobs that need the same preparation at once
+/// wait for one to make it; a failed preparation is not kept (the next job tries again).
+/// Thread-safe.
 
 #include "tessera/dl/display_list.h"
 #include "tessera/render/renderer.h"
@@ -36,17 +37,18 @@ class PreparedCache {
     /// The preparation of `list` by backend `backend` for `options` (its transform, tolerance,
     /// output profile and display space) and `layout`: a kept one, or what `prepare` makes now
     /// (then kept, within the budget). Errors: what `prepare` returns.
-    Result<std::shared_ptr<const render::PreparedList>>
-    get(const dl::DisplayList& list, render::BackendKind backend,
-        const render::RenderOptions& options, const render::PixelLayout& layout,
-        const PrepareFn& prepare);
+    Result<std::shared_ptr<const render::PreparedList>> get(const dl::DisplayList& list,
+                                                            render::BackendKind backend,
+                                                            const render::RenderOptions& options,
+                                                            const render::PixelLayout& layout,
+                                                            const PrepareFn& prepare);
 
     struct Stats {
-        uint64_t hits = 0;      ///< get() answered from a kept (or being made) preparation
-        uint64_t misses = 0;    ///< get() prepared
+        uint64_t hits = 0;      ///< get() answered with a preparation made before
+        uint64_t misses = 0;    ///< get() prepared (calls of `prepare`)
         uint64_t evictions = 0; ///< kept preparations dropped for room
-        uint64_t bytes = 0;     ///< bytes of the kept preparations
-        uint32_t entries = 0;
+        uint64_t bytes = 0;     ///< bytes of the kept preparations and their lists
+        uint32_t entries = 0;   ///< kept preparations, those being made included
     };
     Stats stats() const;
 
@@ -66,6 +68,7 @@ class PreparedCache {
     struct Slot {
         std::mutex mutex; ///< held while the preparation is made
         bool done = false;
+        bool failed = false; ///< its maker failed; the entry is gone
         std::shared_ptr<const render::PreparedList> prepared;
     };
     struct Entry {
@@ -76,9 +79,14 @@ class PreparedCache {
     };
     using Order = std::list<Entry>; ///< most recently used first
 
+    /// Makes `slot`'s preparation (its mutex held by `making`), keeps it within the budget.
+    Result<std::shared_ptr<const render::PreparedList>> make(Slot& slot,
+                                                             std::unique_lock<std::mutex> making,
+                                                             const dl::DisplayList& list,
+                                                             const PrepareFn& prepare);
     /// Drops least recently used made entries until the budget and count hold. Needs mMutex.
     void evict();
-    void erase(const std::shared_ptr<Slot>& slot);
+    void erase(const Slot& slot);
 
     const PreparedCacheConfig mConfig;
     mutable std::mutex mMutex;
