@@ -21,5 +21,20 @@ done
 code=$(curl -s -o "$WORK/err.json" -w '%{http_code}' -H 'Content-Type: application/json' \
     --data-binary '{"tessera": 1, "paths": [' "http://$HTTP/v1/render?width=10&height=10")
 [ "$code" = 400 ] || fail "malformed JSON body: HTTP $code, expected 400"
+# The same document twice through the socket (protocol 2): the second job finds its list
+# decoded and its geometry prepared, and its pixels are the same.
+for run in 1 2; do
+    "$BIN/tessera" render "$SAMPLES/sample.json" -o "$WORK/server-$run.png" --width 300 \
+        --height 200 --server "unix:$SOCK" >/dev/null || fail "render through the daemon ($run)"
+done
+cmp -s "$WORK/server-1.png" "$WORK/server-2.png" || fail "a cached render differs from the first"
+cmp -s "$WORK/server-1.png" "$WORK/cli-sample.json.png" || fail "the daemon's render differs from the CLI"
+curl -fs "http://$HTTP/metrics" >"$WORK/metrics-2.txt" || fail "/metrics failed"
+metric() { awk -v name="$1" '$1 == name {print $2}' "$WORK/metrics-2.txt"; }
+[ "$(metric tessera_list_cache_hits_total)" = 1 ] ||
+    fail "list cache hits $(metric tessera_list_cache_hits_total), expected 1"
+[ "$(metric tessera_list_cache_entries)" = 1 ] || fail "list cache entries $(metric tessera_list_cache_entries)"
+hits=$(metric tessera_prepared_cache_hits_total)
+[ "${hits%.*}" -ge 1 ] 2>/dev/null || fail "prepared cache hits ${hits:-none}, expected at least 1"
 stop_daemon http
-echo "PASS: healthz, readyz, metrics, POST /v1/render"
+echo "PASS: healthz, readyz, metrics, POST /v1/render, list and prepared caches"
