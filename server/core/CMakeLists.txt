@@ -10,6 +10,7 @@ add_library(tessera_server_core
   src/scheduler.cpp
   src/scheduler_threads.cpp
   src/scheduler_metrics.cpp
+  src/thread_name.cpp
 )
 add_library(tessera::server_core ALIAS tessera_server_core)
 target_include_directories(tessera_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -34,6 +34,7 @@ const Setting kSettings[] = {
     {"token", TESSERA_FIELD(token)},
     {"render.workers", TESSERA_FIELD(workers), 0, 256, nullptr, "--workers"},
     {"render.threads_per_worker", TESSERA_FIELD(threadsPerWorker), 1, 64},
+    {"render.worker_nice", TESSERA_FIELD(workerNice), 0, 19},
     {"render.backend", TESSERA_FIELD(backend), 0, 0, nullptr, "--backend"},
     {"render.gpu_on_software_gl", TESSERA_FIELD(gpuOnSoftwareGl)},
     {"gpu.device", TESSERA_FIELD(gpuDevice), 0, 0, "auto hardware software"},

@@ -101,7 +101,8 @@ std::string toToml(const DaemonConfig& c) {
     o << "]\nhttp = \"" << c.http << "\"\ntoken = \"" << (c.token.empty() ? "" : "<redacted>")
       << "\"\n";
     o << "\n[render]\nworkers = " << c.workers << "\nthreads_per_worker = " << c.threadsPerWorker
-      << "\nbackend = \"" << render::backendKindName(c.backend)
+      << "\nworker_nice = " << c.workerNice << "\nbackend = \""
+      << render::backendKindName(c.backend)
       << "\"\ngpu_on_software_gl = " << (c.gpuOnSoftwareGl ? "true" : "false") << "\n";
     std::string cache;
     for (char ch : c.gpuProgramCache) {
@@ -117,8 +118,7 @@ std::string toToml(const DaemonConfig& c) {
       << "\nbatch_weight = " << c.batchWeight << "\ntiles_per_claim = " << c.tilesPerClaim << "\n";
     o << "\n[server]\nmax_frame_bytes = " << c.maxFrameBytes
       << "\nmax_connections = " << c.maxConnections << "\nio_threads = " << c.ioThreads
-      << "\nresource_cache_mib = " << c.resourceCacheMiB
-      << "\nlist_cache_mib = " << c.listCacheMiB
+      << "\nresource_cache_mib = " << c.resourceCacheMiB << "\nlist_cache_mib = " << c.listCacheMiB
       << "\nprepared_cache_mib = " << c.preparedCacheMiB
       << "\ndrain_grace_seconds = " << c.drainGraceSeconds
       << "\nwatchdog_seconds = " << c.watchdogSeconds << "\n";

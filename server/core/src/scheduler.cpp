@@ -1,9 +1,12 @@
 #include "scheduler_core.h"
 #include "tessera/dl/assert.h"
+#include "tessera/server/thread_name.h"
 
 #include <algorithm>
 #include <latch>
+#include <sys/resource.h>
 #include <system_error>
+#include <unistd.h>
 
 namespace tessera::server {
 
@@ -36,6 +39,8 @@ Status validateConfig(const SchedulerConfig& config, const RendererFactory* fact
         return {ErrorCode::kInvalidArgument, "workers must be in 1..256"};
     if (config.maxTilesPerClaim < 1 || config.maxTilesPerClaim > 64)
         return {ErrorCode::kInvalidArgument, "maxTilesPerClaim must be in 1..64"};
+    if (config.workerNice < 0 || config.workerNice > 19)
+        return {ErrorCode::kInvalidArgument, "workerNice must be in 0..19"};
     if (config.minRetryAfterMs > config.maxRetryAfterMs)
         return {ErrorCode::kInvalidArgument, "minRetryAfterMs exceeds maxRetryAfterMs"};
     return validateQueueConfig(config.queue);
@@ -61,8 +66,7 @@ Scheduler::Core::Core(SchedulerConfig config, std::shared_ptr<RendererFactory> f
     : mConfig(std::move(config)), mFactory(std::move(factory)),
       mTileBuffers(std::make_shared<BufferPool>(mConfig.recycledTileBuffers,
                                                 size_t(mConfig.recycledTileBytes))),
-      mPreparedCache(mConfig.preparedCache),
-      mQueue(usableQueueConfig(mConfig.queue)) {}
+      mPreparedCache(mConfig.preparedCache), mQueue(usableQueueConfig(mConfig.queue)) {}
 
 Status Scheduler::Core::start() {
     {
@@ -83,7 +87,10 @@ Status Scheduler::Core::start() {
     }
     Status status;
     try {
-        mTimer = std::thread([this] { timerLoop(); });
+        mTimer = std::thread([this] {
+            nameThisThread("sched-timer");
+            timerLoop();
+        });
         for (uint32_t i = 0; i < mConfig.workers; ++i)
             mWorkers.emplace_back([this, i, &startup] { workerMain(i, startup); });
     } catch (const std::system_error& e) {
@@ -109,6 +116,10 @@ Status Scheduler::Core::start() {
 }
 
 void Scheduler::Core::workerMain(uint32_t index, Startup& startup) {
+    nameThisThread("render-" + std::to_string(index));
+    // Per thread on Linux, and inherited by the threads the renderers start below. Raising a
+    // nice value needs no privilege; a failure leaves the worker at the default priority.
+    if (mConfig.workerNice != 0) (void)setpriority(PRIO_PROCESS, gettid(), mConfig.workerNice);
     Result<WorkerRenderers> made = mFactory->createWorkerRenderers(index);
     if (made && made->cpu == nullptr)
         made = Status(ErrorCode::kInternal,

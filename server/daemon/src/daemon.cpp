@@ -1,6 +1,7 @@
 #include "daemon_impl.h"
 #include "daemon_log.h"
 #include "systemd_notify.h"
+#include "tessera/server/thread_name.h"
 
 #include <boost/asio/post.hpp>
 #include <csignal>
@@ -68,6 +69,7 @@ Status Daemon::Impl::buildScheduler() {
     config.jobLimits = jobLimitsFor(mConfig);
     config.maxTilesPerClaim = mConfig.tilesPerClaim;
     config.preparedCache.byteBudget = uint64_t(mConfig.preparedCacheMiB) << 20;
+    config.workerNice = int(mConfig.workerNice);
     std::shared_ptr<RendererFactory> factory = mTuning.rendererFactory;
     if (!factory) {
         render::RendererConfig renderers;
@@ -189,7 +191,10 @@ Status Daemon::Impl::start() {
                                  ? mConfig.ioThreads
                                  : std::max(1u, std::thread::hardware_concurrency() / 8);
     for (uint32_t i = 0; i < threads; ++i)
-        mIoThreads.emplace_back([this] { mIo.run(); });
+        mIoThreads.emplace_back([this, i] {
+            nameThisThread("io-" + std::to_string(i));
+            mIo.run();
+        });
     runOnIo([this] {
         for (auto& listener : mListeners)
             listener->start();

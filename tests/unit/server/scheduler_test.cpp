@@ -7,7 +7,11 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
+#include <optional>
+#include <sstream>
 #include <thread>
 
 namespace tessera::server {
@@ -174,8 +178,11 @@ TEST_F(SchedulerTest, InteractiveTilesInterleaveAheadOfABatchJobOnTheWorker) {
     EXPECT_TRUE(interactiveDone.waitDone().status.isOk());
     EXPECT_TRUE(batchDone.waitDone().status.isOk());
     std::vector<std::string> want = {"B0", "I0", "I1", "I2", "I3", "B1", "I4", "I5", "I6", "I7"};
-    for (int i = 2; i < 20; ++i)
-        want.push_back("B" + std::to_string(i));
+    for (int i = 2; i < 20; ++i) {
+        std::string name = "B"; // not "B" + …: GCC 12's -Wrestrict misfires on it here at -O3
+        name += std::to_string(i);
+        want.push_back(std::move(name));
+    }
     EXPECT_EQ(order, want);
 }
 
@@ -541,6 +548,65 @@ TEST(SchedulerPreparedCache, JobsOfOneListAndTransformShareOnePreparation) {
                 ++compared;
             }
     EXPECT_EQ(compared, 50u * 40u);
+}
+
+} // namespace
+} // namespace tessera::server
+
+namespace tessera::server {
+namespace {
+
+/// The nice value of this process's thread named `name`, or nullopt when there is none.
+std::optional<int> niceOfThread(const std::string& name) {
+    for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+        std::ifstream comm(task.path() / "comm");
+        std::string threadName;
+        std::getline(comm, threadName);
+        if (threadName != name) continue;
+        // /proc/…/stat: "pid (comm) state …", nice is field 19; comm holds no ')' here.
+        std::ifstream statFile(task.path() / "stat");
+        std::string stat((std::istreambuf_iterator<char>(statFile)), {});
+        std::istringstream fields(stat.substr(stat.rfind(')') + 2));
+        std::string field;
+        for (int i = 3; i <= 19 && fields >> field; ++i) {
+        }
+        return std::stoi(field);
+    }
+    return std::nullopt;
+}
+
+TEST(SchedulerThreads, WorkersRunNamedAtTheirNiceValue) {
+    auto factory = std::make_shared<LambdaRendererFactory>([](uint32_t) -> Result<WorkerRenderers> {
+        WorkerRenderers r;
+        r.cpu = cpu::createCpuRenderer(1);
+        return r;
+    });
+    SchedulerConfig config;
+    config.workers = 2;
+    config.workerNice = 7;
+    Scheduler scheduler(config, factory);
+    ASSERT_TRUE(scheduler.start().isOk());
+    EXPECT_EQ(niceOfThread("render-0"), std::optional<int>(7));
+    EXPECT_EQ(niceOfThread("render-1"), std::optional<int>(7));
+    EXPECT_TRUE(niceOfThread("sched-timer").has_value());
+    EXPECT_EQ(niceOfThread("no-such-thread"), std::nullopt);
+    scheduler.stop();
+}
+
+TEST(SchedulerThreads, ANiceValueOutOfRangeIsRefused) {
+    auto factory = std::make_shared<LambdaRendererFactory>([](uint32_t) -> Result<WorkerRenderers> {
+        WorkerRenderers r;
+        r.cpu = cpu::createCpuRenderer(1);
+        return r;
+    });
+    for (int nice : {-1, 20}) {
+        SchedulerConfig config;
+        config.workerNice = nice;
+        Scheduler scheduler(config, factory);
+        const Status started = scheduler.start();
+        EXPECT_EQ(started.code(), ErrorCode::kInvalidArgument) << nice;
+        EXPECT_NE(started.message().find("workerNice must be in 0..19"), std::string::npos);
+    }
 }
 
 } // namespace

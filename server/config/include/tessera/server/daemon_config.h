@@ -38,6 +38,7 @@ struct DaemonConfig {
     std::string token;    ///< hello token; required when any TCP listener is not loopback
     uint32_t workers = 0; ///< render workers; 0 = one per hardware thread
     uint32_t threadsPerWorker = 1;
+    uint32_t workerNice = 5; ///< SchedulerConfig::workerNice: socket threads preempt renders
     render::BackendKind backend = render::BackendKind::kAuto;
     bool gpuOnSoftwareGl = false;   ///< let `auto` pick the GPU backend on llvmpipe too
     std::string gpuDevice = "auto"; ///< auto, hardware, software (gpu::DevicePreference)

@@ -115,6 +115,11 @@ struct SchedulerConfig {
     uint32_t maxTilesPerClaim = 4;
     /// Preparations kept across jobs of the same list and transform (PreparedCache).
     PreparedCacheConfig preparedCache;
+    /// The nice value of the worker threads (and the threads their renderers start), 0..19:
+    /// above the socket threads' 0, so that a socket thread that has a tile to send or a job to
+    /// decode runs at once instead of waiting for a worker's time slice to end (measured: first
+    /// tile p50 3.3 → 2.2 ms at 16 clients on 2 cores, throughput within 1%).
+    int workerNice = 5;
 };
 
 /// A renderer set of one worker, as started: for logs and /readyz.
