@@ -87,10 +87,8 @@ Status Scheduler::Core::start() {
     }
     Status status;
     try {
-        mTimer = std::thread([this] {
-            nameThisThread("sched-timer");
-            timerLoop();
-        });
+        mTimer = std::thread([this] { timerLoop(); });
+        nameThread(mTimer, "sched-timer");
         for (uint32_t i = 0; i < mConfig.workers; ++i)
             mWorkers.emplace_back([this, i, &startup] { workerMain(i, startup); });
     } catch (const std::system_error& e) {

@@ -475,12 +475,17 @@ uint32_t pixelAt(const TileResult& tile, uint32_t x, uint32_t y) {
     return v;
 }
 
-TEST(SchedulerPreparedCache, JobsOfOneListAndTransformShareOnePreparation) {
-    auto factory = std::make_shared<LambdaRendererFactory>([](uint32_t) -> Result<WorkerRenderers> {
+/// Workers with the real CPU renderer, one thread each.
+std::shared_ptr<LambdaRendererFactory> cpuFactory() {
+    return std::make_shared<LambdaRendererFactory>([](uint32_t) -> Result<WorkerRenderers> {
         WorkerRenderers r;
         r.cpu = cpu::createCpuRenderer(1);
         return r;
     });
+}
+
+TEST(SchedulerPreparedCache, JobsOfOneListAndTransformShareOnePreparation) {
+    auto factory = cpuFactory();
     SchedulerConfig config;
     config.workers = 2;
     Scheduler scheduler(config, factory);
@@ -550,12 +555,6 @@ TEST(SchedulerPreparedCache, JobsOfOneListAndTransformShareOnePreparation) {
     EXPECT_EQ(compared, 50u * 40u);
 }
 
-} // namespace
-} // namespace tessera::server
-
-namespace tessera::server {
-namespace {
-
 /// The nice value of this process's thread named `name`, or nullopt when there is none.
 std::optional<int> niceOfThread(const std::string& name) {
     for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
@@ -576,11 +575,7 @@ std::optional<int> niceOfThread(const std::string& name) {
 }
 
 TEST(SchedulerThreads, WorkersRunNamedAtTheirNiceValue) {
-    auto factory = std::make_shared<LambdaRendererFactory>([](uint32_t) -> Result<WorkerRenderers> {
-        WorkerRenderers r;
-        r.cpu = cpu::createCpuRenderer(1);
-        return r;
-    });
+    auto factory = cpuFactory();
     SchedulerConfig config;
     config.workers = 2;
     config.workerNice = 7;
@@ -594,11 +589,7 @@ TEST(SchedulerThreads, WorkersRunNamedAtTheirNiceValue) {
 }
 
 TEST(SchedulerThreads, ANiceValueOutOfRangeIsRefused) {
-    auto factory = std::make_shared<LambdaRendererFactory>([](uint32_t) -> Result<WorkerRenderers> {
-        WorkerRenderers r;
-        r.cpu = cpu::createCpuRenderer(1);
-        return r;
-    });
+    auto factory = cpuFactory();
     for (int nice : {-1, 20}) {
         SchedulerConfig config;
         config.workerNice = nice;
