@@ -80,20 +80,21 @@ std::optional<dl::DisplayList> DisplayListCache::find(std::span<const uint8_t> b
     return it->list;
 }
 
-void DisplayListCache::insert(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs,
+bool DisplayListCache::insert(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs,
                               const dl::DisplayList& list) {
     const uint64_t cost = bytes.size() + list.memoryBytes() + refs.size() * sizeof(ResourceRef);
-    if (cost > mConfig.byteBudget || mConfig.maxEntries == 0) return;
+    if (cost > mConfig.byteBudget || mConfig.maxEntries == 0) return false;
     const uint64_t hash = hashOf(bytes, refs);
     // Copied before the lock: a big list does not hold up other sessions' lookups.
     Entry entry{hash, std::vector<uint8_t>(bytes.begin(), bytes.end()),
                 std::vector<ResourceRef>(refs.begin(), refs.end()), list, cost};
     std::lock_guard<std::mutex> lock(mMutex);
-    if (lookup(hash, bytes, refs) != mOrder.end()) return; // another session was first
+    if (lookup(hash, bytes, refs) != mOrder.end()) return false; // another session was first
     mOrder.push_front(std::move(entry));
     mIndex.emplace(hash, mOrder.begin());
     mBytes += cost;
     evict();
+    return true;
 }
 
 void DisplayListCache::evict() {

@@ -152,12 +152,16 @@ Result<dl::DisplayList> decodeListTable(const fb::DisplayList& table,
 }
 
 /// Version 2's form: the list's own buffer, decoded once per distinct bytes and references.
+/// `kept`: whether the cache holds the list returned.
 Result<dl::DisplayList> decodeListBytes(std::span<const uint8_t> bytes,
                                         const std::vector<ResourceRef>& refs,
                                         const DecodeLimits& limits, ResourceStore* store,
-                                        DisplayListCache* cache) {
+                                        DisplayListCache* cache, bool& kept) {
     if (cache != nullptr) {
-        if (std::optional<dl::DisplayList> kept = cache->find(bytes, refs)) return *kept;
+        if (std::optional<dl::DisplayList> found = cache->find(bytes, refs)) {
+            kept = true;
+            return *found;
+        }
     }
     const detail::AlignedPayload aligned(bytes);
     Result<const fb::DisplayList*> root =
@@ -165,7 +169,7 @@ Result<dl::DisplayList> decodeListBytes(std::span<const uint8_t> bytes,
     if (!root.isOk()) return root.status();
     DecodeBudget budget(bytes.size());
     Result<dl::DisplayList> list = decodeListTable(**root, refs, limits, store, budget);
-    if (list.isOk() && cache != nullptr) cache->insert(bytes, refs, *list);
+    if (list.isOk() && cache != nullptr) kept = cache->insert(bytes, refs, *list);
     return list;
 }
 
@@ -192,13 +196,14 @@ Result<SubmitJob> decodeJob(std::span<const uint8_t> payload, const DecodeLimits
     TESSERA_RETURN_IF_ERROR(detail::copyVector(in.resources(), maxRefs,
                                                "twice maxResources (one per image and profile)",
                                                "resources", budget, refs, unpack));
+    bool kept = false;
     Result<dl::DisplayList> list =
         in.display_list() != nullptr
             ? decodeListTable(*in.display_list(), refs, limits, store, budget)
             : decodeListBytes({in.display_list_bytes()->data(), in.display_list_bytes()->size()},
-                              refs, limits, store, cache);
+                              refs, limits, store, cache, kept);
     if (!list.isOk()) return list.status();
-    return SubmitJob{std::move(params), std::move(list).value(), std::move(refs)};
+    return SubmitJob{std::move(params), std::move(list).value(), std::move(refs), kept};
 }
 
 /// encodedSizeBound() of the list plus the job's own fields.

@@ -18,8 +18,8 @@ Scheduler::~Scheduler() { mCore->stop(); }
 Status Scheduler::start() { return mCore->start(); }
 SubmitOutcome Scheduler::submit(SessionId session, const wire::JobParams& params,
                                 dl::DisplayList list, JobCallbacks callbacks,
-                                Clock::time_point receivedAt) {
-    return mCore->submit(session, params, std::move(list), std::move(callbacks), receivedAt);
+                                Clock::time_point receivedAt, ListReuse reuse) {
+    return mCore->submit(session, params, std::move(list), std::move(callbacks), receivedAt, reuse);
 }
 Status Scheduler::cancel(SessionId session, JobId job) { return mCore->cancel(session, job); }
 uint32_t Scheduler::cancelSession(SessionId session) { return mCore->cancelSession(session); }
@@ -177,7 +177,7 @@ uint32_t Scheduler::Core::retryAfterMs(wire::PriorityClass priority) const {
 
 SubmitOutcome Scheduler::Core::submit(SessionId session, const wire::JobParams& params,
                                       dl::DisplayList list, JobCallbacks callbacks,
-                                      Clock::time_point receivedAt) {
+                                      Clock::time_point receivedAt, ListReuse reuse) {
     Result<JobPlan> plan = planJob(params, list, mConfig.jobLimits);
     if (!plan) return reject(params.priority, RejectReason::kInvalid, plan.status());
     // Build the job before taking the lock: the lock guards only bookkeeping.
@@ -187,6 +187,7 @@ SubmitOutcome Scheduler::Core::submit(SessionId session, const wire::JobParams& 
     job->requested = params.backend;
     job->callbacks = std::move(callbacks);
     job->receivedAt = receivedAt;
+    job->reuse = reuse;
     if (params.deadlineMs > 0)
         job->deadline = receivedAt + std::chrono::milliseconds(params.deadlineMs);
     job->idempotencyKey = params.idempotencyKey;

@@ -32,6 +32,7 @@ struct ScheduledJob {
     const JobPlan plan;
     JobCallbacks callbacks;
     Clock::time_point receivedAt;
+    ListReuse reuse = ListReuse::kShared;
     std::optional<Clock::time_point> deadline;
     std::string idempotencyKey;
 
@@ -72,7 +73,7 @@ class Scheduler::Core {
 
     Status start();
     SubmitOutcome submit(SessionId session, const wire::JobParams& params, dl::DisplayList list,
-                         JobCallbacks callbacks, Clock::time_point receivedAt);
+                         JobCallbacks callbacks, Clock::time_point receivedAt, ListReuse reuse);
     Status cancel(SessionId session, JobId job);
     uint32_t cancelSession(SessionId session);
     DrainReport drain(std::chrono::milliseconds grace);

@@ -33,9 +33,9 @@ render::Renderer* pickRenderer(const ScheduledJob& job, const WorkerRenderers& r
 } // namespace
 
 /// Renders `options`' region of `job` with `renderer`, from the job's prepared list for that
-/// backend; the first tile to get here gets it (kept from an earlier job, or prepared now)
-/// while later ones wait, so a job's geometry is built at most once however its tiles are
-/// spread over the workers.
+/// backend; the first tile to get here gets it (kept from an earlier job of a shared list, or
+/// prepared now) while later ones wait, so a job's geometry is built at most once however its tiles
+/// are spread over the workers.
 Status Scheduler::Core::renderWith(ScheduledJob& job, render::Renderer& renderer,
                                    const render::RenderTarget& target,
                                    render::RenderOptions options) {
@@ -44,9 +44,11 @@ Status Scheduler::Core::renderWith(ScheduledJob& job, render::Renderer& renderer
         ScheduledJob::Prepared& slot = job.prepared[size_t(renderer.kind())];
         if (!slot.done) {
             const render::PixelLayout layout = render::PixelLayout::of(target);
-            auto prepared = mPreparedCache.get(job.list, renderer.kind(), options, layout, [&] {
-                return renderer.prepare(job.list, options, layout);
-            });
+            const auto prepare = [&] { return renderer.prepare(job.list, options, layout); };
+            auto prepared =
+                job.reuse == ListReuse::kShared
+                    ? mPreparedCache.get(job.list, renderer.kind(), options, layout, prepare)
+                    : prepare();
             if (!prepared) return prepared.status();
             slot.list = std::move(prepared).value();
             slot.done = true;

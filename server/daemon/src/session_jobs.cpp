@@ -23,9 +23,8 @@ bool Session::handleSubmit(wire::Frame& frame) {
                                  "request id " + std::to_string(r) + " names a live job"});
         return true;
     }
-    Result<wire::SubmitJob> decoded =
-        wire::decodeSubmitJob(frame.payload, mContext.decodeLimits, &mContext.resources,
-                              &mContext.lists);
+    Result<wire::SubmitJob> decoded = wire::decodeSubmitJob(frame.payload, mContext.decodeLimits,
+                                                            &mContext.resources, &mContext.lists);
     frame.payload = {}; // the decoded list holds its own copy; free the frame now
     if (!decoded.isOk()) {
         // A payload that is not a SubmitJob table breaks the protocol; bad content does not.
@@ -44,8 +43,11 @@ bool Session::handleSubmit(wire::Frame& frame) {
     auto job = std::make_shared<SessionJob>();
     job->requestId = r;
     job->version = mVersion;
-    SubmitOutcome outcome = mContext.scheduler.submit(mId, decoded->params, decoded->displayList,
-                                                      callbacksFor(job), receivedAt);
+    // Only a list the list cache keeps can come back in a later job: only its geometry is
+    // worth keeping.
+    SubmitOutcome outcome = mContext.scheduler.submit(
+        mId, decoded->params, decoded->displayList, callbacksFor(job), receivedAt,
+        decoded->listKept ? ListReuse::kShared : ListReuse::kThisJobOnly);
     if (!outcome.status.isOk()) {
         answerRefusal(r, outcome);
         return true;

@@ -62,8 +62,9 @@ JobId startRender(Scheduler& scheduler, SessionId session, const wire::JobParams
     callbacks.onComplete = [state](JobCompletion&& completion) {
         finish(state, std::move(completion));
     };
-    SubmitOutcome outcome =
-        scheduler.submit(session, params, std::move(list), std::move(callbacks), receivedAt);
+    // Each request imports its body anew: no later job renders this list object.
+    SubmitOutcome outcome = scheduler.submit(session, params, std::move(list), std::move(callbacks),
+                                             receivedAt, ListReuse::kThisJobOnly);
     if (!outcome.status.isOk()) {
         state->done({outcome.status, outcome.retryAfterMs, {}});
         return 0;

@@ -484,6 +484,26 @@ std::shared_ptr<LambdaRendererFactory> cpuFactory() {
     });
 }
 
+TEST(SchedulerPreparedCache, AListForOneJobOnlyIsPreparedButNotKept) {
+    Scheduler scheduler(SchedulerConfig{}, cpuFactory());
+    ASSERT_TRUE(scheduler.start().isOk());
+    const dl::DisplayList list = sampleList();
+    for (int run = 0; run < 2; ++run) {
+        JobWatcher watcher;
+        SubmitOutcome outcome =
+            scheduler.submit(1, sizedParams(64, 64, 32), list, watcher.callbacks(), Clock::now(),
+                             ListReuse::kThisJobOnly);
+        ASSERT_TRUE(outcome.status.isOk()) << outcome.status.toString();
+        EXPECT_TRUE(watcher.waitDone().status.isOk());
+        EXPECT_EQ(watcher.tiles().size(), 4u);
+    }
+    const PreparedCache::Stats s = scheduler.metrics().preparedCache;
+    EXPECT_EQ(s.hits, 0u);
+    EXPECT_EQ(s.misses, 0u); // never looked up
+    EXPECT_EQ(s.entries, 0u);
+    EXPECT_EQ(s.bytes, 0u);
+}
+
 TEST(SchedulerPreparedCache, JobsOfOneListAndTransformShareOnePreparation) {
     auto factory = cpuFactory();
     SchedulerConfig config;

@@ -122,6 +122,18 @@ TEST(ListCache, TheSameBytesDecodeToTheSameObject) {
     expectStats(cache, 2, 1, 1);
 }
 
+TEST(ListCache, ADecodedJobSaysWhetherTheCacheKeepsItsList) {
+    const dl::DisplayList list = coloredList(0.25f);
+    DisplayListCache cache({});
+    EXPECT_TRUE(mustOk(decodeSubmitJob(payloadOf(list), {}, nullptr, &cache)).listKept);
+    EXPECT_TRUE(mustOk(decodeSubmitJob(payloadOf(list), {}, nullptr, &cache)).listKept); // a hit
+    EXPECT_FALSE(mustOk(decodeSubmitJob(payloadOf(list, 1), {}, nullptr, &cache)).listKept);
+    EXPECT_FALSE(mustOk(decodeSubmitJob(payloadOf(list))).listKept); // no cache
+    DisplayListCache tiny({costOf(list) - 1});
+    EXPECT_FALSE(mustOk(decodeSubmitJob(payloadOf(list), {}, nullptr, &tiny)).listKept);
+    EXPECT_EQ(tiny.stats().entries, 0u);
+}
+
 TEST(ListCache, OtherJobParametersWithTheSameListHit) {
     DisplayListCache cache({});
     const dl::DisplayList list = coloredList(1);

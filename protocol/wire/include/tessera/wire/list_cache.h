@@ -39,8 +39,10 @@ class DisplayListCache {
     /// The list decoded from exactly `bytes` with exactly `refs`, or nullopt.
     std::optional<dl::DisplayList> find(std::span<const uint8_t> bytes,
                                         std::span<const ResourceRef> refs);
-    /// Keeps `list`, decoded from `bytes` with `refs` (within the budget).
-    void insert(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs,
+    /// Keeps `list`, decoded from `bytes` with `refs`, within the budget. Returns whether the
+    /// cache now holds `list` itself (false: over the budget, or another list of the same
+    /// bytes was kept first).
+    bool insert(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs,
                 const dl::DisplayList& list);
 
     struct Stats {

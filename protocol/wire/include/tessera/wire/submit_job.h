@@ -39,6 +39,9 @@ struct SubmitJob {
     dl::DisplayList displayList;
     /// Resources the payload names by hash instead of carrying; at most one per image/profile.
     std::vector<ResourceRef> resources;
+    /// Decoding only: `displayList` is the object the DisplayListCache keeps, which later jobs
+    /// with the same bytes get too (so what is prepared of it is worth keeping).
+    bool listKept = false;
 };
 
 /// Named limits of the decoders (each has a test at limit + 1).
@@ -70,10 +73,10 @@ class DisplayListCache;
 /// through `store`; with no store, any reference fails with kNotFound. A list in
 /// display_list_bytes form is looked up in `cache` (when given) by its bytes and references
 /// and, when decoded here, kept there; a hit is neither checked against `limits` nor resolved
-/// through `store` again (one cache goes with one `limits`: DisplayListCache). Errors: kProtocol (not a valid FlatBuffers SubmitJob,
-/// or not exactly one form of list), kLimitExceeded (over a named limit), kInvalidArgument /
-/// kUnbalanced (what validate() or validateJobParams() report), kNotFound (a hash not in the
-/// store), kOutOfMemory.
+/// through `store` again (one cache goes with one `limits`: DisplayListCache). Errors: kProtocol
+/// (not a valid FlatBuffers SubmitJob, or not exactly one form of list), kLimitExceeded (over a
+/// named limit), kInvalidArgument / kUnbalanced (what validate() or validateJobParams() report),
+/// kNotFound (a hash not in the store), kOutOfMemory.
 [[nodiscard]] Result<SubmitJob> decodeSubmitJob(std::span<const uint8_t> payload,
                                                 const DecodeLimits& limits = {},
                                                 ResourceStore* store = nullptr,

@@ -98,6 +98,12 @@ struct [[nodiscard]] SubmitOutcome {
     JobPlan plan;
 };
 
+/// Whether later jobs may render the same dl::DisplayList object (DisplayList is a shared
+/// handle): then what the job prepares of it is kept for them (PreparedCache); a list decoded
+/// for this job alone is prepared for it only, so that one-off print jobs do not fill the cache
+/// with geometry nothing can reuse.
+enum class ListReuse : uint8_t { kShared, kThisJobOnly };
+
 /// Configuration; checked by start().
 struct SchedulerConfig {
     uint32_t workers = 1;         ///< worker threads, each with its own renderers (1..256)
@@ -156,7 +162,8 @@ class Scheduler {
     /// for queue bookkeeping. `receivedAt` is when the request arrived (deadlines and latency
     /// count from it). `list` is shared, not copied (DisplayList is a shared handle).
     SubmitOutcome submit(SessionId session, const wire::JobParams& params, dl::DisplayList list,
-                         JobCallbacks callbacks, Clock::time_point receivedAt = Clock::now());
+                         JobCallbacks callbacks, Clock::time_point receivedAt = Clock::now(),
+                         ListReuse reuse = ListReuse::kShared);
 
     /// Cancels a job of `session`: queued tiles are dropped, in-flight ones stop at the
     /// renderer's next tile boundary, and the job completes with kCancelled (on a scheduler
