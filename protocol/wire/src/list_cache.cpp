@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <random>
 
 namespace tessera::wire {
 namespace {
@@ -40,9 +41,12 @@ uint64_t fastHash(std::span<const uint8_t> bytes, uint64_t seed) {
     return mix(h1 ^ kK0, h2 ^ uint64_t(bytes.size()) ^ kK1);
 }
 
+DisplayListCache::DisplayListCache(DisplayListCacheConfig config)
+    : mConfig(config), mSeed((uint64_t(std::random_device{}()) << 32) ^ std::random_device{}()) {}
+
 uint64_t DisplayListCache::hashOf(std::span<const uint8_t> bytes,
-                                  std::span<const ResourceRef> refs) {
-    uint64_t h = fastHash(bytes);
+                                  std::span<const ResourceRef> refs) const {
+    uint64_t h = fastHash(bytes, mSeed);
     for (const ResourceRef& r : refs) {
         const uint8_t head[5] = {uint8_t(r.kind), uint8_t(r.index), uint8_t(r.index >> 8),
                                  uint8_t(r.index >> 16), uint8_t(r.index >> 24)};

@@ -61,11 +61,21 @@ PreparedCache::make(Slot& slot, std::unique_lock<std::mutex> making, const dl::D
         std::lock_guard<std::mutex> lock(mMutex);
         ++mMisses;
     }
-    Result<std::shared_ptr<const render::PreparedList>> made = prepare();
-    if (!made.isOk()) {
+    const auto fail = [&] {
         slot.failed = true;
         making.unlock();
         erase(slot);
+    };
+    Result<std::shared_ptr<const render::PreparedList>> made = [&] {
+        try {
+            return prepare();
+        } catch (...) { // no entry is left half made, whatever the backend throws
+            fail();
+            throw;
+        }
+    }();
+    if (!made.isOk()) {
+        fail();
         return made;
     }
     slot.prepared = *made;

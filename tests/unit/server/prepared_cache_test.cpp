@@ -307,6 +307,22 @@ TEST(PreparedCache, TheByteBudgetEvictsTheLeastRecentlyUsedAndCountsTheLists) {
     (void)c;
 }
 
+TEST(PreparedCache, APreparationThatThrowsLeavesNothingBehind) {
+    PreparedCache cache({});
+    const dl::DisplayList list = sampleList();
+    const PreparedCache::PrepareFn throwing = []() -> Result<PreparedPtr> {
+        throw std::bad_alloc();
+    };
+    EXPECT_THROW((void)cache.get(list, render::BackendKind::kCpu, baseOptions(), kRgba, throwing),
+                 std::bad_alloc);
+    expectStats(cache, 0, 1, 0);
+    CountingPrepare prepare;
+    const PreparedPtr a = mustGet(cache, list, baseOptions(), prepare.fn());
+    EXPECT_EQ(mustGet(cache, list, baseOptions(), prepare.fn()), a);
+    EXPECT_EQ(prepare.count(), 1);
+    expectStats(cache, 1, 2, 1);
+}
+
 TEST(PreparedCache, AFailedPreparationIsNotKept) {
     PreparedCache cache({});
     const dl::DisplayList list = sampleList();

@@ -34,7 +34,7 @@ struct DisplayListCacheConfig {
 
 class DisplayListCache {
   public:
-    explicit DisplayListCache(DisplayListCacheConfig config) : mConfig(config) {}
+    explicit DisplayListCache(DisplayListCacheConfig config);
 
     /// The list decoded from exactly `bytes` with exactly `refs`, or nullopt.
     std::optional<dl::DisplayList> find(std::span<const uint8_t> bytes,
@@ -62,12 +62,14 @@ class DisplayListCache {
     };
     using Order = std::list<Entry>; ///< most recently used first
 
-    static uint64_t hashOf(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs);
+    uint64_t hashOf(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs) const;
     Order::iterator lookup(uint64_t hash, std::span<const uint8_t> bytes,
                            std::span<const ResourceRef> refs); ///< needs mMutex
     void evict();                                              ///< needs mMutex
 
     const DisplayListCacheConfig mConfig;
+    /// Random per cache: clients cannot make many lists fall on one hash to slow lookups.
+    const uint64_t mSeed;
     mutable std::mutex mMutex;
     Order mOrder;
     std::unordered_multimap<uint64_t, Order::iterator> mIndex;
