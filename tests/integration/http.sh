@@ -36,5 +36,15 @@ metric() { awk -v name="$1" '$1 == name {print $2}' "$WORK/metrics-2.txt"; }
 [ "$(metric tessera_list_cache_entries)" = 1 ] || fail "list cache entries $(metric tessera_list_cache_entries)"
 hits=$(metric tessera_prepared_cache_hits_total)
 [ "${hits%.*}" -ge 1 ] 2>/dev/null || fail "prepared cache hits ${hits:-none}, expected at least 1"
+# The same body posted again at another size is not imported again.
+[ "$(metric tessera_body_cache_hits_total)" = 0 ] || fail "body cache hits before any repeat"
+code=$(curl -s -o "$WORK/http-again.png" -w '%{http_code}' -H 'Content-Type: image/svg+xml' \
+    --data-binary "@$SAMPLES/sample.svg" "http://$HTTP/v1/render?width=150&height=100")
+[ "$code" = 200 ] || fail "POST /v1/render again: HTTP $code"
+"$BIN/tessera" render "$SAMPLES/sample.svg" -o "$WORK/cli-again.png" --width 150 --height 100 >/dev/null
+cmp -s "$WORK/http-again.png" "$WORK/cli-again.png" || fail "a cached body renders differently from the CLI"
+curl -fs "http://$HTTP/metrics" >"$WORK/metrics-2.txt" || fail "/metrics failed"
+[ "$(metric tessera_body_cache_hits_total)" = 1 ] ||
+    fail "body cache hits $(metric tessera_body_cache_hits_total), expected 1"
 stop_daemon http
-echo "PASS: healthz, readyz, metrics, POST /v1/render, list and prepared caches"
+echo "PASS: healthz, readyz, metrics, POST /v1/render, list, body and prepared caches"

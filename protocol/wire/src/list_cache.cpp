@@ -44,9 +44,11 @@ uint64_t fastHash(std::span<const uint8_t> bytes, uint64_t seed) {
 DisplayListCache::DisplayListCache(DisplayListCacheConfig config)
     : mConfig(config), mSeed((uint64_t(std::random_device{}()) << 32) ^ std::random_device{}()) {}
 
-uint64_t DisplayListCache::hashOf(std::span<const uint8_t> bytes,
-                                  std::span<const ResourceRef> refs) const {
+uint64_t DisplayListCache::hashOf(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs,
+                                  std::string_view context) const {
     uint64_t h = fastHash(bytes, mSeed);
+    if (!context.empty())
+        h = fastHash({reinterpret_cast<const uint8_t*>(context.data()), context.size()}, h);
     for (const ResourceRef& r : refs) {
         const uint8_t head[5] = {uint8_t(r.kind), uint8_t(r.index), uint8_t(r.index >> 8),
                                  uint8_t(r.index >> 16), uint8_t(r.index >> 24)};
@@ -57,11 +59,12 @@ uint64_t DisplayListCache::hashOf(std::span<const uint8_t> bytes,
 
 DisplayListCache::Order::iterator DisplayListCache::lookup(uint64_t hash,
                                                            std::span<const uint8_t> bytes,
-                                                           std::span<const ResourceRef> refs) {
+                                                           std::span<const ResourceRef> refs,
+                                                           std::string_view context) {
     auto [first, last] = mIndex.equal_range(hash);
     for (auto it = first; it != last; ++it) {
         const Entry& e = *it->second;
-        if (e.bytes.size() == bytes.size() &&
+        if (e.context == context && e.bytes.size() == bytes.size() &&
             std::memcmp(e.bytes.data(), bytes.data(), bytes.size()) == 0 &&
             std::equal(e.refs.begin(), e.refs.end(), refs.begin(), refs.end()))
             return it->second;
@@ -70,11 +73,12 @@ DisplayListCache::Order::iterator DisplayListCache::lookup(uint64_t hash,
 }
 
 std::optional<dl::DisplayList> DisplayListCache::find(std::span<const uint8_t> bytes,
-                                                      std::span<const ResourceRef> refs) {
+                                                      std::span<const ResourceRef> refs,
+                                                      std::string_view context) {
     const bool keeps = mConfig.byteBudget != 0 && mConfig.maxEntries != 0;
-    const uint64_t hash = keeps ? hashOf(bytes, refs) : 0;
+    const uint64_t hash = keeps ? hashOf(bytes, refs, context) : 0;
     std::lock_guard<std::mutex> lock(mMutex);
-    auto it = keeps ? lookup(hash, bytes, refs) : mOrder.end();
+    auto it = keeps ? lookup(hash, bytes, refs, context) : mOrder.end();
     if (it == mOrder.end()) {
         ++mMisses;
         return std::nullopt;
@@ -85,15 +89,21 @@ std::optional<dl::DisplayList> DisplayListCache::find(std::span<const uint8_t> b
 }
 
 bool DisplayListCache::insert(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs,
-                              const dl::DisplayList& list) {
-    const uint64_t cost = bytes.size() + list.memoryBytes() + refs.size() * sizeof(ResourceRef);
+                              const dl::DisplayList& list, std::string_view context) {
+    const uint64_t cost =
+        bytes.size() + context.size() + list.memoryBytes() + refs.size() * sizeof(ResourceRef);
     if (cost > mConfig.byteBudget || mConfig.maxEntries == 0) return false;
-    const uint64_t hash = hashOf(bytes, refs);
+    const uint64_t hash = hashOf(bytes, refs, context);
     // Copied before the lock: a big list does not hold up other sessions' lookups.
-    Entry entry{hash, std::vector<uint8_t>(bytes.begin(), bytes.end()),
-                std::vector<ResourceRef>(refs.begin(), refs.end()), list, cost};
+    Entry entry{hash,
+                std::string(context),
+                std::vector<uint8_t>(bytes.begin(), bytes.end()),
+                std::vector<ResourceRef>(refs.begin(), refs.end()),
+                list,
+                cost};
     std::lock_guard<std::mutex> lock(mMutex);
-    if (lookup(hash, bytes, refs) != mOrder.end()) return false; // another session was first
+    if (lookup(hash, bytes, refs, context) != mOrder.end())
+        return false; // another session was first
     mOrder.push_front(std::move(entry));
     mIndex.emplace(hash, mOrder.begin());
     mBytes += cost;

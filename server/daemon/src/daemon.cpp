@@ -125,7 +125,9 @@ Status Daemon::Impl::openOps() {
     hooks.healthy = [this] { return mStarted.load(); };
     hooks.ready = [this] { return mReady.load(); };
     hooks.counters = [this] { return stats(); };
-    auto ops = startOpsServer(mIo, mConfig.http, *mScheduler, std::move(hooks));
+    OpsLimits limits;
+    limits.bodyCacheBytes = uint64_t(mConfig.listCacheMiB) << 20;
+    auto ops = startOpsServer(mIo, mConfig.http, *mScheduler, std::move(hooks), limits);
     if (!ops.isOk()) return ops.status();
     mOpsPort = (*ops)->port();
     mOps = std::shared_ptr<OpsServer>(std::move(ops).value());

@@ -56,8 +56,10 @@ bool isReady(const OpsContext& context) {
 }
 
 HttpResponse metricsResponse(const OpsContext& context, unsigned version) {
-    const DaemonCounters counters =
-        context.hooks.counters ? context.hooks.counters() : DaemonCounters{};
+    DaemonCounters counters = context.hooks.counters ? context.hooks.counters() : DaemonCounters{};
+    const wire::DisplayListCache::Stats bodies = context.bodies.stats();
+    counters.bodyCacheHits = bodies.hits, counters.bodyCacheMisses = bodies.misses;
+    counters.bodyCacheBytes = bodies.bytes, counters.bodyCacheEntries = bodies.entries;
     return makeResponse(http::status::ok, version, "text/plain; version=0.0.4; charset=utf-8",
                         formatMetrics(context.scheduler.metrics(), counters));
 }
@@ -228,8 +230,9 @@ void HttpSession::decodeAndSubmit(const HttpRequest& request) {
     };
     auto query = parseRenderQuery(splitTarget(view(request.target())).query);
     if (!query) return reply({query.status(), 0, {}});
-    auto list =
-        decodeRenderBody(view(request[http::field::content_type]), request.body(), query->page);
+    bool kept = false;
+    auto list = decodeRenderBody(view(request[http::field::content_type]), request.body(),
+                                 query->page, &mContext->bodies, &kept);
     if (!list) return reply({list.status(), 0, {}});
     auto params = renderJobParams(*query, *list, deadlineFor(mContext->limits));
     if (!params) return reply({params.status(), 0, {}});
@@ -240,8 +243,10 @@ void HttpSession::decodeAndSubmit(const HttpRequest& request) {
         auto alive = context.lock();
         return alive && alive->post(std::move(task));
     };
+    // A body the cache keeps comes back as the same list: its geometry is worth keeping too.
     (void)startRender(mContext->scheduler, mId, *params, std::move(list).value(), mReceivedAt,
-                      std::move(reply), std::move(postWork));
+                      std::move(reply), std::move(postWork),
+                      kept ? ListReuse::kShared : ListReuse::kThisJobOnly);
 }
 
 void HttpSession::send(HttpResponse&& response, bool keepAlive) {

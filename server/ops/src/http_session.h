@@ -5,6 +5,7 @@
 
 #include "http_responses.h"
 #include "tessera/server/ops_server.h"
+#include "tessera/wire/list_cache.h"
 
 #include <atomic>
 #include <boost/asio/ip/tcp.hpp>
@@ -27,11 +28,12 @@ class HttpSession;
 /// Thread-safety: the atomics and the mutex-guarded members may be used from any thread.
 struct OpsContext {
     OpsContext(Scheduler& s, OpsHooks h, OpsLimits l)
-        : scheduler(s), hooks(std::move(h)), limits(l) {}
+        : scheduler(s), hooks(std::move(h)), limits(l), bodies({l.bodyCacheBytes}) {}
 
     Scheduler& scheduler;
     const OpsHooks hooks;
     const OpsLimits limits;
+    wire::DisplayListCache bodies; ///< decoded render bodies (OpsLimits::bodyCacheBytes)
     std::atomic<uint32_t> connections = 0;
     std::atomic<bool> stopped = false;
     std::atomic<uint64_t> nextSession = 0;

@@ -127,8 +127,8 @@ void addSchedulerFamilies(const SchedulerMetricsSnapshot& s, std::vector<MetricF
     out.push_back(single("tessera_prepared_cache_bytes",
                          "Bytes held by the prepared-geometry cache (with their lists).", gauge,
                          double(p.bytes)));
-    out.push_back(single("tessera_prepared_cache_entries", "Preparations kept.", gauge,
-                         double(p.entries)));
+    out.push_back(
+        single("tessera_prepared_cache_entries", "Preparations kept.", gauge, double(p.entries)));
     out.push_back(latency("tessera_first_tile_latency_seconds", "Receipt to first tile delivered.",
                           s.firstTileLatency));
     out.push_back(
@@ -163,12 +163,22 @@ void addDaemonFamilies(const DaemonCounters& d, std::vector<MetricFamily>& out) 
     out.push_back(single("tessera_list_cache_misses_total",
                          "Jobs (protocol 2) whose display list was decoded.", counter,
                          double(d.listCacheMisses)));
-    out.push_back(single("tessera_list_cache_evictions_total",
-                         "Decoded lists dropped for room.", counter, double(d.listCacheEvictions)));
-    out.push_back(single("tessera_list_cache_bytes", "Bytes held by the decoded-list cache.",
-                         gauge, double(d.listCacheBytes)));
+    out.push_back(single("tessera_list_cache_evictions_total", "Decoded lists dropped for room.",
+                         counter, double(d.listCacheEvictions)));
+    out.push_back(single("tessera_list_cache_bytes", "Bytes held by the decoded-list cache.", gauge,
+                         double(d.listCacheBytes)));
     out.push_back(single("tessera_list_cache_entries", "Lists in the decoded-list cache.", gauge,
                          double(d.listCacheEntries)));
+    out.push_back(single("tessera_body_cache_hits_total",
+                         "POST /v1/render bodies found decoded from an earlier request.", counter,
+                         double(d.bodyCacheHits)));
+    out.push_back(single("tessera_body_cache_misses_total",
+                         "POST /v1/render bodies decoded or imported.", counter,
+                         double(d.bodyCacheMisses)));
+    out.push_back(single("tessera_body_cache_bytes", "Bytes held by the render-body cache.", gauge,
+                         double(d.bodyCacheBytes)));
+    out.push_back(single("tessera_body_cache_entries", "Bodies in the render-body cache.", gauge,
+                         double(d.bodyCacheEntries)));
 }
 
 /// Each worker's preferred backend: `tessera_backend_info{worker, backend, <facts>} 1`, and its

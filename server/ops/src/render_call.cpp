@@ -46,7 +46,7 @@ void finish(const std::shared_ptr<RenderState>& state, JobCompletion&& completio
 
 JobId startRender(Scheduler& scheduler, SessionId session, const wire::JobParams& params,
                   dl::DisplayList list, Clock::time_point receivedAt, RenderDone done,
-                  PostWork postWork) {
+                  PostWork postWork, ListReuse reuse) {
     // Planned here as well as in submit() so that the image exists before the first tile
     // arrives (tiles may come before submit() returns). The default limits only size the
     // image; submit() checks the scheduler's own.
@@ -62,9 +62,8 @@ JobId startRender(Scheduler& scheduler, SessionId session, const wire::JobParams
     callbacks.onComplete = [state](JobCompletion&& completion) {
         finish(state, std::move(completion));
     };
-    // Each request imports its body anew: no later job renders this list object.
-    SubmitOutcome outcome = scheduler.submit(session, params, std::move(list), std::move(callbacks),
-                                             receivedAt, ListReuse::kThisJobOnly);
+    SubmitOutcome outcome =
+        scheduler.submit(session, params, std::move(list), std::move(callbacks), receivedAt, reuse);
     if (!outcome.status.isOk()) {
         state->done({outcome.status, outcome.retryAfterMs, {}});
         return 0;

@@ -28,6 +28,6 @@ using PostWork = std::function<bool(std::function<void()>)>;
 /// while the job runs (for cancel), 0 when submit() refused it (`done` was already called).
 JobId startRender(Scheduler& scheduler, SessionId session, const wire::JobParams& params,
                   dl::DisplayList list, Clock::time_point receivedAt, RenderDone done,
-                  PostWork postWork);
+                  PostWork postWork, ListReuse reuse = ListReuse::kThisJobOnly);
 
 } // namespace tessera::server

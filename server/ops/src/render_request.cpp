@@ -141,12 +141,11 @@ Result<RenderQuery> parseRenderQuery(std::string_view query) {
     return parsed;
 }
 
-Result<dl::DisplayList> decodeRenderBody(std::string_view contentType, std::string_view body,
-                                         uint32_t page) {
-    if (body.empty()) return Status(ErrorCode::kInvalidArgument, "the request body is empty");
-    const std::string type = mediaType(contentType);
-    const std::span<const uint8_t> bytes(reinterpret_cast<const uint8_t*>(body.data()),
-                                         body.size());
+namespace {
+
+/// decodeRenderBody() without the cache.
+Result<dl::DisplayList> decodeBody(const std::string& type, std::string_view body,
+                                   std::span<const uint8_t> bytes, uint32_t page) {
     const bool known = type == "image/svg+xml" || type == "application/pdf";
     if (type == "application/json" ||
         (!known && type != "application/x-tessera-display-list" && looksLikeJson(body))) {
@@ -163,6 +162,31 @@ Result<dl::DisplayList> decodeRenderBody(std::string_view contentType, std::stri
     auto imported = import::importDocumentFromMemory(bytes, known ? type : std::string(), options);
     if (!imported) return imported.status();
     return std::move(imported->list);
+}
+
+} // namespace
+
+Result<dl::DisplayList> decodeRenderBody(std::string_view contentType, std::string_view body,
+                                         uint32_t page, wire::DisplayListCache* cache, bool* kept) {
+    if (kept != nullptr) *kept = false;
+    if (body.empty()) return Status(ErrorCode::kInvalidArgument, "the request body is empty");
+    const std::string type = mediaType(contentType);
+    const std::span<const uint8_t> bytes(reinterpret_cast<const uint8_t*>(body.data()),
+                                         body.size());
+    // The media type picks the decoder and the page what it takes: both are part of the key.
+    const std::string context = type + '#' + std::to_string(page);
+    if (cache != nullptr) {
+        if (std::optional<dl::DisplayList> found = cache->find(bytes, {}, context)) {
+            if (kept != nullptr) *kept = true;
+            return *found;
+        }
+    }
+    Result<dl::DisplayList> list = decodeBody(type, body, bytes, page);
+    if (list.isOk() && cache != nullptr) {
+        const bool held = cache->insert(bytes, {}, *list, context);
+        if (kept != nullptr) *kept = held;
+    }
+    return list;
 }
 
 Result<wire::JobParams> renderJobParams(const RenderQuery& query, const dl::DisplayList& list,

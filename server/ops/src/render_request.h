@@ -6,6 +6,7 @@
 #include "tessera/dl/display_list.h"
 #include "tessera/dl/status.h"
 #include "tessera/wire/job_params.h"
+#include "tessera/wire/list_cache.h"
 
 #include <cstdint>
 #include <optional>
@@ -38,9 +39,13 @@ RequestTarget splitTarget(std::string_view target);
 /// JSON form), application/x-tessera-display-list (the wire DisplayList payload), image/svg+xml,
 /// application/pdf, or anything else sniffed (a `{` first: JSON; otherwise a document MuPDF
 /// recognises). Errors: what the decoder or importer reports (kParse, kLimitExceeded,
-/// kInvalidArgument, kNotFound for a page past the end, ...).
+/// kInvalidArgument, kNotFound for a page past the end, ...). With `cache`, a body decoded
+/// before with the same media type and page is taken from it (no import), and a body decoded
+/// here is kept there; `kept` (when given) says whether the cache holds the list returned.
 [[nodiscard]] Result<dl::DisplayList> decodeRenderBody(std::string_view contentType,
-                                                       std::string_view body, uint32_t page);
+                                                       std::string_view body, uint32_t page,
+                                                       wire::DisplayListCache* cache = nullptr,
+                                                       bool* kept = nullptr);
 
 /// Job parameters for `query` on `list`: sizes as `tessera render --width/--height` (one side
 /// alone follows the page's aspect ratio) or `--dpi`; interactive priority; `deadlineMs` as

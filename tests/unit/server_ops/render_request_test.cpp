@@ -65,6 +65,32 @@ TEST(RenderRequestTest, DecodesByContentTypeOrSniffs) {
     EXPECT_FALSE(decodeRenderBody("application/pdf", "", 1).isOk());
 }
 
+TEST(RenderRequestTest, ABodyDecodedBeforeComesFromTheCache) {
+    const std::string json = dl::writeJson(testing::sampleList());
+    wire::DisplayListCache cache({});
+    bool kept = true;
+    auto first = decodeRenderBody("application/json", json, 1, &cache, &kept);
+    ASSERT_TRUE(first.isOk()) << first.status().toString();
+    EXPECT_TRUE(kept);
+    auto again = decodeRenderBody("application/json; charset=utf-8", json, 1, &cache, &kept);
+    ASSERT_TRUE(again.isOk());
+    EXPECT_TRUE(kept);
+    EXPECT_EQ(&again->data(), &first->data()); // the same decoded object
+    EXPECT_EQ(cache.stats().hits, 1u);
+    // Another media type decodes the same bytes its own way: not the same key.
+    auto sniffed = decodeRenderBody("", json, 1, &cache, &kept);
+    ASSERT_TRUE(sniffed.isOk());
+    EXPECT_NE(&sniffed->data(), &first->data());
+    EXPECT_EQ(cache.stats().entries, 2u);
+    // Errors are not kept, and say nothing is kept.
+    EXPECT_FALSE(decodeRenderBody("application/json", json, 2, &cache, &kept).isOk());
+    EXPECT_FALSE(kept);
+    EXPECT_EQ(cache.stats().entries, 2u);
+    // Without a cache nothing is kept.
+    ASSERT_TRUE(decodeRenderBody("application/json", json, 1, nullptr, &kept).isOk());
+    EXPECT_FALSE(kept);
+}
+
 TEST(HttpResponsesTest, MapsErrorCodesAndEscapesJson) {
     namespace http = boost::beast::http;
     EXPECT_EQ(httpStatusOf(ErrorCode::kParse), http::status::bad_request);

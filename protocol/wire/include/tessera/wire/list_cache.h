@@ -22,6 +22,8 @@
 #include <mutex>
 #include <optional>
 #include <span>
+#include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -36,14 +38,17 @@ class DisplayListCache {
   public:
     explicit DisplayListCache(DisplayListCacheConfig config);
 
-    /// The list decoded from exactly `bytes` with exactly `refs`, or nullopt.
+    /// The list decoded from exactly `bytes` with exactly `refs`, or nullopt. `context` names
+    /// how the bytes were decoded when one cache holds lists of several decoders (the ops
+    /// port's media type and page); it is part of the key.
     std::optional<dl::DisplayList> find(std::span<const uint8_t> bytes,
-                                        std::span<const ResourceRef> refs);
-    /// Keeps `list`, decoded from `bytes` with `refs`, within the budget. Returns whether the
-    /// cache now holds `list` itself (false: over the budget, or another list of the same
-    /// bytes was kept first).
+                                        std::span<const ResourceRef> refs,
+                                        std::string_view context = {});
+    /// Keeps `list`, decoded from `bytes` with `refs` (in `context`), within the budget.
+    /// Returns whether the cache now holds `list` itself (false: over the budget, or another
+    /// list of the same key was kept first).
     bool insert(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs,
-                const dl::DisplayList& list);
+                const dl::DisplayList& list, std::string_view context = {});
 
     struct Stats {
         uint64_t hits = 0, misses = 0, evictions = 0;
@@ -55,6 +60,7 @@ class DisplayListCache {
   private:
     struct Entry {
         uint64_t hash;
+        std::string context;
         std::vector<uint8_t> bytes;
         std::vector<ResourceRef> refs;
         dl::DisplayList list;
@@ -62,10 +68,12 @@ class DisplayListCache {
     };
     using Order = std::list<Entry>; ///< most recently used first
 
-    uint64_t hashOf(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs) const;
+    uint64_t hashOf(std::span<const uint8_t> bytes, std::span<const ResourceRef> refs,
+                    std::string_view context) const;
     Order::iterator lookup(uint64_t hash, std::span<const uint8_t> bytes,
-                           std::span<const ResourceRef> refs); ///< needs mMutex
-    void evict();                                              ///< needs mMutex
+                           std::span<const ResourceRef> refs,
+                           std::string_view context); ///< needs mMutex
+    void evict();                                     ///< needs mMutex
 
     const DisplayListCacheConfig mConfig;
     /// Random per cache: clients cannot make many lists fall on one hash to slow lookups.

@@ -57,7 +57,8 @@ struct DaemonConfig {
     /// hardware threads, at least 1. Rendering never runs on them.
     uint32_t ioThreads = 0;
     uint32_t resourceCacheMiB = 512;
-    /// Decoded display lists kept by their bytes (wire::DisplayListCache); 0 = none.
+    /// Decoded display lists kept by their bytes (wire::DisplayListCache), for protocol 2 jobs
+    /// and, as much again, for POST /v1/render bodies (OpsLimits::bodyCacheBytes); 0 = none.
     uint32_t listCacheMiB = 256;
     /// Preparations kept across jobs of one list and transform (PreparedCache); 0 = none.
     uint32_t preparedCacheMiB = 256;

@@ -24,6 +24,8 @@ struct DaemonCounters {
     /// wire::DisplayListCache: decoded lists kept by their bytes.
     uint64_t listCacheHits = 0, listCacheMisses = 0, listCacheEvictions = 0;
     uint64_t listCacheBytes = 0, listCacheEntries = 0;
+    /// The ops port's cache of decoded POST /v1/render bodies (filled in by the ops port).
+    uint64_t bodyCacheHits = 0, bodyCacheMisses = 0, bodyCacheBytes = 0, bodyCacheEntries = 0;
 };
 
 /// What the ops port asks the daemon. Each function is called on an I/O thread and must be
@@ -39,6 +41,10 @@ struct OpsLimits {
     uint64_t maxBodyBytes = 256ull << 20; ///< POST /v1/render request body
     uint32_t maxConnections = 256;
     uint32_t requestTimeoutMs = 120'000; ///< whole request, render included
+    /// Decoded bodies of POST /v1/render kept by their bytes, media type and page, so that the
+    /// same document asked for again (another size, say) is neither imported nor prepared
+    /// again; 0 = none.
+    uint64_t bodyCacheBytes = 256ull << 20;
 };
 
 /// The running HTTP port. Thread-safety: stop() may be called from any thread.
