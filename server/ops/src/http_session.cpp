@@ -59,7 +59,8 @@ HttpResponse metricsResponse(const OpsContext& context, unsigned version) {
     DaemonCounters counters = context.hooks.counters ? context.hooks.counters() : DaemonCounters{};
     const wire::DisplayListCache::Stats bodies = context.bodies.stats();
     counters.bodyCacheHits = bodies.hits, counters.bodyCacheMisses = bodies.misses;
-    counters.bodyCacheBytes = bodies.bytes, counters.bodyCacheEntries = bodies.entries;
+    counters.bodyCacheEvictions = bodies.evictions, counters.bodyCacheBytes = bodies.bytes;
+    counters.bodyCacheEntries = bodies.entries;
     return makeResponse(http::status::ok, version, "text/plain; version=0.0.4; charset=utf-8",
                         formatMetrics(context.scheduler.metrics(), counters));
 }

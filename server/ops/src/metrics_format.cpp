@@ -44,6 +44,28 @@ MetricFamily single(std::string name, std::string help, MetricType type, double 
     return {std::move(name), std::move(help), type, {sample(type, value)}};
 }
 
+/// What a cache reports.
+struct CacheFigures {
+    uint64_t hits = 0, misses = 0, evictions = 0, bytes = 0, entries = 0;
+};
+
+/// The families of one cache: `tessera_<name>_cache_{hits,misses,evictions}_total`, `…_bytes`
+/// and `…_entries`; `what` says what it keeps.
+void addCacheFamilies(const std::string& name, const std::string& what, const CacheFigures& f,
+                      std::vector<MetricFamily>& out) {
+    const std::string prefix = "tessera_" + name + "_cache_";
+    const auto counter = MetricType::Counter, gauge = MetricType::Gauge;
+    out.push_back(single(prefix + "hits_total", "Lookups answered with " + what + " kept before.",
+                         counter, double(f.hits)));
+    out.push_back(single(prefix + "misses_total", "Lookups that made " + what + " anew.", counter,
+                         double(f.misses)));
+    out.push_back(single(prefix + "evictions_total", "Entries dropped for room: " + what + ".",
+                         counter, double(f.evictions)));
+    out.push_back(single(prefix + "bytes", "Bytes held: " + what + ".", gauge, double(f.bytes)));
+    out.push_back(
+        single(prefix + "entries", "Entries kept: " + what + ".", gauge, double(f.entries)));
+}
+
 /// A family with one sample per priority class.
 template <typename PerClass>
 MetricFamily perClass(std::string name, std::string help, MetricType type, const PerClass& values) {
@@ -117,18 +139,8 @@ void addSchedulerFamilies(const SchedulerMetricsSnapshot& s, std::vector<MetricF
     out.push_back(single("tessera_accepting", "1 while the scheduler accepts jobs.", gauge,
                          s.accepting ? 1.0 : 0.0));
     const PreparedCache::Stats& p = s.preparedCache;
-    out.push_back(single("tessera_prepared_cache_hits_total",
-                         "Jobs that rendered from geometry an earlier job prepared.", counter,
-                         double(p.hits)));
-    out.push_back(single("tessera_prepared_cache_misses_total",
-                         "Jobs that prepared their geometry.", counter, double(p.misses)));
-    out.push_back(single("tessera_prepared_cache_evictions_total",
-                         "Prepared geometry dropped for room.", counter, double(p.evictions)));
-    out.push_back(single("tessera_prepared_cache_bytes",
-                         "Bytes held by the prepared-geometry cache (with their lists).", gauge,
-                         double(p.bytes)));
-    out.push_back(
-        single("tessera_prepared_cache_entries", "Preparations kept.", gauge, double(p.entries)));
+    addCacheFamilies("prepared", "prepared geometry (with the lists it keeps)",
+                     {p.hits, p.misses, p.evictions, p.bytes, p.entries}, out);
     out.push_back(latency("tessera_first_tile_latency_seconds", "Receipt to first tile delivered.",
                           s.firstTileLatency));
     out.push_back(
@@ -157,28 +169,14 @@ void addDaemonFamilies(const DaemonCounters& d, std::vector<MetricFamily>& out) 
                          double(d.resourceBytes)));
     out.push_back(single("tessera_resource_cache_entries", "Resources in the resource cache.",
                          gauge, double(d.resourceCount)));
-    out.push_back(single("tessera_list_cache_hits_total",
-                         "Jobs whose display list was kept decoded from an earlier job.", counter,
-                         double(d.listCacheHits)));
-    out.push_back(single("tessera_list_cache_misses_total",
-                         "Jobs (protocol 2) whose display list was decoded.", counter,
-                         double(d.listCacheMisses)));
-    out.push_back(single("tessera_list_cache_evictions_total", "Decoded lists dropped for room.",
-                         counter, double(d.listCacheEvictions)));
-    out.push_back(single("tessera_list_cache_bytes", "Bytes held by the decoded-list cache.", gauge,
-                         double(d.listCacheBytes)));
-    out.push_back(single("tessera_list_cache_entries", "Lists in the decoded-list cache.", gauge,
-                         double(d.listCacheEntries)));
-    out.push_back(single("tessera_body_cache_hits_total",
-                         "POST /v1/render bodies found decoded from an earlier request.", counter,
-                         double(d.bodyCacheHits)));
-    out.push_back(single("tessera_body_cache_misses_total",
-                         "POST /v1/render bodies decoded or imported.", counter,
-                         double(d.bodyCacheMisses)));
-    out.push_back(single("tessera_body_cache_bytes", "Bytes held by the render-body cache.", gauge,
-                         double(d.bodyCacheBytes)));
-    out.push_back(single("tessera_body_cache_entries", "Bodies in the render-body cache.", gauge,
-                         double(d.bodyCacheEntries)));
+    addCacheFamilies("list", "decoded display lists of protocol 2 jobs",
+                     {d.listCacheHits, d.listCacheMisses, d.listCacheEvictions, d.listCacheBytes,
+                      d.listCacheEntries},
+                     out);
+    addCacheFamilies("body", "decoded POST /v1/render bodies",
+                     {d.bodyCacheHits, d.bodyCacheMisses, d.bodyCacheEvictions, d.bodyCacheBytes,
+                      d.bodyCacheEntries},
+                     out);
 }
 
 /// Each worker's preferred backend: `tessera_backend_info{worker, backend, <facts>} 1`, and its

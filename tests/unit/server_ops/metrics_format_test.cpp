@@ -45,6 +45,32 @@ TEST(MetricsFormatTest, ParsesAsPrometheusTextWithHelpAndType) {
         EXPECT_EQ(name.rfind("tessera_", 0), 0u) << name;
 }
 
+TEST(MetricsFormatTest, CarriesEveryCache) {
+    SchedulerMetricsSnapshot s = sampleSnapshot();
+    s.preparedCache = {11, 3, 2, 4096, 5};
+    DaemonCounters d;
+    d.listCacheHits = 21, d.listCacheMisses = 4, d.listCacheEvictions = 1;
+    d.listCacheBytes = 999, d.listCacheEntries = 3;
+    d.bodyCacheHits = 31, d.bodyCacheMisses = 6, d.bodyCacheEvictions = 0;
+    d.bodyCacheBytes = 777, d.bodyCacheEntries = 2;
+    const auto t = parsePromText(formatMetrics(s, d));
+    EXPECT_TRUE(t.errors.empty()) << t.errors.front();
+    const auto value = [&](const std::string& name) { return t.value(name, name, {}); };
+    EXPECT_EQ(value("tessera_prepared_cache_hits_total"), 11);
+    EXPECT_EQ(value("tessera_prepared_cache_misses_total"), 3);
+    EXPECT_EQ(value("tessera_prepared_cache_evictions_total"), 2);
+    EXPECT_EQ(value("tessera_prepared_cache_bytes"), 4096);
+    EXPECT_EQ(value("tessera_prepared_cache_entries"), 5);
+    EXPECT_EQ(value("tessera_list_cache_hits_total"), 21);
+    EXPECT_EQ(value("tessera_list_cache_evictions_total"), 1);
+    EXPECT_EQ(value("tessera_list_cache_bytes"), 999);
+    EXPECT_EQ(value("tessera_body_cache_hits_total"), 31);
+    EXPECT_EQ(value("tessera_body_cache_misses_total"), 6);
+    EXPECT_EQ(value("tessera_body_cache_entries"), 2);
+    EXPECT_EQ(t.families.at("tessera_body_cache_hits_total").type, "counter");
+    EXPECT_EQ(t.families.at("tessera_body_cache_bytes").type, "gauge");
+}
+
 TEST(MetricsFormatTest, CarriesCountersGaugesAndLabels) {
     DaemonCounters daemon;
     daemon.connectionsOpen = 2;

@@ -25,7 +25,8 @@ struct DaemonCounters {
     uint64_t listCacheHits = 0, listCacheMisses = 0, listCacheEvictions = 0;
     uint64_t listCacheBytes = 0, listCacheEntries = 0;
     /// The ops port's cache of decoded POST /v1/render bodies (filled in by the ops port).
-    uint64_t bodyCacheHits = 0, bodyCacheMisses = 0, bodyCacheBytes = 0, bodyCacheEntries = 0;
+    uint64_t bodyCacheHits = 0, bodyCacheMisses = 0, bodyCacheEvictions = 0;
+    uint64_t bodyCacheBytes = 0, bodyCacheEntries = 0;
 };
 
 /// What the ops port asks the daemon. Each function is called on an I/O thread and must be
