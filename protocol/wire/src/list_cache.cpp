@@ -75,7 +75,9 @@ DisplayListCache::Order::iterator DisplayListCache::lookup(uint64_t hash,
 std::optional<dl::DisplayList> DisplayListCache::find(std::span<const uint8_t> bytes,
                                                       std::span<const ResourceRef> refs,
                                                       std::string_view context) {
-    const bool keeps = mConfig.byteBudget != 0 && mConfig.maxEntries != 0;
+    // Bytes over the budget cannot be kept: no need to hash them (a print job's list).
+    const bool keeps =
+        mConfig.maxEntries != 0 && bytes.size() + context.size() <= mConfig.byteBudget;
     const uint64_t hash = keeps ? hashOf(bytes, refs, context) : 0;
     std::lock_guard<std::mutex> lock(mMutex);
     auto it = keeps ? lookup(hash, bytes, refs, context) : mOrder.end();
