@@ -146,8 +146,8 @@ uint64_t memoryBytes(const DisplayListData& d) {
     uint64_t n = sizeof(d) + array(d.commands) + array(d.subLists) + array(d.verbs) +
                  array(d.points) + array(d.paths) + array(d.transforms) + array(d.floats) +
                  array(d.paints) + array(d.strokes) + array(d.groups) + array(d.colorSpaces) +
-                 array(d.functions) + array(d.iccProfiles) + array(d.softMasks) +
-                 array(d.images) + array(d.shadings) + array(d.patterns);
+                 array(d.functions) + array(d.iccProfiles) + array(d.softMasks) + array(d.images) +
+                 array(d.shadings) + array(d.patterns);
     for (const ColorSpace& cs : d.colorSpaces) {
         n += array(cs.colorants);
         for (const std::string& s : cs.colorants)

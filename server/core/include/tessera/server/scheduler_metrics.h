@@ -69,8 +69,8 @@ struct SchedulerMetricsSnapshot {
     PerClass queuedTiles{};
     uint32_t liveJobs = 0; ///< accepted and not ended (completion not yet taken)
     uint32_t workers = 0;
-    uint32_t busyWorkers = 0; ///< rendering a tile now
-    bool accepting = false;   ///< started and neither draining nor stopped
+    uint32_t busyWorkers = 0;           ///< rendering a tile now
+    bool accepting = false;             ///< started and neither draining nor stopped
     PreparedCache::Stats preparedCache; ///< preparations kept across jobs
 
     /// Each worker's preferred renderer's report (Renderer::report()), for workers that have one.
