@@ -136,6 +136,32 @@ Result<dl::DisplayList> validated(dl::DisplayListData data, const DecodeLimits& 
     return dl::validate(std::move(data), limits.displayList);
 }
 
+/// A DisplayList buffer of its own (decodeDisplayList's payload, or version 2's
+/// display_list_bytes) as its unvalidated draft: aligned, verified, decoded within its budget.
+Result<dl::DisplayListData> decodeListBuffer(std::span<const uint8_t> bytes, const char* what,
+                                             const DecodeLimits& limits) {
+    const detail::AlignedPayload aligned(bytes);
+    Result<const fb::DisplayList*> root =
+        verifyPayload<fb::DisplayList>(aligned.bytes(), what, limits);
+    if (!root.isOk()) return root.status();
+    DecodeBudget budget(bytes.size());
+    dl::DisplayListData data;
+    TESSERA_RETURN_IF_ERROR(detail::decodeDisplayListTable(**root, limits, budget, data));
+    return data;
+}
+
+/// A decoded list draft with its references resolved, validated.
+Result<dl::DisplayList> resolvedAndValidated(dl::DisplayListData data,
+                                             const std::vector<ResourceRef>& refs,
+                                             const DecodeLimits& limits, ResourceStore* store) {
+    // Each reference names one image or profile: more than they are is an error.
+    const uint64_t resources = uint64_t{data.images.size()} + data.iccProfiles.size();
+    if (refs.size() > resources)
+        return limitExceeded("one per image and profile", resources, refs.size(), "resources");
+    TESSERA_RETURN_IF_ERROR(resolveReferences(refs, limits, store, data));
+    return validated(std::move(data), limits);
+}
+
 /// The list table of a SubmitJob (either form), its resources resolved, validated.
 Result<dl::DisplayList> decodeListTable(const fb::DisplayList& table,
                                         const std::vector<ResourceRef>& refs,
@@ -143,12 +169,7 @@ Result<dl::DisplayList> decodeListTable(const fb::DisplayList& table,
                                         DecodeBudget& budget) {
     dl::DisplayListData data;
     TESSERA_RETURN_IF_ERROR(detail::decodeDisplayListTable(table, limits, budget, data));
-    // Each reference names one image or profile: more than they are is an error.
-    const uint64_t resources = uint64_t{data.images.size()} + data.iccProfiles.size();
-    if (refs.size() > resources)
-        return limitExceeded("one per image and profile", resources, refs.size(), "resources");
-    TESSERA_RETURN_IF_ERROR(resolveReferences(refs, limits, store, data));
-    return validated(std::move(data), limits);
+    return resolvedAndValidated(std::move(data), refs, limits, store);
 }
 
 /// Version 2's form: the list's own buffer, decoded once per distinct bytes and references.
@@ -163,12 +184,11 @@ Result<dl::DisplayList> decodeListBytes(std::span<const uint8_t> bytes,
             return *found;
         }
     }
-    const detail::AlignedPayload aligned(bytes);
-    Result<const fb::DisplayList*> root =
-        verifyPayload<fb::DisplayList>(aligned.bytes(), "SubmitJob.display_list_bytes", limits);
-    if (!root.isOk()) return root.status();
-    DecodeBudget budget(bytes.size());
-    Result<dl::DisplayList> list = decodeListTable(**root, refs, limits, store, budget);
+    Result<dl::DisplayListData> data =
+        decodeListBuffer(bytes, "SubmitJob.display_list_bytes", limits);
+    if (!data.isOk()) return data.status();
+    Result<dl::DisplayList> list =
+        resolvedAndValidated(std::move(data).value(), refs, limits, store);
     if (list.isOk() && cache != nullptr) kept = cache->insert(bytes, refs, *list);
     return list;
 }
@@ -283,14 +303,9 @@ Result<dl::DisplayList> decodeDisplayList(std::span<const uint8_t> payload,
                                           const DecodeLimits& limits) {
     return detail::catchAllocationFailure(
         "decoding a display list", [&]() -> Result<dl::DisplayList> {
-            const detail::AlignedPayload aligned(payload);
-            Result<const fb::DisplayList*> root =
-                verifyPayload<fb::DisplayList>(aligned.bytes(), "DisplayList", limits);
-            if (!root.isOk()) return root.status();
-            DecodeBudget budget(payload.size());
-            dl::DisplayListData data;
-            TESSERA_RETURN_IF_ERROR(detail::decodeDisplayListTable(**root, limits, budget, data));
-            return validated(std::move(data), limits);
+            Result<dl::DisplayListData> data = decodeListBuffer(payload, "DisplayList", limits);
+            if (!data.isOk()) return data.status();
+            return validated(std::move(data).value(), limits);
         });
 }
 

@@ -173,12 +173,9 @@ SceneGeometry::SceneGeometry(const dl::DisplayList& list, const render::RenderOp
 
 bool SceneGeometry::matches(const dl::DisplayList& list, const render::RenderOptions& options,
                             const render::PixelLayout& layout) const {
-    // Profiles compare by their bytes: each daemon job plans its own copy of the same profile.
-    const bool sameProfile = mProfile == options.outputProfile ||
-                             (mProfile != nullptr && options.outputProfile != nullptr &&
-                              *mProfile == *options.outputProfile);
     return &mList.data() == &list.data() && mTolerance == options.flatteningTolerance &&
-           mTransform == options.pageToDevice && sameProfile &&
+           mTransform == options.pageToDevice &&
+           render::sameOutputProfile(mProfile, options.outputProfile) &&
            mDisplaySpace == options.displaySpace && mLayout == layout;
 }
 

@@ -7,13 +7,9 @@ namespace tessera::server {
 bool PreparedCache::Key::matches(const dl::DisplayList& l, render::BackendKind b,
                                  const render::RenderOptions& o,
                                  const render::PixelLayout& p) const {
-    if (&list.data() != &l.data() || backend != b || !(transform == o.pageToDevice) ||
-        tolerance != o.flatteningTolerance || !(layout == p) || displaySpace != o.displaySpace)
-        return false;
-    // A profile is compared by its bytes: each job plans its own copy.
-    if (profile == nullptr || o.outputProfile == nullptr)
-        return profile == nullptr && o.outputProfile == nullptr;
-    return profile == o.outputProfile || *profile == *o.outputProfile;
+    return &list.data() == &l.data() && backend == b && transform == o.pageToDevice &&
+           tolerance == o.flatteningTolerance && layout == p && displaySpace == o.displaySpace &&
+           render::sameOutputProfile(profile, o.outputProfile);
 }
 
 Result<std::shared_ptr<const render::PreparedList>>

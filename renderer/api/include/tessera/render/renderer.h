@@ -62,6 +62,13 @@ struct RenderOptions {
     std::string displaySpace;
 };
 
+/// Whether two RenderOptions::outputProfile values name the same profile: both none, or the
+/// same bytes (each daemon job plans its own copy of one profile).
+inline bool sameOutputProfile(const std::shared_ptr<const std::vector<uint8_t>>& a,
+                              const std::shared_ptr<const std::vector<uint8_t>>& b) {
+    return a == b || (a != nullptr && b != nullptr && *a == *b);
+}
+
 /// What a target's pixels are, without the memory: its format and spot channels.
 struct PixelLayout {
     PixelFormat format = PixelFormat::kRgba8Premultiplied;
