@@ -1,45 +1,64 @@
 // Ends a transparency group (PDF 32000-1 §11.4.7, paper §6.1): its layers, read sample by
-// sample, composited over the parent with the group's opacity by fixed-function Normal blending.
-// RGB layers hold premultiplied color. NChannel layers hold complemented inks Y = 1 − α·ink
-// (cleared to 1, alpha 0); the premultiplied source the blend needs is S = Y − (1 − α)
-// (composite_n.h, compositeComplementedLayerN).
+// sample, scaled by the group's opacity and soft mask, composited over the parent — by
+// fixed-function Normal blending, or with BLEND by the group's blend mode against a copy of
+// the parent's layers (layers.glsl).
 #ifdef MULTISAMPLE
 uniform sampler2DMSArray uLayers;
+uniform sampler2DMSArray uMask;
+#define FETCH(sampler, layer) texelFetch(sampler, ivec3(ivec2(gl_FragCoord.xy), layer), gl_SampleID)
 #else
 uniform sampler2DArray uLayers;
+uniform sampler2DArray uMask;
+#define FETCH(sampler, layer) texelFetch(sampler, ivec3(ivec2(gl_FragCoord.xy), layer), 0)
 #endif
-uniform int uFirstLayer;
-uniform int uLayerCount; // layers this pass reads; outputs past it are not drawn
 uniform float uOpacity;
-uniform bool uComplemented;
-layout(location = 0) out vec4 o0;
-layout(location = 1) out vec4 o1;
-layout(location = 2) out vec4 o2;
-layout(location = 3) out vec4 o3;
-layout(location = 4) out vec4 o4;
-layout(location = 5) out vec4 o5;
-layout(location = 6) out vec4 o6;
-layout(location = 7) out vec4 o7;
+// Soft mask (§11.6.5.2): 0 none; 1 alpha; 2 luminosity (PDF, Lum of §11.3.5.3); 3 luminance
+// (CSS Masking §7.2). uMask holds the mask's group, drawn over its backdrop color.
+uniform int uMaskKind;
+uniform bool uHasTransfer;
+uniform float uTransfer[256]; // TR sampled at 256 points over [0, 1]
 
-vec4 layer(int i) {
-    if (i >= uLayerCount) return vec4(0.0);
-    ivec3 at = ivec3(ivec2(gl_FragCoord.xy), uFirstLayer + i);
-#ifdef MULTISAMPLE
-    vec4 y = texelFetch(uLayers, at, gl_SampleID);
-#else
-    vec4 y = texelFetch(uLayers, at, 0);
-#endif
-    if (uComplemented) y.rgb -= vec3(1.0 - y.a);
-    return y * uOpacity;
+/// The mask value at this sample, as the CPU's TileRenderer::renderSoftMask computes it.
+float maskValue() {
+    if (uMaskKind == 0) return 1.0;
+    vec4 p = premultipliedOf(FETCH(uMask, 0));
+    float v = p.a;
+    if (uMaskKind != 1) {
+        vec3 k = uMaskKind == 3 ? vec3(0.2125, 0.7154, 0.0721) : vec3(0.3, 0.59, 0.11);
+        v = dot(k, p.rgb);
+        // NChannel: the process complements read as RGB through K, R = (1 − c)(1 − k) …
+        if (uComplemented) v *= premultipliedOf(FETCH(uMask, 1)).r;
+    }
+    v = clamp(v, 0.0, 1.0);
+    if (uHasTransfer) v = uTransfer[int(floor(v * 255.0 + 0.5))];
+    return v;
 }
 
+float gScale; // opacity × mask at this sample
+
+vec4 sourceOf(int i) { return premultipliedOf(FETCH(uLayers, uFirstLayer + i)) * gScale; }
+
+#ifdef BLEND
+#ifdef MULTISAMPLE
+uniform sampler2DMSArray uBackdrop;
+#else
+uniform sampler2DArray uBackdrop;
+#endif
+vec4 backdropOf(int i) { return premultipliedOf(FETCH(uBackdrop, uFirstLayer + i)); }
+#define OUT(i) blendedOutput(i)
+#else
+// Premultiplied source for the fixed-function source-over.
+#define OUT(i) ((i) < uLayerCount ? sourceOf(i) : vec4(0.0))
+#endif
+
 void main() {
-    o0 = layer(0);
-    o1 = layer(1);
-    o2 = layer(2);
-    o3 = layer(3);
-    o4 = layer(4);
-    o5 = layer(5);
-    o6 = layer(6);
-    o7 = layer(7);
+    gScale = uOpacity * maskValue();
+    o0 = OUT(0);
+    o1 = OUT(1);
+    o2 = OUT(2);
+    o3 = OUT(3);
+    o4 = OUT(4);
+    o5 = OUT(5);
+    o6 = OUT(6);
+    o7 = OUT(7);
 }

@@ -11,8 +11,6 @@ const int kFunction = 0, kAxial = 1, kRadial = 2;
 uniform int uPaint;
 uniform vec4 uColor[8];     // kSolid: the layers' colors; kImageMask: the paint color's layers
 uniform vec2 uOrigin;       // device position of the framebuffer's pixel (0, 0)
-uniform int uFirstLayer;    // layer of output 0 (several passes when layers > draw buffers)
-uniform int uLayerCount;    // outputs this pass writes
 uniform float uMax;         // 255 or 65535: the working samples' range
 uniform sampler2DArray uTexels; // image texels or shading table, one layer per output layer
 uniform ivec2 uTexSize;
@@ -28,15 +26,6 @@ uniform bool uHasBBox;
 uniform vec4 uBBox;
 uniform vec3 uToDomainX, uToDomainY;
 uniform vec4 uDomain;
-
-layout(location = 0) out vec4 o0;
-layout(location = 1) out vec4 o1;
-layout(location = 2) out vec4 o2;
-layout(location = 3) out vec4 o3;
-layout(location = 4) out vec4 o4;
-layout(location = 5) out vec4 o5;
-layout(location = 6) out vec4 o6;
-layout(location = 7) out vec4 o7;
 
 float roundHalfUp(float v) { return floor(v + 0.5); }
 
@@ -176,6 +165,35 @@ vec4 layerColor(int i) {
     return v / uMax;
 }
 
+#ifdef BLEND
+// A paint with a blend mode (PDF §11.3.5): the target's layers under the cover, copied before
+// it (a sample at a time when multisampled), are the backdrop; the pass writes the composite
+// with fixed-function blending off.
+#ifdef MULTISAMPLE
+uniform sampler2DMSArray uBackdrop;
+vec4 backdropOf(int i) {
+    return premultipliedOf(
+        texelFetch(uBackdrop, ivec3(ivec2(gl_FragCoord.xy), uFirstLayer + i), gl_SampleID));
+}
+#else
+uniform sampler2DArray uBackdrop;
+vec4 backdropOf(int i) {
+    return premultipliedOf(texelFetch(uBackdrop, ivec3(ivec2(gl_FragCoord.xy), uFirstLayer + i), 0));
+}
+#endif
+vec4 sourceOf(int i) { return layerColor(i); }
+
+void main() {
+    o0 = blendedOutput(0);
+    o1 = blendedOutput(1);
+    o2 = blendedOutput(2);
+    o3 = blendedOutput(3);
+    o4 = blendedOutput(4);
+    o5 = blendedOutput(5);
+    o6 = blendedOutput(6);
+    o7 = blendedOutput(7);
+}
+#else
 void main() {
     o0 = layerColor(0);
     o1 = layerColor(1);
@@ -186,3 +204,4 @@ void main() {
     o6 = layerColor(6);
     o7 = layerColor(7);
 }
+#endif

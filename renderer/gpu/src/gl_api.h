@@ -27,6 +27,7 @@ namespace tessera::gpu {
     X(PFNGLCLIENTWAITSYNCPROC, ClientWaitSync)                                                     \
     X(PFNGLCOLORMASKPROC, ColorMask)                                                               \
     X(PFNGLCOMPILESHADERPROC, CompileShader)                                                       \
+    X(PFNGLCOPYIMAGESUBDATAPROC, CopyImageSubData)                                                 \
     X(PFNGLCREATEPROGRAMPROC, CreateProgram)                                                       \
     X(PFNGLCREATESHADERPROC, CreateShader)                                                         \
     X(PFNGLDEBUGMESSAGECALLBACKPROC, DebugMessageCallback)                                         \

@@ -45,6 +45,16 @@ Status checkGpuSupported(const dl::DisplayList& list) {
     return scene::checkSupported(list, render::BackendKind::kGpu);
 }
 
+/// True when some command of `geometry` blends with a mode other than Normal or is masked: its
+/// render needs an instance beyond the group nesting (a backdrop copy, a mask's group).
+bool readsBackdrops(const scene::SceneGeometry& geometry) {
+    for (uint32_t i = 0; i < geometry.size(); ++i) {
+        const scene::PreparedCommand& c = geometry.command(i);
+        if (c.blend != dl::BlendMode::kNormal || c.softMask != dl::kNone) return true;
+    }
+    return false;
+}
+
 /// paint.frag's uPaint values.
 constexpr GLint kPaintSolid = 0, kPaintImage = 1, kPaintImageMask = 2, kPaintShading = 3;
 
@@ -162,6 +172,22 @@ class GpuRendererImpl final : public GpuRenderer {
     /// at level kMaxClipDepth again.
     Status saveClipLevels();
     void restoreClipLevels();
+    /// Copies the depth-stencil aside (a new saved run); false when no framebuffer can hold it.
+    Status saveDepthStencil(bool forMask);
+    /// The rectangle command `index` draws in: its narrowed bounds (main list), or for a soft
+    /// mask's content its own geometry's (paints, clips) or the whole tile.
+    IntRect commandRect(uint32_t index) const;
+    /// Copies layers [r] of `from` into `to` (same key): the backdrop a blend pass reads.
+    void copyLayers(const FramebufferInstance& from, const FramebufferInstance& to,
+                    const IntRect& r);
+    /// Draws soft mask `index`'s group (§11.6.5.2) into a new layer over its backdrop color,
+    /// as a page of its own (no clip applies); the caller composites with it and releases it.
+    Result<FramebufferInstance*> renderSoftMask(uint32_t index);
+    /// The end of a group: its layer composited into its parent over `r`.
+    Status endGroup(const IntRect& r);
+    /// Binds `instance`'s layers to texture unit `unit` and names it in uniform `u`.
+    void bindLayers(const Program& p, U u, GLint unit, const FramebufferInstance& instance);
+    void unbindLayers(GLint unit, const FramebufferInstance& instance);
     /// Clip-level passes of the rect-stencil program `p` over the rect set: mark (stencil 1)
     /// the samples whose level is above `level`; write `level` where the stencil is `mark`,
     /// then apply `thenStencil` to it there.
@@ -173,7 +199,10 @@ class GpuRendererImpl final : public GpuRenderer {
     void blitDepthStencil(GLuint from, GLuint to, const FramebufferKey& key);
     /// Clears every layer of `instance` to transparent: RGB 0; NChannel color 1, alpha 0
     /// (paper §5.1). The shared depth-stencil is left alone.
-    void clearToTransparent(const FramebufferInstance& instance);
+    void clearToTransparent(const FramebufferInstance& instance) { clearLayers(instance, nullptr); }
+    /// Clears every layer of `instance` to working pixel `pixel` (surface form), or to
+    /// transparent when null.
+    void clearLayers(const FramebufferInstance& instance, const uint8_t* pixel);
     void setRect(const Program& p, const IntRect& r);
     IntRect tileRect(const dl::Rect& bounds) const;
     /// Readback (paper: PBOs with fences): issueRead() resolves the tile's layers and queues
@@ -230,14 +259,24 @@ class GpuRendererImpl final : public GpuRenderer {
     // The tile being drawn.
     const scene::SceneGeometry* mGeometry = nullptr;
     FramebufferKey mKey;
-    std::vector<FramebufferInstance*> mStack; ///< [0] the tile, then one per open group
-    std::vector<float> mGroupOpacity;         ///< per open group
+    std::vector<FramebufferInstance*> mStack; ///< [0] the tile, then one per open group or mask
+    /// What an open group composites with at its end (PDF 32000-1 §11.4.7).
+    struct OpenGroup {
+        float opacity = 1.0f;
+        dl::BlendMode blend = dl::BlendMode::kNormal;
+        uint32_t softMask = dl::kNone; ///< SceneGeometry::softMask() index, or none
+    };
+    std::vector<OpenGroup> mGroups;
     uint32_t mClipDepth = 0;
     /// Clip levels saved aside (kMaxClipDepth reached): a depth-stencil renderbuffer and its
     /// FBO each, kept across renders; the first mSavedClipCount hold this tile's saved runs.
     struct SavedClips {
         GLuint fbo = 0, depthStencil = 0;
         uint32_t width = 0, height = 0, samples = 0; ///< the depth-stencil's storage
+        /// Saved for a soft mask's content (drawn with no clip), not for nesting past
+        /// kMaxClipDepth: restored when the content ends, at `depth`.
+        bool forMask = false;
+        uint32_t depth = 0;
     };
     std::vector<SavedClips> mSavedClips;
     uint32_t mSavedClipCount = 0;
@@ -392,6 +431,10 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
         }
         geometry = mLast.get();
     }
+    if (geometry->paperBackdrop())
+        return {ErrorCode::kUnsupported,
+                "a page whose content blends with its paper (a blend mode at page level) is not "
+                "drawn by the gpu backend yet"};
     if (Status current = mContext->makeCurrent(); !current.isOk()) return current;
     if (Status health = mContext->health(); !health.isOk()) return recover(std::move(health));
 
@@ -410,7 +453,9 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
 
     // The pool holds an instance per level of non-trivial group nesting (paper §6.1.1) before
     // anything is drawn: a list the budget cannot hold fails here, cleanly, not mid-tile.
-    TESSERA_RETURN_IF_ERROR(reserveInstances(geometry->groupNesting() + 1));
+    // One more for a blend's backdrop copy or a soft mask's group at the deepest level.
+    TESSERA_RETURN_IF_ERROR(
+        reserveInstances(geometry->groupNesting() + 1 + (readsBackdrops(*geometry) ? 1 : 0)));
 
     const uint32_t tiles = mBins.tileColumns() * mBins.tileRows();
     Status status = Status::ok();
@@ -545,7 +590,7 @@ void GpuRendererImpl::blitDepthStencil(GLuint from, GLuint to, const Framebuffer
     gl.DepthMask(GL_FALSE);
 }
 
-Status GpuRendererImpl::saveClipLevels() {
+Status GpuRendererImpl::saveDepthStencil(bool forMask) {
     const GlApi& gl = mContext->gl();
     const FramebufferInstance& top = *mStack.back();
     if (mSavedClipCount == mSavedClips.size()) mSavedClips.emplace_back();
@@ -568,18 +613,28 @@ Status GpuRendererImpl::saveClipLevels() {
         if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
             bindInstance(top, 0);
             return {ErrorCode::kInternal,
-                    "no framebuffer to save clip levels in (clips nested deeper than " +
-                        std::to_string(kMaxClipDepth) + ")"};
+                    std::string("no framebuffer to save clip levels in (") +
+                        (forMask ? "a soft mask's content" : "clips nested deeper than " +
+                                                                 std::to_string(kMaxClipDepth)) +
+                        ")"};
         }
         saved.width = key.width;
         saved.height = key.height;
         saved.samples = key.samples;
     }
     blitDepthStencil(top.fbos[0], saved.fbo, top.key);
+    saved.forMask = forMask;
+    saved.depth = mClipDepth;
     ++mSavedClipCount;
+    bindInstance(top, 0);
+    return Status::ok();
+}
+
+Status GpuRendererImpl::saveClipLevels() {
+    TESSERA_RETURN_IF_ERROR(saveDepthStencil(/*forMask=*/false));
     // Renumber over the whole tile: mark the samples at level k (inside every clip) in the
     // stencil; write level 0 where unmarked, then level 1 where marked, clearing the marks.
-    bindInstance(top, 0);
+    const GlApi& gl = mContext->gl();
     const Program& p = mPrograms.rectStencil;
     gl.UseProgram(p.id);
     gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
@@ -597,19 +652,79 @@ void GpuRendererImpl::restoreClipLevels() {
     const SavedClips& saved = mSavedClips[--mSavedClipCount];
     blitDepthStencil(saved.fbo, top.fbos[0], top.key);
     bindInstance(top, 0);
-    mClipDepth = kMaxClipDepth;
+    mClipDepth = saved.depth;
 }
 
-void GpuRendererImpl::clearToTransparent(const FramebufferInstance& instance) {
+void GpuRendererImpl::clearLayers(const FramebufferInstance& instance, const uint8_t* pixel) {
     const GlApi& gl = mContext->gl();
-    const float c = render::isNChannel(mGeometry->layout().format) ? 1.0f : 0.0f;
-    const float clear[4] = {c, c, c, 0.0f};
+    const render::PixelLayout& layout = mGeometry->layout();
+    const bool nchannel = render::isNChannel(layout.format);
+    const uint32_t inks = nchannel ? 4 + uint32_t(layout.spots.size()) : 3u;
+    auto sample = [&](uint32_t c) {
+        const uint32_t v =
+            mKey.deep ? uint32_t(reinterpret_cast<const uint16_t*>(pixel)[c]) : pixel[c];
+        return float(v) / float(mSampleMax);
+    };
+    // Transparent: RGB 0; NChannel color 1 (no ink), alpha 0. Channels past the inks as that.
+    const float none = nchannel ? 1.0f : 0.0f;
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     for (uint32_t f = 0; f < instance.fbos.size(); ++f) {
         bindInstance(instance, f);
-        for (uint32_t i = 0; i < instance.layersOf(f); ++i)
+        for (uint32_t i = 0; i < instance.layersOf(f); ++i) {
+            const uint32_t layer = f * instance.layersPerFbo + i;
+            float clear[4] = {none, none, none, 0.0f};
+            if (pixel != nullptr) {
+                for (uint32_t c = 0; c < 3; ++c)
+                    if (layer * 3 + c < inks) clear[c] = sample(layer * 3 + c);
+                clear[3] = sample(inks);
+            }
             gl.ClearBufferfv(GL_COLOR, GLint(i), clear);
+        }
     }
+}
+
+IntRect GpuRendererImpl::commandRect(uint32_t index) const {
+    if (index < mGeometry->mainSize()) return tileRect(mBins.bounds(index));
+    const scene::PreparedCommand& c = mGeometry->command(index);
+    switch (c.tag) {
+    case dl::CommandTag::kFillPath:
+    case dl::CommandTag::kStrokePath:
+    case dl::CommandTag::kFillShading:
+    case dl::CommandTag::kDrawImage:
+    case dl::CommandTag::kDrawImageMask:
+    case dl::CommandTag::kPushClipPath:
+    case dl::CommandTag::kPushClipStroke:
+        return c.geometryBounds.isEmpty() ? IntRect{} : tileRect(c.geometryBounds);
+    default: return IntRect{0, 0, int32_t(mTileW), int32_t(mTileH)};
+    }
+}
+
+void GpuRendererImpl::copyLayers(const FramebufferInstance& from, const FramebufferInstance& to,
+                                 const IntRect& r) {
+    if (r.isEmpty()) return;
+    const GLenum target =
+        from.key.samples > 1 ? GL_TEXTURE_2D_MULTISAMPLE_ARRAY : GL_TEXTURE_2D_ARRAY;
+    mContext->gl().CopyImageSubData(from.texture, target, 0, r.x0, r.y0, 0, to.texture, target, 0,
+                                    r.x0, r.y0, 0, r.x1 - r.x0, r.y1 - r.y0,
+                                    GLsizei(from.key.layers));
+}
+
+void GpuRendererImpl::bindLayers(const Program& p, U u, GLint unit,
+                                 const FramebufferInstance& instance) {
+    const GlApi& gl = mContext->gl();
+    gl.ActiveTexture(GLenum(GL_TEXTURE0 + unit));
+    gl.BindTexture(instance.key.samples > 1 ? GL_TEXTURE_2D_MULTISAMPLE_ARRAY : GL_TEXTURE_2D_ARRAY,
+                   instance.texture);
+    gl.Uniform1i(p[u], unit);
+    gl.ActiveTexture(GL_TEXTURE0);
+}
+
+void GpuRendererImpl::unbindLayers(GLint unit, const FramebufferInstance& instance) {
+    const GlApi& gl = mContext->gl();
+    gl.ActiveTexture(GLenum(GL_TEXTURE0 + unit));
+    gl.BindTexture(instance.key.samples > 1 ? GL_TEXTURE_2D_MULTISAMPLE_ARRAY : GL_TEXTURE_2D_ARRAY,
+                   0);
+    gl.ActiveTexture(GL_TEXTURE0);
 }
 
 void GpuRendererImpl::setRect(const Program& p, const IntRect& r) {
@@ -623,7 +738,7 @@ Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& ta
     auto base = mPool.acquire(mKey);
     if (!base) return base.status();
     mStack.assign(1, *base);
-    mGroupOpacity.clear();
+    mGroups.clear();
     mClipDepth = 0;
     mSavedClipCount = 0;
 
@@ -679,16 +794,40 @@ void GpuRendererImpl::stencilFans(uint32_t index, dl::FillRule rule) {
 Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& command) {
     const GlApi& gl = mContext->gl();
     const FramebufferInstance& instance = *mStack.back();
-    const Program& p = mPrograms.paint;
+    const bool nchannel = render::isNChannel(mGeometry->layout().format);
+    const uint32_t inks = nchannel ? 4 + uint32_t(mGeometry->layout().spots.size()) : 3u;
+    // A blend mode other than Normal (PDF §11.3.5) reads the backdrop: the layers under the
+    // cover are copied aside first, and the pass writes the composite itself.
+    FramebufferInstance* backdrop = nullptr;
+    if (command.blend != dl::BlendMode::kNormal) {
+        auto copy = mPool.acquire(mKey);
+        if (!copy) return copy.status();
+        backdrop = *copy;
+        copyLayers(instance, *backdrop, r);
+    }
+    const Program& p = backdrop == nullptr ? mPrograms.paint
+                       : mKey.samples > 1  ? mPrograms.paintBlendMs
+                                           : mPrograms.paintBlend;
     gl.UseProgram(p.id);
     setRect(p, r);
     gl.Uniform2f(p[U::kOrigin], float(mTileX), float(mTileY));
     gl.Uniform1f(p[U::kMax], float(mSampleMax));
-    TESSERA_RETURN_IF_ERROR(setPaint(p, command));
+    if (Status paint = setPaint(p, command); !paint.isOk()) {
+        if (backdrop != nullptr) mPool.release(backdrop);
+        return paint;
+    }
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    gl.Enable(GL_BLEND);
-    gl.BlendEquation(GL_FUNC_ADD);
-    gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA); // premultiplied source-over (PDF §11.3.3)
+    if (backdrop != nullptr) {
+        gl.Disable(GL_BLEND);
+        bindLayers(p, U::kBackdrop, 1, *backdrop);
+        gl.Uniform1i(p[U::kBlend], GLint(command.blend));
+        gl.Uniform1i(p[U::kInks], GLint(inks));
+        gl.Uniform1i(p[U::kComplemented], nchannel ? GL_TRUE : GL_FALSE);
+    } else {
+        gl.Enable(GL_BLEND);
+        gl.BlendEquation(GL_FUNC_ADD);
+        gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA); // premultiplied source-over (PDF §11.3.3)
+    }
     // Passes where the winding is non-zero (so inside the clip), and zeroes it on the last pass.
     gl.DepthFunc(GL_ALWAYS);
     gl.DepthMask(GL_FALSE);
@@ -709,8 +848,6 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
     };
     // The working pixel: RGB r, g, b, a; NChannel the inks (complemented, premultiplied), then
     // alpha, which every layer repeats.
-    const bool nchannel = render::isNChannel(mGeometry->layout().format);
-    const uint32_t inks = nchannel ? 4 + uint32_t(mGeometry->layout().spots.size()) : 3u;
     for (uint32_t f = 0; f < instance.fbos.size(); ++f) {
         const bool last = f + 1 == instance.fbos.size();
         gl.StencilOp(GL_KEEP, GL_KEEP, last ? GL_ZERO : GL_KEEP);
@@ -732,6 +869,10 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
         gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     }
     gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    if (backdrop != nullptr) {
+        unbindLayers(1, *backdrop);
+        mPool.release(backdrop);
+    }
     return Status::ok();
 }
 
@@ -819,7 +960,7 @@ Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand&
 Status GpuRendererImpl::drawCommand(uint32_t index) {
     const GlApi& gl = mContext->gl();
     const scene::PreparedCommand& c = mGeometry->command(index);
-    const IntRect r = tileRect(mBins.bounds(index));
+    const IntRect r = commandRect(index);
     switch (c.tag) {
     case dl::CommandTag::kFillPath:
     case dl::CommandTag::kStrokePath:
@@ -856,8 +997,10 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
     }
     case dl::CommandTag::kPopClip: {
         if (mClipDepth == 0) return {ErrorCode::kInternal, "a clip pop without a push on the gpu"};
-        // Level 1 of a saved run is level kMaxClipDepth of the run before: back to that.
-        if (mClipDepth == 1 && mSavedClipCount > 0) restoreClipLevels();
+        // Level 1 of a saved run is level kMaxClipDepth of the run before: back to that (a run
+        // saved for a soft mask's content ends with the content instead).
+        if (mClipDepth == 1 && mSavedClipCount > 0 && !mSavedClips[mSavedClipCount - 1].forMask)
+            restoreClipLevels();
         // Every sample at the popped level k + 1 lies inside that clip's bounds. Two passes over
         // them: mark the samples above level k + ½ in the stencil, then write level k where
         // marked (a fragment's depth is both what it tests and what it writes).
@@ -875,57 +1018,139 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
     }
     case dl::CommandTag::kBeginGroup: {
         // A non-trivial group (trivial ones are elided from the bins): a layer of its own that
-        // starts transparent (PDF §11.4.7: with Normal blending inside, isolated and
-        // non-isolated groups give the same result), sharing the tile's stencil.
+        // starts transparent, sharing the tile's stencil. That is the isolated group; a
+        // non-isolated one is the same unless something in it blends with the backdrop, which
+        // the planner marks (PDF §11.4.7, GroupPlanner).
+        const char* refused = c.nonIsolated ? "a non-isolated group whose contents blend"
+                              : c.knockout  ? "a knockout group"
+                              : c.keepsShape ? "a group inside a knockout group"
+                                             : nullptr;
+        if (refused != nullptr)
+            return {ErrorCode::kUnsupported, "command " + std::to_string(index) +
+                                                 " (beginGroup): " + refused +
+                                                 " is not drawn by the gpu backend yet"};
         auto layer = mPool.acquire(mKey);
         if (!layer) return layer.status();
         mStack.push_back(*layer);
-        mGroupOpacity.push_back(float(c.opacity) / 255.0f);
+        mGroups.push_back({float(c.opacity) / 255.0f, c.blend, c.softMask});
         clearToTransparent(**layer);
         return Status::ok();
     }
-    case dl::CommandTag::kEndGroup: {
-        if (mStack.size() < 2)
-            return {ErrorCode::kInternal, "a group end without a begin on the gpu"};
-        FramebufferInstance* group = mStack.back();
-        mStack.pop_back();
-        const FramebufferInstance& parent = *mStack.back();
-        const float opacity = mGroupOpacity.back();
-        mGroupOpacity.pop_back();
+    case dl::CommandTag::kEndGroup: return endGroup(r);
+    default:
+        return {ErrorCode::kUnsupported, std::string("command ") + std::to_string(index) + " (" +
+                                             dl::commandTagName(c.tag) +
+                                             ") is not drawn by the gpu backend yet (issue #5)"};
+    }
+}
+
+Result<FramebufferInstance*> GpuRendererImpl::renderSoftMask(uint32_t index) {
+    const GlApi& gl = mContext->gl();
+    const scene::PreparedSoftMask& mask = mGeometry->softMask(index);
+    auto made = mPool.acquire(mKey);
+    if (!made) return made.status();
+    FramebufferInstance* layer = *made;
+    // The mask's group is drawn like a page of its own (§11.6.5.2): the clip levels in force
+    // are set aside and every sample starts at level 0, inside no clip.
+    if (Status saved = saveDepthStencil(/*forMask=*/true); !saved.isOk()) {
+        mPool.release(layer);
+        return saved;
+    }
+    mStack.push_back(layer); // released with the stack if drawing fails
+    bindInstance(*layer, 0);
+    gl.StencilMask(0xFF);
+    gl.DepthMask(GL_TRUE);
+    gl.ClearBufferfi(GL_DEPTH_STENCIL, 0, 0.0f, 0);
+    gl.DepthMask(GL_FALSE);
+    mClipDepth = 0;
+    // An alpha mask starts transparent, a luminosity mask as its opaque backdrop color BC.
+    clearLayers(*layer, mask.kind == dl::SoftMaskKind::kAlpha ? nullptr : mask.backdrop.data());
+    for (uint32_t i = mask.first; i < mask.first + mask.count; ++i)
+        if (!mGeometry->command(i).elided) TESSERA_RETURN_IF_ERROR(drawCommand(i));
+    if (mStack.back() != layer || mClipDepth != 0)
+        return Status(ErrorCode::kInternal, "a soft mask's content left a group or clip open");
+    mStack.pop_back();
+    restoreClipLevels();
+    return layer;
+}
+
+Status GpuRendererImpl::endGroup(const IntRect& r) {
+    if (mStack.size() < 2 || mGroups.empty())
+        return {ErrorCode::kInternal, "a group end without a begin on the gpu"};
+    const GlApi& gl = mContext->gl();
+    FramebufferInstance* group = mStack.back();
+    const OpenGroup open = mGroups.back();
+    mGroups.pop_back();
+    // What the group's result is scaled by (§11.6.5.2) is drawn while its layer is held.
+    FramebufferInstance* mask = nullptr;
+    if (open.softMask != dl::kNone && !r.isEmpty()) {
+        auto made = renderSoftMask(open.softMask);
+        if (!made) return made.status();
+        mask = *made;
+    }
+    mStack.pop_back();
+    const FramebufferInstance& parent = *mStack.back();
+    // A group blend mode reads the parent under the group: copied aside, as for a paint.
+    FramebufferInstance* backdrop = nullptr;
+    Status status = Status::ok();
+    if (open.blend != dl::BlendMode::kNormal && !r.isEmpty()) {
+        auto copy = mPool.acquire(mKey);
+        if (copy) {
+            backdrop = *copy;
+            copyLayers(parent, *backdrop, r);
+        } else {
+            status = copy.status();
+        }
+    }
+    if (status.isOk() && !r.isEmpty()) {
         const bool multisample = group->key.samples > 1;
-        const Program& p = multisample ? mPrograms.compositeMs : mPrograms.composite;
+        const Program& p = backdrop != nullptr
+                               ? (multisample ? mPrograms.compositeBlendMs : mPrograms.compositeBlend)
+                               : (multisample ? mPrograms.compositeMs : mPrograms.composite);
+        const render::PixelLayout& layout = mGeometry->layout();
+        const bool nchannel = render::isNChannel(layout.format);
         gl.UseProgram(p.id);
         setRect(p, r);
         gl.Disable(GL_STENCIL_TEST); // the contents were clipped when drawn
         gl.DepthFunc(GL_ALWAYS);
         gl.DepthMask(GL_FALSE);
         gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-        gl.Enable(GL_BLEND);
-        gl.BlendEquation(GL_FUNC_ADD);
-        gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-        gl.ActiveTexture(GL_TEXTURE0);
-        gl.BindTexture(multisample ? GL_TEXTURE_2D_MULTISAMPLE_ARRAY : GL_TEXTURE_2D_ARRAY,
-                       group->texture);
-        gl.Uniform1i(p[U::kLayers], 0);
-        gl.Uniform1f(p[U::kOpacity], opacity);
-        gl.Uniform1i(p[U::kComplemented],
-                     render::isNChannel(mGeometry->layout().format) ? GL_TRUE : GL_FALSE);
-        for (uint32_t f = 0; f < parent.fbos.size() && !r.isEmpty(); ++f) {
+        if (backdrop != nullptr) {
+            gl.Disable(GL_BLEND);
+            bindLayers(p, U::kBackdrop, 2, *backdrop);
+            gl.Uniform1i(p[U::kBlend], GLint(open.blend));
+            gl.Uniform1i(p[U::kInks],
+                         GLint(nchannel ? 4 + uint32_t(layout.spots.size()) : 3u));
+        } else {
+            gl.Enable(GL_BLEND);
+            gl.BlendEquation(GL_FUNC_ADD);
+            gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+        }
+        bindLayers(p, U::kLayers, 0, *group);
+        // Without a mask the sampler still names a texture of its type (the group's, unread).
+        bindLayers(p, U::kMask, 1, mask != nullptr ? *mask : *group);
+        gl.Uniform1f(p[U::kOpacity], open.opacity);
+        gl.Uniform1i(p[U::kComplemented], nchannel ? GL_TRUE : GL_FALSE);
+        const scene::PreparedSoftMask* soft =
+            mask != nullptr ? &mGeometry->softMask(open.softMask) : nullptr;
+        gl.Uniform1i(p[U::kMaskKind], soft ? GLint(soft->kind) + 1 : 0);
+        const bool transfer = soft != nullptr && soft->transfer.size() == 256;
+        gl.Uniform1i(p[U::kHasTransfer], transfer ? GL_TRUE : GL_FALSE);
+        if (transfer) gl.Uniform1fv(p[U::kTransfer], 256, soft->transfer.data());
+        for (uint32_t f = 0; f < parent.fbos.size(); ++f) {
             gl.Uniform1i(p[U::kFirstLayer], GLint(f * parent.layersPerFbo));
             gl.Uniform1i(p[U::kLayerCount], GLint(parent.layersOf(f)));
             bindInstance(parent, f);
             gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
         }
-        gl.BindTexture(multisample ? GL_TEXTURE_2D_MULTISAMPLE_ARRAY : GL_TEXTURE_2D_ARRAY, 0);
+        unbindLayers(0, *group);
+        unbindLayers(1, *group);
+        if (backdrop != nullptr) unbindLayers(2, *backdrop);
         gl.Enable(GL_STENCIL_TEST);
-        mPool.release(group);
-        return Status::ok();
     }
-    default:
-        return {ErrorCode::kUnsupported, std::string("command ") + std::to_string(index) + " (" +
-                                             dl::commandTagName(c.tag) +
-                                             ") is not drawn by the gpu backend yet (issue #5)"};
-    }
+    for (FramebufferInstance* held : {group, mask, backdrop})
+        if (held != nullptr) mPool.release(held);
+    return status;
 }
 
 Status GpuRendererImpl::issueRead(const render::RenderTarget& target) {

@@ -62,7 +62,8 @@ void locate(const GlApi& gl, Program& p) {
         "uLayerCount", "uOpacity",    "uComplemented", "uPaint",    "uOrigin", "uMax",
         "uTexels",     "uTexSize",    "uToTexelX",     "uToTexelY", "uFilter", "uShadingKind",
         "uToShadingX", "uToShadingY", "uCoords0",      "uCoords1",  "uExtend", "uHasBBox",
-        "uBBox",       "uToDomainX",  "uToDomainY",    "uDomain"};
+        "uBBox",       "uToDomainX",  "uToDomainY",    "uDomain",   "uBackdrop", "uBlend",
+        "uInks",       "uMask",       "uMaskKind",     "uHasTransfer", "uTransfer"};
     for (size_t i = 0; i < size_t(U::kCount); ++i)
         p.at[i] = gl.GetUniformLocation(p.id, kNames[i]);
 }
@@ -76,12 +77,26 @@ Status Programs::build(const GlApi& gl, const std::string& cacheDir, const std::
     mBinaries = binaries && !cacheDir.empty();
     cacheHits = compiled = 0; // of this build: a context made anew builds again
     using namespace shaders;
+    // paint.frag and composite.frag start with what they share (layers.glsl).
+    const std::string paintSource = std::string(k_layers_glsl) + k_paint_frag;
+    const std::string compositeSource = std::string(k_layers_glsl) + k_composite_frag;
+    const char* paintFrag = paintSource.c_str();
+    const char* compositeFrag = compositeSource.c_str();
+    constexpr const char* kMs = "#define MULTISAMPLE 1\n";
+    constexpr const char* kBlend = "#define BLEND 1\n";
+    constexpr const char* kBlendMs = "#define BLEND 1\n#define MULTISAMPLE 1\n";
     TESSERA_RETURN_IF_ERROR(link(gl, path, "path", k_path_vert, k_empty_frag, ""));
     TESSERA_RETURN_IF_ERROR(link(gl, rectStencil, "rect-stencil", k_rect_vert, k_empty_frag, ""));
-    TESSERA_RETURN_IF_ERROR(link(gl, paint, "paint", k_rect_vert, k_paint_frag, ""));
-    TESSERA_RETURN_IF_ERROR(link(gl, composite, "composite", k_rect_vert, k_composite_frag, ""));
-    TESSERA_RETURN_IF_ERROR(link(gl, compositeMs, "composite-ms", k_rect_vert, k_composite_frag,
-                                 "#define MULTISAMPLE 1\n"));
+    TESSERA_RETURN_IF_ERROR(link(gl, paint, "paint", k_rect_vert, paintFrag, ""));
+    TESSERA_RETURN_IF_ERROR(link(gl, paintBlend, "paint-blend", k_rect_vert, paintFrag, kBlend));
+    TESSERA_RETURN_IF_ERROR(
+        link(gl, paintBlendMs, "paint-blend-ms", k_rect_vert, paintFrag, kBlendMs));
+    TESSERA_RETURN_IF_ERROR(link(gl, composite, "composite", k_rect_vert, compositeFrag, ""));
+    TESSERA_RETURN_IF_ERROR(link(gl, compositeMs, "composite-ms", k_rect_vert, compositeFrag, kMs));
+    TESSERA_RETURN_IF_ERROR(
+        link(gl, compositeBlend, "composite-blend", k_rect_vert, compositeFrag, kBlend));
+    TESSERA_RETURN_IF_ERROR(
+        link(gl, compositeBlendMs, "composite-blend-ms", k_rect_vert, compositeFrag, kBlendMs));
     return Status::ok();
 }
 
@@ -159,7 +174,8 @@ Status Programs::link(const GlApi& gl, Program& program, const char* name, const
 }
 
 void Programs::release(const GlApi& gl) {
-    for (Program* p : {&path, &rectStencil, &paint, &composite, &compositeMs}) {
+    for (Program* p : {&path, &rectStencil, &paint, &paintBlend, &paintBlendMs, &composite,
+                       &compositeMs, &compositeBlend, &compositeBlendMs}) {
         if (p->id != 0) gl.DeleteProgram(p->id);
         *p = Program{};
     }

@@ -44,6 +44,13 @@ enum class U : uint8_t {
     kToDomainX,
     kToDomainY,
     kDomain,
+    kBackdrop,
+    kBlend,
+    kInks,
+    kMask,
+    kMaskKind,
+    kHasTransfer,
+    kTransfer,
     kCount
 };
 
@@ -62,11 +69,16 @@ class Programs {
                  bool binaries);
     void release(const GlApi& gl);
 
-    Program path;           ///< path.vert + empty.frag: stencil fans
-    Program rectStencil;    ///< rect.vert + empty.frag: clip covers, stencil resets
-    Program paint;          ///< rect.vert + paint.frag: covers (solid, image, shading)
-    Program composite;      ///< rect.vert + composite.frag, single-sample layers
-    Program compositeMs;    ///< the same over multisample layers, sample by sample
+    Program path;        ///< path.vert + empty.frag: stencil fans
+    Program rectStencil; ///< rect.vert + empty.frag: clip covers, stencil resets
+    Program paint;       ///< rect.vert + paint.frag: covers (solid, image, shading)
+    /// paint.frag with BLEND: covers of a paint with a blend mode, against a copy of the
+    /// target's layers (single-sample; Ms: multisample, sample by sample).
+    Program paintBlend, paintBlendMs;
+    Program composite;   ///< rect.vert + composite.frag, single-sample layers
+    Program compositeMs; ///< the same over multisample layers, sample by sample
+    /// composite.frag with BLEND: a group with a blend mode, against a copy of its parent.
+    Program compositeBlend, compositeBlendMs;
     uint32_t cacheHits = 0; ///< programs loaded from the binary cache
     uint32_t compiled = 0;  ///< programs compiled from source
 

@@ -88,9 +88,6 @@ Status checkPaint(const dl::DisplayList& list, uint32_t index, const dl::Command
         return unsupported(index, c, "overprint", backend);
     if (!p.antialias && backend == render::BackendKind::kGpu)
         return unsupported(index, c, "an aliased paint (antialias off)", backend);
-    if (p.blend != dl::BlendMode::kNormal && backend == render::BackendKind::kGpu)
-        return unsupported(index, c, std::string("blend mode ") + dl::blendModeName(p.blend),
-                           backend);
     return Status::ok();
 }
 
@@ -135,13 +132,8 @@ Status checkSupported(const dl::DisplayList& list, render::BackendKind backend,
         case dl::CommandTag::kEndGroup: break;
         case dl::CommandTag::kBeginGroup: {
             const dl::Group& g = list.data().groups[c.resource];
-            if (backend != render::BackendKind::kGpu) break;
-            if (g.softMask != dl::kNone) return unsupported(index, c, "soft mask", backend);
-            if (g.knockout) return unsupported(index, c, "knockout group", backend);
-            if (g.blend != dl::BlendMode::kNormal)
-                return unsupported(index, c,
-                                   std::string("group blend mode ") + dl::blendModeName(g.blend),
-                                   backend);
+            if (backend == render::BackendKind::kGpu && g.knockout)
+                return unsupported(index, c, "knockout group", backend);
             break;
         }
         case dl::CommandTag::kDrawImage:

@@ -714,19 +714,265 @@ TEST_F(GpuTest, AnImageWhoseTilePartIsOverTheTextureLimitIsUnsupported) {
     EXPECT_TRUE(renderInto(*sGpu, mixedScene(false), Frame{}, pixels).isOk());
 }
 
+// ---- Blend modes and soft masks (PDF 32000-1 §11.3.5, §11.6.5; paper §6) ----
+
+/// A backdrop of four colored, partly transparent bands; then, with `mode`, a solid paint, an
+/// axial shading and (NChannel) a spot paint over it, and an isolated group with `mode`
+/// holding two overlapping paints at opacity 0.8.
+dl::DisplayList blendScene(dl::BlendMode mode, bool nchannel) {
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    auto color = [&](int i, float alpha, dl::BlendMode m) {
+        const float v[4] = {0.15f * float(i % 5), 0.8f - 0.2f * float(i % 4),
+                            0.3f + 0.15f * float(i % 3), 0.1f * float(i % 2)};
+        return nchannel ? b.addSolidPaint(dl::kDeviceCMYK, v, alpha, m)
+                        : b.addSolidPaint(dl::kDeviceRGB, v, alpha, m);
+    };
+    for (int i = 0; i < 4; ++i) {
+        dl::PathBuilder band;
+        band.rect(0, 16.0f * float(i), 64, 16);
+        b.fillPath(b.addPath(band), 0, dl::FillRule::kNonZero,
+                   color(i, i == 3 ? 0.6f : 1.0f, dl::BlendMode::kNormal));
+    }
+    b.fillPath(b.addPath(star(20, 20, 18)), 0, dl::FillRule::kNonZero, color(5, 0.9f, mode));
+    dl::Shading shading;
+    shading.kind = dl::ShadingKind::kAxial;
+    shading.space = dl::kDeviceRGB;
+    shading.coords = {30, 4, 60, 30, 0, 0};
+    dl::SampledFunction f;
+    f.inputs = 1;
+    f.outputs = 3;
+    f.domain = {0, 1};
+    f.size = {2};
+    f.samples = {1, 0.2f, 0, 0, 0.4f, 1};
+    shading.function = b.addFunction(std::move(f));
+    dl::Paint paint;
+    paint.kind = dl::PaintKind::kShading;
+    paint.shading = b.addShading(std::move(shading));
+    paint.alpha = 0.85f;
+    paint.blend = mode;
+    dl::PathBuilder box;
+    box.rect(34, 4, 26, 26);
+    b.fillPath(b.addPath(box), 0, dl::FillRule::kNonZero, b.addPaint(paint));
+    if (nchannel) {
+        const uint32_t space = addSeparation(b, "Spot Orange", {0, 0.5f, 1, 0});
+        const float tint[1] = {0.7f};
+        dl::PathBuilder spot;
+        spot.rect(4, 40, 20, 20);
+        b.fillPath(b.addPath(spot), 0, dl::FillRule::kNonZero,
+                   b.addSolidPaint(space, tint, 0.9f, mode));
+    }
+    dl::Group group;
+    group.isolated = true;
+    group.blend = mode;
+    group.opacity = 0.8f;
+    b.beginGroup(b.addGroup(group));
+    dl::PathBuilder a, c;
+    a.rect(28, 34, 20, 20);
+    c.ellipse(46, 48, 14, 12);
+    b.fillPath(b.addPath(a), 0, dl::FillRule::kNonZero, color(6, 1.0f, dl::BlendMode::kNormal));
+    b.fillPath(b.addPath(c), 0, dl::FillRule::kNonZero, color(7, 0.7f, dl::BlendMode::kNormal));
+    b.endGroup();
+    return finish(b);
+}
+
+TEST_F(GpuTest, EveryBlendModeMatchesTheCpu) {
+    for (int m = 0; m < dl::kBlendModeCount; ++m) {
+        const auto mode = dl::BlendMode(m);
+        for (auto format : {render::PixelFormat::kRgba8Premultiplied,
+                            render::PixelFormat::kNChannel8, render::PixelFormat::kNChannel16}) {
+            Frame f;
+            f.format = format;
+            const bool nchannel = render::isNChannel(format);
+            if (nchannel) f.spots = {"Spot Orange"};
+            const GpuCpuDiff d = compare(blendScene(mode, nchannel), f);
+            EXPECT_TRUE(d.passes(kAllowedDelta, kBudget))
+                << dl::blendModeName(mode) << " format " << int(format) << ": " << d.describe();
+        }
+    }
+}
+
+TEST_F(GpuTest, BlendModesAcrossSeveralFramebuffersMatchTheCpu) {
+    // 22 spots: 9 layers, more than the 8 draw buffers, so a blend pass runs per framebuffer
+    // and each reads its own layers of the backdrop copy.
+    std::vector<std::string> spots;
+    for (int i = 0; i < 22; ++i) {
+        std::string name = "S"; // not "S" + to_string: GCC 12's -Wrestrict false positive
+        name += std::to_string(i);
+        spots.push_back(name);
+    }
+    for (auto mode : {dl::BlendMode::kMultiply, dl::BlendMode::kLuminosity}) {
+        dl::DisplayListBuilder b({0, 0, 64, 64});
+        for (int i = 0; i < 22; ++i) {
+            const uint32_t space = addSeparation(b, spots[size_t(i)], {0.1f, 0.4f, 0.2f, 0});
+            const float tint[1] = {0.2f + 0.03f * float(i)};
+            dl::PathBuilder r;
+            r.rect(float(i % 8) * 8, float(i / 8) * 20, 30, 24);
+            b.fillPath(b.addPath(r), 0, dl::FillRule::kNonZero,
+                       b.addSolidPaint(space, tint, 0.9f,
+                                       i >= 11 ? mode : dl::BlendMode::kNormal));
+        }
+        b.fillPath(b.addPath(star(32, 32, 28)), 0, dl::FillRule::kNonZero,
+                   cmyk(b, 0.2f, 0.6f, 0.1f, 0.3f, 0.8f));
+        Frame f;
+        f.format = render::PixelFormat::kNChannel8;
+        f.spots = spots;
+        const GpuCpuDiff d = compare(finish(b), f);
+        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << dl::blendModeName(mode) << ": "
+                                                      << d.describe();
+    }
+}
+
+/// A group masked by a soft mask of `kind` whose content is a gradient-like set of gray bars,
+/// a clipped disc and a nested masked group; the page has a clip in force around the masked
+/// group (which must not clip the mask's content, §11.6.5.2, only the group).
+dl::DisplayList softMaskScene(dl::SoftMaskKind kind, bool withTransfer, bool nchannel) {
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    dl::PathBuilder page;
+    page.rect(0, 0, 64, 64);
+    b.fillPath(b.addPath(page), 0, dl::FillRule::kNonZero,
+               nchannel ? cmyk(b, 0, 0.1f, 0.4f, 0) : rgb(b, 0.9f, 0.85f, 0.5f));
+    auto gray = [&](float v, float alpha) {
+        const float c[1] = {v};
+        return b.addSolidPaint(dl::kDeviceGray, c, alpha);
+    };
+    // The inner mask: a disc of white.
+    dl::SoftMask inner;
+    inner.kind = dl::SoftMaskKind::kAlpha;
+    inner.content = b.beginSubList();
+    dl::PathBuilder disc;
+    disc.ellipse(44, 44, 12, 12);
+    b.fillPath(b.addPath(disc), 0, dl::FillRule::kNonZero, gray(1, 0.8f));
+    b.endSubList();
+    const uint32_t innerMask = b.addSoftMask(std::move(inner));
+    dl::SoftMask mask;
+    mask.kind = kind;
+    mask.content = b.beginSubList();
+    for (int i = 0; i < 8; ++i) {
+        dl::PathBuilder bar;
+        bar.rect(float(i) * 8, 0, 8, 64);
+        b.fillPath(b.addPath(bar), 0, dl::FillRule::kNonZero,
+                   gray(float(i) / 7.0f, 0.5f + 0.06f * float(i)));
+    }
+    dl::PathBuilder clip;
+    clip.rect(8, 8, 24, 24);
+    b.pushClipPath(b.addPath(clip), 0, dl::FillRule::kNonZero);
+    b.fillPath(b.addPath(star(20, 20, 16)), 0, dl::FillRule::kNonZero, gray(1, 1));
+    b.popClip();
+    dl::Group nested;
+    nested.softMask = innerMask;
+    b.beginGroup(b.addGroup(nested));
+    b.fillPath(b.addPath(page), 0, dl::FillRule::kNonZero, gray(0.1f, 1));
+    b.endGroup();
+    b.endSubList();
+    mask.backdropSpace = dl::kDeviceGray;
+    if (kind == dl::SoftMaskKind::kLuminosity) mask.backdrop = {0.3f};
+    if (withTransfer) {
+        dl::SampledFunction tr;
+        tr.inputs = 1;
+        tr.outputs = 1;
+        tr.domain = {0, 1};
+        tr.size = {3};
+        tr.samples = {1, 0.2f, 0.7f};
+        mask.transfer = b.addFunction(std::move(tr));
+    }
+    dl::PathBuilder window;
+    window.ellipse(32, 32, 30, 28);
+    b.pushClipPath(b.addPath(window), 0, dl::FillRule::kNonZero);
+    dl::Group g;
+    g.softMask = b.addSoftMask(std::move(mask));
+    g.opacity = 0.9f;
+    b.beginGroup(b.addGroup(g));
+    b.fillPath(b.addPath(page), 0, dl::FillRule::kNonZero,
+               nchannel ? cmyk(b, 0.8f, 0.2f, 0, 0.1f) : rgb(b, 0.1f, 0.3f, 0.9f));
+    b.fillPath(b.addPath(star(40, 28, 20)), 0, dl::FillRule::kNonZero,
+               nchannel ? cmyk(b, 0, 0.9f, 0.6f, 0, 0.7f) : rgb(b, 0.9f, 0.1f, 0.2f, 0.7f));
+    b.endGroup();
+    b.popClip();
+    return finish(b);
+}
+
+TEST_F(GpuTest, SoftMasksMatchTheCpu) {
+    for (auto kind : {dl::SoftMaskKind::kAlpha, dl::SoftMaskKind::kLuminosity,
+                      dl::SoftMaskKind::kLuminance})
+        for (bool transfer : {false, true})
+            for (auto format :
+                 {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8,
+                  render::PixelFormat::kNChannel16}) {
+                Frame f;
+                f.format = format;
+                const GpuCpuDiff d =
+                    compare(softMaskScene(kind, transfer, render::isNChannel(format)), f);
+                EXPECT_TRUE(d.passes(kAllowedDelta, kBudget))
+                    << "kind " << int(kind) << " transfer " << transfer << " format "
+                    << int(format) << ": " << d.describe();
+            }
+}
+
+TEST_F(GpuTest, ASoftMaskInsideClipsPastTheDepthLevelsMatchesTheCpu) {
+    // 300 nested clips (past the 254 depth levels: a saved run), then a masked group inside
+    // them: the mask's own saved run must not end the clips' run at its pops.
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    for (int i = 0; i < 300; ++i) {
+        dl::PathBuilder clip;
+        clip.rect(1.0f + 0.05f * float(i), 1.0f + 0.05f * float(i), 60, 60);
+        b.pushClipPath(b.addPath(clip), 0, dl::FillRule::kNonZero);
+    }
+    dl::SoftMask mask;
+    mask.kind = dl::SoftMaskKind::kAlpha;
+    mask.content = b.beginSubList();
+    dl::PathBuilder inner;
+    inner.rect(10, 10, 30, 30);
+    b.pushClipPath(b.addPath(inner), 0, dl::FillRule::kNonZero);
+    b.fillPath(b.addPath(star(28, 28, 26)), 0, dl::FillRule::kNonZero, rgb(b, 0, 0, 0, 0.8f));
+    b.popClip();
+    b.endSubList();
+    dl::Group g;
+    g.softMask = b.addSoftMask(std::move(mask));
+    b.beginGroup(b.addGroup(g));
+    dl::PathBuilder all;
+    all.rect(0, 0, 64, 64);
+    b.fillPath(b.addPath(all), 0, dl::FillRule::kNonZero, rgb(b, 0.2f, 0.7f, 0.3f));
+    b.endGroup();
+    b.fillPath(b.addPath(star(40, 40, 20)), 0, dl::FillRule::kNonZero, rgb(b, 0.9f, 0.2f, 0.1f));
+    for (int i = 0; i < 300; ++i)
+        b.popClip();
+    b.fillPath(b.addPath(star(50, 14, 12)), 0, dl::FillRule::kNonZero, rgb(b, 0.1f, 0.1f, 0.9f));
+    dl::Limits limits;
+    limits.maxNestingDepth = 1024;
+    auto list = b.build(limits);
+    ASSERT_TRUE(list.isOk()) << list.status().toString();
+    const GpuCpuDiff d = compare(*list, Frame{});
+    EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << d.describe();
+}
+
 TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     dl::PathBuilder p;
     p.rect(4, 4, 40, 40);
     const float c[3] = {1, 0, 0};
-    b.fillPath(b.addPath(p), 0, dl::FillRule::kNonZero,
-               b.addSolidPaint(dl::kDeviceRGB, c, 1.0f, dl::BlendMode::kMultiply));
+    dl::Group knockout;
+    knockout.knockout = true;
+    b.beginGroup(b.addGroup(knockout));
+    b.fillPath(b.addPath(p), 0, dl::FillRule::kNonZero, b.addSolidPaint(dl::kDeviceRGB, c, 0.5f));
+    b.endGroup();
     const dl::DisplayList list = finish(b);
     std::vector<uint8_t> pixels;
     const Status s = renderInto(*sGpu, list, Frame{}, pixels);
     EXPECT_EQ(s.code(), ErrorCode::kUnsupported);
-    EXPECT_NE(s.message().find("multiply"), std::string::npos) << s.toString();
+    EXPECT_NE(s.message().find("knockout"), std::string::npos) << s.toString();
     EXPECT_NE(s.message().find("gpu backend"), std::string::npos) << s.toString();
+    // A non-isolated group whose contents blend (it would need its group alpha).
+    dl::DisplayListBuilder n({0, 0, 64, 64});
+    n.fillPath(n.addPath(p), 0, dl::FillRule::kNonZero, n.addSolidPaint(dl::kDeviceRGB, c, 1.0f));
+    dl::Group nonIsolated;
+    nonIsolated.opacity = 0.5f;
+    n.beginGroup(n.addGroup(nonIsolated));
+    n.fillPath(n.addPath(star(30, 30, 20)), 0, dl::FillRule::kNonZero,
+               n.addSolidPaint(dl::kDeviceRGB, c, 1.0f, dl::BlendMode::kDifference));
+    n.endGroup();
+    const Status sn = renderInto(*sGpu, finish(n), Frame{}, pixels);
+    EXPECT_EQ(sn.code(), ErrorCode::kUnsupported);
+    EXPECT_NE(sn.message().find("non-isolated"), std::string::npos) << sn.toString();
     // Overprint (NChannel plates) and knockout groups go to the CPU too.
     dl::DisplayListBuilder o({0, 0, 64, 64});
     dl::Paint overprint;
