@@ -13,7 +13,8 @@ target_include_directories(tessera_render_gpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_package(spdlog REQUIRED)
 target_link_libraries(tessera_render_gpu PUBLIC tessera::render_api
-  PRIVATE tessera::render_scene tessera::render_common PkgConfig::EGL spdlog::spdlog)
+  PRIVATE tessera::render_scene tessera::render_common tessera::render_cpu PkgConfig::EGL
+  spdlog::spdlog)
 
 # Every GLSL file under shaders/ is embedded as a raw string literal (shader_sources.h, one
 # constant per file: path.vert → kShader_path_vert); the header is rewritten only when a shader

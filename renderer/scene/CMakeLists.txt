@@ -4,6 +4,7 @@
 add_library(tessera_render_scene
   src/image_paint.cpp
   src/mesh_paint.cpp
+  src/pattern_period.cpp
   src/prepared_scene.cpp
   src/shading_paint.cpp
   src/thread_pool.cpp

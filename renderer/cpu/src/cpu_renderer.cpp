@@ -1,6 +1,6 @@
 #include "tessera/cpu/cpu_renderer.h"
 
-#include "pattern_painter.h"
+#include "tessera/cpu/pattern_painter.h"
 #include "tessera/render/stroke.h"
 #include "tessera/scene/prepared_scene.h"
 #include "tessera/scene/thread_pool.h"

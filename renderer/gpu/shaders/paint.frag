@@ -4,7 +4,7 @@
 // composites all inks at once. The image and shading math is the CPU reference's
 // (renderer/scene: ImagePaint::shadeRow, ShadingPaint::shadeRow), in the same sample units
 // (0..uMax) with the same rounding, on the same tables the scene prepared.
-const int kSolid = 0, kImage = 1, kImageMask = 2, kShading = 3;
+const int kSolid = 0, kImage = 1, kImageMask = 2, kShading = 3, kPattern = 4;
 const int kNearest = 0, kBilinear = 1, kBicubic = 2;
 const int kFunction = 0, kAxial = 1, kRadial = 2;
 
@@ -12,9 +12,9 @@ uniform int uPaint;
 uniform vec4 uColor[8];     // kSolid: the layers' colors; kImageMask: the paint color's layers
 uniform vec2 uOrigin;       // device position of the framebuffer's pixel (0, 0)
 uniform float uMax;         // 255 or 65535: the working samples' range
-uniform sampler2DArray uTexels; // image texels or shading table, one layer per output layer
+uniform sampler2DArray uTexels; // image texels, shading table or pattern period, a layer per output
 uniform ivec2 uTexSize;
-// Images: device → texel coordinates as two affine rows.
+// Images and patterns: device → texel (period) coordinates as two affine rows.
 uniform vec3 uToTexelX, uToTexelY;
 uniform int uFilter;
 // Shadings (PDF 32000-1 §8.7.4.5).
@@ -157,11 +157,37 @@ vec4 shadingLayer(vec2 device, int layer) {
     return floor(mix(top, bottom, wv) + 0.5);
 }
 
+// A tiling pattern's period (renderer/scene's PatternPeriod::sample): wrapped; the texel a
+// point lands on the centre of, else the bilinear mix of the four around it.
+vec4 patternLayer(vec2 device, int layer) {
+    vec3 d = vec3(device, 1.0);
+    vec2 n = vec2(uTexSize);
+    vec2 p = vec2(dot(uToTexelX, d), dot(uToTexelY, d));
+    vec2 w = p - floor(p / n) * n;
+    w = mix(w, vec2(0.0), greaterThanEqual(w, n));
+    vec2 f = w - floor(w);
+    const float kOnCentre = 1.0 / 512.0;
+    if (abs(f.x - 0.5) < kOnCentre && abs(f.y - 0.5) < kOnCentre)
+        return fetch(min(ivec2(w), uTexSize - 1), layer);
+    vec2 s = w - 0.5;
+    vec2 s0 = floor(s);
+    vec2 a = s - s0;
+    ivec2 i0 = (ivec2(s0) + uTexSize) % uTexSize;
+    ivec2 i1 = (i0 + 1) % uTexSize;
+    vec4 top = mix(fetch(i0, layer), fetch(ivec2(i1.x, i0.y), layer), a.x);
+    vec4 bottom = mix(fetch(ivec2(i0.x, i1.y), layer), fetch(i1, layer), a.x);
+    return floor(top + (bottom - top) * a.y + 0.5);
+}
+
 vec4 layerColor(int i) {
     if (i >= uLayerCount) return vec4(0.0);
     if (uPaint == kSolid) return uColor[i];
-    vec2 device = gl_FragCoord.xy + uOrigin;
-    vec4 v = uPaint == kShading ? shadingLayer(device, i) : imageLayer(device, i);
+    // The pixel centre, also when the pass runs per sample (a blend mode's, multisampled):
+    // paints are evaluated per pixel, as the CPU reference does.
+    vec2 device = floor(gl_FragCoord.xy) + 0.5 + uOrigin;
+    vec4 v = uPaint == kShading   ? shadingLayer(device, i)
+             : uPaint == kPattern ? patternLayer(device, i)
+                                  : imageLayer(device, i);
     return v / uMax;
 }
 

@@ -4,8 +4,10 @@
 #include "framebuffer_pool.h"
 #include "gpu_scene.h"
 #include "programs.h"
+#include "tessera/cpu/pattern_painter.h"
 #include "tessera/render/stroke.h"
 #include "tessera/scene/image_paint.h"
+#include "tessera/scene/pattern_period.h"
 #include "tessera/scene/prepared_scene.h"
 #include "tessera/scene/shading_paint.h"
 #include "tessera/scene/thread_pool.h"
@@ -40,9 +42,10 @@ constexpr uint32_t kMaxClipDepth = 254;
 /// Window depth of clip level `level` (≥ 0: a primitive outside [0, 1] would be clipped away).
 float levelDepth(double level) { return float(std::max(0.0, level) / 256.0); }
 
-/// What this backend draws: everything the scene prepares (scene::checkSupported()).
+/// What this backend draws: everything the scene prepares (scene::checkSupported()), tiling
+/// patterns included.
 Status checkGpuSupported(const dl::DisplayList& list) {
-    return scene::checkSupported(list, render::BackendKind::kGpu);
+    return scene::checkSupported(list, render::BackendKind::kGpu, /*drawsPatterns=*/true);
 }
 
 /// True when some command of `geometry` blends with a mode other than Normal or is masked: its
@@ -56,7 +59,8 @@ bool readsBackdrops(const scene::SceneGeometry& geometry) {
 }
 
 /// paint.frag's uPaint values.
-constexpr GLint kPaintSolid = 0, kPaintImage = 1, kPaintImageMask = 2, kPaintShading = 3;
+constexpr GLint kPaintSolid = 0, kPaintImage = 1, kPaintImageMask = 2, kPaintShading = 3,
+                kPaintPattern = 4;
 
 /// RGBA layers of a framebuffer instance for `format`: one for RGB; three inks per layer with
 /// alpha replicated for NChannel (paper §5.2.1).
@@ -144,7 +148,7 @@ class GpuRendererImpl final : public GpuRenderer {
                                                               const render::PixelLayout& layout) {
         TESSERA_RETURN_IF_ERROR(checkGpuSupported(list));
         return scene::SceneGeometry::build(list, options, layout, mPrepare, mStrokers,
-                                           render::BackendKind::kGpu);
+                                           render::BackendKind::kGpu, &mPatterns);
     }
 
     Status renderCurrent(const dl::DisplayList& list, const render::RenderTarget& target,
@@ -253,6 +257,9 @@ class GpuRendererImpl final : public GpuRenderer {
 
     scene::ThreadPool mPrepare;
     std::vector<std::unique_ptr<render::Stroker>> mStrokers;
+    /// Pattern cells are drawn once, at preparation, by the CPU backend's painter (a period
+    /// raster); the cover shader repeats that texture (paper §7.1).
+    cpu::CpuPatternPainter mPatterns{mPrepare, mStrokers};
     std::shared_ptr<const scene::SceneGeometry> mLast;
     scene::PreparedScene mBins;
 
@@ -839,8 +846,8 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
             ? static_cast<const scene::ImagePaint*>(mGeometry->rowSource(command))
             : nullptr;
     const uint8_t* color = image ? (image->isMask() ? image->maskColor().data() : nullptr)
-                           : mGeometry->shading(command.paint) ? nullptr
-                                                               : mGeometry->color(command.paint);
+                           : mGeometry->paintSource(command.paint) ? nullptr
+                                                                   : mGeometry->color(command.paint);
     const bool deep = mKey.deep;
     auto sample = [&](uint32_t c) {
         uint32_t v = deep ? uint32_t(reinterpret_cast<const uint16_t*>(color)[c]) : color[c];
@@ -952,6 +959,13 @@ Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand&
         const uint32_t n = shading->tableSize();
         const bool function = shading->kind() == Kind::kFunction;
         return bind(shading, shading->table(), n, function ? n : 1, shading->pixelBytes(), false);
+    }
+    if (const auto* period =
+            dynamic_cast<const scene::PatternPeriod*>(mGeometry->paintSource(command.paint))) {
+        gl.Uniform1i(p[U::kPaint], kPaintPattern);
+        rows(U::kToTexelX, U::kToTexelY, period->deviceToPeriod());
+        return bind(period, period->texels(), period->width(), period->height(),
+                    period->pixelBytes(), false);
     }
     gl.Uniform1i(p[U::kPaint], kPaintSolid);
     return Status::ok();

@@ -945,6 +945,148 @@ TEST_F(GpuTest, ASoftMaskInsideClipsPastTheDepthLevelsMatchesTheCpu) {
     EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << d.describe();
 }
 
+/// Tiling patterns (PDF 32000-1 §8.7.3): a colored cell with overlapping copies (BBox wider
+/// than the step) under a rotation and scale, drawn with a blend mode; an uncolored cell
+/// painted in two colors at integer alignment; a pattern at paint alpha 0.6 in a clip.
+dl::DisplayList patternScene(bool nchannel) {
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    auto solid = [&](float r, float g, float bl, float alpha = 1.0f) {
+        return nchannel ? cmyk(b, 1 - r, 1 - g, 1 - bl, 0, alpha) : rgb(b, r, g, bl, alpha);
+    };
+    dl::PathBuilder page;
+    page.rect(0, 0, 64, 64);
+    b.fillPath(b.addPath(page), 0, dl::FillRule::kNonZero, solid(0.95f, 0.9f, 0.7f));
+    auto pattern = [&](auto cell, dl::Rect bbox, float step, dl::Affine matrix, bool colored) {
+        dl::TilingPattern p;
+        p.cell = b.beginSubList();
+        cell();
+        b.endSubList();
+        p.bbox = bbox;
+        p.xStep = p.yStep = step;
+        p.matrix = matrix;
+        p.colored = colored;
+        return b.addPattern(p);
+    };
+    const uint32_t colored = pattern(
+        [&] {
+            // A steep gradient under the shapes: between texel centres the period is mixed
+            // bilinearly, which interior pixels show.
+            dl::Shading ramp;
+            ramp.kind = dl::ShadingKind::kAxial;
+            ramp.space = dl::kDeviceRGB;
+            ramp.coords = {0, 0, 10, 0, 0, 0};
+            dl::SampledFunction f;
+            f.inputs = 1;
+            f.outputs = 3;
+            f.domain = {0, 1};
+            f.size = {2};
+            f.samples = {1, 1, 0, 0, 0.2f, 0.6f};
+            ramp.function = b.addFunction(std::move(f));
+            dl::Paint shade;
+            shade.kind = dl::PaintKind::kShading;
+            shade.shading = b.addShading(std::move(ramp));
+            dl::PathBuilder cell;
+            cell.rect(0, 0, 10, 9);
+            b.fillPath(b.addPath(cell), 0, dl::FillRule::kNonZero, b.addPaint(shade));
+            dl::PathBuilder r, c;
+            r.rect(0, 0, 6, 6);
+            c.ellipse(6, 6, 4, 3);
+            b.fillPath(b.addPath(r), 0, dl::FillRule::kNonZero, solid(0.9f, 0.2f, 0.1f));
+            b.fillPath(b.addPath(c), 0, dl::FillRule::kNonZero, solid(0.1f, 0.3f, 0.9f, 0.7f));
+        },
+        {0, 0, 10, 9}, 8, dl::Affine{1.3f, 0.5f, -0.5f, 1.3f, 3, 1}, true);
+    const uint32_t stencil = pattern(
+        [&] {
+            dl::PathBuilder d;
+            d.ellipse(4, 4, 3, 3);
+            b.fillPath(b.addPath(d), 0, dl::FillRule::kNonZero, solid(0, 0, 0));
+        },
+        {0, 0, 8, 8}, 8, dl::Affine{}, false);
+    auto patternPaint = [&](uint32_t id, float alpha, std::vector<float> color,
+                            dl::BlendMode mode = dl::BlendMode::kNormal) {
+        dl::Paint paint;
+        paint.kind = dl::PaintKind::kPattern;
+        paint.pattern = id;
+        paint.alpha = alpha;
+        paint.blend = mode;
+        paint.space = nchannel ? dl::kDeviceCMYK : dl::kDeviceRGB;
+        return b.addPaint(paint, color);
+    };
+    b.fillPath(b.addPath(star(24, 24, 22)), 0, dl::FillRule::kNonZero,
+               patternPaint(colored, 1.0f, {}, dl::BlendMode::kMultiply));
+    dl::PathBuilder left, right;
+    left.rect(36, 2, 26, 28);
+    right.rect(2, 40, 30, 22);
+    const std::vector<float> green = nchannel ? std::vector<float>{0.8f, 0, 0.9f, 0.1f}
+                                              : std::vector<float>{0.1f, 0.7f, 0.2f};
+    const std::vector<float> violet = nchannel ? std::vector<float>{0.4f, 0.8f, 0, 0}
+                                               : std::vector<float>{0.5f, 0.1f, 0.8f};
+    b.fillPath(b.addPath(left), 0, dl::FillRule::kNonZero, patternPaint(stencil, 1.0f, green));
+    b.fillPath(b.addPath(right), 0, dl::FillRule::kNonZero, patternPaint(stencil, 0.8f, violet));
+    dl::PathBuilder clip;
+    clip.ellipse(48, 48, 14, 12);
+    b.pushClipPath(b.addPath(clip), 0, dl::FillRule::kNonZero);
+    b.fillPath(b.addPath(page), 0, dl::FillRule::kNonZero, patternPaint(colored, 0.6f, {}));
+    b.popClip();
+    return finish(b);
+}
+
+TEST_F(GpuTest, TilingPatternsMatchTheCpu) {
+    for (auto format : {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8,
+                        render::PixelFormat::kNChannel16}) {
+        Frame f;
+        f.format = format;
+        const GpuCpuDiff d = compare(patternScene(render::isNChannel(format)), f);
+        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << int(format) << ": " << d.describe();
+    }
+}
+
+TEST_F(GpuTest, APatternsPeriodIsSampledAsTheCpuSamplesIt) {
+    // A rotated pattern whose cell is a ramp filling its step, over the whole page: no path
+    // edge inside, so every pixel is compared (no edge probes). Between texel centres the
+    // period is mixed bilinearly on both backends; nearest sampling would miss by up to half a
+    // texel's slope almost everywhere.
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    dl::TilingPattern pattern;
+    pattern.cell = b.beginSubList();
+    dl::Shading ramp;
+    ramp.kind = dl::ShadingKind::kAxial;
+    ramp.space = dl::kDeviceRGB;
+    ramp.coords = {0, 0, 10, 10, 0, 0};
+    dl::SampledFunction f;
+    f.inputs = 1;
+    f.outputs = 3;
+    f.domain = {0, 1};
+    f.size = {2};
+    f.samples = {0.1f, 0.9f, 0.2f, 0.9f, 0.1f, 0.7f};
+    ramp.function = b.addFunction(std::move(f));
+    dl::Paint shade;
+    shade.kind = dl::PaintKind::kShading;
+    shade.shading = b.addShading(std::move(ramp));
+    dl::PathBuilder cell;
+    cell.rect(0, 0, 10, 10);
+    b.fillPath(b.addPath(cell), 0, dl::FillRule::kNonZero, b.addPaint(shade));
+    b.endSubList();
+    pattern.bbox = {0, 0, 10, 10};
+    pattern.xStep = pattern.yStep = 10;
+    pattern.matrix = {1.2f, 0.7f, -0.7f, 1.2f, 5, 3};
+    dl::Paint paint;
+    paint.kind = dl::PaintKind::kPattern;
+    paint.pattern = b.addPattern(pattern);
+    dl::PathBuilder page;
+    page.rect(0, 0, 64, 64);
+    b.fillPath(b.addPath(page), 0, dl::FillRule::kNonZero, b.addPaint(paint));
+    const dl::DisplayList list = finish(b);
+    Frame frame;
+    std::vector<uint8_t> gpu, cpu;
+    ASSERT_TRUE(renderInto(*sGpu, list, frame, gpu).isOk());
+    ASSERT_TRUE(renderInto(*sCpu, list, frame, cpu).isOk());
+    const GpuCpuDiff d = compareGpuCpu(gpu.data(), cpu.data(), {}, frame.width, frame.height,
+                                       frame.channels(), 1, kAllowedDelta);
+    // The period's seams (where the ramp restarts) may round either way on either backend.
+    EXPECT_TRUE(d.passes(kAllowedDelta, 0.03)) << d.describe();
+}
+
 TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     dl::PathBuilder p;

@@ -6,10 +6,9 @@
 /// raster of one period (xStep × yStep in cell space) at about the device resolution: the cell
 /// clipped to its BBox, with the copies of neighbouring steps that overlap the period
 /// composited in (later steps over earlier, rows then columns), so that wrapping the period
-/// repeats the pattern exactly, overlaps included. Each device pixel centre maps back through
-/// the pattern matrix into the period (modulo the steps) and samples it: nearest where the
-/// pixel centres land on raster centres (an axis-aligned pattern at the raster's own scale),
-/// bilinear otherwise.
+/// repeats the pattern exactly, overlaps included. The result is a scene::PatternPeriod, which
+/// the CPU samples row by row and the GPU backend (which prepares its patterns with this
+/// painter too) as a wrapped texture.
 ///
 /// The cell is an isolated group of its own (§11.6.7: its blend modes blend only with the
 /// cell): rendering it once and repeating it is exact, and the pattern then composites like
