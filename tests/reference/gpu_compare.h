@@ -68,9 +68,12 @@ inline GpuCpuDiff compareGpuCpu(const uint8_t* gpu, const uint8_t* cpuAa,
         for (uint32_t x = 0; x < width; ++x) {
             const size_t p = size_t(y) * width + x;
             bool differs = false;
+            // By more than the tolerance: the CPU's aliased and antialiased paths may round a
+            // composite differently by a step or two where no boundary is near.
             for (const uint8_t* probe : probes)
                 for (uint32_t c = 0; c < channels && !differs; ++c)
-                    differs = sample(cpuAa, p, c) != sample(probe, p, c);
+                    differs = std::abs(int32_t(sample(cpuAa, p, c)) - int32_t(sample(probe, p, c))) >
+                              int32_t(allowed * unit);
             if (!differs) continue;
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx) {

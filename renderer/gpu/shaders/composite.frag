@@ -5,10 +5,12 @@
 #ifdef MULTISAMPLE
 uniform sampler2DMSArray uLayers;
 uniform sampler2DMSArray uMask;
+uniform sampler2DMSArray uGroupAlpha;
 #define FETCH(sampler, layer) texelFetch(sampler, ivec3(ivec2(gl_FragCoord.xy), layer), gl_SampleID)
 #else
 uniform sampler2DArray uLayers;
 uniform sampler2DArray uMask;
+uniform sampler2DArray uGroupAlpha;
 #define FETCH(sampler, layer) texelFetch(sampler, ivec3(ivec2(gl_FragCoord.xy), layer), 0)
 #endif
 uniform float uOpacity;
@@ -34,9 +36,11 @@ float maskValue() {
     return v;
 }
 
-float gScale; // opacity × mask at this sample
+// A non-isolated group (§11.4.8) started from a copy of its backdrop P0 and kept its own
+// alpha αg beside (uGroupAlpha's A): its result is Pg = Pn − (1 − αg)·P0, alpha αg.
+uniform bool uNonIsolated;
 
-vec4 sourceOf(int i) { return premultipliedOf(FETCH(uLayers, uFirstLayer + i)) * gScale; }
+float gScale; // opacity × mask at this sample
 
 #ifdef BLEND
 #ifdef MULTISAMPLE
@@ -44,7 +48,27 @@ uniform sampler2DMSArray uBackdrop;
 #else
 uniform sampler2DArray uBackdrop;
 #endif
+// The parent's layers, unchanged since the group began: the backdrop, and a non-isolated
+// group's P0.
 vec4 backdropOf(int i) { return premultipliedOf(FETCH(uBackdrop, uFirstLayer + i)); }
+#endif
+
+/// The group's result at output `i`, as P, scaled by opacity and mask (§11.6.5.1: a mask
+/// scales the result's opacity).
+vec4 sourceOf(int i) {
+    vec4 p = premultipliedOf(FETCH(uLayers, uFirstLayer + i));
+    if (uNonIsolated) {
+        float ag = FETCH(uGroupAlpha, 0).a;
+#ifdef BLEND
+        p = vec4(clamp(p.rgb - (1.0 - ag) * backdropOf(i).rgb, vec3(0.0), vec3(ag)), ag);
+#else
+        p.a = ag; // only alpha-only passes (a parent's group alpha) take this path
+#endif
+    }
+    return p * gScale;
+}
+
+#ifdef BLEND
 #define OUT(i) blendedOutput(i)
 #else
 // Premultiplied source for the fixed-function source-over.

@@ -194,16 +194,21 @@ vec4 layerColor(int i) {
 #ifdef BLEND
 // A paint with a blend mode (PDF §11.3.5): the target's layers under the cover, copied before
 // it (a sample at a time when multisampled), are the backdrop; the pass writes the composite
-// with fixed-function blending off.
+// with fixed-function blending off. An element of a knockout group (§11.4.6) composites with
+// the group's initial backdrop instead — a copy kept from the group's start, or transparent
+// (uClearBackdrop) for an isolated knockout group — and so replaces what is under it.
+uniform bool uClearBackdrop;
 #ifdef MULTISAMPLE
 uniform sampler2DMSArray uBackdrop;
 vec4 backdropOf(int i) {
+    if (uClearBackdrop) return vec4(0.0);
     return premultipliedOf(
         texelFetch(uBackdrop, ivec3(ivec2(gl_FragCoord.xy), uFirstLayer + i), gl_SampleID));
 }
 #else
 uniform sampler2DArray uBackdrop;
 vec4 backdropOf(int i) {
+    if (uClearBackdrop) return vec4(0.0);
     return premultipliedOf(texelFetch(uBackdrop, ivec3(ivec2(gl_FragCoord.xy), uFirstLayer + i), 0));
 }
 #endif

@@ -143,6 +143,20 @@ class GpuRendererImpl final : public GpuRenderer {
     }
 
   private:
+    /// What an open group composites with at its end (PDF 32000-1 §11.4.7).
+    struct OpenGroup {
+        float opacity = 1.0f;
+        dl::BlendMode blend = dl::BlendMode::kNormal;
+        uint32_t softMask = dl::kNone; ///< SceneGeometry::softMask() index, or none
+        bool knockout = false;
+        /// A non-isolated group's own alpha αg (§11.4.8), in layer 0's A of a one-layer
+        /// instance; null for an isolated group.
+        FramebufferInstance* alpha = nullptr;
+        /// A non-isolated knockout group's initial backdrop, which each element composites
+        /// with (§11.4.6); null: transparent (isolated).
+        FramebufferInstance* initial = nullptr;
+    };
+
     Result<std::shared_ptr<const scene::SceneGeometry>> build(const dl::DisplayList& list,
                                                               const render::RenderOptions& options,
                                                               const render::PixelLayout& layout) {
@@ -167,6 +181,9 @@ class GpuRendererImpl final : public GpuRenderer {
     /// The paint program's uniforms and texture for `command`'s paint.
     Status setPaint(const Program& p, const scene::PreparedCommand& command);
     void bindInstance(const FramebufferInstance& instance, uint32_t fbo);
+    /// Gives back every instance the tile holds (its stack, open groups' alphas and initial
+    /// backdrops, the paper's alpha): after each tile, and after a failed one.
+    void releaseTileState();
     /// The texels of a `width` × `height` image (over the texture limit) that the current tile
     /// samples through `deviceToTexel`.
     GpuScene::Window imageWindow(const dl::Affine& deviceToTexel, uint32_t width,
@@ -187,8 +204,21 @@ class GpuRendererImpl final : public GpuRenderer {
     /// Draws soft mask `index`'s group (§11.6.5.2) into a new layer over its backdrop color,
     /// as a page of its own (no clip applies); the caller composites with it and releases it.
     Result<FramebufferInstance*> renderSoftMask(uint32_t index);
+    /// A group's start: its layer (and, when it needs them, its group alpha and initial
+    /// backdrop) over `r`.
+    Status beginGroup(uint32_t index, const IntRect& r);
     /// The end of a group: its layer composited into its parent over `r`.
     Status endGroup(const IntRect& r);
+    /// The composite program's uniforms and textures for ending `open` (layer `group`, mask
+    /// layer `mask` or null).
+    void setComposite(const Program& p, const IntRect& r, const OpenGroup& open,
+                      const FramebufferInstance& group, const FramebufferInstance* mask);
+    /// Unites what the bound program draws over `r` into group alpha `alpha` (the source's
+    /// alpha, §11.4.8: αg ∪= α), or replaces it there (`replace`: a knockout group's element).
+    void alphaPass(const Program& p, FramebufferInstance& alpha, bool replace, bool resetStencil);
+    /// uColor for framebuffer `f` of `instance` from working pixel `color` (solid paints).
+    void setLayerColors(const Program& p, const FramebufferInstance& instance, uint32_t f,
+                        const uint8_t* color);
     /// Binds `instance`'s layers to texture unit `unit` and names it in uniform `u`.
     void bindLayers(const Program& p, U u, GLint unit, const FramebufferInstance& instance);
     void unbindLayers(GLint unit, const FramebufferInstance& instance);
@@ -219,6 +249,8 @@ class GpuRendererImpl final : public GpuRenderer {
         bool active = false;
         int32_t targetX = 0, targetY = 0;
         uint32_t width = 0, height = 0;
+        /// The page's group alpha follows the layers: the paper is removed as it is copied out.
+        bool paper = false;
     };
     Status issueRead(const render::RenderTarget& target);
     Status finishRead(PendingRead& read, const render::RenderTarget& target);
@@ -267,13 +299,18 @@ class GpuRendererImpl final : public GpuRenderer {
     const scene::SceneGeometry* mGeometry = nullptr;
     FramebufferKey mKey;
     std::vector<FramebufferInstance*> mStack; ///< [0] the tile, then one per open group or mask
-    /// What an open group composites with at its end (PDF 32000-1 §11.4.7).
-    struct OpenGroup {
-        float opacity = 1.0f;
-        dl::BlendMode blend = dl::BlendMode::kNormal;
-        uint32_t softMask = dl::kNone; ///< SceneGeometry::softMask() index, or none
-    };
     std::vector<OpenGroup> mGroups;
+    /// The page's group alpha when it is painted on paper (SceneGeometry::paperBackdrop()): the
+    /// tile starts as opaque paper and the paper is removed at readback (§11.4.8).
+    FramebufferInstance* mPaperAlpha = nullptr;
+    /// The group alpha the top surface keeps (its open group's, or the paper's), or null.
+    FramebufferInstance* topAlpha() const {
+        return mGroups.empty() ? mPaperAlpha : mGroups.back().alpha;
+    }
+    /// The key of a group-alpha instance: one layer, the tile's size, samples and depth.
+    FramebufferKey alphaKey() const { return {mKey.width, mKey.height, mKey.samples, 1, mKey.deep}; }
+    /// An instance of `key` cleared to transparent (alpha 0).
+    Result<FramebufferInstance*> clearedInstance(const FramebufferKey& key);
     uint32_t mClipDepth = 0;
     /// Clip levels saved aside (kMaxClipDepth reached): a depth-stencil renderbuffer and its
     /// FBO each, kept across renders; the first mSavedClipCount hold this tile's saved runs.
@@ -438,10 +475,6 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
         }
         geometry = mLast.get();
     }
-    if (geometry->paperBackdrop())
-        return {ErrorCode::kUnsupported,
-                "a page whose content blends with its paper (a blend mode at page level) is not "
-                "drawn by the gpu backend yet"};
     if (Status current = mContext->makeCurrent(); !current.isOk()) return current;
     if (Status health = mContext->health(); !health.isOk()) return recover(std::move(health));
 
@@ -482,9 +515,7 @@ Status GpuRendererImpl::renderCurrent(const dl::DisplayList& list,
     }
     if (status.isOk()) status = finishReads(target);
     dropReads();
-    for (FramebufferInstance* i : mStack)
-        mPool.release(i);
-    mStack.clear();
+    releaseTileState();
     mGeometry = nullptr;
     if (Status health = mContext->health(); !health.isOk()) return recover(std::move(health));
     // Any GL error fails the render (the daemon re-renders it on the CPU) rather than passing
@@ -740,12 +771,24 @@ void GpuRendererImpl::setRect(const Program& p, const IntRect& r) {
     gl.Uniform4f(p[U::kRect], float(r.x0), float(r.y0), float(r.x1), float(r.y1));
 }
 
+void GpuRendererImpl::releaseTileState() {
+    for (FramebufferInstance* i : mStack)
+        mPool.release(i);
+    mStack.clear();
+    for (const OpenGroup& open : mGroups)
+        for (FramebufferInstance* held : {open.alpha, open.initial})
+            if (held != nullptr) mPool.release(held);
+    mGroups.clear();
+    if (mPaperAlpha != nullptr) mPool.release(mPaperAlpha);
+    mPaperAlpha = nullptr;
+}
+
 Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& target) {
     const GlApi& gl = mContext->gl();
+    releaseTileState();
     auto base = mPool.acquire(mKey);
     if (!base) return base.status();
     mStack.assign(1, *base);
-    mGroups.clear();
     mClipDepth = 0;
     mSavedClipCount = 0;
 
@@ -755,7 +798,22 @@ Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& ta
     gl.Disable(GL_CULL_FACE);
     gl.Enable(GL_STENCIL_TEST);
     gl.Disable(GL_BLEND);
-    clearToTransparent(**base);
+    if (mGeometry->paperBackdrop()) {
+        // The page group is non-isolated over opaque paper (P0 = 1 in every additive channel;
+        // NChannel Y = 1): the tile starts as paper, with the page's group alpha beside.
+        const GLfloat paper[4] = {1, 1, 1, 1};
+        gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        for (uint32_t f = 0; f < (*base)->fbos.size(); ++f) {
+            bindInstance(**base, f);
+            for (uint32_t i = 0; i < (*base)->layersOf(f); ++i)
+                gl.ClearBufferfv(GL_COLOR, GLint(i), paper);
+        }
+        auto alpha = clearedInstance(alphaKey());
+        if (!alpha) return alpha.status();
+        mPaperAlpha = *alpha;
+    } else {
+        clearToTransparent(**base);
+    }
     // Level 0 and winding 0 everywhere.
     gl.StencilMask(0xFF);
     gl.DepthMask(GL_TRUE);
@@ -768,8 +826,7 @@ Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& ta
     if (mStack.size() != 1)
         return {ErrorCode::kInternal, "a group was left open at the end of a gpu tile"};
     TESSERA_RETURN_IF_ERROR(issueRead(target));
-    mPool.release(mStack[0]);
-    mStack.clear();
+    releaseTileState();
     return Status::ok();
 }
 
@@ -798,48 +855,85 @@ void GpuRendererImpl::stencilFans(uint32_t index, dl::FillRule rule) {
     gl.DrawArrays(GL_TRIANGLES, GLint(range.first), GLsizei(range.count));
 }
 
+Result<FramebufferInstance*> GpuRendererImpl::clearedInstance(const FramebufferKey& key) {
+    auto made = mPool.acquire(key);
+    if (!made) return made.status();
+    const GlApi& gl = mContext->gl();
+    const float zero[4] = {0, 0, 0, 0};
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    for (uint32_t f = 0; f < (*made)->fbos.size(); ++f) {
+        bindInstance(**made, f);
+        for (uint32_t i = 0; i < (*made)->layersOf(f); ++i)
+            gl.ClearBufferfv(GL_COLOR, GLint(i), zero);
+    }
+    return made;
+}
+
+void GpuRendererImpl::setLayerColors(const Program& p, const FramebufferInstance& instance,
+                                     uint32_t f, const uint8_t* color) {
+    // The working pixel: RGB r, g, b, a; NChannel the inks (complemented, premultiplied), then
+    // alpha, which every layer repeats.
+    const render::PixelLayout& layout = mGeometry->layout();
+    const uint32_t inks = render::isNChannel(layout.format) ? 4 + uint32_t(layout.spots.size()) : 3u;
+    auto sample = [&](uint32_t c) {
+        uint32_t v = mKey.deep ? uint32_t(reinterpret_cast<const uint16_t*>(color)[c]) : color[c];
+        return float(v) / float(mSampleMax);
+    };
+    float colors[8][4] = {};
+    for (uint32_t i = 0; i < instance.layersOf(f); ++i) {
+        const uint32_t layer = f * instance.layersPerFbo + i;
+        for (uint32_t c = 0; c < 3; ++c) {
+            const uint32_t ink = layer * 3 + c;
+            colors[i][c] = ink < inks ? sample(ink) : 0.0f;
+        }
+        colors[i][3] = sample(inks);
+    }
+    mContext->gl().Uniform4fv(p[U::kColor], 8, &colors[0][0]);
+}
+
+void GpuRendererImpl::alphaPass(const Program& p, FramebufferInstance& alpha, bool replace,
+                                bool resetStencil) {
+    const GlApi& gl = mContext->gl();
+    gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
+    if (replace) {
+        gl.Disable(GL_BLEND);
+    } else {
+        gl.Enable(GL_BLEND);
+        gl.BlendEquation(GL_FUNC_ADD);
+        gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA); // α ∪ αg = α + (1 − α)·αg
+    }
+    gl.StencilOp(GL_KEEP, GL_KEEP, resetStencil ? GL_ZERO : GL_KEEP);
+    gl.Uniform1i(p[U::kFirstLayer], 0);
+    gl.Uniform1i(p[U::kLayerCount], 1);
+    bindInstance(alpha, 0);
+    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+}
+
 Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& command) {
     const GlApi& gl = mContext->gl();
     const FramebufferInstance& instance = *mStack.back();
     const bool nchannel = render::isNChannel(mGeometry->layout().format);
     const uint32_t inks = nchannel ? 4 + uint32_t(mGeometry->layout().spots.size()) : 3u;
-    // A blend mode other than Normal (PDF §11.3.5) reads the backdrop: the layers under the
-    // cover are copied aside first, and the pass writes the composite itself.
-    FramebufferInstance* backdrop = nullptr;
-    if (command.blend != dl::BlendMode::kNormal) {
-        auto copy = mPool.acquire(mKey);
-        if (!copy) return copy.status();
-        backdrop = *copy;
-        copyLayers(instance, *backdrop, r);
+    const OpenGroup* group = mGroups.empty() ? nullptr : &mGroups.back();
+    const bool knockout = group != nullptr && group->knockout;
+    // The backdrop the paint composites with, when fixed-function source-over will not do:
+    // a knockout group's initial one (§11.4.6; none: transparent), or — for a blend mode other
+    // than Normal (§11.3.5) — the layers under the cover, copied aside first. The pass then
+    // writes the composite itself.
+    FramebufferInstance* copy = nullptr;
+    const FramebufferInstance* backdrop = knockout ? group->initial : nullptr;
+    if (!knockout && command.blend != dl::BlendMode::kNormal) {
+        auto made = mPool.acquire(mKey);
+        if (!made) return made.status();
+        copy = *made;
+        copyLayers(instance, *copy, r);
+        backdrop = copy;
     }
-    const Program& p = backdrop == nullptr ? mPrograms.paint
-                       : mKey.samples > 1  ? mPrograms.paintBlendMs
-                                           : mPrograms.paintBlend;
-    gl.UseProgram(p.id);
-    setRect(p, r);
-    gl.Uniform2f(p[U::kOrigin], float(mTileX), float(mTileY));
-    gl.Uniform1f(p[U::kMax], float(mSampleMax));
-    if (Status paint = setPaint(p, command); !paint.isOk()) {
-        if (backdrop != nullptr) mPool.release(backdrop);
-        return paint;
-    }
-    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    if (backdrop != nullptr) {
-        gl.Disable(GL_BLEND);
-        bindLayers(p, U::kBackdrop, 1, *backdrop);
-        gl.Uniform1i(p[U::kBlend], GLint(command.blend));
-        gl.Uniform1i(p[U::kInks], GLint(inks));
-        gl.Uniform1i(p[U::kComplemented], nchannel ? GL_TRUE : GL_FALSE);
-    } else {
-        gl.Enable(GL_BLEND);
-        gl.BlendEquation(GL_FUNC_ADD);
-        gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA); // premultiplied source-over (PDF §11.3.3)
-    }
-    // Passes where the winding is non-zero (so inside the clip), and zeroes it on the last pass.
-    gl.DepthFunc(GL_ALWAYS);
-    gl.DepthMask(GL_FALSE);
-    gl.StencilFunc(GL_NOTEQUAL, 0, 0xFF);
-    gl.StencilMask(0xFF);
+    const bool composes = knockout || backdrop != nullptr;
+    const Program& p = !composes           ? mPrograms.paint
+                       : mKey.samples > 1 ? mPrograms.paintBlendMs
+                                          : mPrograms.paintBlend;
     // A solid paint's working pixel, or an image mask's color, as layer colors.
     const scene::ImagePaint* image =
         command.image != dl::kNone
@@ -848,39 +942,56 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
     const uint8_t* color = image ? (image->isMask() ? image->maskColor().data() : nullptr)
                            : mGeometry->paintSource(command.paint) ? nullptr
                                                                    : mGeometry->color(command.paint);
-    const bool deep = mKey.deep;
-    auto sample = [&](uint32_t c) {
-        uint32_t v = deep ? uint32_t(reinterpret_cast<const uint16_t*>(color)[c]) : color[c];
-        return float(v) / float(mSampleMax);
+    auto use = [&](const Program& program) -> Status {
+        gl.UseProgram(program.id);
+        setRect(program, r);
+        gl.Uniform2f(program[U::kOrigin], float(mTileX), float(mTileY));
+        gl.Uniform1f(program[U::kMax], float(mSampleMax));
+        return setPaint(program, command);
     };
-    // The working pixel: RGB r, g, b, a; NChannel the inks (complemented, premultiplied), then
-    // alpha, which every layer repeats.
+    auto done = [&](Status status) {
+        gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
+        if (copy != nullptr) mPool.release(copy);
+        return status;
+    };
+    // Passes where the winding is non-zero (so inside the clip); the last one zeroes it.
+    gl.DepthFunc(GL_ALWAYS);
+    gl.DepthMask(GL_FALSE);
+    gl.StencilFunc(GL_NOTEQUAL, 0, 0xFF);
+    gl.StencilMask(0xFF);
+    // The group alpha the surface keeps takes the paint's alpha first (the plain program's
+    // output alpha is the source's): united, or in a knockout group replaced.
+    if (FramebufferInstance* alpha = topAlpha()) {
+        if (Status s = use(mPrograms.paint); !s.isOk()) return done(s);
+        if (color != nullptr) setLayerColors(mPrograms.paint, *alpha, 0, color);
+        alphaPass(mPrograms.paint, *alpha, knockout, /*resetStencil=*/false);
+    }
+    if (Status s = use(p); !s.isOk()) return done(s);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    if (composes) {
+        gl.Disable(GL_BLEND);
+        if (backdrop != nullptr) bindLayers(p, U::kBackdrop, 1, *backdrop);
+        gl.Uniform1i(p[U::kBackdrop], 1);
+        gl.Uniform1i(p[U::kClearBackdrop], backdrop == nullptr ? GL_TRUE : GL_FALSE);
+        gl.Uniform1i(p[U::kBlend], GLint(command.blend));
+        gl.Uniform1i(p[U::kInks], GLint(inks));
+        gl.Uniform1i(p[U::kComplemented], nchannel ? GL_TRUE : GL_FALSE);
+    } else {
+        gl.Enable(GL_BLEND);
+        gl.BlendEquation(GL_FUNC_ADD);
+        gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA); // premultiplied source-over (PDF §11.3.3)
+    }
     for (uint32_t f = 0; f < instance.fbos.size(); ++f) {
         const bool last = f + 1 == instance.fbos.size();
         gl.StencilOp(GL_KEEP, GL_KEEP, last ? GL_ZERO : GL_KEEP);
         gl.Uniform1i(p[U::kFirstLayer], GLint(f * instance.layersPerFbo));
         gl.Uniform1i(p[U::kLayerCount], GLint(instance.layersOf(f)));
-        if (color != nullptr) {
-            float colors[8][4] = {};
-            for (uint32_t i = 0; i < instance.layersOf(f); ++i) {
-                const uint32_t layer = f * instance.layersPerFbo + i;
-                for (uint32_t c = 0; c < 3; ++c) {
-                    const uint32_t ink = layer * 3 + c;
-                    colors[i][c] = ink < inks ? sample(ink) : 0.0f;
-                }
-                colors[i][3] = sample(inks);
-            }
-            gl.Uniform4fv(p[U::kColor], 8, &colors[0][0]);
-        }
+        if (color != nullptr) setLayerColors(p, instance, f, color);
         bindInstance(instance, f);
         gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     }
-    gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
-    if (backdrop != nullptr) {
-        unbindLayers(1, *backdrop);
-        mPool.release(backdrop);
-    }
-    return Status::ok();
+    if (backdrop != nullptr) unbindLayers(1, *backdrop);
+    return done(Status::ok());
 }
 
 GpuScene::Window GpuRendererImpl::imageWindow(const dl::Affine& deviceToTexel, uint32_t width,
@@ -1030,26 +1141,7 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
         writeLevelWhere(p, mClipDepth, 1, GL_ZERO);
         return Status::ok();
     }
-    case dl::CommandTag::kBeginGroup: {
-        // A non-trivial group (trivial ones are elided from the bins): a layer of its own that
-        // starts transparent, sharing the tile's stencil. That is the isolated group; a
-        // non-isolated one is the same unless something in it blends with the backdrop, which
-        // the planner marks (PDF §11.4.7, GroupPlanner).
-        const char* refused = c.nonIsolated ? "a non-isolated group whose contents blend"
-                              : c.knockout  ? "a knockout group"
-                              : c.keepsShape ? "a group inside a knockout group"
-                                             : nullptr;
-        if (refused != nullptr)
-            return {ErrorCode::kUnsupported, "command " + std::to_string(index) +
-                                                 " (beginGroup): " + refused +
-                                                 " is not drawn by the gpu backend yet"};
-        auto layer = mPool.acquire(mKey);
-        if (!layer) return layer.status();
-        mStack.push_back(*layer);
-        mGroups.push_back({float(c.opacity) / 255.0f, c.blend, c.softMask});
-        clearToTransparent(**layer);
-        return Status::ok();
-    }
+    case dl::CommandTag::kBeginGroup: return beginGroup(index, r);
     case dl::CommandTag::kEndGroup: return endGroup(r);
     default:
         return {ErrorCode::kUnsupported, std::string("command ") + std::to_string(index) + " (" +
@@ -1088,6 +1180,69 @@ Result<FramebufferInstance*> GpuRendererImpl::renderSoftMask(uint32_t index) {
     return layer;
 }
 
+Status GpuRendererImpl::beginGroup(uint32_t index, const IntRect& r) {
+    // A non-trivial group (trivial ones are elided from the bins): a layer of its own, sharing
+    // the tile's stencil. An isolated group starts transparent. A non-isolated one starts as a
+    // copy of its backdrop and keeps its own alpha beside (§11.4.8); the planner marks it so
+    // only when something in it blends with that backdrop (GroupPlanner: otherwise the two
+    // agree). A knockout group's elements composite with its initial backdrop (§11.4.6).
+    const scene::PreparedCommand& c = mGeometry->command(index);
+    if (c.keepsShape)
+        return {ErrorCode::kUnsupported,
+                "command " + std::to_string(index) +
+                    " (beginGroup): a group inside a knockout group (it knocks out by its "
+                    "shape) is not drawn by the gpu backend yet"};
+    FramebufferInstance* parent = mStack.back();
+    auto layer = mPool.acquire(mKey);
+    if (!layer) return layer.status();
+    mStack.push_back(*layer); // released with the stack if what follows fails
+    OpenGroup open{float(c.opacity) / 255.0f, c.blend, c.softMask, c.knockout};
+    if (c.nonIsolated) {
+        copyLayers(*parent, **layer, r);
+        auto alpha = clearedInstance(alphaKey());
+        if (!alpha) return alpha.status();
+        open.alpha = *alpha;
+        if (c.knockout) {
+            auto initial = mPool.acquire(mKey);
+            if (!initial) {
+                mPool.release(open.alpha);
+                return initial.status();
+            }
+            open.initial = *initial;
+            copyLayers(*parent, *open.initial, r);
+        }
+    } else {
+        clearToTransparent(**layer);
+    }
+    mGroups.push_back(open);
+    return Status::ok();
+}
+
+void GpuRendererImpl::setComposite(const Program& p, const IntRect& r, const OpenGroup& open,
+                                   const FramebufferInstance& group,
+                                   const FramebufferInstance* mask) {
+    const GlApi& gl = mContext->gl();
+    const render::PixelLayout& layout = mGeometry->layout();
+    const bool nchannel = render::isNChannel(layout.format);
+    gl.UseProgram(p.id);
+    setRect(p, r);
+    bindLayers(p, U::kLayers, 0, group);
+    // Samplers without a texture of their own still name one of their type (unread).
+    bindLayers(p, U::kMask, 1, mask != nullptr ? *mask : group);
+    bindLayers(p, U::kGroupAlpha, 3, open.alpha != nullptr ? *open.alpha : group);
+    gl.Uniform1i(p[U::kNonIsolated], open.alpha != nullptr ? GL_TRUE : GL_FALSE);
+    gl.Uniform1f(p[U::kOpacity], open.opacity);
+    gl.Uniform1i(p[U::kComplemented], nchannel ? GL_TRUE : GL_FALSE);
+    gl.Uniform1i(p[U::kBlend], GLint(open.blend));
+    gl.Uniform1i(p[U::kInks], GLint(nchannel ? 4 + uint32_t(layout.spots.size()) : 3u));
+    const scene::PreparedSoftMask* soft =
+        mask != nullptr ? &mGeometry->softMask(open.softMask) : nullptr;
+    gl.Uniform1i(p[U::kMaskKind], soft ? GLint(soft->kind) + 1 : 0);
+    const bool transfer = soft != nullptr && soft->transfer.size() == 256;
+    gl.Uniform1i(p[U::kHasTransfer], transfer ? GL_TRUE : GL_FALSE);
+    if (transfer) gl.Uniform1fv(p[U::kTransfer], 256, soft->transfer.data());
+}
+
 Status GpuRendererImpl::endGroup(const IntRect& r) {
     if (mStack.size() < 2 || mGroups.empty())
         return {ErrorCode::kInternal, "a group end without a begin on the gpu"};
@@ -1095,83 +1250,79 @@ Status GpuRendererImpl::endGroup(const IntRect& r) {
     FramebufferInstance* group = mStack.back();
     const OpenGroup open = mGroups.back();
     mGroups.pop_back();
-    // What the group's result is scaled by (§11.6.5.2) is drawn while its layer is held.
     FramebufferInstance* mask = nullptr;
+    FramebufferInstance* backdrop = nullptr;
+    auto done = [&](Status status) {
+        for (FramebufferInstance* held : {group, mask, backdrop, open.alpha, open.initial})
+            if (held != nullptr) mPool.release(held);
+        return status;
+    };
+    // What the group's result is scaled by (§11.6.5.2) is drawn while its layer is held.
     if (open.softMask != dl::kNone && !r.isEmpty()) {
         auto made = renderSoftMask(open.softMask);
-        if (!made) return made.status();
+        if (!made) {
+            // The group's and the mask's layers are released with the stack.
+            for (FramebufferInstance* held : {open.alpha, open.initial})
+                if (held != nullptr) mPool.release(held);
+            return made.status();
+        }
         mask = *made;
     }
     mStack.pop_back();
+    if (r.isEmpty()) return done(Status::ok());
     const FramebufferInstance& parent = *mStack.back();
-    // A group blend mode reads the parent under the group: copied aside, as for a paint.
-    FramebufferInstance* backdrop = nullptr;
-    Status status = Status::ok();
-    if (open.blend != dl::BlendMode::kNormal && !r.isEmpty()) {
+    // A group blend mode reads the parent under the group, and a non-isolated group removes
+    // it (P0, unchanged since the group began): copied aside, as for a paint.
+    if (open.blend != dl::BlendMode::kNormal || open.alpha != nullptr) {
         auto copy = mPool.acquire(mKey);
-        if (copy) {
-            backdrop = *copy;
-            copyLayers(parent, *backdrop, r);
-        } else {
-            status = copy.status();
-        }
+        if (!copy) return done(copy.status());
+        backdrop = *copy;
+        copyLayers(parent, *backdrop, r);
     }
-    if (status.isOk() && !r.isEmpty()) {
-        const bool multisample = group->key.samples > 1;
-        const Program& p = backdrop != nullptr
-                               ? (multisample ? mPrograms.compositeBlendMs : mPrograms.compositeBlend)
-                               : (multisample ? mPrograms.compositeMs : mPrograms.composite);
-        const render::PixelLayout& layout = mGeometry->layout();
-        const bool nchannel = render::isNChannel(layout.format);
-        gl.UseProgram(p.id);
-        setRect(p, r);
-        gl.Disable(GL_STENCIL_TEST); // the contents were clipped when drawn
-        gl.DepthFunc(GL_ALWAYS);
-        gl.DepthMask(GL_FALSE);
-        gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-        if (backdrop != nullptr) {
-            gl.Disable(GL_BLEND);
-            bindLayers(p, U::kBackdrop, 2, *backdrop);
-            gl.Uniform1i(p[U::kBlend], GLint(open.blend));
-            gl.Uniform1i(p[U::kInks],
-                         GLint(nchannel ? 4 + uint32_t(layout.spots.size()) : 3u));
-        } else {
-            gl.Enable(GL_BLEND);
-            gl.BlendEquation(GL_FUNC_ADD);
-            gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-        }
-        bindLayers(p, U::kLayers, 0, *group);
-        // Without a mask the sampler still names a texture of its type (the group's, unread).
-        bindLayers(p, U::kMask, 1, mask != nullptr ? *mask : *group);
-        gl.Uniform1f(p[U::kOpacity], open.opacity);
-        gl.Uniform1i(p[U::kComplemented], nchannel ? GL_TRUE : GL_FALSE);
-        const scene::PreparedSoftMask* soft =
-            mask != nullptr ? &mGeometry->softMask(open.softMask) : nullptr;
-        gl.Uniform1i(p[U::kMaskKind], soft ? GLint(soft->kind) + 1 : 0);
-        const bool transfer = soft != nullptr && soft->transfer.size() == 256;
-        gl.Uniform1i(p[U::kHasTransfer], transfer ? GL_TRUE : GL_FALSE);
-        if (transfer) gl.Uniform1fv(p[U::kTransfer], 256, soft->transfer.data());
-        for (uint32_t f = 0; f < parent.fbos.size(); ++f) {
-            gl.Uniform1i(p[U::kFirstLayer], GLint(f * parent.layersPerFbo));
-            gl.Uniform1i(p[U::kLayerCount], GLint(parent.layersOf(f)));
-            bindInstance(parent, f);
-            gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-        }
-        unbindLayers(0, *group);
-        unbindLayers(1, *group);
-        if (backdrop != nullptr) unbindLayers(2, *backdrop);
-        gl.Enable(GL_STENCIL_TEST);
+    const bool multisample = group->key.samples > 1;
+    const Program& plain = multisample ? mPrograms.compositeMs : mPrograms.composite;
+    const Program& p = backdrop == nullptr ? plain
+                       : multisample       ? mPrograms.compositeBlendMs
+                                           : mPrograms.compositeBlend;
+    gl.Disable(GL_STENCIL_TEST); // the contents were clipped when drawn
+    gl.DepthFunc(GL_ALWAYS);
+    gl.DepthMask(GL_FALSE);
+    // The parent's own group alpha (a non-isolated parent's, or the paper's) unites with the
+    // alpha of this group's result.
+    if (FramebufferInstance* parentAlpha = topAlpha()) {
+        setComposite(plain, r, open, *group, mask);
+        alphaPass(plain, *parentAlpha, /*replace=*/false, /*resetStencil=*/false);
     }
-    for (FramebufferInstance* held : {group, mask, backdrop})
-        if (held != nullptr) mPool.release(held);
-    return status;
+    setComposite(p, r, open, *group, mask);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    if (backdrop != nullptr) {
+        gl.Disable(GL_BLEND);
+        bindLayers(p, U::kBackdrop, 2, *backdrop);
+    } else {
+        gl.Enable(GL_BLEND);
+        gl.BlendEquation(GL_FUNC_ADD);
+        gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    }
+    for (uint32_t f = 0; f < parent.fbos.size(); ++f) {
+        gl.Uniform1i(p[U::kFirstLayer], GLint(f * parent.layersPerFbo));
+        gl.Uniform1i(p[U::kLayerCount], GLint(parent.layersOf(f)));
+        bindInstance(parent, f);
+        gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    }
+    for (GLint unit : {0, 1, 3})
+        unbindLayers(unit, *group);
+    if (backdrop != nullptr) unbindLayers(2, *backdrop);
+    gl.Enable(GL_STENCIL_TEST);
+    return done(Status::ok());
 }
 
 Status GpuRendererImpl::issueRead(const render::RenderTarget& target) {
     const GlApi& gl = mContext->gl();
     const FramebufferInstance& base = *mStack[0];
     const uint32_t layerBytes = mTileW * mTileH * (mKey.deep ? 8u : 4u);
-    const size_t total = size_t(layerBytes) * mKey.layers;
+    const bool paper = mPaperAlpha != nullptr;
+    const uint32_t reads = mKey.layers + (paper ? 1u : 0u);
+    const size_t total = size_t(layerBytes) * reads;
     PendingRead& read = mReads[mNextRead];
     mNextRead = (mNextRead + 1) % uint32_t(mReads.size());
     if (read.active) TESSERA_RETURN_IF_ERROR(finishRead(read, target));
@@ -1185,10 +1336,12 @@ Status GpuRendererImpl::issueRead(const render::RenderTarget& target) {
         resolve = *made;
     }
     const GLenum type = mKey.deep ? GL_UNSIGNED_SHORT : GL_UNSIGNED_BYTE;
-    for (uint32_t layer = 0; layer < mKey.layers; ++layer) {
+    for (uint32_t layer = 0; layer < reads; ++layer) {
         const uint32_t f = layer / base.layersPerFbo, attachment = layer % base.layersPerFbo;
-        gl.BindFramebuffer(GL_READ_FRAMEBUFFER, base.fbos[f]);
-        gl.ReadBuffer(GL_COLOR_ATTACHMENT0 + attachment);
+        gl.BindFramebuffer(GL_READ_FRAMEBUFFER,
+                           layer < mKey.layers ? base.fbos[f] : mPaperAlpha->fbos[0]);
+        gl.ReadBuffer(layer < mKey.layers ? GL_COLOR_ATTACHMENT0 + attachment
+                                          : GL_COLOR_ATTACHMENT0);
         if (resolve != nullptr) {
             // MSAA resolve (box filter of the samples) before readback.
             gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve->fbo);
@@ -1209,6 +1362,7 @@ Status GpuRendererImpl::issueRead(const render::RenderTarget& target) {
     read.targetY = mTargetY;
     read.width = mTileW;
     read.height = mTileH;
+    read.paper = paper;
     return Status::ok();
 }
 
@@ -1242,7 +1396,8 @@ Status GpuRendererImpl::finishRead(PendingRead& read, const render::RenderTarget
             return {ErrorCode::kInternal, "a GPU tile readback did not complete in 10 s"};
     }
     const uint32_t w = read.width, h = read.height;
-    const size_t total = size_t(w) * h * (mKey.deep ? 8u : 4u) * mKey.layers;
+    const size_t layerBytes = size_t(w) * h * (mKey.deep ? 8u : 4u);
+    const size_t total = layerBytes * (mKey.layers + (read.paper ? 1u : 0u));
     gl.BindBuffer(GL_PIXEL_PACK_BUFFER, read.buffer);
     const void* mapped =
         gl.MapBufferRange(GL_PIXEL_PACK_BUFFER, 0, GLsizeiptr(total), GL_MAP_READ_BIT);
@@ -1251,10 +1406,22 @@ Status GpuRendererImpl::finishRead(PendingRead& read, const render::RenderTarget
         return {ErrorCode::kInternal, "the GPU readback buffer could not be mapped"};
     }
     const auto* pixels = static_cast<const uint8_t*>(mapped);
+    // On paper, the page group's alpha αg (the A of the plane after the layers): the paper is
+    // removed (§11.4.8), Pg = Pn − (1 − αg)·1 with alpha αg; NChannel's stored Y = Pg + (1 − αg)
+    // is Pn again, so only its alpha changes.
+    const uint8_t* paperAlpha = read.paper ? pixels + layerBytes * mKey.layers : nullptr;
     if (!render::isNChannel(target.format)) {
         for (uint32_t y = 0; y < h; ++y) {
             uint8_t* out = target.row(uint32_t(read.targetY) + y) + size_t(read.targetX) * 4;
             std::memcpy(out, pixels + size_t(y) * w * 4, size_t(w) * 4);
+            if (paperAlpha != nullptr)
+                for (uint32_t x = 0; x < w; ++x) {
+                    uint8_t* px = out + size_t(x) * 4;
+                    const int ag = paperAlpha[(size_t(y) * w + x) * 4 + 3];
+                    for (uint32_t c = 0; c < 3; ++c)
+                        px[c] = uint8_t(std::clamp(int(px[c]) - (255 - ag), 0, ag));
+                    px[3] = uint8_t(ag);
+                }
             if (const render::DisplayTransform* display = mGeometry->display())
                 display->apply(out, w);
         }
@@ -1267,6 +1434,7 @@ Status GpuRendererImpl::finishRead(PendingRead& read, const render::RenderTarget
             using T = decltype(sampleType);
             const T max = T(mSampleMax);
             const T* layers = reinterpret_cast<const T*>(pixels);
+            const T* alphas = reinterpret_cast<const T*>(paperAlpha);
             const size_t layerSamples = size_t(w) * h * 4;
             for (uint32_t y = 0; y < h; ++y) {
                 T* out = reinterpret_cast<T*>(target.row(uint32_t(read.targetY) + y)) +
@@ -1275,7 +1443,7 @@ Status GpuRendererImpl::finishRead(PendingRead& read, const render::RenderTarget
                     const size_t at = (size_t(y) * w + x) * 4;
                     for (uint32_t c = 0; c < inks; ++c)
                         out[c] = T(max - layers[(c / 3) * layerSamples + at + c % 3]);
-                    out[inks] = layers[at + 3];
+                    out[inks] = alphas != nullptr ? alphas[at + 3] : layers[at + 3];
                 }
             }
         };

@@ -63,7 +63,8 @@ void locate(const GlApi& gl, Program& p) {
         "uTexels",     "uTexSize",    "uToTexelX",     "uToTexelY", "uFilter", "uShadingKind",
         "uToShadingX", "uToShadingY", "uCoords0",      "uCoords1",  "uExtend", "uHasBBox",
         "uBBox",       "uToDomainX",  "uToDomainY",    "uDomain",   "uBackdrop", "uBlend",
-        "uInks",       "uMask",       "uMaskKind",     "uHasTransfer", "uTransfer"};
+        "uInks",       "uMask",       "uMaskKind",     "uHasTransfer", "uTransfer", "uClearBackdrop",
+        "uNonIsolated", "uGroupAlpha"};
     for (size_t i = 0; i < size_t(U::kCount); ++i)
         p.at[i] = gl.GetUniformLocation(p.id, kNames[i]);
 }

@@ -51,6 +51,9 @@ enum class U : uint8_t {
     kMaskKind,
     kHasTransfer,
     kTransfer,
+    kClearBackdrop,
+    kNonIsolated,
+    kGroupAlpha,
     kCount
 };
 

@@ -129,13 +129,8 @@ Status checkSupported(const dl::DisplayList& list, render::BackendKind backend,
         case dl::CommandTag::kPushClipPath:
         case dl::CommandTag::kPushClipStroke:
         case dl::CommandTag::kPopClip:
+        case dl::CommandTag::kBeginGroup:
         case dl::CommandTag::kEndGroup: break;
-        case dl::CommandTag::kBeginGroup: {
-            const dl::Group& g = list.data().groups[c.resource];
-            if (backend == render::BackendKind::kGpu && g.knockout)
-                return unsupported(index, c, "knockout group", backend);
-            break;
-        }
         case dl::CommandTag::kDrawImage:
             if (c.paint != dl::kNone)
                 TESSERA_RETURN_IF_ERROR(checkPaint(list, index, c, backend, drawsPatterns));

@@ -1087,15 +1087,95 @@ TEST_F(GpuTest, APatternsPeriodIsSampledAsTheCpuSamplesIt) {
     EXPECT_TRUE(d.passes(kAllowedDelta, 0.03)) << d.describe();
 }
 
+/// Transparency groups over a backdrop of colored bands (PDF 32000-1 §11.4): a non-isolated
+/// group whose elements blend (its backdrop removed at the end, at opacity 0.7 and with a group
+/// blend mode), an isolated and a non-isolated knockout group of overlapping semi-transparent
+/// elements (one with a blend mode), and a masked non-isolated group; with `paper`, the page
+/// itself blends with its paper (Multiply at page level).
+dl::DisplayList groupScene(bool nchannel, bool paper, dl::BlendMode groupBlend) {
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    b.setPaperBackdrop(paper);
+    auto color = [&](int i, float alpha, dl::BlendMode m = dl::BlendMode::kNormal) {
+        const float v[4] = {0.12f * float(i % 6), 0.85f - 0.18f * float(i % 4),
+                            0.25f + 0.2f * float(i % 3), 0.08f * float(i % 3)};
+        return nchannel ? b.addSolidPaint(dl::kDeviceCMYK, v, alpha, m)
+                        : b.addSolidPaint(dl::kDeviceRGB, v, alpha, m);
+    };
+    auto rect = [&](float x, float y, float w, float h, uint32_t paint) {
+        dl::PathBuilder r;
+        r.rect(x, y, w, h);
+        b.fillPath(b.addPath(r), 0, dl::FillRule::kNonZero, paint);
+    };
+    for (int i = 0; i < 4; ++i)
+        rect(16.0f * float(i), 0, 16, 64, color(i, i == 2 ? 0.5f : 1.0f));
+    if (paper) rect(4, 4, 20, 56, color(9, 0.9f, dl::BlendMode::kMultiply));
+    dl::Group nonIsolated;
+    nonIsolated.opacity = 0.7f;
+    nonIsolated.blend = groupBlend;
+    b.beginGroup(b.addGroup(nonIsolated));
+    b.fillPath(b.addPath(star(20, 20, 18)), 0, dl::FillRule::kNonZero,
+               color(5, 0.8f, dl::BlendMode::kDifference));
+    rect(8, 24, 24, 10, color(6, 0.6f, dl::BlendMode::kMultiply));
+    b.endGroup();
+    for (bool isolated : {true, false}) {
+        dl::Group knockout;
+        knockout.knockout = true;
+        knockout.isolated = isolated;
+        b.beginGroup(b.addGroup(knockout));
+        // Overlaps with interiors: each element replaces the ones under it.
+        const float x = 34, y = isolated ? 2 : 34;
+        rect(x, y, 16, 16, color(7, 0.7f));
+        rect(x + 6, y + 6, 16, 16,
+             color(8, 0.5f, isolated ? dl::BlendMode::kNormal : dl::BlendMode::kScreen));
+        b.fillPath(b.addPath(star(x + 22, y + 6, 6)), 0, dl::FillRule::kNonZero,
+                   color(3, 0.4f, dl::BlendMode::kMultiply));
+        b.endGroup();
+    }
+    dl::SoftMask mask;
+    mask.kind = dl::SoftMaskKind::kLuminosity;
+    mask.content = b.beginSubList();
+    dl::PathBuilder disc;
+    disc.ellipse(16, 48, 12, 12);
+    const float white[1] = {1};
+    b.fillPath(b.addPath(disc), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceGray, white, 0.8f));
+    b.endSubList();
+    dl::Group masked;
+    masked.softMask = b.addSoftMask(std::move(mask));
+    b.beginGroup(b.addGroup(masked));
+    rect(2, 36, 28, 26, color(4, 0.9f, dl::BlendMode::kHardLight));
+    b.endGroup();
+    return finish(b);
+}
+
+TEST_F(GpuTest, NonIsolatedKnockoutAndPaperGroupsMatchTheCpu) {
+    for (bool paper : {false, true})
+        for (auto blend : {dl::BlendMode::kNormal, dl::BlendMode::kMultiply, dl::BlendMode::kColor})
+            for (auto format :
+                 {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8,
+                  render::PixelFormat::kNChannel16}) {
+                Frame f;
+                f.format = format;
+                const GpuCpuDiff d = compare(groupScene(render::isNChannel(format), paper, blend), f);
+                EXPECT_TRUE(d.passes(kAllowedDelta, kBudget))
+                    << "paper " << paper << " group " << dl::blendModeName(blend) << " format "
+                    << int(format) << ": " << d.describe();
+            }
+}
+
 TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     dl::PathBuilder p;
     p.rect(4, 4, 40, 40);
     const float c[3] = {1, 0, 0};
-    dl::Group knockout;
+    // A group inside a knockout group knocks out by its shape, which the GPU does not keep.
+    dl::Group knockout, inner;
     knockout.knockout = true;
+    inner.opacity = 0.5f;
     b.beginGroup(b.addGroup(knockout));
+    b.beginGroup(b.addGroup(inner));
     b.fillPath(b.addPath(p), 0, dl::FillRule::kNonZero, b.addSolidPaint(dl::kDeviceRGB, c, 0.5f));
+    b.endGroup();
     b.endGroup();
     const dl::DisplayList list = finish(b);
     std::vector<uint8_t> pixels;
@@ -1103,19 +1183,7 @@ TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     EXPECT_EQ(s.code(), ErrorCode::kUnsupported);
     EXPECT_NE(s.message().find("knockout"), std::string::npos) << s.toString();
     EXPECT_NE(s.message().find("gpu backend"), std::string::npos) << s.toString();
-    // A non-isolated group whose contents blend (it would need its group alpha).
-    dl::DisplayListBuilder n({0, 0, 64, 64});
-    n.fillPath(n.addPath(p), 0, dl::FillRule::kNonZero, n.addSolidPaint(dl::kDeviceRGB, c, 1.0f));
-    dl::Group nonIsolated;
-    nonIsolated.opacity = 0.5f;
-    n.beginGroup(n.addGroup(nonIsolated));
-    n.fillPath(n.addPath(star(30, 30, 20)), 0, dl::FillRule::kNonZero,
-               n.addSolidPaint(dl::kDeviceRGB, c, 1.0f, dl::BlendMode::kDifference));
-    n.endGroup();
-    const Status sn = renderInto(*sGpu, finish(n), Frame{}, pixels);
-    EXPECT_EQ(sn.code(), ErrorCode::kUnsupported);
-    EXPECT_NE(sn.message().find("non-isolated"), std::string::npos) << sn.toString();
-    // Overprint (NChannel plates) and knockout groups go to the CPU too.
+    // Overprint (NChannel plates) goes to the CPU too.
     dl::DisplayListBuilder o({0, 0, 64, 64});
     dl::Paint overprint;
     overprint.overprint = true;
