@@ -40,6 +40,14 @@ const int kNormal = 0, kMultiply = 1, kScreen = 2, kOverlay = 3, kDarken = 4, kL
 
 uniform int uBlend; // dl::BlendMode
 uniform int uInks;  // color channels: 3 (RGB), 4 + spots (NChannel)
+// Overprint (§11.7.4, NChannel): ink channels (bit i = ink i; x bits 0–31, y 32–63) the paint
+// leaves as they were — their stored ink kept as the alpha changes.
+uniform uvec2 uKeepInks;
+
+bool kept(int ink) {
+    return ink < 32 ? ((uKeepInks.x >> uint(ink)) & 1u) != 0u
+                    : ink < 64 && ((uKeepInks.y >> uint(ink - 32)) & 1u) != 0u;
+}
 
 // The backdrop and source of output `i` of this pass as P: the including shader defines them.
 vec4 backdropOf(int i);
@@ -101,13 +109,11 @@ vec3 nonSeparable(int mode, vec3 cb, vec3 cs) {
 /// Non-separable modes act on the process components — R, G, B, or the complemented C, M, Y
 /// of layer 0 — with K the backdrop's (the source's under Luminosity); spot colorants blend
 /// only under separable, white-preserving modes, else Normal (§11.7.3).
-vec4 blended(int i) {
-    vec4 b = backdropOf(i), s = sourceOf(i);
+vec4 composited(vec4 b, vec4 s, int layer) {
     float ab = b.a, as = s.a;
     if (as <= 0.0) return b;
     if (ab <= 0.0 || uBlend == kNormal) return s + (1.0 - as) * b;
     vec3 cb = clamp(b.rgb / ab, 0.0, 1.0), cs = clamp(s.rgb / as, 0.0, 1.0);
-    int layer = uFirstLayer + i;
     int process = uComplemented ? 4 : 3;
     bool separableMode = uBlend <= kExclusion;
     bool spotsBlend = separableMode && uBlend != kDifference && uBlend != kExclusion;
@@ -122,6 +128,17 @@ vec4 blended(int i) {
             B[c] = uBlend == kLuminosity ? cs[c] : cb[c];
     }
     return vec4((1.0 - as) * b.rgb + (1.0 - ab) * s.rgb + ab * as * B, ab + as - ab * as);
+}
+
+vec4 blended(int i) {
+    int layer = uFirstLayer + i;
+    vec4 b = backdropOf(i);
+    vec4 r = composited(b, sourceOf(i), layer);
+    // A kept channel keeps its stored ink Y = P + (1 − α) as the alpha changes.
+    if (uKeepInks != uvec2(0u))
+        for (int c = 0; c < 3; ++c)
+            if (layer * 3 + c < uInks && kept(layer * 3 + c)) r[c] = b[c] + (r.a - b.a);
+    return r;
 }
 
 /// Output `i` of a pass that replaces its samples with the composite.

@@ -88,6 +88,7 @@ namespace tessera::gpu {
     X(PFNGLUNIFORM1FVPROC, Uniform1fv)                                                             \
     X(PFNGLUNIFORM2FPROC, Uniform2f)                                                               \
     X(PFNGLUNIFORM2IPROC, Uniform2i)                                                               \
+    X(PFNGLUNIFORM2UIPROC, Uniform2ui)                                                             \
     X(PFNGLUNIFORM3FPROC, Uniform3f)                                                               \
     X(PFNGLUNIFORM1FPROC, Uniform1f)                                                               \
     X(PFNGLUNIFORM1IPROC, Uniform1i)                                                               \

@@ -921,9 +921,13 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
     // a knockout group's initial one (§11.4.6; none: transparent), or — for a blend mode other
     // than Normal (§11.3.5) — the layers under the cover, copied aside first. The pass then
     // writes the composite itself.
+    // Overprint (§11.7.4) keeps some inks as they were: the pass composites itself too.
+    if (knockout && command.keepInks != 0)
+        return {ErrorCode::kUnsupported,
+                "an overprinting paint in a knockout group is not drawn by the gpu backend yet"};
     FramebufferInstance* copy = nullptr;
     const FramebufferInstance* backdrop = knockout ? group->initial : nullptr;
-    if (!knockout && command.blend != dl::BlendMode::kNormal) {
+    if (!knockout && (command.blend != dl::BlendMode::kNormal || command.keepInks != 0)) {
         auto made = mPool.acquire(mKey);
         if (!made) return made.status();
         copy = *made;
@@ -976,6 +980,8 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
         gl.Uniform1i(p[U::kBlend], GLint(command.blend));
         gl.Uniform1i(p[U::kInks], GLint(inks));
         gl.Uniform1i(p[U::kComplemented], nchannel ? GL_TRUE : GL_FALSE);
+        gl.Uniform2ui(p[U::kKeepInks], GLuint(command.keepInks & 0xFFFFFFFFu),
+                      GLuint(command.keepInks >> 32));
     } else {
         gl.Enable(GL_BLEND);
         gl.BlendEquation(GL_FUNC_ADD);
@@ -1235,6 +1241,7 @@ void GpuRendererImpl::setComposite(const Program& p, const IntRect& r, const Ope
     gl.Uniform1i(p[U::kComplemented], nchannel ? GL_TRUE : GL_FALSE);
     gl.Uniform1i(p[U::kBlend], GLint(open.blend));
     gl.Uniform1i(p[U::kInks], GLint(nchannel ? 4 + uint32_t(layout.spots.size()) : 3u));
+    gl.Uniform2ui(p[U::kKeepInks], 0, 0);
     const scene::PreparedSoftMask* soft =
         mask != nullptr ? &mGeometry->softMask(open.softMask) : nullptr;
     gl.Uniform1i(p[U::kMaskKind], soft ? GLint(soft->kind) + 1 : 0);

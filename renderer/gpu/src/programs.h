@@ -54,6 +54,7 @@ enum class U : uint8_t {
     kClearBackdrop,
     kNonIsolated,
     kGroupAlpha,
+    kKeepInks,
     kCount
 };
 

@@ -1163,6 +1163,46 @@ TEST_F(GpuTest, NonIsolatedKnockoutAndPaperGroupsMatchTheCpu) {
             }
 }
 
+TEST_F(GpuTest, OverprintMatchesTheCpu) {
+    // PDF 32000-1 §11.7.4 in NChannel output: a spot painted with overprint leaves the process
+    // inks under it; a DeviceCMYK paint with OPM 1 leaves the inks whose components are 0, with
+    // OPM 0 only the spots; one of them with a blend mode and alpha.
+    for (auto format : {render::PixelFormat::kNChannel8, render::PixelFormat::kNChannel16}) {
+        dl::DisplayListBuilder b({0, 0, 64, 64});
+        dl::PathBuilder page;
+        page.rect(0, 0, 64, 64);
+        b.fillPath(b.addPath(page), 0, dl::FillRule::kNonZero, cmyk(b, 0.2f, 0.5f, 0.1f, 0.3f));
+        const uint32_t space = addSeparation(b, "Spot Green", {0.8f, 0, 0.9f, 0.1f});
+        const float tint[1] = {0.6f};
+        dl::PathBuilder bar;
+        bar.rect(0, 20, 64, 12);
+        b.fillPath(b.addPath(bar), 0, dl::FillRule::kNonZero, b.addSolidPaint(space, tint));
+        auto paint = [&](uint32_t paintSpace, std::vector<float> color, uint8_t mode, float alpha,
+                         dl::BlendMode blend = dl::BlendMode::kNormal) {
+            dl::Paint p;
+            p.space = paintSpace;
+            p.overprint = true;
+            p.overprintMode = mode;
+            p.alpha = alpha;
+            p.blend = blend;
+            return b.addPaint(p, color);
+        };
+        b.fillPath(b.addPath(star(16, 16, 14)), 0, dl::FillRule::kNonZero,
+                   paint(space, {0.9f}, 0, 1.0f));
+        b.fillPath(b.addPath(star(44, 24, 18)), 0, dl::FillRule::kNonZero,
+                   paint(dl::kDeviceCMYK, {0.7f, 0, 0.4f, 0}, 1, 0.8f));
+        b.fillPath(b.addPath(star(24, 46, 16)), 0, dl::FillRule::kNonZero,
+                   paint(dl::kDeviceCMYK, {0, 0.6f, 0, 0.2f}, 0, 1.0f));
+        b.fillPath(b.addPath(star(48, 50, 12)), 0, dl::FillRule::kNonZero,
+                   paint(dl::kDeviceCMYK, {0.3f, 0, 0, 0.5f}, 1, 0.9f, dl::BlendMode::kMultiply));
+        Frame f;
+        f.format = format;
+        f.spots = {"Spot Green"};
+        const GpuCpuDiff d = compare(finish(b), f);
+        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << int(format) << ": " << d.describe();
+    }
+}
+
 TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     dl::PathBuilder p;
@@ -1183,12 +1223,20 @@ TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     EXPECT_EQ(s.code(), ErrorCode::kUnsupported);
     EXPECT_NE(s.message().find("knockout"), std::string::npos) << s.toString();
     EXPECT_NE(s.message().find("gpu backend"), std::string::npos) << s.toString();
-    // Overprint (NChannel plates) goes to the CPU too.
+    // Overprint inside a knockout group (it would need both the initial and the current
+    // backdrop).
     dl::DisplayListBuilder o({0, 0, 64, 64});
     dl::Paint overprint;
     overprint.overprint = true;
-    o.fillPath(o.addPath(p), 0, dl::FillRule::kNonZero, o.addPaint(overprint, c));
-    const Status so = renderInto(*sGpu, finish(o), Frame{}, pixels);
+    overprint.overprintMode = 1; // the zero components' inks are kept
+    overprint.space = dl::kDeviceCMYK;
+    const float ink[4] = {0.5f, 0, 0, 0};
+    o.beginGroup(o.addGroup(knockout));
+    o.fillPath(o.addPath(p), 0, dl::FillRule::kNonZero, o.addPaint(overprint, ink));
+    o.endGroup();
+    Frame cmykFrame;
+    cmykFrame.format = render::PixelFormat::kNChannel8;
+    const Status so = renderInto(*sGpu, finish(o), cmykFrame, pixels);
     EXPECT_EQ(so.code(), ErrorCode::kUnsupported);
     EXPECT_NE(so.message().find("overprint"), std::string::npos) << so.toString();
     // An aliased paint: multisampling off for its stencil pass left partial pixels on
