@@ -175,9 +175,18 @@ class GpuRendererImpl final : public GpuRenderer {
 
     Status renderTile(uint32_t tile, const render::RenderTarget& target);
     Status drawCommand(uint32_t index);
-    void stencilFans(uint32_t index, dl::FillRule rule);
-    /// The cover pass of `command` over `r`: its paint where the stencil is non-zero.
-    Status cover(const IntRect& r, const scene::PreparedCommand& command);
+    /// Counts the winding of command `index`'s fans in the stencil, where inside the clip
+    /// (`clipped`) or everywhere.
+    void stencilFans(uint32_t index, dl::FillRule rule, bool clipped = true);
+    /// The cover pass of `command` over `r`: its paint where the stencil is non-zero; or, with
+    /// `aliasCoverage` (an aliased paint), where that texture's pixel is at least half covered
+    /// and inside the clip.
+    Status cover(const IntRect& r, const scene::PreparedCommand& command,
+                 GLuint aliasCoverage = 0);
+    /// An aliased paint's coverage (CPU: area coverage thresholded at one half): the fraction
+    /// of samples its fans cover per pixel over `r`, in a single-sample texture (the stencil
+    /// is reset as it is read).
+    Result<GLuint> aliasedCoverage(const IntRect& r);
     /// The paint program's uniforms and texture for `command`'s paint.
     Status setPaint(const Program& p, const scene::PreparedCommand& command);
     void bindInstance(const FramebufferInstance& instance, uint32_t fbo);
@@ -830,7 +839,7 @@ Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& ta
     return Status::ok();
 }
 
-void GpuRendererImpl::stencilFans(uint32_t index, dl::FillRule rule) {
+void GpuRendererImpl::stencilFans(uint32_t index, dl::FillRule rule, bool clipped) {
     const GlApi& gl = mContext->gl();
     const Program& p = mPrograms.path;
     gl.UseProgram(p.id);
@@ -840,7 +849,7 @@ void GpuRendererImpl::stencilFans(uint32_t index, dl::FillRule rule) {
     gl.Disable(GL_BLEND);
     // Only samples inside every clip (level k) count the winding: (k − ½)/256 <= stored.
     gl.Uniform1f(p[U::kDepth], levelDepth(double(mClipDepth) - 0.5));
-    gl.DepthFunc(GL_LEQUAL);
+    gl.DepthFunc(clipped ? GL_LEQUAL : GL_ALWAYS);
     gl.DepthMask(GL_FALSE);
     gl.StencilFunc(GL_ALWAYS, 0, 0xFF);
     gl.StencilMask(0xFF);
@@ -910,7 +919,47 @@ void GpuRendererImpl::alphaPass(const Program& p, FramebufferInstance& alpha, bo
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 }
 
-Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& command) {
+Result<GLuint> GpuRendererImpl::aliasedCoverage(const IntRect& r) {
+    const GlApi& gl = mContext->gl();
+    auto made = clearedInstance(alphaKey());
+    if (!made) return made.status();
+    FramebufferInstance* samples = *made;
+    // 1 at every sample where the winding is non-zero, which goes back to zero as it is read.
+    const Program& p = mPrograms.paint;
+    gl.UseProgram(p.id);
+    setRect(p, r);
+    gl.Uniform1i(p[U::kPaint], kPaintSolid);
+    gl.Uniform1i(p[U::kAliased], GL_FALSE);
+    const float one[8][4] = {{1, 1, 1, 1}};
+    gl.Uniform4fv(p[U::kColor], 8, &one[0][0]);
+    gl.Uniform1i(p[U::kFirstLayer], 0);
+    gl.Uniform1i(p[U::kLayerCount], 1);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl.Disable(GL_BLEND);
+    gl.DepthFunc(GL_ALWAYS);
+    gl.DepthMask(GL_FALSE);
+    gl.StencilFunc(GL_NOTEQUAL, 0, 0xFF);
+    gl.StencilMask(0xFF);
+    gl.StencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
+    bindInstance(*samples, 0);
+    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    // The MSAA resolve averages them: the covered fraction of each pixel.
+    auto resolve = mPool.resolveTarget(mKey.width, mKey.height, mKey.deep);
+    if (!resolve) {
+        mPool.release(samples);
+        return resolve.status();
+    }
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, samples->fbos[0]);
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, (*resolve)->fbo);
+    gl.BlitFramebuffer(r.x0, r.y0, r.x1, r.y1, r.x0, r.y0, r.x1, r.y1, GL_COLOR_BUFFER_BIT,
+                       GL_NEAREST);
+    mPool.release(samples);
+    return (*resolve)->texture;
+}
+
+Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& command,
+                              GLuint aliasCoverage) {
     const GlApi& gl = mContext->gl();
     const FramebufferInstance& instance = *mStack.back();
     const bool nchannel = render::isNChannel(mGeometry->layout().format);
@@ -951,18 +1000,37 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
         setRect(program, r);
         gl.Uniform2f(program[U::kOrigin], float(mTileX), float(mTileY));
         gl.Uniform1f(program[U::kMax], float(mSampleMax));
+        gl.Uniform1i(program[U::kAliased], aliasCoverage != 0 ? GL_TRUE : GL_FALSE);
+        gl.Uniform1f(program[U::kDepth],
+                     aliasCoverage != 0 ? levelDepth(double(mClipDepth) - 0.5) : 0.0f);
+        gl.Uniform1i(program[U::kAliasCoverage], 2);
         return setPaint(program, command);
     };
     auto done = [&](Status status) {
         gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
         if (copy != nullptr) mPool.release(copy);
+        if (aliasCoverage != 0) {
+            gl.ActiveTexture(GL_TEXTURE2);
+            gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
+            gl.ActiveTexture(GL_TEXTURE0);
+            gl.Enable(GL_STENCIL_TEST);
+        }
         return status;
     };
-    // Passes where the winding is non-zero (so inside the clip); the last one zeroes it.
-    gl.DepthFunc(GL_ALWAYS);
+    // Passes where the winding is non-zero (so inside the clip); the last one zeroes it. An
+    // aliased paint's passes test its coverage (in the shader) and the clip level instead.
     gl.DepthMask(GL_FALSE);
-    gl.StencilFunc(GL_NOTEQUAL, 0, 0xFF);
     gl.StencilMask(0xFF);
+    if (aliasCoverage != 0) {
+        gl.Disable(GL_STENCIL_TEST);
+        gl.DepthFunc(GL_LEQUAL); // samples at level k, inside every clip
+        gl.ActiveTexture(GL_TEXTURE2);
+        gl.BindTexture(GL_TEXTURE_2D_ARRAY, aliasCoverage);
+        gl.ActiveTexture(GL_TEXTURE0);
+    } else {
+        gl.DepthFunc(GL_ALWAYS);
+        gl.StencilFunc(GL_NOTEQUAL, 0, 0xFF);
+    }
     // The group alpha the surface keeps takes the paint's alpha first (the plain program's
     // output alpha is the source's): united, or in a knockout group replaced.
     if (FramebufferInstance* alpha = topAlpha()) {
@@ -1104,8 +1172,14 @@ Status GpuRendererImpl::drawCommand(uint32_t index) {
             c.tag == dl::CommandTag::kDrawImage || c.tag == dl::CommandTag::kDrawImageMask;
         if (r.isEmpty() || (isImage ? c.image == dl::kNone : c.paint == dl::kNone))
             return Status::ok();
-        stencilFans(index, c.rule);
-        return cover(r, c);
+        // An aliased paint (shape-rendering crispEdges, PDF /AntiAlias false) keeps the
+        // clip's antialiasing: its fans count everywhere, the clip is tested at the cover.
+        const bool aliased = c.aliased && mKey.samples > 1;
+        stencilFans(index, c.rule, /*clipped=*/!aliased);
+        if (!aliased) return cover(r, c);
+        auto coverage = aliasedCoverage(r);
+        if (!coverage) return coverage.status();
+        return cover(r, c, *coverage);
     }
     case dl::CommandTag::kPushClipPath:
     case dl::CommandTag::kPushClipStroke: {

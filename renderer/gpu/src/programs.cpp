@@ -64,7 +64,7 @@ void locate(const GlApi& gl, Program& p) {
         "uToShadingX", "uToShadingY", "uCoords0",      "uCoords1",  "uExtend", "uHasBBox",
         "uBBox",       "uToDomainX",  "uToDomainY",    "uDomain",   "uBackdrop", "uBlend",
         "uInks",       "uMask",       "uMaskKind",     "uHasTransfer", "uTransfer", "uClearBackdrop",
-        "uNonIsolated", "uGroupAlpha", "uKeepInks"};
+        "uNonIsolated", "uGroupAlpha", "uKeepInks", "uAliased", "uAliasCoverage"};
     for (size_t i = 0; i < size_t(U::kCount); ++i)
         p.at[i] = gl.GetUniformLocation(p.id, kNames[i]);
 }

@@ -55,6 +55,8 @@ enum class U : uint8_t {
     kNonIsolated,
     kGroupAlpha,
     kKeepInks,
+    kAliased,
+    kAliasCoverage,
     kCount
 };
 

@@ -84,8 +84,6 @@ Status checkPaint(const dl::DisplayList& list, uint32_t index, const dl::Command
     }
     if (p.kind == dl::PaintKind::kPattern && !drawsPatterns)
         return unsupported(index, c, "tiling pattern paint", backend);
-    if (!p.antialias && backend == render::BackendKind::kGpu)
-        return unsupported(index, c, "an aliased paint (antialias off)", backend);
     return Status::ok();
 }
 

@@ -1203,6 +1203,50 @@ TEST_F(GpuTest, OverprintMatchesTheCpu) {
     }
 }
 
+TEST_F(GpuTest, AliasedPaintsInsideAnAntialiasedClipMatchTheCpu) {
+    // Paints with antialias off (SVG shape-rendering: crispEdges, PDF /AntiAlias false): a
+    // pixel is painted in full when at least half of it is covered, while the clip around them
+    // stays antialiased; one aliased paint blends, one is in a group.
+    for (auto format : {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8}) {
+        const bool nchannel = render::isNChannel(format);
+        dl::DisplayListBuilder b({0, 0, 64, 64});
+        auto paint = [&](float r, float g, float bl, float alpha, bool antialias,
+                         dl::BlendMode blend = dl::BlendMode::kNormal) {
+            dl::Paint p;
+            p.space = nchannel ? dl::kDeviceCMYK : dl::kDeviceRGB;
+            p.alpha = alpha;
+            p.antialias = antialias;
+            p.blend = blend;
+            const std::vector<float> ink{1 - r, 1 - g, 1 - bl, 0}, color{r, g, bl};
+            return b.addPaint(p, nchannel ? ink : color);
+        };
+        dl::PathBuilder page;
+        page.rect(0, 0, 64, 64);
+        b.fillPath(b.addPath(page), 0, dl::FillRule::kNonZero, paint(0.9f, 0.9f, 0.6f, 1, true));
+        dl::PathBuilder clip;
+        clip.ellipse(32, 32, 29.3f, 25.7f);
+        b.pushClipPath(b.addPath(clip), 0, dl::FillRule::kNonZero);
+        b.fillPath(b.addPath(star(22, 22, 20.4f)), 0, dl::FillRule::kEvenOdd,
+                   paint(0.1f, 0.3f, 0.8f, 1, false));
+        dl::PathBuilder slant;
+        slant.moveTo(30.3f, 6.2f).lineTo(60.7f, 20.1f).lineTo(44.2f, 58.9f).close();
+        b.fillPath(b.addPath(slant), 0, dl::FillRule::kNonZero,
+                   paint(0.8f, 0.1f, 0.2f, 0.7f, false, dl::BlendMode::kMultiply));
+        dl::Group g;
+        g.opacity = 0.8f;
+        b.beginGroup(b.addGroup(g));
+        dl::PathBuilder box;
+        box.rect(6.4f, 36.6f, 30.2f, 20.7f);
+        b.fillPath(b.addPath(box), 0, dl::FillRule::kNonZero, paint(0.2f, 0.7f, 0.3f, 1, false));
+        b.endGroup();
+        b.popClip();
+        Frame f;
+        f.format = format;
+        const GpuCpuDiff d = compare(finish(b), f);
+        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << int(format) << ": " << d.describe();
+    }
+}
+
 TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     dl::PathBuilder p;
@@ -1239,15 +1283,6 @@ TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     const Status so = renderInto(*sGpu, finish(o), cmykFrame, pixels);
     EXPECT_EQ(so.code(), ErrorCode::kUnsupported);
     EXPECT_NE(so.message().find("overprint"), std::string::npos) << so.toString();
-    // An aliased paint: multisampling off for its stencil pass left partial pixels on
-    // llvmpipe, so the GPU refuses it and the daemon renders the job on the CPU.
-    dl::DisplayListBuilder a({0, 0, 64, 64});
-    dl::Paint aliased;
-    aliased.antialias = false;
-    a.fillPath(a.addPath(p), 0, dl::FillRule::kNonZero, a.addPaint(aliased, c));
-    const Status sa = renderInto(*sGpu, finish(a), Frame{}, pixels);
-    EXPECT_EQ(sa.code(), ErrorCode::kUnsupported);
-    EXPECT_NE(sa.message().find("aliased"), std::string::npos) << sa.toString();
 }
 
 // ---- Differential: generated lists, GPU vs CPU, bisected to the first differing command ----
