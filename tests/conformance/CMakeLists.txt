@@ -163,6 +163,7 @@ add_test(NAME conformance.gpu.resvg
 add_test(NAME conformance.gpu.pdfium
   COMMAND tessera-conformance --suite pdfium ${tessera_conformance_gpu_args}
     --include-from ${CMAKE_CURRENT_SOURCE_DIR}/pdfium_paths.txt
+    --include-from ${CMAKE_CURRENT_SOURCE_DIR}/pdfium_transparency.txt
     --out ${CMAKE_CURRENT_BINARY_DIR}/out-gpu-pdfium
     --json ${CMAKE_CURRENT_BINARY_DIR}/conformance-gpu-pdfium.json)
 set_tests_properties(conformance.gpu.resvg conformance.gpu.pdfium PROPERTIES

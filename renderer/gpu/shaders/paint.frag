@@ -4,11 +4,11 @@
 // composites all inks at once. The image and shading math is the CPU reference's
 // (renderer/scene: ImagePaint::shadeRow, ShadingPaint::shadeRow), in the same sample units
 // (0..uMax) with the same rounding, on the same tables the scene prepared.
-const int kSolid = 0, kImage = 1, kImageMask = 2, kShading = 3, kPattern = 4;
+const int kSolid = 0, kImage = 1, kImageMask = 2, kShading = 3, kPattern = 4, kLayer = 5;
 const int kNearest = 0, kBilinear = 1, kBicubic = 2;
 const int kFunction = 0, kAxial = 1, kRadial = 2;
 
-uniform int uPaint;
+uniform int uPaint; // kLayer: uTexels is a single-sample paint layer of the tile's size
 uniform vec4 uColor[8];     // kSolid: the layers' colors; kImageMask: the paint color's layers
 uniform vec2 uOrigin;       // device position of the framebuffer's pixel (0, 0)
 uniform float uMax;         // 255 or 65535: the working samples' range
@@ -197,6 +197,7 @@ vec4 layerColor(int i) {
     vec2 device = floor(gl_FragCoord.xy) + 0.5 + uOrigin;
     vec4 v = uPaint == kShading   ? shadingLayer(device, i)
              : uPaint == kPattern ? patternLayer(device, i)
+             : uPaint == kLayer   ? fetch(ivec2(floor(gl_FragCoord.xy)), i) // a mesh's pixels
                                   : imageLayer(device, i);
     return v / uMax;
 }

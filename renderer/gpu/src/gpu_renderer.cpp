@@ -7,6 +7,7 @@
 #include "tessera/cpu/pattern_painter.h"
 #include "tessera/render/stroke.h"
 #include "tessera/scene/image_paint.h"
+#include "tessera/scene/mesh_paint.h"
 #include "tessera/scene/pattern_period.h"
 #include "tessera/scene/prepared_scene.h"
 #include "tessera/scene/shading_paint.h"
@@ -60,7 +61,7 @@ bool readsBackdrops(const scene::SceneGeometry& geometry) {
 
 /// paint.frag's uPaint values.
 constexpr GLint kPaintSolid = 0, kPaintImage = 1, kPaintImageMask = 2, kPaintShading = 3,
-                kPaintPattern = 4;
+                kPaintPattern = 4, kPaintLayer = 5;
 
 /// RGBA layers of a framebuffer instance for `format`: one for RGB; three inks per layer with
 /// alpha replicated for NChannel (paper §5.2.1).
@@ -187,6 +188,11 @@ class GpuRendererImpl final : public GpuRenderer {
     /// of samples its fans cover per pixel over `r`, in a single-sample texture (the stencil
     /// is reset as it is read).
     Result<GLuint> aliasedCoverage(const IntRect& r);
+    /// A mesh shading's pixels over the tile, drawn into a single-sample layer the cover then
+    /// reads (the paint's working pixels, transparent where no triangle is).
+    Result<FramebufferInstance*> drawMesh(const scene::MeshPaint& mesh);
+    /// The paint layer of the cover in progress (a mesh's), or null.
+    FramebufferInstance* mPaintLayer = nullptr;
     /// The paint program's uniforms and texture for `command`'s paint.
     Status setPaint(const Program& p, const scene::PreparedCommand& command);
     void bindInstance(const FramebufferInstance& instance, uint32_t fbo);
@@ -958,6 +964,76 @@ Result<GLuint> GpuRendererImpl::aliasedCoverage(const IntRect& r) {
     return (*resolve)->texture;
 }
 
+Result<FramebufferInstance*> GpuRendererImpl::drawMesh(const scene::MeshPaint& mesh) {
+    const GlApi& gl = mContext->gl();
+    auto buffer = mScene->meshBuffer(gl, mesh, mKey.layers);
+    if (!buffer) return buffer.status();
+    FramebufferKey key = mKey;
+    key.samples = 1; // a value per pixel centre, as the CPU's
+    auto made = clearedInstance(key);
+    if (!made) return made.status();
+    FramebufferInstance* layer = *made;
+    const Program& p = mPrograms.mesh;
+    gl.UseProgram(p.id);
+    gl.Uniform4f(p[U::kDevice], float(mTileX), float(mTileY), 2.0f / float(mTileW),
+                 2.0f / float(mTileH));
+    gl.Uniform2f(p[U::kOrigin], float(mTileX), float(mTileY));
+    gl.Uniform1i(p[U::kHasFunction], mesh.hasFunction() ? GL_TRUE : GL_FALSE);
+    if (mesh.hasFunction()) {
+        auto table = mScene->texture(gl, &mesh, mesh.table().data(), scene::MeshPaint::kTableEntries,
+                                     1, mesh.pixelBytes(), false, mKey.layers, mKey.deep,
+                                     mInfo.maxTextureSize);
+        if (!table) {
+            mPool.release(layer);
+            return table.status();
+        }
+        gl.ActiveTexture(GL_TEXTURE0);
+        gl.BindTexture(GL_TEXTURE_2D_ARRAY, table->id);
+        gl.Uniform1i(p[U::kTexels], 0);
+        gl.Uniform2i(p[U::kTexSize], GLint(table->width), GLint(table->height));
+        gl.Uniform2f(p[U::kTableDomain], mesh.tableDomain()[0], mesh.tableDomain()[1]);
+    }
+    gl.Uniform1i(p[U::kHasBBox], mesh.hasBBox() ? GL_TRUE : GL_FALSE);
+    const dl::Rect& b = mesh.bbox();
+    gl.Uniform4f(p[U::kBBox], b.x0, b.y0, b.x1, b.y1);
+    const dl::Affine& m = mesh.deviceToShading();
+    gl.Uniform3f(p[U::kToShadingX], m.a, m.c, m.e);
+    gl.Uniform3f(p[U::kToShadingY], m.b, m.d, m.f);
+    gl.Disable(GL_DEPTH_TEST);
+    gl.Disable(GL_STENCIL_TEST);
+    gl.Disable(GL_BLEND);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl.BindVertexArray(buffer->vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, buffer->vbo);
+    const auto stride = GLsizei(buffer->floatsPerVertex * sizeof(float));
+    for (uint32_t f = 0; f < layer->fbos.size(); ++f) {
+        gl.Uniform1i(p[U::kFirstLayer], GLint(f * layer->layersPerFbo));
+        gl.Uniform1i(p[U::kLayerCount], GLint(layer->layersOf(f)));
+        // Attribute 1 + i: t, or the colors of this pass's layer i.
+        for (uint32_t i = 0; i < 8; ++i) {
+            const GLuint attribute = 1 + i;
+            const bool used = mesh.hasFunction() ? i == 0 : i < layer->layersOf(f);
+            if (!used) {
+                gl.DisableVertexAttribArray(attribute);
+                continue;
+            }
+            const size_t offset =
+                mesh.hasFunction() ? 2 : 2 + 4 * size_t(f * layer->layersPerFbo + i);
+            gl.EnableVertexAttribArray(attribute);
+            gl.VertexAttribPointer(attribute, mesh.hasFunction() ? 1 : 4, GL_FLOAT, GL_FALSE,
+                                   stride, reinterpret_cast<const void*>(offset * sizeof(float)));
+        }
+        bindInstance(*layer, f);
+        gl.DrawArrays(GL_TRIANGLES, 0, GLsizei(buffer->vertices));
+    }
+    gl.BindBuffer(GL_ARRAY_BUFFER, 0);
+    gl.BindVertexArray(mScene->vertexArray());
+    gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.Enable(GL_STENCIL_TEST);
+    return layer;
+}
+
 Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& command,
                               GLuint aliasCoverage) {
     const GlApi& gl = mContext->gl();
@@ -984,6 +1060,18 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
         backdrop = copy;
     }
     const bool composes = knockout || backdrop != nullptr;
+    // A mesh shading is drawn first, into a layer of its own that the cover samples.
+    if (const auto* mesh = command.image == dl::kNone
+                               ? dynamic_cast<const scene::MeshPaint*>(
+                                     mGeometry->paintSource(command.paint))
+                               : nullptr) {
+        auto layer = drawMesh(*mesh);
+        if (!layer) {
+            if (copy != nullptr) mPool.release(copy);
+            return layer.status();
+        }
+        mPaintLayer = *layer;
+    }
     const Program& p = !composes           ? mPrograms.paint
                        : mKey.samples > 1 ? mPrograms.paintBlendMs
                                           : mPrograms.paintBlend;
@@ -1009,6 +1097,8 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
     auto done = [&](Status status) {
         gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
         if (copy != nullptr) mPool.release(copy);
+        if (mPaintLayer != nullptr) mPool.release(mPaintLayer);
+        mPaintLayer = nullptr;
         if (aliasCoverage != 0) {
             gl.ActiveTexture(GL_TEXTURE2);
             gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
@@ -1144,6 +1234,12 @@ Status GpuRendererImpl::setPaint(const Program& p, const scene::PreparedCommand&
         const uint32_t n = shading->tableSize();
         const bool function = shading->kind() == Kind::kFunction;
         return bind(shading, shading->table(), n, function ? n : 1, shading->pixelBytes(), false);
+    }
+    if (mPaintLayer != nullptr) {
+        gl.Uniform1i(p[U::kPaint], kPaintLayer);
+        bindLayers(p, U::kTexels, 0, *mPaintLayer);
+        gl.Uniform2i(p[U::kTexSize], GLint(mPaintLayer->key.width), GLint(mPaintLayer->key.height));
+        return Status::ok();
     }
     if (const auto* period =
             dynamic_cast<const scene::PatternPeriod*>(mGeometry->paintSource(command.paint))) {

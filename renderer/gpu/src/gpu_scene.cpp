@@ -1,5 +1,6 @@
 #include "gpu_scene.h"
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 
@@ -64,6 +65,67 @@ void GpuScene::clearTextures(const GlApi* gl) {
     }
     mTextures.clear();
     mWindows.clear();
+    if (gl != nullptr)
+        for (auto& [source, m] : mMeshes) {
+            gl->DeleteVertexArrays(1, &m.vao);
+            gl->DeleteBuffers(1, &m.vbo);
+        }
+    mMeshes.clear();
+}
+
+Result<GpuScene::MeshBuffer> GpuScene::meshBuffer(const GlApi& gl, const scene::MeshPaint& mesh,
+                                                  uint32_t layers) {
+    if (auto found = mMeshes.find(&mesh); found != mMeshes.end()) return found->second;
+    std::vector<float> colors;
+    if (!mesh.hasFunction()) {
+        colors = mesh.outputVertexColors();
+        if (colors.empty() && mesh.triangleCount() > 0)
+            return Status(ErrorCode::kUnsupported,
+                          "a mesh shading whose colors convert non-linearly to the output (they "
+                          "are converted per pixel) is not drawn by the gpu backend yet");
+    }
+    const uint32_t inks = mesh.inks();
+    MeshBuffer m;
+    m.floatsPerVertex = mesh.hasFunction() ? 3 : 2 + 4 * layers;
+    m.vertices = mesh.triangleCount() * 3;
+    std::vector<float> data(size_t(m.vertices) * m.floatsPerVertex, 0.0f);
+    for (uint32_t t = 0; t < mesh.triangleCount(); ++t)
+        for (uint32_t k = 0; k < 3; ++k) {
+            float* out = &data[(size_t(t) * 3 + k) * m.floatsPerVertex];
+            const dl::Point p = mesh.vertex(t, k);
+            out[0] = p.x;
+            out[1] = p.y;
+            if (mesh.hasFunction()) {
+                out[2] = mesh.value(t, k)[0];
+                continue;
+            }
+            // Layer l: inks 3l..3l+2 and alpha (the working samples of paint.frag's layers).
+            const float* c = &colors[size_t(mesh.vertexIndex(t, k)) * (inks + 1)];
+            for (uint32_t l = 0; l < layers; ++l) {
+                for (uint32_t j = 0; j < 3; ++j)
+                    if (3 * l + j < inks) out[2 + 4 * l + j] = c[3 * l + j];
+                out[2 + 4 * l + 3] = c[inks];
+            }
+        }
+    gl.GenVertexArrays(1, &m.vao);
+    gl.GenBuffers(1, &m.vbo);
+    gl.BindVertexArray(m.vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, m.vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(std::max<size_t>(data.size() * sizeof(float), 16)),
+                  data.empty() ? nullptr : data.data(), GL_STATIC_DRAW);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, GLsizei(m.floatsPerVertex * sizeof(float)),
+                           nullptr);
+    gl.BindVertexArray(0);
+    gl.BindBuffer(GL_ARRAY_BUFFER, 0);
+    if (gl.GetError() == GL_OUT_OF_MEMORY) {
+        gl.DeleteVertexArrays(1, &m.vao);
+        gl.DeleteBuffers(1, &m.vbo);
+        return Status(ErrorCode::kOutOfMemory, "the GPU refused a mesh's vertex buffer");
+    }
+    mBytes += data.size() * sizeof(float);
+    mMeshes.emplace(&mesh, m);
+    return m;
 }
 
 Result<GpuScene::Texture> GpuScene::texture(const GlApi& gl, const void* source,

@@ -6,6 +6,7 @@
 
 #include "gl_api.h"
 #include "tessera/dl/status.h"
+#include "tessera/scene/mesh_paint.h"
 #include "tessera/scene/prepared_scene.h"
 
 #include <unordered_map>
@@ -50,6 +51,18 @@ class GpuScene {
                             uint32_t layers, bool deep, uint32_t maxSize,
                             const Window* window = nullptr);
 
+    /// A mesh shading's triangles (paper §7.2; renderer/scene's MeshPaint) as vertices: a
+    /// position, then t (a mesh with a function: floatsPerVertex 3) or the colors of every one
+    /// of the `layers` layers (2 + 4 × layers floats).
+    struct MeshBuffer {
+        GLuint vao = 0, vbo = 0;
+        uint32_t vertices = 0, floatsPerVertex = 0;
+    };
+    /// The buffer of `mesh` (of the uploaded geometry), made on first use. Errors:
+    /// kUnsupported when its colors cannot be converted before they are interpolated (an ICC
+    /// conversion that is not affine over them: the CPU converts per pixel), kOutOfMemory.
+    Result<MeshBuffer> meshBuffer(const GlApi& gl, const scene::MeshPaint& mesh, uint32_t layers);
+
     const Range& range(uint32_t command) const { return mRanges[command]; }
     GLuint vertexArray() const { return mVao; }
     uint64_t bytes() const { return mBytes; }
@@ -62,6 +75,7 @@ class GpuScene {
     std::unordered_map<const void*, Texture> mTextures; ///< of the uploaded geometry
     /// Windows of images over the size limit, the last one asked for per image.
     std::unordered_map<const void*, std::pair<Window, Texture>> mWindows;
+    std::unordered_map<const void*, MeshBuffer> mMeshes; ///< of the uploaded geometry
     std::vector<uint8_t> mStaging;
     void clearTextures(const GlApi* gl);
     GLuint mVao = 0, mVbo = 0;

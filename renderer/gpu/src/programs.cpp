@@ -64,7 +64,8 @@ void locate(const GlApi& gl, Program& p) {
         "uToShadingX", "uToShadingY", "uCoords0",      "uCoords1",  "uExtend", "uHasBBox",
         "uBBox",       "uToDomainX",  "uToDomainY",    "uDomain",   "uBackdrop", "uBlend",
         "uInks",       "uMask",       "uMaskKind",     "uHasTransfer", "uTransfer", "uClearBackdrop",
-        "uNonIsolated", "uGroupAlpha", "uKeepInks", "uAliased", "uAliasCoverage"};
+        "uNonIsolated", "uGroupAlpha", "uKeepInks", "uAliased", "uAliasCoverage",
+        "uHasFunction", "uTableDomain"};
     for (size_t i = 0; i < size_t(U::kCount); ++i)
         p.at[i] = gl.GetUniformLocation(p.id, kNames[i]);
 }
@@ -81,6 +82,7 @@ Status Programs::build(const GlApi& gl, const std::string& cacheDir, const std::
     // paint.frag and composite.frag start with what they share (layers.glsl).
     const std::string paintSource = std::string(k_layers_glsl) + k_paint_frag;
     const std::string compositeSource = std::string(k_layers_glsl) + k_composite_frag;
+    const std::string meshSource = std::string(k_layers_glsl) + k_mesh_frag;
     const char* paintFrag = paintSource.c_str();
     const char* compositeFrag = compositeSource.c_str();
     constexpr const char* kMs = "#define MULTISAMPLE 1\n";
@@ -98,6 +100,7 @@ Status Programs::build(const GlApi& gl, const std::string& cacheDir, const std::
         link(gl, compositeBlend, "composite-blend", k_rect_vert, compositeFrag, kBlend));
     TESSERA_RETURN_IF_ERROR(
         link(gl, compositeBlendMs, "composite-blend-ms", k_rect_vert, compositeFrag, kBlendMs));
+    TESSERA_RETURN_IF_ERROR(link(gl, mesh, "mesh", k_mesh_vert, meshSource.c_str(), ""));
     return Status::ok();
 }
 
@@ -176,7 +179,7 @@ Status Programs::link(const GlApi& gl, Program& program, const char* name, const
 
 void Programs::release(const GlApi& gl) {
     for (Program* p : {&path, &rectStencil, &paint, &paintBlend, &paintBlendMs, &composite,
-                       &compositeMs, &compositeBlend, &compositeBlendMs}) {
+                       &compositeMs, &compositeBlend, &compositeBlendMs, &mesh}) {
         if (p->id != 0) gl.DeleteProgram(p->id);
         *p = Program{};
     }

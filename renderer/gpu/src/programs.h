@@ -57,6 +57,8 @@ enum class U : uint8_t {
     kKeepInks,
     kAliased,
     kAliasCoverage,
+    kHasFunction,
+    kTableDomain,
     kCount
 };
 
@@ -85,6 +87,7 @@ class Programs {
     Program compositeMs; ///< the same over multisample layers, sample by sample
     /// composite.frag with BLEND: a group with a blend mode, against a copy of its parent.
     Program compositeBlend, compositeBlendMs;
+    Program mesh; ///< mesh.vert + mesh.frag: a mesh shading's triangles into a paint layer
     uint32_t cacheHits = 0; ///< programs loaded from the binary cache
     uint32_t compiled = 0;  ///< programs compiled from source
 

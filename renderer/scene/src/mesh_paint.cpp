@@ -554,6 +554,50 @@ dl::Point MeshPaint::vertex(uint32_t t, uint32_t k) const {
             float(std::ldexp(double(f[1]), -mFixedShift))};
 }
 
+std::vector<float> MeshPaint::outputVertexColors() const {
+    if (mHasFunction || mTriangles.empty()) return {};
+    const size_t vertices = mValues.size() / mValueCount;
+    std::vector<float> inks(vertices * mInks);
+    mConverter->convertMany(mSpace, mValues.data(), vertices, inks.data());
+    // Probes: each triangle's centroid and edge midpoints, converted in batches, against the
+    // same mix of its converted vertices.
+    constexpr float kProbe[4][3] = {
+        {1.0f / 3, 1.0f / 3, 1.0f / 3}, {0.5f, 0.5f, 0}, {0, 0.5f, 0.5f}, {0.5f, 0, 0.5f}};
+    constexpr size_t kBatchTriangles = 2048;
+    std::vector<float> probes, mixed, converted;
+    for (size_t first = 0; first < mTriangles.size(); first += kBatchTriangles) {
+        const size_t count = std::min(kBatchTriangles, mTriangles.size() - first);
+        probes.assign(count * 4 * mValueCount, 0.0f);
+        mixed.assign(count * 4 * mInks, 0.0f);
+        for (size_t t = 0; t < count; ++t)
+            for (uint32_t k = 0; k < 4; ++k)
+                for (uint32_t v = 0; v < 3; ++v) {
+                    const uint32_t vertex = mTriangles[first + t].v[v];
+                    const float w = kProbe[k][v];
+                    for (uint32_t j = 0; j < mValueCount; ++j)
+                        probes[(t * 4 + k) * mValueCount + j] +=
+                            w * mValues[size_t(vertex) * mValueCount + j];
+                    for (uint32_t j = 0; j < mInks; ++j)
+                        mixed[(t * 4 + k) * mInks + j] += w * inks[size_t(vertex) * mInks + j];
+                }
+        converted.resize(mixed.size());
+        mConverter->convertMany(mSpace, probes.data(), count * 4, converted.data());
+        for (size_t i = 0; i < mixed.size(); ++i)
+            if (std::fabs(converted[i] - mixed[i]) > kAffineTolerance) return {};
+    }
+    const bool complement = render::isNChannel(mFormat);
+    std::vector<float> out(vertices * (mInks + 1));
+    for (size_t v = 0; v < vertices; ++v) {
+        float* o = &out[v * (mInks + 1)];
+        for (uint32_t j = 0; j < mInks; ++j) {
+            const float ink = inks[v * mInks + j];
+            o[j] = std::clamp(complement ? 1.0f - ink : ink, 0.0f, 1.0f) * mAlpha;
+        }
+        o[mInks] = mAlpha;
+    }
+    return out;
+}
+
 std::span<const float> MeshPaint::value(uint32_t t, uint32_t k) const {
     return std::span<const float>(mValues).subspan(size_t(mTriangles[t].v[k]) * mValueCount,
                                                    mValueCount);

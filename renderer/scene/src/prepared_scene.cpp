@@ -66,26 +66,17 @@ Status unsupported(uint32_t index, const dl::Command& c, const std::string& what
                                          " is not drawn by " + backends + " yet (issue #6)"};
 }
 
-/// Function-based, axial and radial shadings (ShadingPaint) are drawn by both backends, meshes
-/// (MeshPaint, types 4–7) by the CPU only.
-bool isMesh(dl::ShadingKind kind) { return kind >= dl::ShadingKind::kFreeFormTriangles; }
-bool isDrawnShading(dl::ShadingKind kind, render::BackendKind backend) {
-    return !isMesh(kind) || backend != render::BackendKind::kGpu;
-}
 
 Status checkPaint(const dl::DisplayList& list, uint32_t index, const dl::Command& c,
                   render::BackendKind backend, bool drawsPatterns) {
     const dl::Paint& p = list.paint(c.paint);
-    if (p.kind == dl::PaintKind::kShading) {
-        const dl::ShadingKind kind = list.data().shadings[p.shading].kind;
-        if (!isDrawnShading(kind, backend))
-            return unsupported(index, c, std::string("shading (") + dl::shadingKindName(kind) + ")",
-                               backend);
-    }
     if (p.kind == dl::PaintKind::kPattern && !drawsPatterns)
         return unsupported(index, c, "tiling pattern paint", backend);
     return Status::ok();
 }
+
+/// Types 4–7: drawn from a MeshPaint (the others from a ShadingPaint).
+bool isMesh(dl::ShadingKind kind) { return kind >= dl::ShadingKind::kFreeFormTriangles; }
 
 uint64_t nextSerial() {
     static std::atomic<uint64_t> serial{0};

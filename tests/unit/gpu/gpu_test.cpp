@@ -1247,6 +1247,145 @@ TEST_F(GpuTest, AliasedPaintsInsideAnAntialiasedClipMatchTheCpu) {
     }
 }
 
+/// Mesh shadings (PDF 32000-1 §8.7.4.5.5 – §8.7.4.5.8) in `space`: a curved Coons patch that
+/// folds over itself, filled through a star; free-form triangles with a function (t), at
+/// alpha 0.8 with a blend mode; a tensor patch filling the page under a clip.
+dl::DisplayList meshScene(uint32_t space, uint32_t components) {
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    auto corner = [&](int i) {
+        std::vector<float> c(components);
+        for (uint32_t k = 0; k < components; ++k)
+            c[k] = float((i * 3 + int(k) * 5) % 7) / 6.0f;
+        return c;
+    };
+    auto mesh = [&](dl::ShadingKind kind, std::vector<dl::Point> points, std::vector<float> colors,
+                    float alpha, dl::BlendMode blend, uint32_t function = dl::kNone) {
+        dl::Shading s;
+        s.kind = kind;
+        s.space = space;
+        s.meshPoints = std::move(points);
+        s.meshColors = std::move(colors);
+        s.function = function;
+        dl::Paint paint;
+        paint.kind = dl::PaintKind::kShading;
+        paint.alpha = alpha;
+        paint.blend = blend;
+        paint.shading = b.addShading(std::move(s));
+        return b.addPaint(paint);
+    };
+    std::vector<float> corners;
+    for (int i = 0; i < 4; ++i)
+        for (float v : corner(i))
+            corners.push_back(v);
+    // p00 p01 p02 p03 p13 p23 p33 p32 p31 p30 p20 p10: a bulging, folded patch.
+    const std::vector<dl::Point> coons = {{4, 4},   {10, 30}, {2, 50},  {8, 60},
+                                          {30, 70}, {44, 40}, {58, 58}, {62, 36},
+                                          {40, 20}, {60, 6},  {40, 12}, {20, 2}};
+    b.fillPath(b.addPath(star(32, 32, 30)), 0, dl::FillRule::kNonZero,
+               mesh(dl::ShadingKind::kCoonsPatch, coons, corners, 1.0f, dl::BlendMode::kNormal));
+    dl::SampledFunction f;
+    f.inputs = 1;
+    f.outputs = components;
+    f.domain = {0, 1};
+    f.size = {2};
+    for (int i : {1, 2})
+        for (float v : corner(i))
+            f.samples.push_back(v);
+    const uint32_t function = b.addFunction(std::move(f));
+    dl::PathBuilder box;
+    box.rect(30, 2, 32, 30);
+    b.fillPath(b.addPath(box), 0, dl::FillRule::kNonZero,
+               mesh(dl::ShadingKind::kFreeFormTriangles,
+                    {{32, 4}, {62, 10}, {40, 30}, {62, 10}, {40, 30}, {60, 30}}, {0, 1, 0.3f, 1, 0.3f, 0.6f},
+                    0.8f, dl::BlendMode::kMultiply, function));
+    dl::PathBuilder clip;
+    clip.ellipse(20, 48, 16, 12);
+    b.pushClipPath(b.addPath(clip), 0, dl::FillRule::kNonZero);
+    std::vector<dl::Point> tensor = {{0, 34}, {0, 44}, {0, 54}, {0, 64}, {10, 64}, {20, 64},
+                                     {30, 64}, {30, 54}, {30, 44}, {30, 34}, {20, 34}, {10, 34},
+                                     {14, 40}, {8, 58}, {18, 50}, {22, 38}};
+    std::vector<float> tensorCorners;
+    for (int i = 2; i < 6; ++i)
+        for (float v : corner(i))
+            tensorCorners.push_back(v);
+    b.fillShading(mesh(dl::ShadingKind::kTensorPatch, tensor, tensorCorners, 1.0f,
+                       dl::BlendMode::kNormal));
+    b.popClip();
+    return finish(b);
+}
+
+TEST_F(GpuTest, MeshShadingsMatchTheCpu) {
+    // RGB meshes into RGB output and CMYK meshes into CMYK: conversions the vertex colors can
+    // take before they are interpolated.
+    for (auto format : {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8,
+                        render::PixelFormat::kNChannel16}) {
+        const bool nchannel = render::isNChannel(format);
+        Frame f;
+        f.format = format;
+        const GpuCpuDiff d =
+            compare(meshScene(nchannel ? dl::kDeviceCMYK : dl::kDeviceRGB, nchannel ? 4 : 3), f);
+        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << int(format) << ": " << d.describe();
+    }
+    // An RGB mesh into CMYK goes through the ICC profile, which is not affine over its colors:
+    // the CPU converts per pixel, the GPU says so by name.
+    Frame f;
+    f.format = render::PixelFormat::kNChannel8;
+    std::vector<uint8_t> pixels;
+    const Status s = renderInto(*sGpu, meshScene(dl::kDeviceRGB, 3), f, pixels);
+    EXPECT_EQ(s.code(), ErrorCode::kUnsupported) << s.toString();
+    EXPECT_NE(s.message().find("mesh"), std::string::npos) << s.toString();
+}
+
+TEST_F(GpuTest, AMeshIsShadedAsTheCpuShadesItAtEveryPixel) {
+    // A patch larger than the page, then triangles with a function over half of it: no mesh
+    // boundary inside the page but one straight edge, so every pixel is compared (no edge
+    // probes) — smooth color is not hidden as edges. Direct colors and the table, RGB and CMYK.
+    for (auto format : {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8}) {
+        const bool nchannel = render::isNChannel(format);
+        dl::DisplayListBuilder b({0, 0, 64, 64});
+        const uint32_t n = nchannel ? 4 : 3;
+        dl::Shading patch;
+        patch.kind = dl::ShadingKind::kCoonsPatch;
+        patch.space = nchannel ? dl::kDeviceCMYK : dl::kDeviceRGB;
+        patch.meshPoints = {{-8, -8},  {-2, 20}, {-12, 50}, {-8, 72}, {20, 80}, {44, 66},
+                            {72, 72},  {80, 40}, {66, 20},  {72, -8}, {40, -2}, {20, -14}};
+        for (int i = 0; i < 4; ++i)
+            for (uint32_t k = 0; k < n; ++k)
+                patch.meshColors.push_back(float((i * 3 + int(k) * 5) % 7) / 6.0f);
+        dl::Paint paint;
+        paint.kind = dl::PaintKind::kShading;
+        paint.shading = b.addShading(std::move(patch));
+        b.fillShading(b.addPaint(paint));
+        dl::SampledFunction f;
+        f.inputs = 1;
+        f.outputs = n;
+        f.domain = {0, 1};
+        f.size = {2};
+        for (uint32_t k = 0; k < 2 * n; ++k)
+            f.samples.push_back(float(k % 3) / 2.0f);
+        dl::Shading triangles;
+        triangles.kind = dl::ShadingKind::kFreeFormTriangles;
+        triangles.space = nchannel ? dl::kDeviceCMYK : dl::kDeviceRGB;
+        triangles.function = b.addFunction(std::move(f));
+        triangles.meshPoints = {{32, -20}, {90, -20}, {32, 90}, {90, -20}, {32, 90}, {90, 90}};
+        triangles.meshColors = {0, 0.3f, 0.6f, 0.3f, 0.6f, 1};
+        dl::Paint ramp;
+        ramp.kind = dl::PaintKind::kShading;
+        ramp.shading = b.addShading(std::move(triangles));
+        b.fillShading(b.addPaint(ramp));
+        const dl::DisplayList list = finish(b);
+        Frame frame;
+        frame.format = format;
+        std::vector<uint8_t> gpu, cpu;
+        ASSERT_TRUE(renderInto(*sGpu, list, frame, gpu).isOk());
+        ASSERT_TRUE(renderInto(*sCpu, list, frame, cpu).isOk());
+        const GpuCpuDiff d = compareGpuCpu(gpu.data(), cpu.data(), {}, frame.width, frame.height,
+                                           frame.channels(), 1, kAllowedDelta);
+        // The triangles' edge at x = 32 and rounding at cell borders.
+        EXPECT_TRUE(d.passes(kAllowedDelta, 0.03)) << int(format) << ": " << d.describe();
+    }
+}
+
 TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     dl::PathBuilder p;

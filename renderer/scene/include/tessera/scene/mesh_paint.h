@@ -78,6 +78,8 @@ class MeshPaint final : public RowSource {
     /// (b − a) × (c − a) is positive (x right, y down: clockwise on screen); degenerate ones
     /// are left out. A centre on an edge belongs to one triangle by the top-left rule.
     dl::Point vertex(uint32_t t, uint32_t k) const;
+    /// The index of vertex `k` of triangle `t` among the mesh's vertices (outputVertexColors()).
+    uint32_t vertexIndex(uint32_t t, uint32_t k) const { return mTriangles[t].v[k]; }
     /// The interpolated quantity at vertex `k` of triangle `t`: valueCount() floats.
     std::span<const float> value(uint32_t t, uint32_t k) const;
     /// 1 (t) when hasFunction(), else the components of space().
@@ -93,6 +95,17 @@ class MeshPaint final : public RowSource {
     const std::array<float, 2>& tableDomain() const { return mTableDomain; }
     /// The paint's constant alpha, clamped to [0, 1].
     float alpha() const { return mAlpha; }
+    /// The output's ink (or r, g, b) count.
+    uint32_t inks() const { return mInks; }
+    /// For the GPU backend, which converts vertex colors and interpolates the results: each
+    /// vertex's color as working samples in [0, 1] (premultiplied by alpha(), NChannel inks
+    /// complemented; inks() + 1 floats, alpha last), when that gives the pixels shadeRow() gives
+    /// — the conversion is affine over the mesh's colors, to within kAffineTolerance at every
+    /// triangle's centroid and edge midpoints (identity and device-space conversions are). Empty
+    /// when it is not (an ICC conversion across a wide range of colors), and for meshes with a
+    /// function (they have table()).
+    std::vector<float> outputVertexColors() const;
+    static constexpr float kAffineTolerance = 1.0f / 1024.0f;
     uint32_t pixelBytes() const { return mPixelBytes; }
     bool hasBBox() const { return mHasBBox; }
     /// The shading's BBox in shading space, tested at each pixel centre through
