@@ -72,8 +72,8 @@ inline GpuCpuDiff compareGpuCpu(const uint8_t* gpu, const uint8_t* cpuAa,
             // composite differently by a step or two where no boundary is near.
             for (const uint8_t* probe : probes)
                 for (uint32_t c = 0; c < channels && !differs; ++c)
-                    differs = std::abs(int32_t(sample(cpuAa, p, c)) - int32_t(sample(probe, p, c))) >
-                              int32_t(allowed * unit);
+                    differs = std::abs(int32_t(sample(cpuAa, p, c)) -
+                                       int32_t(sample(probe, p, c))) > int32_t(allowed * unit);
             if (!differs) continue;
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx) {

@@ -155,9 +155,8 @@ CpuPatternPainter::build(const dl::DisplayList& list, const dl::Paint& paint,
         }
     }
     const dl::Affine deviceToPeriod = cellToDevice.inverse().then(cellOptions.pageToDevice);
-    return std::unique_ptr<scene::RowSource>(
-        new scene::PatternPeriod(std::move(period), periodW, periodH, pixelBytes, wide,
-                                 deviceToPeriod));
+    return std::unique_ptr<scene::RowSource>(new scene::PatternPeriod(
+        std::move(period), periodW, periodH, pixelBytes, wide, deviceToPeriod));
 }
 
 } // namespace tessera::cpu

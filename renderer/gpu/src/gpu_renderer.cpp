@@ -37,6 +37,17 @@ namespace {
 // list allows up to its maxNestingDepth, 1,024 at most) saves the levels: the depth-stencil is
 // copied aside, the samples inside every clip become level 1 and the rest level 0, and the
 // copy comes back when the clip that started the new run of levels is popped.
+//
+// Transparency (paper §6; PDF 32000-1 §11.3 – §11.7). Normal source-over is fixed-function
+// blending on every layer at once. Anything that reads its backdrop — a blend mode, overprint, a
+// knockout group's element, a group's end with a blend mode or a non-isolated group's backdrop
+// removal — copies the layers under its rectangle aside (glCopyImageSubData, sample for sample)
+// and writes the composite from the shader (layers.glsl: the formulas of blend.h), fixed-function
+// blending off. DESIGN and the paper name KHR_blend_equation_advanced; it blends one RGBA draw
+// buffer, not NChannel's several layers, and has no knockout or group-alpha form, so the copy
+// serves every case alike, on llvmpipe and on NVIDIA. Group alpha (non-isolated groups, a page
+// on paper) lives in a one-layer instance beside the group's layers, fed by an alpha-only pass
+// of each element.
 /// The deepest clip nesting the depth levels hold (level 255 is 255/256 < 1).
 constexpr uint32_t kMaxClipDepth = 254;
 
@@ -182,8 +193,7 @@ class GpuRendererImpl final : public GpuRenderer {
     /// The cover pass of `command` over `r`: its paint where the stencil is non-zero; or, with
     /// `aliasCoverage` (an aliased paint), where that texture's pixel is at least half covered
     /// and inside the clip.
-    Status cover(const IntRect& r, const scene::PreparedCommand& command,
-                 GLuint aliasCoverage = 0);
+    Status cover(const IntRect& r, const scene::PreparedCommand& command, GLuint aliasCoverage = 0);
     /// An aliased paint's coverage (CPU: area coverage thresholded at one half): the fraction
     /// of samples its fans cover per pixel over `r`, in a single-sample texture (the stencil
     /// is reset as it is read).
@@ -323,7 +333,9 @@ class GpuRendererImpl final : public GpuRenderer {
         return mGroups.empty() ? mPaperAlpha : mGroups.back().alpha;
     }
     /// The key of a group-alpha instance: one layer, the tile's size, samples and depth.
-    FramebufferKey alphaKey() const { return {mKey.width, mKey.height, mKey.samples, 1, mKey.deep}; }
+    FramebufferKey alphaKey() const {
+        return {mKey.width, mKey.height, mKey.samples, 1, mKey.deep};
+    }
     /// An instance of `key` cleared to transparent (alpha 0).
     Result<FramebufferInstance*> clearedInstance(const FramebufferKey& key);
     uint32_t mClipDepth = 0;
@@ -667,8 +679,8 @@ Status GpuRendererImpl::saveDepthStencil(bool forMask) {
             bindInstance(top, 0);
             return {ErrorCode::kInternal,
                     std::string("no framebuffer to save clip levels in (") +
-                        (forMask ? "a soft mask's content" : "clips nested deeper than " +
-                                                                 std::to_string(kMaxClipDepth)) +
+                        (forMask ? "a soft mask's content"
+                                 : "clips nested deeper than " + std::to_string(kMaxClipDepth)) +
                         ")"};
         }
         saved.width = key.width;
@@ -889,7 +901,8 @@ void GpuRendererImpl::setLayerColors(const Program& p, const FramebufferInstance
     // The working pixel: RGB r, g, b, a; NChannel the inks (complemented, premultiplied), then
     // alpha, which every layer repeats.
     const render::PixelLayout& layout = mGeometry->layout();
-    const uint32_t inks = render::isNChannel(layout.format) ? 4 + uint32_t(layout.spots.size()) : 3u;
+    const uint32_t inks =
+        render::isNChannel(layout.format) ? 4 + uint32_t(layout.spots.size()) : 3u;
     auto sample = [&](uint32_t c) {
         uint32_t v = mKey.deep ? uint32_t(reinterpret_cast<const uint16_t*>(color)[c]) : color[c];
         return float(v) / float(mSampleMax);
@@ -980,9 +993,9 @@ Result<FramebufferInstance*> GpuRendererImpl::drawMesh(const scene::MeshPaint& m
     gl.Uniform2f(p[U::kOrigin], float(mTileX), float(mTileY));
     gl.Uniform1i(p[U::kHasFunction], mesh.hasFunction() ? GL_TRUE : GL_FALSE);
     if (mesh.hasFunction()) {
-        auto table = mScene->texture(gl, &mesh, mesh.table().data(), scene::MeshPaint::kTableEntries,
-                                     1, mesh.pixelBytes(), false, mKey.layers, mKey.deep,
-                                     mInfo.maxTextureSize);
+        auto table =
+            mScene->texture(gl, &mesh, mesh.table().data(), scene::MeshPaint::kTableEntries, 1,
+                            mesh.pixelBytes(), false, mKey.layers, mKey.deep, mInfo.maxTextureSize);
         if (!table) {
             mPool.release(layer);
             return table.status();
@@ -1061,10 +1074,9 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
     }
     const bool composes = knockout || backdrop != nullptr;
     // A mesh shading is drawn first, into a layer of its own that the cover samples.
-    if (const auto* mesh = command.image == dl::kNone
-                               ? dynamic_cast<const scene::MeshPaint*>(
-                                     mGeometry->paintSource(command.paint))
-                               : nullptr) {
+    if (const auto* mesh = command.image == dl::kNone ? dynamic_cast<const scene::MeshPaint*>(
+                                                            mGeometry->paintSource(command.paint))
+                                                      : nullptr) {
         auto layer = drawMesh(*mesh);
         if (!layer) {
             if (copy != nullptr) mPool.release(copy);
@@ -1072,7 +1084,7 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
         }
         mPaintLayer = *layer;
     }
-    const Program& p = !composes           ? mPrograms.paint
+    const Program& p = !composes          ? mPrograms.paint
                        : mKey.samples > 1 ? mPrograms.paintBlendMs
                                           : mPrograms.paintBlend;
     // A solid paint's working pixel, or an image mask's color, as layer colors.
@@ -1081,8 +1093,9 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
             ? static_cast<const scene::ImagePaint*>(mGeometry->rowSource(command))
             : nullptr;
     const uint8_t* color = image ? (image->isMask() ? image->maskColor().data() : nullptr)
-                           : mGeometry->paintSource(command.paint) ? nullptr
-                                                                   : mGeometry->color(command.paint);
+                           : mGeometry->paintSource(command.paint)
+                               ? nullptr
+                               : mGeometry->color(command.paint);
     auto use = [&](const Program& program) -> Status {
         gl.UseProgram(program.id);
         setRect(program, r);

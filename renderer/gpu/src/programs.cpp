@@ -58,14 +58,15 @@ Result<GLuint> compile(const GlApi& gl, GLenum stage, const char* name, const ch
 
 void locate(const GlApi& gl, Program& p) {
     static constexpr const char* kNames[size_t(U::kCount)] = {
-        "uDevice",     "uRect",       "uDepth",        "uColor",    "uLayers", "uFirstLayer",
-        "uLayerCount", "uOpacity",    "uComplemented", "uPaint",    "uOrigin", "uMax",
-        "uTexels",     "uTexSize",    "uToTexelX",     "uToTexelY", "uFilter", "uShadingKind",
-        "uToShadingX", "uToShadingY", "uCoords0",      "uCoords1",  "uExtend", "uHasBBox",
-        "uBBox",       "uToDomainX",  "uToDomainY",    "uDomain",   "uBackdrop", "uBlend",
-        "uInks",       "uMask",       "uMaskKind",     "uHasTransfer", "uTransfer", "uClearBackdrop",
-        "uNonIsolated", "uGroupAlpha", "uKeepInks", "uAliased", "uAliasCoverage",
-        "uHasFunction", "uTableDomain"};
+        "uDevice",        "uRect",        "uDepth",       "uColor",        "uLayers",
+        "uFirstLayer",    "uLayerCount",  "uOpacity",     "uComplemented", "uPaint",
+        "uOrigin",        "uMax",         "uTexels",      "uTexSize",      "uToTexelX",
+        "uToTexelY",      "uFilter",      "uShadingKind", "uToShadingX",   "uToShadingY",
+        "uCoords0",       "uCoords1",     "uExtend",      "uHasBBox",      "uBBox",
+        "uToDomainX",     "uToDomainY",   "uDomain",      "uBackdrop",     "uBlend",
+        "uInks",          "uMask",        "uMaskKind",    "uHasTransfer",  "uTransfer",
+        "uClearBackdrop", "uNonIsolated", "uGroupAlpha",  "uKeepInks",     "uAliased",
+        "uAliasCoverage", "uHasFunction", "uTableDomain"};
     for (size_t i = 0; i < size_t(U::kCount); ++i)
         p.at[i] = gl.GetUniformLocation(p.id, kNames[i]);
 }

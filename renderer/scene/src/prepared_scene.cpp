@@ -63,9 +63,8 @@ Status unsupported(uint32_t index, const dl::Command& c, const std::string& what
         kind == render::BackendKind::kGpu ? "the gpu backend" : "the cpu or gpu backend";
     return {ErrorCode::kUnsupported, "command " + std::to_string(index) + " (" +
                                          dl::commandTagName(c.tag) + "): " + what +
-                                         " is not drawn by " + backends + " yet (issue #6)"};
+                                         " is not drawn by " + backends + " yet"};
 }
-
 
 Status checkPaint(const dl::DisplayList& list, uint32_t index, const dl::Command& c,
                   render::BackendKind backend, bool drawsPatterns) {

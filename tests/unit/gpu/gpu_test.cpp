@@ -808,8 +808,7 @@ TEST_F(GpuTest, BlendModesAcrossSeveralFramebuffersMatchTheCpu) {
             dl::PathBuilder r;
             r.rect(float(i % 8) * 8, float(i / 8) * 20, 30, 24);
             b.fillPath(b.addPath(r), 0, dl::FillRule::kNonZero,
-                       b.addSolidPaint(space, tint, 0.9f,
-                                       i >= 11 ? mode : dl::BlendMode::kNormal));
+                       b.addSolidPaint(space, tint, 0.9f, i >= 11 ? mode : dl::BlendMode::kNormal));
         }
         b.fillPath(b.addPath(star(32, 32, 28)), 0, dl::FillRule::kNonZero,
                    cmyk(b, 0.2f, 0.6f, 0.1f, 0.3f, 0.8f));
@@ -817,8 +816,8 @@ TEST_F(GpuTest, BlendModesAcrossSeveralFramebuffersMatchTheCpu) {
         f.format = render::PixelFormat::kNChannel8;
         f.spots = spots;
         const GpuCpuDiff d = compare(finish(b), f);
-        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << dl::blendModeName(mode) << ": "
-                                                      << d.describe();
+        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget))
+            << dl::blendModeName(mode) << ": " << d.describe();
     }
 }
 
@@ -892,8 +891,8 @@ dl::DisplayList softMaskScene(dl::SoftMaskKind kind, bool withTransfer, bool nch
 }
 
 TEST_F(GpuTest, SoftMasksMatchTheCpu) {
-    for (auto kind : {dl::SoftMaskKind::kAlpha, dl::SoftMaskKind::kLuminosity,
-                      dl::SoftMaskKind::kLuminance})
+    for (auto kind :
+         {dl::SoftMaskKind::kAlpha, dl::SoftMaskKind::kLuminosity, dl::SoftMaskKind::kLuminance})
         for (bool transfer : {false, true})
             for (auto format :
                  {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8,
@@ -903,8 +902,8 @@ TEST_F(GpuTest, SoftMasksMatchTheCpu) {
                 const GpuCpuDiff d =
                     compare(softMaskScene(kind, transfer, render::isNChannel(format)), f);
                 EXPECT_TRUE(d.passes(kAllowedDelta, kBudget))
-                    << "kind " << int(kind) << " transfer " << transfer << " format "
-                    << int(format) << ": " << d.describe();
+                    << "kind " << int(kind) << " transfer " << transfer << " format " << int(format)
+                    << ": " << d.describe();
             }
 }
 
@@ -1017,10 +1016,10 @@ dl::DisplayList patternScene(bool nchannel) {
     dl::PathBuilder left, right;
     left.rect(36, 2, 26, 28);
     right.rect(2, 40, 30, 22);
-    const std::vector<float> green = nchannel ? std::vector<float>{0.8f, 0, 0.9f, 0.1f}
-                                              : std::vector<float>{0.1f, 0.7f, 0.2f};
-    const std::vector<float> violet = nchannel ? std::vector<float>{0.4f, 0.8f, 0, 0}
-                                               : std::vector<float>{0.5f, 0.1f, 0.8f};
+    const std::vector<float> green =
+        nchannel ? std::vector<float>{0.8f, 0, 0.9f, 0.1f} : std::vector<float>{0.1f, 0.7f, 0.2f};
+    const std::vector<float> violet =
+        nchannel ? std::vector<float>{0.4f, 0.8f, 0, 0} : std::vector<float>{0.5f, 0.1f, 0.8f};
     b.fillPath(b.addPath(left), 0, dl::FillRule::kNonZero, patternPaint(stencil, 1.0f, green));
     b.fillPath(b.addPath(right), 0, dl::FillRule::kNonZero, patternPaint(stencil, 0.8f, violet));
     dl::PathBuilder clip;
@@ -1156,7 +1155,8 @@ TEST_F(GpuTest, NonIsolatedKnockoutAndPaperGroupsMatchTheCpu) {
                   render::PixelFormat::kNChannel16}) {
                 Frame f;
                 f.format = format;
-                const GpuCpuDiff d = compare(groupScene(render::isNChannel(format), paper, blend), f);
+                const GpuCpuDiff d =
+                    compare(groupScene(render::isNChannel(format), paper, blend), f);
                 EXPECT_TRUE(d.passes(kAllowedDelta, kBudget))
                     << "paper " << paper << " group " << dl::blendModeName(blend) << " format "
                     << int(format) << ": " << d.describe();
@@ -1207,7 +1207,8 @@ TEST_F(GpuTest, AliasedPaintsInsideAnAntialiasedClipMatchTheCpu) {
     // Paints with antialias off (SVG shape-rendering: crispEdges, PDF /AntiAlias false): a
     // pixel is painted in full when at least half of it is covered, while the clip around them
     // stays antialiased; one aliased paint blends, one is in a group.
-    for (auto format : {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8}) {
+    for (auto format :
+         {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8}) {
         const bool nchannel = render::isNChannel(format);
         dl::DisplayListBuilder b({0, 0, 64, 64});
         auto paint = [&](float r, float g, float bl, float alpha, bool antialias,
@@ -1278,9 +1279,8 @@ dl::DisplayList meshScene(uint32_t space, uint32_t components) {
         for (float v : corner(i))
             corners.push_back(v);
     // p00 p01 p02 p03 p13 p23 p33 p32 p31 p30 p20 p10: a bulging, folded patch.
-    const std::vector<dl::Point> coons = {{4, 4},   {10, 30}, {2, 50},  {8, 60},
-                                          {30, 70}, {44, 40}, {58, 58}, {62, 36},
-                                          {40, 20}, {60, 6},  {40, 12}, {20, 2}};
+    const std::vector<dl::Point> coons = {{4, 4},   {10, 30}, {2, 50},  {8, 60}, {30, 70}, {44, 40},
+                                          {58, 58}, {62, 36}, {40, 20}, {60, 6}, {40, 12}, {20, 2}};
     b.fillPath(b.addPath(star(32, 32, 30)), 0, dl::FillRule::kNonZero,
                mesh(dl::ShadingKind::kCoonsPatch, coons, corners, 1.0f, dl::BlendMode::kNormal));
     dl::SampledFunction f;
@@ -1296,20 +1296,20 @@ dl::DisplayList meshScene(uint32_t space, uint32_t components) {
     box.rect(30, 2, 32, 30);
     b.fillPath(b.addPath(box), 0, dl::FillRule::kNonZero,
                mesh(dl::ShadingKind::kFreeFormTriangles,
-                    {{32, 4}, {62, 10}, {40, 30}, {62, 10}, {40, 30}, {60, 30}}, {0, 1, 0.3f, 1, 0.3f, 0.6f},
-                    0.8f, dl::BlendMode::kMultiply, function));
+                    {{32, 4}, {62, 10}, {40, 30}, {62, 10}, {40, 30}, {60, 30}},
+                    {0, 1, 0.3f, 1, 0.3f, 0.6f}, 0.8f, dl::BlendMode::kMultiply, function));
     dl::PathBuilder clip;
     clip.ellipse(20, 48, 16, 12);
     b.pushClipPath(b.addPath(clip), 0, dl::FillRule::kNonZero);
-    std::vector<dl::Point> tensor = {{0, 34}, {0, 44}, {0, 54}, {0, 64}, {10, 64}, {20, 64},
+    std::vector<dl::Point> tensor = {{0, 34},  {0, 44},  {0, 54},  {0, 64},  {10, 64}, {20, 64},
                                      {30, 64}, {30, 54}, {30, 44}, {30, 34}, {20, 34}, {10, 34},
-                                     {14, 40}, {8, 58}, {18, 50}, {22, 38}};
+                                     {14, 40}, {8, 58},  {18, 50}, {22, 38}};
     std::vector<float> tensorCorners;
     for (int i = 2; i < 6; ++i)
         for (float v : corner(i))
             tensorCorners.push_back(v);
-    b.fillShading(mesh(dl::ShadingKind::kTensorPatch, tensor, tensorCorners, 1.0f,
-                       dl::BlendMode::kNormal));
+    b.fillShading(
+        mesh(dl::ShadingKind::kTensorPatch, tensor, tensorCorners, 1.0f, dl::BlendMode::kNormal));
     b.popClip();
     return finish(b);
 }
@@ -1340,15 +1340,16 @@ TEST_F(GpuTest, AMeshIsShadedAsTheCpuShadesItAtEveryPixel) {
     // A patch larger than the page, then triangles with a function over half of it: no mesh
     // boundary inside the page but one straight edge, so every pixel is compared (no edge
     // probes) — smooth color is not hidden as edges. Direct colors and the table, RGB and CMYK.
-    for (auto format : {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8}) {
+    for (auto format :
+         {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8}) {
         const bool nchannel = render::isNChannel(format);
         dl::DisplayListBuilder b({0, 0, 64, 64});
         const uint32_t n = nchannel ? 4 : 3;
         dl::Shading patch;
         patch.kind = dl::ShadingKind::kCoonsPatch;
         patch.space = nchannel ? dl::kDeviceCMYK : dl::kDeviceRGB;
-        patch.meshPoints = {{-8, -8},  {-2, 20}, {-12, 50}, {-8, 72}, {20, 80}, {44, 66},
-                            {72, 72},  {80, 40}, {66, 20},  {72, -8}, {40, -2}, {20, -14}};
+        patch.meshPoints = {{-8, -8}, {-2, 20}, {-12, 50}, {-8, 72}, {20, 80}, {44, 66},
+                            {72, 72}, {80, 40}, {66, 20},  {72, -8}, {40, -2}, {20, -14}};
         for (int i = 0; i < 4; ++i)
             for (uint32_t k = 0; k < n; ++k)
                 patch.meshColors.push_back(float((i * 3 + int(k) * 5) % 7) / 6.0f);

@@ -22,8 +22,8 @@ class PatternPeriod final : public RowSource {
   public:
     /// `period`: width × height working pixels of `pixelBytes` (source form), 16-bit samples
     /// when `wide`.
-    PatternPeriod(std::vector<uint8_t> period, uint32_t width, uint32_t height,
-                  uint32_t pixelBytes, bool wide, const dl::Affine& deviceToPeriod)
+    PatternPeriod(std::vector<uint8_t> period, uint32_t width, uint32_t height, uint32_t pixelBytes,
+                  bool wide, const dl::Affine& deviceToPeriod)
         : mPeriod(std::move(period)), mWidth(width), mHeight(height), mPixelBytes(pixelBytes),
           mWide(wide), mDeviceToPeriod(deviceToPeriod) {}
 
