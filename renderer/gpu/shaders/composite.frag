@@ -6,11 +6,13 @@
 uniform sampler2DMSArray uLayers;
 uniform sampler2DMSArray uMask;
 uniform sampler2DMSArray uGroupAlpha;
+uniform sampler2DMSArray uGroupShape;
 #define FETCH(sampler, layer) texelFetch(sampler, ivec3(ivec2(gl_FragCoord.xy), layer), gl_SampleID)
 #else
 uniform sampler2DArray uLayers;
 uniform sampler2DArray uMask;
 uniform sampler2DArray uGroupAlpha;
+uniform sampler2DArray uGroupShape;
 #define FETCH(sampler, layer) texelFetch(sampler, ivec3(ivec2(gl_FragCoord.xy), layer), 0)
 #endif
 uniform float uOpacity;
@@ -39,6 +41,11 @@ float maskValue() {
 // A non-isolated group (§11.4.8) started from a copy of its backdrop P0 and kept its own
 // alpha αg beside (uGroupAlpha's A): its result is Pg = Pn − (1 − αg)·P0, alpha αg.
 uniform bool uNonIsolated;
+// A group inside a knockout group kept its shape (uGroupShape's A, 0 or 1 a sample): it is
+// drawn only there (uKnockoutShape, into the knockout group itself), or passed up to a parent
+// that keeps one too (uShapeOnly).
+uniform bool uKnockoutShape;
+uniform bool uShapeOnly;
 
 float gScale; // opacity × mask at this sample
 
@@ -48,9 +55,12 @@ uniform sampler2DMSArray uBackdrop;
 #else
 uniform sampler2DArray uBackdrop;
 #endif
-// The parent's layers, unchanged since the group began: the backdrop, and a non-isolated
-// group's P0.
-vec4 backdropOf(int i) { return premultipliedOf(FETCH(uBackdrop, uFirstLayer + i)); }
+// The parent's layers, unchanged since the group began — the backdrop, and a non-isolated
+// group's P0 — or, into a knockout group, its initial backdrop (transparent: uClearBackdrop).
+uniform bool uClearBackdrop;
+vec4 backdropOf(int i) {
+    return uClearBackdrop ? vec4(0.0) : premultipliedOf(FETCH(uBackdrop, uFirstLayer + i));
+}
 #endif
 
 /// The group's result at output `i`, as P, scaled by opacity and mask (§11.6.5.1: a mask
@@ -76,6 +86,12 @@ vec4 sourceOf(int i) {
 #endif
 
 void main() {
+    if (uKnockoutShape && FETCH(uGroupShape, 0).a < 0.5) discard;
+    if (uShapeOnly) {
+        float shape = FETCH(uGroupShape, 0).a;
+        o0 = o1 = o2 = o3 = o4 = o5 = o6 = o7 = vec4(shape);
+        return;
+    }
     gScale = uOpacity * maskValue();
     o0 = OUT(0);
     o1 = OUT(1);

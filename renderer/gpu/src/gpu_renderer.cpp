@@ -167,6 +167,9 @@ class GpuRendererImpl final : public GpuRenderer {
         /// A non-isolated knockout group's initial backdrop, which each element composites
         /// with (§11.4.6); null: transparent (isolated).
         FramebufferInstance* initial = nullptr;
+        /// A group inside a knockout group keeps its shape (the union of its elements'
+        /// coverage, sample by sample) beside: it knocks out by it. Null otherwise.
+        FramebufferInstance* shape = nullptr;
     };
 
     Result<std::shared_ptr<const scene::SceneGeometry>> build(const dl::DisplayList& list,
@@ -237,7 +240,8 @@ class GpuRendererImpl final : public GpuRenderer {
     /// The composite program's uniforms and textures for ending `open` (layer `group`, mask
     /// layer `mask` or null).
     void setComposite(const Program& p, const IntRect& r, const OpenGroup& open,
-                      const FramebufferInstance& group, const FramebufferInstance* mask);
+                      const FramebufferInstance& group, const FramebufferInstance* mask,
+                      bool knockoutShape);
     /// Unites what the bound program draws over `r` into group alpha `alpha` (the source's
     /// alpha, §11.4.8: αg ∪= α), or replaces it there (`replace`: a knockout group's element).
     void alphaPass(const Program& p, FramebufferInstance& alpha, bool replace, bool resetStencil);
@@ -803,7 +807,7 @@ void GpuRendererImpl::releaseTileState() {
         mPool.release(i);
     mStack.clear();
     for (const OpenGroup& open : mGroups)
-        for (FramebufferInstance* held : {open.alpha, open.initial})
+        for (FramebufferInstance* held : {open.alpha, open.initial, open.shape})
             if (held != nullptr) mPool.release(held);
     mGroups.clear();
     if (mPaperAlpha != nullptr) mPool.release(mPaperAlpha);
@@ -1141,6 +1145,14 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
         if (color != nullptr) setLayerColors(mPrograms.paint, *alpha, 0, color);
         alphaPass(mPrograms.paint, *alpha, knockout, /*resetStencil=*/false);
     }
+    // A group that keeps its shape takes the paint's coverage (1 at every sample it covers).
+    if (group != nullptr && group->shape != nullptr) {
+        if (Status s = use(mPrograms.paint); !s.isOk()) return done(s);
+        gl.Uniform1i(mPrograms.paint[U::kPaint], kPaintSolid);
+        const float one[8][4] = {{1, 1, 1, 1}};
+        gl.Uniform4fv(mPrograms.paint[U::kColor], 8, &one[0][0]);
+        alphaPass(mPrograms.paint, *group->shape, /*replace=*/true, /*resetStencil=*/false);
+    }
     if (Status s = use(p); !s.isOk()) return done(s);
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     if (composes) {
@@ -1360,10 +1372,15 @@ Result<FramebufferInstance*> GpuRendererImpl::renderSoftMask(uint32_t index) {
     mClipDepth = 0;
     // An alpha mask starts transparent, a luminosity mask as its opaque backdrop color BC.
     clearLayers(*layer, mask.kind == dl::SoftMaskKind::kAlpha ? nullptr : mask.backdrop.data());
+    // Nor does the group the mask belongs to, or any around it, reach into its content: the
+    // content's root is an isolated surface of its own (no group alpha, shape or knockout).
+    mGroups.push_back(OpenGroup{});
+    const size_t groups = mGroups.size();
     for (uint32_t i = mask.first; i < mask.first + mask.count; ++i)
         if (!mGeometry->command(i).elided) TESSERA_RETURN_IF_ERROR(drawCommand(i));
-    if (mStack.back() != layer || mClipDepth != 0)
+    if (mStack.back() != layer || mClipDepth != 0 || mGroups.size() != groups)
         return Status(ErrorCode::kInternal, "a soft mask's content left a group or clip open");
+    mGroups.pop_back();
     mStack.pop_back();
     restoreClipLevels();
     return layer;
@@ -1375,33 +1392,50 @@ Status GpuRendererImpl::beginGroup(uint32_t index, const IntRect& r) {
     // copy of its backdrop and keeps its own alpha beside (§11.4.8); the planner marks it so
     // only when something in it blends with that backdrop (GroupPlanner: otherwise the two
     // agree). A knockout group's elements composite with its initial backdrop (§11.4.6).
+    // Inside a knockout group every element, a nested group too, starts from the knockout
+    // group's initial backdrop (§11.4.6): its copy, or transparent; and keeps its shape.
     const scene::PreparedCommand& c = mGeometry->command(index);
-    if (c.keepsShape)
-        return {ErrorCode::kUnsupported,
-                "command " + std::to_string(index) +
-                    " (beginGroup): a group inside a knockout group (it knocks out by its "
-                    "shape) is not drawn by the gpu backend yet"};
-    FramebufferInstance* parent = mStack.back();
+    const OpenGroup* enclosing = mGroups.empty() ? nullptr : &mGroups.back();
+    const FramebufferInstance* backdrop =
+        enclosing != nullptr && enclosing->knockout ? enclosing->initial : mStack.back();
     auto layer = mPool.acquire(mKey);
     if (!layer) return layer.status();
     mStack.push_back(*layer); // released with the stack if what follows fails
     OpenGroup open{float(c.opacity) / 255.0f, c.blend, c.softMask, c.knockout};
+    auto startFrom = [&](FramebufferInstance& target) {
+        if (backdrop != nullptr)
+            copyLayers(*backdrop, target, r);
+        else
+            clearToTransparent(target);
+    };
+    auto release = [&] {
+        for (FramebufferInstance* held : {open.alpha, open.initial, open.shape})
+            if (held != nullptr) mPool.release(held);
+    };
     if (c.nonIsolated) {
-        copyLayers(*parent, **layer, r);
+        startFrom(**layer);
         auto alpha = clearedInstance(alphaKey());
         if (!alpha) return alpha.status();
         open.alpha = *alpha;
         if (c.knockout) {
             auto initial = mPool.acquire(mKey);
             if (!initial) {
-                mPool.release(open.alpha);
+                release();
                 return initial.status();
             }
             open.initial = *initial;
-            copyLayers(*parent, *open.initial, r);
+            startFrom(*open.initial);
         }
     } else {
         clearToTransparent(**layer);
+    }
+    if (c.keepsShape) {
+        auto shape = clearedInstance(alphaKey());
+        if (!shape) {
+            release();
+            return shape.status();
+        }
+        open.shape = *shape;
     }
     mGroups.push_back(open);
     return Status::ok();
@@ -1409,7 +1443,7 @@ Status GpuRendererImpl::beginGroup(uint32_t index, const IntRect& r) {
 
 void GpuRendererImpl::setComposite(const Program& p, const IntRect& r, const OpenGroup& open,
                                    const FramebufferInstance& group,
-                                   const FramebufferInstance* mask) {
+                                   const FramebufferInstance* mask, bool knockoutShape) {
     const GlApi& gl = mContext->gl();
     const render::PixelLayout& layout = mGeometry->layout();
     const bool nchannel = render::isNChannel(layout.format);
@@ -1419,7 +1453,11 @@ void GpuRendererImpl::setComposite(const Program& p, const IntRect& r, const Ope
     // Samplers without a texture of their own still name one of their type (unread).
     bindLayers(p, U::kMask, 1, mask != nullptr ? *mask : group);
     bindLayers(p, U::kGroupAlpha, 3, open.alpha != nullptr ? *open.alpha : group);
+    bindLayers(p, U::kGroupShape, 4, open.shape != nullptr ? *open.shape : group);
     gl.Uniform1i(p[U::kNonIsolated], open.alpha != nullptr ? GL_TRUE : GL_FALSE);
+    gl.Uniform1i(p[U::kKnockoutShape], knockoutShape ? GL_TRUE : GL_FALSE);
+    gl.Uniform1i(p[U::kShapeOnly], GL_FALSE);
+    gl.Uniform1i(p[U::kClearBackdrop], GL_FALSE);
     gl.Uniform1f(p[U::kOpacity], open.opacity);
     gl.Uniform1i(p[U::kComplemented], nchannel ? GL_TRUE : GL_FALSE);
     gl.Uniform1i(p[U::kBlend], GLint(open.blend));
@@ -1443,7 +1481,8 @@ Status GpuRendererImpl::endGroup(const IntRect& r) {
     FramebufferInstance* mask = nullptr;
     FramebufferInstance* backdrop = nullptr;
     auto done = [&](Status status) {
-        for (FramebufferInstance* held : {group, mask, backdrop, open.alpha, open.initial})
+        for (FramebufferInstance* held :
+             {group, mask, backdrop, open.alpha, open.initial, open.shape})
             if (held != nullptr) mPool.release(held);
         return status;
     };
@@ -1452,7 +1491,7 @@ Status GpuRendererImpl::endGroup(const IntRect& r) {
         auto made = renderSoftMask(open.softMask);
         if (!made) {
             // The group's and the mask's layers are released with the stack.
-            for (FramebufferInstance* held : {open.alpha, open.initial})
+            for (FramebufferInstance* held : {open.alpha, open.initial, open.shape})
                 if (held != nullptr) mPool.release(held);
             return made.status();
         }
@@ -1461,33 +1500,48 @@ Status GpuRendererImpl::endGroup(const IntRect& r) {
     mStack.pop_back();
     if (r.isEmpty()) return done(Status::ok());
     const FramebufferInstance& parent = *mStack.back();
-    // A group blend mode reads the parent under the group, and a non-isolated group removes
-    // it (P0, unchanged since the group began): copied aside, as for a paint.
-    if (open.blend != dl::BlendMode::kNormal || open.alpha != nullptr) {
+    const OpenGroup* enclosing = mGroups.empty() ? nullptr : &mGroups.back();
+    // The group as an element of a knockout group (§11.4.6) composites with that group's
+    // initial backdrop (its copy, or transparent) where its shape is, replacing what is there.
+    // Otherwise a group blend mode reads the parent under the group, and a non-isolated group
+    // removes it (P0, unchanged since the group began): copied aside, as for a paint.
+    const bool intoKnockout = enclosing != nullptr && enclosing->knockout;
+    const FramebufferInstance* under = intoKnockout ? enclosing->initial : nullptr;
+    if (!intoKnockout && (open.blend != dl::BlendMode::kNormal || open.alpha != nullptr)) {
         auto copy = mPool.acquire(mKey);
         if (!copy) return done(copy.status());
         backdrop = *copy;
         copyLayers(parent, *backdrop, r);
+        under = backdrop;
     }
+    const bool composes = intoKnockout || under != nullptr;
     const bool multisample = group->key.samples > 1;
     const Program& plain = multisample ? mPrograms.compositeMs : mPrograms.composite;
-    const Program& p = backdrop == nullptr ? plain
-                       : multisample       ? mPrograms.compositeBlendMs
-                                           : mPrograms.compositeBlend;
+    const Program& p = !composes    ? plain
+                       : multisample ? mPrograms.compositeBlendMs
+                                     : mPrograms.compositeBlend;
     gl.Disable(GL_STENCIL_TEST); // the contents were clipped when drawn
     gl.DepthFunc(GL_ALWAYS);
     gl.DepthMask(GL_FALSE);
-    // The parent's own group alpha (a non-isolated parent's, or the paper's) unites with the
-    // alpha of this group's result.
+    // The parent's own group alpha (a non-isolated parent's, or the paper's) takes the alpha
+    // of this group's result: united, or in a knockout group replaced where its shape is.
     if (FramebufferInstance* parentAlpha = topAlpha()) {
-        setComposite(plain, r, open, *group, mask);
-        alphaPass(plain, *parentAlpha, /*replace=*/false, /*resetStencil=*/false);
+        setComposite(plain, r, open, *group, mask, intoKnockout);
+        alphaPass(plain, *parentAlpha, /*replace=*/intoKnockout, /*resetStencil=*/false);
     }
-    setComposite(p, r, open, *group, mask);
+    // A parent that keeps its shape (deeper inside a knockout group) unites this one's.
+    if (enclosing != nullptr && enclosing->shape != nullptr && open.shape != nullptr) {
+        setComposite(plain, r, open, *group, mask, false);
+        gl.Uniform1i(plain[U::kShapeOnly], GL_TRUE);
+        alphaPass(plain, *enclosing->shape, /*replace=*/false, /*resetStencil=*/false);
+    }
+    setComposite(p, r, open, *group, mask, intoKnockout);
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    if (backdrop != nullptr) {
+    if (composes) {
         gl.Disable(GL_BLEND);
-        bindLayers(p, U::kBackdrop, 2, *backdrop);
+        if (under != nullptr) bindLayers(p, U::kBackdrop, 2, *under);
+        gl.Uniform1i(p[U::kBackdrop], 2);
+        gl.Uniform1i(p[U::kClearBackdrop], under == nullptr ? GL_TRUE : GL_FALSE);
     } else {
         gl.Enable(GL_BLEND);
         gl.BlendEquation(GL_FUNC_ADD);
@@ -1499,9 +1553,9 @@ Status GpuRendererImpl::endGroup(const IntRect& r) {
         bindInstance(parent, f);
         gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     }
-    for (GLint unit : {0, 1, 3})
+    for (GLint unit : {0, 1, 3, 4})
         unbindLayers(unit, *group);
-    if (backdrop != nullptr) unbindLayers(2, *backdrop);
+    if (under != nullptr) unbindLayers(2, *under);
     gl.Enable(GL_STENCIL_TEST);
     return done(Status::ok());
 }

@@ -66,7 +66,9 @@ void locate(const GlApi& gl, Program& p) {
         "uToDomainX",     "uToDomainY",   "uDomain",      "uBackdrop",     "uBlend",
         "uInks",          "uMask",        "uMaskKind",    "uHasTransfer",  "uTransfer",
         "uClearBackdrop", "uNonIsolated", "uGroupAlpha",  "uKeepInks",     "uAliased",
-        "uAliasCoverage", "uHasFunction", "uTableDomain"};
+        "uAliasCoverage", "uHasFunction", "uTableDomain", "uGroupShape", "uKnockoutShape",
+        "uShapeOnly"};
+    static_assert(kNames[size_t(U::kCount) - 1] != nullptr, "a uniform of U has no name");
     for (size_t i = 0; i < size_t(U::kCount); ++i)
         p.at[i] = gl.GetUniformLocation(p.id, kNames[i]);
 }

@@ -59,6 +59,9 @@ enum class U : uint8_t {
     kAliasCoverage,
     kHasFunction,
     kTableDomain,
+    kGroupShape,
+    kKnockoutShape,
+    kShapeOnly,
     kCount
 };
 

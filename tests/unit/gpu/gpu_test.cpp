@@ -1387,25 +1387,117 @@ TEST_F(GpuTest, AMeshIsShadedAsTheCpuShadesItAtEveryPixel) {
     }
 }
 
+/// Groups inside knockout groups (PDF 32000-1 §11.4.6): each knocks out by its shape. An
+/// isolated knockout group holds an opacity group of two overlapping rectangles, a non-isolated
+/// group whose element blends (the hard case: its backdrop is the knockout group's initial
+/// one), and a group two levels down; a non-isolated knockout group holds a masked group with a
+/// blend mode.
+dl::DisplayList knockoutNestingScene(bool nchannel) {
+    dl::DisplayListBuilder b({0, 0, 64, 64});
+    auto color = [&](int i, float alpha, dl::BlendMode m = dl::BlendMode::kNormal) {
+        const float v[4] = {0.12f * float(i % 6), 0.85f - 0.18f * float(i % 4),
+                            0.25f + 0.2f * float(i % 3), 0.08f * float(i % 3)};
+        return nchannel ? b.addSolidPaint(dl::kDeviceCMYK, v, alpha, m)
+                        : b.addSolidPaint(dl::kDeviceRGB, v, alpha, m);
+    };
+    auto rect = [&](float x, float y, float w, float h, uint32_t paint) {
+        dl::PathBuilder r;
+        r.rect(x, y, w, h);
+        b.fillPath(b.addPath(r), 0, dl::FillRule::kNonZero, paint);
+    };
+    for (int i = 0; i < 4; ++i)
+        rect(0, 16.0f * float(i), 64, 16, color(i, i == 1 ? 0.6f : 1.0f));
+    dl::Group knockout;
+    knockout.knockout = true;
+    knockout.isolated = true;
+    b.beginGroup(b.addGroup(knockout));
+    rect(2, 2, 30, 20, color(5, 0.8f));
+    dl::Group opacity;
+    opacity.opacity = 0.6f;
+    b.beginGroup(b.addGroup(opacity));
+    rect(10, 6, 16, 16, color(6, 1.0f));
+    rect(18, 12, 16, 16, color(7, 0.7f));
+    b.endGroup();
+    dl::Group nonIsolated;
+    nonIsolated.opacity = 0.9f;
+    b.beginGroup(b.addGroup(nonIsolated));
+    b.fillPath(b.addPath(star(24, 34, 12)), 0, dl::FillRule::kNonZero,
+               color(8, 0.9f, dl::BlendMode::kMultiply));
+    b.endGroup();
+    dl::Group outer, inner;
+    outer.opacity = 0.8f;
+    inner.opacity = 0.7f;
+    b.beginGroup(b.addGroup(outer));
+    b.beginGroup(b.addGroup(inner));
+    rect(4, 20, 14, 14, color(9, 1.0f));
+    b.endGroup();
+    rect(8, 26, 14, 10, color(10, 0.5f));
+    b.endGroup();
+    b.endGroup();
+    knockout.isolated = false;
+    b.beginGroup(b.addGroup(knockout));
+    rect(36, 34, 24, 24, color(11, 0.6f, dl::BlendMode::kScreen));
+    dl::SoftMask mask;
+    mask.kind = dl::SoftMaskKind::kAlpha;
+    mask.content = b.beginSubList();
+    dl::PathBuilder disc;
+    disc.ellipse(48, 46, 12, 10);
+    const float black[1] = {0};
+    b.fillPath(b.addPath(disc), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceGray, black, 0.9f));
+    b.endSubList();
+    dl::Group masked;
+    masked.softMask = b.addSoftMask(std::move(mask));
+    masked.blend = dl::BlendMode::kDifference;
+    b.beginGroup(b.addGroup(masked));
+    rect(40, 38, 22, 20, color(12, 0.8f));
+    b.endGroup();
+    b.endGroup();
+    return finish(b);
+}
+
+TEST_F(GpuTest, GroupsInsideKnockoutGroupsMatchTheCpu) {
+    for (auto format : {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8,
+                        render::PixelFormat::kNChannel16}) {
+        Frame f;
+        f.format = format;
+        const GpuCpuDiff d = compare(knockoutNestingScene(render::isNChannel(format)), f);
+        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << int(format) << ": " << d.describe();
+    }
+}
+
 TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     dl::PathBuilder p;
     p.rect(4, 4, 40, 40);
-    const float c[3] = {1, 0, 0};
-    // A group inside a knockout group knocks out by its shape, which the GPU does not keep.
-    dl::Group knockout, inner;
+    dl::Group knockout;
     knockout.knockout = true;
-    inner.opacity = 0.5f;
-    b.beginGroup(b.addGroup(knockout));
-    b.beginGroup(b.addGroup(inner));
-    b.fillPath(b.addPath(p), 0, dl::FillRule::kNonZero, b.addSolidPaint(dl::kDeviceRGB, c, 0.5f));
-    b.endGroup();
-    b.endGroup();
+    // An image mask painted with a shading.
+    dl::Image stencil;
+    stencil.width = stencil.height = 2;
+    stencil.isMask = true;
+    stencil.bitsPerComponent = 1;
+    stencil.pixels = {0x40, 0x80};
+    dl::Shading ramp;
+    ramp.kind = dl::ShadingKind::kAxial;
+    ramp.space = dl::kDeviceRGB;
+    ramp.coords = {0, 0, 64, 0, 0, 0};
+    dl::SampledFunction rampFunction;
+    rampFunction.inputs = 1;
+    rampFunction.outputs = 3;
+    rampFunction.domain = {0, 1};
+    rampFunction.size = {2};
+    rampFunction.samples = {1, 0, 0, 0, 0, 1};
+    ramp.function = b.addFunction(std::move(rampFunction));
+    dl::Paint shaded;
+    shaded.kind = dl::PaintKind::kShading;
+    shaded.shading = b.addShading(std::move(ramp));
+    b.drawImageMask(b.addImage(stencil), b.addTransform({40, 0, 0, 40, 4, 4}), b.addPaint(shaded));
     const dl::DisplayList list = finish(b);
     std::vector<uint8_t> pixels;
     const Status s = renderInto(*sGpu, list, Frame{}, pixels);
     EXPECT_EQ(s.code(), ErrorCode::kUnsupported);
-    EXPECT_NE(s.message().find("knockout"), std::string::npos) << s.toString();
+    EXPECT_NE(s.message().find("image mask"), std::string::npos) << s.toString();
     EXPECT_NE(s.message().find("gpu backend"), std::string::npos) << s.toString();
     // Overprint inside a knockout group (it would need both the initial and the current
     // backdrop).
