@@ -26,16 +26,16 @@ uniform bool uHasBBox;
 uniform vec4 uBBox;
 uniform vec3 uToDomainX, uToDomainY;
 uniform vec4 uDomain;
+#ifdef ALIASED
 // An aliased paint: drawn only where at least half the pixel's samples are covered (the CPU
-// thresholds area coverage at one half), in full there.
-uniform bool uAliased;
+// thresholds area coverage at one half), in full there. A variant of its own: a shader that
+// may discard loses the early stencil test every other cover relies on.
 uniform sampler2DArray uAliasCoverage;
-
-/// False when this fragment is outside an aliased paint.
-bool inside() {
-    return !uAliased ||
-           texelFetch(uAliasCoverage, ivec3(ivec2(gl_FragCoord.xy), 0), 0).r >= 0.49;
-}
+#define DISCARD_OUTSIDE()                                                                   \
+    if (texelFetch(uAliasCoverage, ivec3(ivec2(gl_FragCoord.xy), 0), 0).r < 0.49) discard
+#else
+#define DISCARD_OUTSIDE()
+#endif
 
 float roundHalfUp(float v) { return floor(v + 0.5); }
 
@@ -226,7 +226,7 @@ vec4 backdropOf(int i) {
 vec4 sourceOf(int i) { return layerColor(i); }
 
 void main() {
-    if (!inside()) discard;
+    DISCARD_OUTSIDE();
     o0 = blendedOutput(0);
     o1 = blendedOutput(1);
     o2 = blendedOutput(2);
@@ -238,7 +238,7 @@ void main() {
 }
 #else
 void main() {
-    if (!inside()) discard;
+    DISCARD_OUTSIDE();
     o0 = layerColor(0);
     o1 = layerColor(1);
     o2 = layerColor(2);

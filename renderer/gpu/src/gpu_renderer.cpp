@@ -952,7 +952,6 @@ Result<GLuint> GpuRendererImpl::aliasedCoverage(const IntRect& r) {
     gl.UseProgram(p.id);
     setRect(p, r);
     gl.Uniform1i(p[U::kPaint], kPaintSolid);
-    gl.Uniform1i(p[U::kAliased], GL_FALSE);
     const float one[8][4] = {{1, 1, 1, 1}};
     gl.Uniform4fv(p[U::kColor], 8, &one[0][0]);
     gl.Uniform1i(p[U::kFirstLayer], 0);
@@ -1088,9 +1087,12 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
         }
         mPaintLayer = *layer;
     }
-    const Program& p = !composes          ? mPrograms.paint
-                       : mKey.samples > 1 ? mPrograms.paintBlendMs
-                                          : mPrograms.paintBlend;
+    const bool aliased = aliasCoverage != 0;
+    const Program& plain = aliased ? mPrograms.paintAliased : mPrograms.paint;
+    const Program& p = !composes ? plain
+                       : mKey.samples > 1
+                           ? (aliased ? mPrograms.paintBlendMsAliased : mPrograms.paintBlendMs)
+                           : (aliased ? mPrograms.paintBlendAliased : mPrograms.paintBlend);
     // A solid paint's working pixel, or an image mask's color, as layer colors.
     const scene::ImagePaint* image =
         command.image != dl::kNone
@@ -1105,7 +1107,6 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
         setRect(program, r);
         gl.Uniform2f(program[U::kOrigin], float(mTileX), float(mTileY));
         gl.Uniform1f(program[U::kMax], float(mSampleMax));
-        gl.Uniform1i(program[U::kAliased], aliasCoverage != 0 ? GL_TRUE : GL_FALSE);
         gl.Uniform1f(program[U::kDepth],
                      aliasCoverage != 0 ? levelDepth(double(mClipDepth) - 0.5) : 0.0f);
         gl.Uniform1i(program[U::kAliasCoverage], 2);
@@ -1141,17 +1142,17 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
     // The group alpha the surface keeps takes the paint's alpha first (the plain program's
     // output alpha is the source's): united, or in a knockout group replaced.
     if (FramebufferInstance* alpha = topAlpha()) {
-        if (Status s = use(mPrograms.paint); !s.isOk()) return done(s);
-        if (color != nullptr) setLayerColors(mPrograms.paint, *alpha, 0, color);
-        alphaPass(mPrograms.paint, *alpha, knockout, /*resetStencil=*/false);
+        if (Status s = use(plain); !s.isOk()) return done(s);
+        if (color != nullptr) setLayerColors(plain, *alpha, 0, color);
+        alphaPass(plain, *alpha, knockout, /*resetStencil=*/false);
     }
     // A group that keeps its shape takes the paint's coverage (1 at every sample it covers).
     if (group != nullptr && group->shape != nullptr) {
-        if (Status s = use(mPrograms.paint); !s.isOk()) return done(s);
-        gl.Uniform1i(mPrograms.paint[U::kPaint], kPaintSolid);
+        if (Status s = use(plain); !s.isOk()) return done(s);
+        gl.Uniform1i(plain[U::kPaint], kPaintSolid);
         const float one[8][4] = {{1, 1, 1, 1}};
-        gl.Uniform4fv(mPrograms.paint[U::kColor], 8, &one[0][0]);
-        alphaPass(mPrograms.paint, *group->shape, /*replace=*/true, /*resetStencil=*/false);
+        gl.Uniform4fv(plain[U::kColor], 8, &one[0][0]);
+        alphaPass(plain, *group->shape, /*replace=*/true, /*resetStencil=*/false);
     }
     if (Status s = use(p); !s.isOk()) return done(s);
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -1517,7 +1518,7 @@ Status GpuRendererImpl::endGroup(const IntRect& r) {
     const bool composes = intoKnockout || under != nullptr;
     const bool multisample = group->key.samples > 1;
     const Program& plain = multisample ? mPrograms.compositeMs : mPrograms.composite;
-    const Program& p = !composes    ? plain
+    const Program& p = !composes     ? plain
                        : multisample ? mPrograms.compositeBlendMs
                                      : mPrograms.compositeBlend;
     gl.Disable(GL_STENCIL_TEST); // the contents were clipped when drawn

@@ -58,16 +58,15 @@ Result<GLuint> compile(const GlApi& gl, GLenum stage, const char* name, const ch
 
 void locate(const GlApi& gl, Program& p) {
     static constexpr const char* kNames[size_t(U::kCount)] = {
-        "uDevice",        "uRect",        "uDepth",       "uColor",        "uLayers",
-        "uFirstLayer",    "uLayerCount",  "uOpacity",     "uComplemented", "uPaint",
-        "uOrigin",        "uMax",         "uTexels",      "uTexSize",      "uToTexelX",
-        "uToTexelY",      "uFilter",      "uShadingKind", "uToShadingX",   "uToShadingY",
-        "uCoords0",       "uCoords1",     "uExtend",      "uHasBBox",      "uBBox",
-        "uToDomainX",     "uToDomainY",   "uDomain",      "uBackdrop",     "uBlend",
-        "uInks",          "uMask",        "uMaskKind",    "uHasTransfer",  "uTransfer",
-        "uClearBackdrop", "uNonIsolated", "uGroupAlpha",  "uKeepInks",     "uAliased",
-        "uAliasCoverage", "uHasFunction", "uTableDomain", "uGroupShape", "uKnockoutShape",
-        "uShapeOnly"};
+        "uDevice",        "uRect",        "uDepth",       "uColor",         "uLayers",
+        "uFirstLayer",    "uLayerCount",  "uOpacity",     "uComplemented",  "uPaint",
+        "uOrigin",        "uMax",         "uTexels",      "uTexSize",       "uToTexelX",
+        "uToTexelY",      "uFilter",      "uShadingKind", "uToShadingX",    "uToShadingY",
+        "uCoords0",       "uCoords1",     "uExtend",      "uHasBBox",       "uBBox",
+        "uToDomainX",     "uToDomainY",   "uDomain",      "uBackdrop",      "uBlend",
+        "uInks",          "uMask",        "uMaskKind",    "uHasTransfer",   "uTransfer",
+        "uClearBackdrop", "uNonIsolated", "uGroupAlpha",  "uKeepInks",      "uAliasCoverage",
+        "uHasFunction",   "uTableDomain", "uGroupShape",  "uKnockoutShape", "uShapeOnly"};
     static_assert(kNames[size_t(U::kCount) - 1] != nullptr, "a uniform of U has no name");
     for (size_t i = 0; i < size_t(U::kCount); ++i)
         p.at[i] = gl.GetUniformLocation(p.id, kNames[i]);
@@ -97,6 +96,13 @@ Status Programs::build(const GlApi& gl, const std::string& cacheDir, const std::
     TESSERA_RETURN_IF_ERROR(link(gl, paintBlend, "paint-blend", k_rect_vert, paintFrag, kBlend));
     TESSERA_RETURN_IF_ERROR(
         link(gl, paintBlendMs, "paint-blend-ms", k_rect_vert, paintFrag, kBlendMs));
+    TESSERA_RETURN_IF_ERROR(
+        link(gl, paintAliased, "paint-aliased", k_rect_vert, paintFrag, "#define ALIASED 1\n"));
+    TESSERA_RETURN_IF_ERROR(link(gl, paintBlendAliased, "paint-blend-aliased", k_rect_vert,
+                                 paintFrag, "#define BLEND 1\n#define ALIASED 1\n"));
+    TESSERA_RETURN_IF_ERROR(link(gl, paintBlendMsAliased, "paint-blend-ms-aliased", k_rect_vert,
+                                 paintFrag,
+                                 "#define BLEND 1\n#define MULTISAMPLE 1\n#define ALIASED 1\n"));
     TESSERA_RETURN_IF_ERROR(link(gl, composite, "composite", k_rect_vert, compositeFrag, ""));
     TESSERA_RETURN_IF_ERROR(link(gl, compositeMs, "composite-ms", k_rect_vert, compositeFrag, kMs));
     TESSERA_RETURN_IF_ERROR(
@@ -181,8 +187,9 @@ Status Programs::link(const GlApi& gl, Program& program, const char* name, const
 }
 
 void Programs::release(const GlApi& gl) {
-    for (Program* p : {&path, &rectStencil, &paint, &paintBlend, &paintBlendMs, &composite,
-                       &compositeMs, &compositeBlend, &compositeBlendMs, &mesh}) {
+    for (Program* p : {&path, &rectStencil, &paint, &paintBlend, &paintBlendMs, &paintAliased,
+                       &paintBlendAliased, &paintBlendMsAliased, &composite, &compositeMs,
+                       &compositeBlend, &compositeBlendMs, &mesh}) {
         if (p->id != 0) gl.DeleteProgram(p->id);
         *p = Program{};
     }

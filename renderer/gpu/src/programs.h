@@ -55,7 +55,6 @@ enum class U : uint8_t {
     kNonIsolated,
     kGroupAlpha,
     kKeepInks,
-    kAliased,
     kAliasCoverage,
     kHasFunction,
     kTableDomain,
@@ -86,6 +85,9 @@ class Programs {
     /// paint.frag with BLEND: covers of a paint with a blend mode, against a copy of the
     /// target's layers (single-sample; Ms: multisample, sample by sample).
     Program paintBlend, paintBlendMs;
+    /// The three with ALIASED: an aliased paint's covers, drawn where its coverage texture
+    /// says (the others keep the early stencil test, which a shader that discards loses).
+    Program paintAliased, paintBlendAliased, paintBlendMsAliased;
     Program composite;   ///< rect.vert + composite.frag, single-sample layers
     Program compositeMs; ///< the same over multisample layers, sample by sample
     /// composite.frag with BLEND: a group with a blend mode, against a copy of its parent.
