@@ -342,6 +342,8 @@ class GpuRendererImpl final : public GpuRenderer {
     }
     /// An instance of `key` cleared to transparent (alpha 0).
     Result<FramebufferInstance*> clearedInstance(const FramebufferKey& key);
+    /// Clears every layer of `instance` to `rgba`.
+    void fillLayers(const FramebufferInstance& instance, const float rgba[4]);
     uint32_t mClipDepth = 0;
     /// Clip levels saved aside (kMaxClipDepth reached): a depth-stencil renderbuffer and its
     /// FBO each, kept across renders; the first mSavedClipCount hold this tile's saved runs.
@@ -833,12 +835,7 @@ Status GpuRendererImpl::renderTile(uint32_t tile, const render::RenderTarget& ta
         // The page group is non-isolated over opaque paper (P0 = 1 in every additive channel;
         // NChannel Y = 1): the tile starts as paper, with the page's group alpha beside.
         const GLfloat paper[4] = {1, 1, 1, 1};
-        gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-        for (uint32_t f = 0; f < (*base)->fbos.size(); ++f) {
-            bindInstance(**base, f);
-            for (uint32_t i = 0; i < (*base)->layersOf(f); ++i)
-                gl.ClearBufferfv(GL_COLOR, GLint(i), paper);
-        }
+        fillLayers(**base, paper);
         auto alpha = clearedInstance(alphaKey());
         if (!alpha) return alpha.status();
         mPaperAlpha = *alpha;
@@ -889,15 +886,19 @@ void GpuRendererImpl::stencilFans(uint32_t index, dl::FillRule rule, bool clippe
 Result<FramebufferInstance*> GpuRendererImpl::clearedInstance(const FramebufferKey& key) {
     auto made = mPool.acquire(key);
     if (!made) return made.status();
-    const GlApi& gl = mContext->gl();
     const float zero[4] = {0, 0, 0, 0};
-    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    for (uint32_t f = 0; f < (*made)->fbos.size(); ++f) {
-        bindInstance(**made, f);
-        for (uint32_t i = 0; i < (*made)->layersOf(f); ++i)
-            gl.ClearBufferfv(GL_COLOR, GLint(i), zero);
-    }
+    fillLayers(**made, zero);
     return made;
+}
+
+void GpuRendererImpl::fillLayers(const FramebufferInstance& instance, const float rgba[4]) {
+    const GlApi& gl = mContext->gl();
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    for (uint32_t f = 0; f < instance.fbos.size(); ++f) {
+        bindInstance(instance, f);
+        for (uint32_t i = 0; i < instance.layersOf(f); ++i)
+            gl.ClearBufferfv(GL_COLOR, GLint(i), rgba);
+    }
 }
 
 void GpuRendererImpl::setLayerColors(const Program& p, const FramebufferInstance& instance,

@@ -107,6 +107,18 @@ class GpuTest : public ::testing::Test {
                              f.bytesPerSample(), kAllowedDelta);
     }
 
+    /// compare() of `scene(nchannel)` in RGB, CMYK 8-bit and CMYK 16-bit, each within the
+    /// tolerance.
+    template <typename Scene> static void expectEveryFormatMatches(Scene scene) {
+        for (auto format : {render::PixelFormat::kRgba8Premultiplied,
+                            render::PixelFormat::kNChannel8, render::PixelFormat::kNChannel16}) {
+            Frame f;
+            f.format = format;
+            const GpuCpuDiff d = compare(scene(render::isNChannel(format)), f);
+            EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << int(format) << ": " << d.describe();
+        }
+    }
+
     static gpu::GpuRenderer* sGpu;
     static render::Renderer* sCpu;
 };
@@ -1030,15 +1042,7 @@ dl::DisplayList patternScene(bool nchannel) {
     return finish(b);
 }
 
-TEST_F(GpuTest, TilingPatternsMatchTheCpu) {
-    for (auto format : {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8,
-                        render::PixelFormat::kNChannel16}) {
-        Frame f;
-        f.format = format;
-        const GpuCpuDiff d = compare(patternScene(render::isNChannel(format)), f);
-        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << int(format) << ": " << d.describe();
-    }
-}
+TEST_F(GpuTest, TilingPatternsMatchTheCpu) { expectEveryFormatMatches(patternScene); }
 
 TEST_F(GpuTest, APatternsPeriodIsSampledAsTheCpuSamplesIt) {
     // A rotated pattern whose cell is a ramp filling its step, over the whole page: no path
@@ -1457,13 +1461,7 @@ dl::DisplayList knockoutNestingScene(bool nchannel) {
 }
 
 TEST_F(GpuTest, GroupsInsideKnockoutGroupsMatchTheCpu) {
-    for (auto format : {render::PixelFormat::kRgba8Premultiplied, render::PixelFormat::kNChannel8,
-                        render::PixelFormat::kNChannel16}) {
-        Frame f;
-        f.format = format;
-        const GpuCpuDiff d = compare(knockoutNestingScene(render::isNChannel(format)), f);
-        EXPECT_TRUE(d.passes(kAllowedDelta, kBudget)) << int(format) << ": " << d.describe();
-    }
+    expectEveryFormatMatches(knockoutNestingScene);
 }
 
 TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
