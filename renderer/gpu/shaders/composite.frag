@@ -79,6 +79,7 @@ vec4 sourceOf(int i) {
 }
 
 #ifdef BLEND
+vec4 keptOf(int i) { return backdropOf(i); } // groups keep no inks (uKeepInks is 0)
 #define OUT(i) blendedOutput(i)
 #else
 // Premultiplied source for the fixed-function source-over.

@@ -49,9 +49,12 @@ bool kept(int ink) {
                     : ink < 64 && ((uKeepInks.y >> uint(ink - 32)) & 1u) != 0u;
 }
 
-// The backdrop and source of output `i` of this pass as P: the including shader defines them.
+// The backdrop and source of output `i` of this pass as P, and what its kept inks keep (the
+// surface as it was: the backdrop, except in a knockout group): the including shader defines
+// them.
 vec4 backdropOf(int i);
 vec4 sourceOf(int i);
+vec4 keptOf(int i);
 
 float screen(float cb, float cs) { return cb + cs - cb * cs; }
 float hardLight(float cb, float cs) { return cs <= 0.5 ? cb * 2.0 * cs : screen(cb, 2.0 * cs - 1.0); }
@@ -132,12 +135,13 @@ vec4 composited(vec4 b, vec4 s, int layer) {
 
 vec4 blended(int i) {
     int layer = uFirstLayer + i;
-    vec4 b = backdropOf(i);
-    vec4 r = composited(b, sourceOf(i), layer);
+    vec4 r = composited(backdropOf(i), sourceOf(i), layer);
     // A kept channel keeps its stored ink Y = P + (1 − α) as the alpha changes.
-    if (uKeepInks != uvec2(0u))
+    if (uKeepInks != uvec2(0u)) {
+        vec4 was = keptOf(i);
         for (int c = 0; c < 3; ++c)
-            if (layer * 3 + c < uInks && kept(layer * 3 + c)) r[c] = b[c] + (r.a - b.a);
+            if (layer * 3 + c < uInks && kept(layer * 3 + c)) r[c] = was[c] + (r.a - was.a);
+    }
     return r;
 }
 

@@ -225,6 +225,18 @@ vec4 backdropOf(int i) {
 #endif
 vec4 sourceOf(int i) { return layerColor(i); }
 
+// Overprint in a knockout group: the kept inks keep the surface's (a copy of it), not the
+// initial backdrop's.
+uniform bool uKeepFromCurrent;
+#ifdef MULTISAMPLE
+uniform sampler2DMSArray uCurrent;
+#define CURRENT(i) texelFetch(uCurrent, ivec3(ivec2(gl_FragCoord.xy), uFirstLayer + (i)), gl_SampleID)
+#else
+uniform sampler2DArray uCurrent;
+#define CURRENT(i) texelFetch(uCurrent, ivec3(ivec2(gl_FragCoord.xy), uFirstLayer + (i)), 0)
+#endif
+vec4 keptOf(int i) { return uKeepFromCurrent ? premultipliedOf(CURRENT(i)) : backdropOf(i); }
+
 void main() {
     DISCARD_OUTSIDE();
     o0 = blendedOutput(0);

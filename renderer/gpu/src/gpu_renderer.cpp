@@ -1063,19 +1063,19 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
     // a knockout group's initial one (§11.4.6; none: transparent), or — for a blend mode other
     // than Normal (§11.3.5) — the layers under the cover, copied aside first. The pass then
     // writes the composite itself.
-    // Overprint (§11.7.4) keeps some inks as they were: the pass composites itself too.
-    if (knockout && command.keepInks != 0)
-        return {ErrorCode::kUnsupported,
-                "an overprinting paint in a knockout group is not drawn by the gpu backend yet"};
+    // Overprint (§11.7.4) keeps some inks as they were: the pass composites itself too, and
+    // in a knockout group keeps them from a copy of the surface (the backdrop there is the
+    // group's initial one).
     FramebufferInstance* copy = nullptr;
     const FramebufferInstance* backdrop = knockout ? group->initial : nullptr;
-    if (!knockout && (command.blend != dl::BlendMode::kNormal || command.keepInks != 0)) {
+    if (command.keepInks != 0 || (!knockout && command.blend != dl::BlendMode::kNormal)) {
         auto made = mPool.acquire(mKey);
         if (!made) return made.status();
         copy = *made;
         copyLayers(instance, *copy, r);
-        backdrop = copy;
+        if (!knockout) backdrop = copy;
     }
+    const bool keepFromCopy = knockout && copy != nullptr;
     const bool composes = knockout || backdrop != nullptr;
     // A mesh shading is drawn first, into a layer of its own that the cover samples.
     if (const auto* mesh = command.image == dl::kNone ? dynamic_cast<const scene::MeshPaint*>(
@@ -1167,6 +1167,9 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
         gl.Uniform1i(p[U::kComplemented], nchannel ? GL_TRUE : GL_FALSE);
         gl.Uniform2ui(p[U::kKeepInks], GLuint(command.keepInks & 0xFFFFFFFFu),
                       GLuint(command.keepInks >> 32));
+        gl.Uniform1i(p[U::kKeepFromCurrent], keepFromCopy ? GL_TRUE : GL_FALSE);
+        gl.Uniform1i(p[U::kCurrent], 3);
+        if (keepFromCopy) bindLayers(p, U::kCurrent, 3, *copy);
     } else {
         gl.Enable(GL_BLEND);
         gl.BlendEquation(GL_FUNC_ADD);
@@ -1182,6 +1185,7 @@ Status GpuRendererImpl::cover(const IntRect& r, const scene::PreparedCommand& co
         gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     }
     if (backdrop != nullptr) unbindLayers(1, *backdrop);
+    if (keepFromCopy) unbindLayers(3, *copy);
     return done(Status::ok());
 }
 

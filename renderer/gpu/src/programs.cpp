@@ -57,16 +57,30 @@ Result<GLuint> compile(const GlApi& gl, GLenum stage, const char* name, const ch
 }
 
 void locate(const GlApi& gl, Program& p) {
-    static constexpr const char* kNames[size_t(U::kCount)] = {
-        "uDevice",        "uRect",        "uDepth",       "uColor",         "uLayers",
-        "uFirstLayer",    "uLayerCount",  "uOpacity",     "uComplemented",  "uPaint",
-        "uOrigin",        "uMax",         "uTexels",      "uTexSize",       "uToTexelX",
-        "uToTexelY",      "uFilter",      "uShadingKind", "uToShadingX",    "uToShadingY",
-        "uCoords0",       "uCoords1",     "uExtend",      "uHasBBox",       "uBBox",
-        "uToDomainX",     "uToDomainY",   "uDomain",      "uBackdrop",      "uBlend",
-        "uInks",          "uMask",        "uMaskKind",    "uHasTransfer",   "uTransfer",
-        "uClearBackdrop", "uNonIsolated", "uGroupAlpha",  "uKeepInks",      "uAliasCoverage",
-        "uHasFunction",   "uTableDomain", "uGroupShape",  "uKnockoutShape", "uShapeOnly"};
+    static constexpr const char* kNames[size_t(U::kCount)] = {"uDevice",       "uRect",
+                                                              "uDepth",        "uColor",
+                                                              "uLayers",       "uFirstLayer",
+                                                              "uLayerCount",   "uOpacity",
+                                                              "uComplemented", "uPaint",
+                                                              "uOrigin",       "uMax",
+                                                              "uTexels",       "uTexSize",
+                                                              "uToTexelX",     "uToTexelY",
+                                                              "uFilter",       "uShadingKind",
+                                                              "uToShadingX",   "uToShadingY",
+                                                              "uCoords0",      "uCoords1",
+                                                              "uExtend",       "uHasBBox",
+                                                              "uBBox",         "uToDomainX",
+                                                              "uToDomainY",    "uDomain",
+                                                              "uBackdrop",     "uBlend",
+                                                              "uInks",         "uMask",
+                                                              "uMaskKind",     "uHasTransfer",
+                                                              "uTransfer",     "uClearBackdrop",
+                                                              "uNonIsolated",  "uGroupAlpha",
+                                                              "uKeepInks",     "uAliasCoverage",
+                                                              "uHasFunction",  "uTableDomain",
+                                                              "uGroupShape",   "uKnockoutShape",
+                                                              "uShapeOnly",    "uKeepFromCurrent",
+                                                              "uCurrent"};
     static_assert(kNames[size_t(U::kCount) - 1] != nullptr, "a uniform of U has no name");
     for (size_t i = 0; i < size_t(U::kCount); ++i)
         p.at[i] = gl.GetUniformLocation(p.id, kNames[i]);

@@ -61,6 +61,8 @@ enum class U : uint8_t {
     kGroupShape,
     kKnockoutShape,
     kShapeOnly,
+    kKeepFromCurrent,
+    kCurrent,
     kCount
 };
 

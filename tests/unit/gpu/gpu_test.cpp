@@ -1199,6 +1199,22 @@ TEST_F(GpuTest, OverprintMatchesTheCpu) {
                    paint(dl::kDeviceCMYK, {0, 0.6f, 0, 0.2f}, 0, 1.0f));
         b.fillPath(b.addPath(star(48, 50, 12)), 0, dl::FillRule::kNonZero,
                    paint(dl::kDeviceCMYK, {0.3f, 0, 0, 0.5f}, 1, 0.9f, dl::BlendMode::kMultiply));
+        // In knockout groups, isolated and not: the kept inks keep the surface's, the others
+        // knock out what the group painted before.
+        for (bool isolated : {true, false}) {
+            dl::Group knockout;
+            knockout.knockout = true;
+            knockout.isolated = isolated;
+            b.beginGroup(b.addGroup(knockout));
+            dl::PathBuilder first;
+            first.rect(isolated ? 2 : 34, 2, 26, 16);
+            b.fillPath(b.addPath(first), 0, dl::FillRule::kNonZero,
+                       cmyk(b, 0, 0.7f, 0.2f, 0, 0.9f));
+            b.fillPath(b.addPath(star(isolated ? 16 : 48, 12, 10)), 0, dl::FillRule::kNonZero,
+                       paint(dl::kDeviceCMYK, {0.6f, 0, 0, 0.1f}, 1, 0.8f,
+                             isolated ? dl::BlendMode::kNormal : dl::BlendMode::kScreen));
+            b.endGroup();
+        }
         Frame f;
         f.format = format;
         f.spots = {"Spot Green"};
@@ -1497,22 +1513,6 @@ TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     EXPECT_EQ(s.code(), ErrorCode::kUnsupported);
     EXPECT_NE(s.message().find("image mask"), std::string::npos) << s.toString();
     EXPECT_NE(s.message().find("gpu backend"), std::string::npos) << s.toString();
-    // Overprint inside a knockout group (it would need both the initial and the current
-    // backdrop).
-    dl::DisplayListBuilder o({0, 0, 64, 64});
-    dl::Paint overprint;
-    overprint.overprint = true;
-    overprint.overprintMode = 1; // the zero components' inks are kept
-    overprint.space = dl::kDeviceCMYK;
-    const float ink[4] = {0.5f, 0, 0, 0};
-    o.beginGroup(o.addGroup(knockout));
-    o.fillPath(o.addPath(p), 0, dl::FillRule::kNonZero, o.addPaint(overprint, ink));
-    o.endGroup();
-    Frame cmykFrame;
-    cmykFrame.format = render::PixelFormat::kNChannel8;
-    const Status so = renderInto(*sGpu, finish(o), cmykFrame, pixels);
-    EXPECT_EQ(so.code(), ErrorCode::kUnsupported);
-    EXPECT_NE(so.message().find("overprint"), std::string::npos) << so.toString();
 }
 
 // ---- Differential: generated lists, GPU vs CPU, bisected to the first differing command ----
