@@ -9,6 +9,7 @@
 #include "tessera/dl/builder.h"
 #include "tessera/gpu/gpu_renderer.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -140,6 +141,29 @@ uint32_t rgb(dl::DisplayListBuilder& b, float r, float g, float bl, float alpha 
 uint32_t cmyk(dl::DisplayListBuilder& b, float c, float m, float y, float k, float alpha = 1.0f) {
     const float v[4] = {c, m, y, k};
     return b.addSolidPaint(dl::kDeviceCMYK, v, alpha);
+}
+
+/// An axial shading paint along `line` (x0, y0, x1, y1) from RGB `from` to `to`, unextended.
+uint32_t axialPaint(dl::DisplayListBuilder& b, std::array<float, 4> line, std::array<float, 3> from,
+                    std::array<float, 3> to, float alpha = 1.0f,
+                    dl::BlendMode blend = dl::BlendMode::kNormal) {
+    dl::Shading ramp;
+    ramp.kind = dl::ShadingKind::kAxial;
+    ramp.space = dl::kDeviceRGB;
+    ramp.coords = {line[0], line[1], line[2], line[3], 0, 0};
+    dl::SampledFunction f;
+    f.inputs = 1;
+    f.outputs = 3;
+    f.domain = {0, 1};
+    f.size = {2};
+    f.samples = {from[0], from[1], from[2], to[0], to[1], to[2]};
+    ramp.function = b.addFunction(std::move(f));
+    dl::Paint paint;
+    paint.kind = dl::PaintKind::kShading;
+    paint.shading = b.addShading(std::move(ramp));
+    paint.alpha = alpha;
+    paint.blend = blend;
+    return b.addPaint(paint);
 }
 
 /// A five-pointed star (self-intersecting: nonzero fills the centre, even-odd does not).
@@ -746,25 +770,10 @@ dl::DisplayList blendScene(dl::BlendMode mode, bool nchannel) {
                    color(i, i == 3 ? 0.6f : 1.0f, dl::BlendMode::kNormal));
     }
     b.fillPath(b.addPath(star(20, 20, 18)), 0, dl::FillRule::kNonZero, color(5, 0.9f, mode));
-    dl::Shading shading;
-    shading.kind = dl::ShadingKind::kAxial;
-    shading.space = dl::kDeviceRGB;
-    shading.coords = {30, 4, 60, 30, 0, 0};
-    dl::SampledFunction f;
-    f.inputs = 1;
-    f.outputs = 3;
-    f.domain = {0, 1};
-    f.size = {2};
-    f.samples = {1, 0.2f, 0, 0, 0.4f, 1};
-    shading.function = b.addFunction(std::move(f));
-    dl::Paint paint;
-    paint.kind = dl::PaintKind::kShading;
-    paint.shading = b.addShading(std::move(shading));
-    paint.alpha = 0.85f;
-    paint.blend = mode;
     dl::PathBuilder box;
     box.rect(34, 4, 26, 26);
-    b.fillPath(b.addPath(box), 0, dl::FillRule::kNonZero, b.addPaint(paint));
+    b.fillPath(b.addPath(box), 0, dl::FillRule::kNonZero,
+               axialPaint(b, {30, 4, 60, 30}, {1, 0.2f, 0}, {0, 0.4f, 1}, 0.85f, mode));
     if (nchannel) {
         const uint32_t space = addSeparation(b, "Spot Orange", {0, 0.5f, 1, 0});
         const float tint[1] = {0.7f};
@@ -982,23 +991,10 @@ dl::DisplayList patternScene(bool nchannel) {
         [&] {
             // A steep gradient under the shapes: between texel centres the period is mixed
             // bilinearly, which interior pixels show.
-            dl::Shading ramp;
-            ramp.kind = dl::ShadingKind::kAxial;
-            ramp.space = dl::kDeviceRGB;
-            ramp.coords = {0, 0, 10, 0, 0, 0};
-            dl::SampledFunction f;
-            f.inputs = 1;
-            f.outputs = 3;
-            f.domain = {0, 1};
-            f.size = {2};
-            f.samples = {1, 1, 0, 0, 0.2f, 0.6f};
-            ramp.function = b.addFunction(std::move(f));
-            dl::Paint shade;
-            shade.kind = dl::PaintKind::kShading;
-            shade.shading = b.addShading(std::move(ramp));
             dl::PathBuilder cell;
             cell.rect(0, 0, 10, 9);
-            b.fillPath(b.addPath(cell), 0, dl::FillRule::kNonZero, b.addPaint(shade));
+            b.fillPath(b.addPath(cell), 0, dl::FillRule::kNonZero,
+                       axialPaint(b, {0, 0, 10, 0}, {1, 1, 0}, {0, 0.2f, 0.6f}));
             dl::PathBuilder r, c;
             r.rect(0, 0, 6, 6);
             c.ellipse(6, 6, 4, 3);
@@ -1052,23 +1048,10 @@ TEST_F(GpuTest, APatternsPeriodIsSampledAsTheCpuSamplesIt) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     dl::TilingPattern pattern;
     pattern.cell = b.beginSubList();
-    dl::Shading ramp;
-    ramp.kind = dl::ShadingKind::kAxial;
-    ramp.space = dl::kDeviceRGB;
-    ramp.coords = {0, 0, 10, 10, 0, 0};
-    dl::SampledFunction f;
-    f.inputs = 1;
-    f.outputs = 3;
-    f.domain = {0, 1};
-    f.size = {2};
-    f.samples = {0.1f, 0.9f, 0.2f, 0.9f, 0.1f, 0.7f};
-    ramp.function = b.addFunction(std::move(f));
-    dl::Paint shade;
-    shade.kind = dl::PaintKind::kShading;
-    shade.shading = b.addShading(std::move(ramp));
     dl::PathBuilder cell;
     cell.rect(0, 0, 10, 10);
-    b.fillPath(b.addPath(cell), 0, dl::FillRule::kNonZero, b.addPaint(shade));
+    b.fillPath(b.addPath(cell), 0, dl::FillRule::kNonZero,
+               axialPaint(b, {0, 0, 10, 10}, {0.1f, 0.9f, 0.2f}, {0.9f, 0.1f, 0.7f}));
     b.endSubList();
     pattern.bbox = {0, 0, 10, 10};
     pattern.xStep = pattern.yStep = 10;
@@ -1492,21 +1475,8 @@ TEST_F(GpuTest, WhatItDoesNotDrawIsUnsupportedByName) {
     stencil.isMask = true;
     stencil.bitsPerComponent = 1;
     stencil.pixels = {0x40, 0x80};
-    dl::Shading ramp;
-    ramp.kind = dl::ShadingKind::kAxial;
-    ramp.space = dl::kDeviceRGB;
-    ramp.coords = {0, 0, 64, 0, 0, 0};
-    dl::SampledFunction rampFunction;
-    rampFunction.inputs = 1;
-    rampFunction.outputs = 3;
-    rampFunction.domain = {0, 1};
-    rampFunction.size = {2};
-    rampFunction.samples = {1, 0, 0, 0, 0, 1};
-    ramp.function = b.addFunction(std::move(rampFunction));
-    dl::Paint shaded;
-    shaded.kind = dl::PaintKind::kShading;
-    shaded.shading = b.addShading(std::move(ramp));
-    b.drawImageMask(b.addImage(stencil), b.addTransform({40, 0, 0, 40, 4, 4}), b.addPaint(shaded));
+    b.drawImageMask(b.addImage(stencil), b.addTransform({40, 0, 0, 40, 4, 4}),
+                    axialPaint(b, {0, 0, 64, 0}, {1, 0, 0}, {0, 0, 1}));
     const dl::DisplayList list = finish(b);
     std::vector<uint8_t> pixels;
     const Status s = renderInto(*sGpu, list, Frame{}, pixels);

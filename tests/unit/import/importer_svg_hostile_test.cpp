@@ -51,6 +51,22 @@ TEST(ImporterSvgHostile, PolylineStopsAtInvalidData) {
     EXPECT_EQ(r->list.points(r->list.path(strokes[0].path)).size(), 3u);
 }
 
+TEST(ImporterSvgHostile, AnArcToAPointPastFloatsRangeIsNotUndefined) {
+    // Found by the SVG fuzzer (UBSan: a NaN sweep turned into a segment count): the endpoint
+    // is inf as a float, so the arc's construction has no finite numbers. The import must end
+    // cleanly, with the list or with a named error.
+    const auto r = importDocumentFromMemory(
+        bytesOf(R"(<svg xmlns="http://www.w3.org/2000/svg" width="200" height="200">
+                   <path d="M 30 49 A 40 30 20 1 1 150401440 4444444444444444444444444444444444444444"
+                         stroke="black"/>
+                   <path d="M 30 49 A 1e38 1e38 20 1 1 -3e38 3e38" stroke="black"/>
+                   </svg>)"),
+        "image/svg+xml");
+    if (!r) {
+        EXPECT_NE(r.status().code(), ErrorCode::kInternal) << r.status().toString();
+    }
+}
+
 TEST(ImporterSvgHostile, ExponentialUseTreeEndsAtTheCommandLimit) {
     ImportOptions options;
     options.limits.maxCommands = 10'000;

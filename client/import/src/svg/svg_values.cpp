@@ -374,7 +374,13 @@ void appendArc(dl::PathBuilder& path, dl::Point from, double rx, double ry, doub
     rx = std::fabs(rx);
     ry = std::fabs(ry);
     if (from == to) return; // F.6.2: identical endpoints omit the arc
-    if (rx == 0 || ry == 0) {
+    // A radius of 0 (F.6.2) draws the chord; so does an arc whose numbers are not finite (an
+    // endpoint past float's range): the list's validator then names the bad point, as it does
+    // for a line to it.
+    const bool finite = std::isfinite(rx) && std::isfinite(ry) && std::isfinite(xAxisRotationDeg) &&
+                        std::isfinite(from.x) && std::isfinite(from.y) && std::isfinite(to.x) &&
+                        std::isfinite(to.y);
+    if (rx == 0 || ry == 0 || !finite) {
         path.lineTo(to.x, to.y);
         return;
     }
@@ -405,6 +411,11 @@ void appendArc(dl::PathBuilder& path, dl::Point from, double rx, double ry, doub
     double delta = angle((x1 - cx1) / rx, (y1 - cy1) / ry, (-x1 - cx1) / rx, (-y1 - cy1) / ry);
     if (!sweep && delta > 0) delta -= 2 * std::numbers::pi;
     if (sweep && delta < 0) delta += 2 * std::numbers::pi;
+    if (!std::isfinite(delta) || !std::isfinite(theta1) || !std::isfinite(cx) ||
+        !std::isfinite(cy)) {
+        path.lineTo(to.x, to.y); // overflow inside the construction (radii near float's limit)
+        return;
+    }
     // One cubic per quarter turn at most (error < 3e-4 of the radius).
     const int segments =
         std::max(1, int(std::ceil(std::fabs(delta) / (std::numbers::pi / 2) - 1e-7)));
