@@ -4,7 +4,10 @@ add_library(tessera_render_gpu
   src/egl_context.cpp
   src/framebuffer_pool.cpp
   src/gl_api.cpp
+  src/gpu_clips.cpp
+  src/gpu_readback.cpp
   src/gpu_renderer.cpp
+  src/gpu_transparency.cpp
   src/gpu_scene.cpp
   src/programs.cpp
 )
