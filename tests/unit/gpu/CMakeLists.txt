@@ -1,5 +1,5 @@
 # The GPU backend on llvmpipe (EGL surfaceless): every test compares with the CPU reference.
-add_executable(tessera_gpu_tests gpu_test.cpp)
+add_executable(tessera_gpu_tests gpu_test.cpp gpu_transparency_test.cpp)
 target_link_libraries(tessera_gpu_tests PRIVATE tessera::render_gpu tessera::render_cpu tessera::dl
   tessera::imagecompare
   GTest::gtest_main)
