@@ -1,7 +1,8 @@
-// What the cover and composite passes share (programs.cpp puts it before paint.frag and
-// composite.frag): the layer outputs, the stored forms of a layer's pixels, and — with BLEND —
-// the PDF blend functions and the basic compositing formula, the GLSL twin of renderer/common's
-// blend.h (PDF 32000-1:2008 §11.3.5, §11.3.6; paper §6), which the GPU tests hold it to.
+// What the cover, composite and mesh passes share (programs.cpp puts it before paint.frag,
+// composite.frag and mesh.frag): the layer outputs, the stored forms of a layer's pixels, and —
+// with BLEND — the PDF blend functions and the basic compositing formula, the GLSL twin of
+// renderer/common's blend.h (PDF 32000-1:2008 §11.3.5, §11.3.6; paper §6), which the GPU tests
+// hold it to.
 //
 // A layer stores RGB as premultiplied color; NChannel as Y = 1 − α·ink = α·(1 − ink) + (1 − α),
 // the premultiplied complement over white (paper §5.1), three inks a layer, alpha in every A.

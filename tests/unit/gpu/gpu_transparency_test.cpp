@@ -335,6 +335,21 @@ TEST_F(GpuTest, APatternsPeriodIsSampledAsTheCpuSamplesIt) {
     EXPECT_TRUE(d.passes(kAllowedDelta, 0.03)) << d.describe();
 }
 
+/// Solid paint `i` of the group scenes' sequence of colors (the same components as CMYK or
+/// RGB), at `alpha` with blend mode `m`.
+uint32_t groupColor(dl::DisplayListBuilder& b, bool nchannel, int i, float alpha, dl::BlendMode m) {
+    const float v[4] = {0.12f * float(i % 6), 0.85f - 0.18f * float(i % 4),
+                        0.25f + 0.2f * float(i % 3), 0.08f * float(i % 3)};
+    return nchannel ? b.addSolidPaint(dl::kDeviceCMYK, v, alpha, m)
+                    : b.addSolidPaint(dl::kDeviceRGB, v, alpha, m);
+}
+
+void fillRect(dl::DisplayListBuilder& b, float x, float y, float w, float h, uint32_t paint) {
+    dl::PathBuilder r;
+    r.rect(x, y, w, h);
+    b.fillPath(b.addPath(r), 0, dl::FillRule::kNonZero, paint);
+}
+
 /// Transparency groups over a backdrop of colored bands (PDF 32000-1 §11.4): a non-isolated
 /// group whose elements blend (its backdrop removed at the end, at opacity 0.7 and with a group
 /// blend mode), an isolated and a non-isolated knockout group of overlapping semi-transparent
@@ -344,15 +359,10 @@ dl::DisplayList groupScene(bool nchannel, bool paper, dl::BlendMode groupBlend) 
     dl::DisplayListBuilder b({0, 0, 64, 64});
     b.setPaperBackdrop(paper);
     auto color = [&](int i, float alpha, dl::BlendMode m = dl::BlendMode::kNormal) {
-        const float v[4] = {0.12f * float(i % 6), 0.85f - 0.18f * float(i % 4),
-                            0.25f + 0.2f * float(i % 3), 0.08f * float(i % 3)};
-        return nchannel ? b.addSolidPaint(dl::kDeviceCMYK, v, alpha, m)
-                        : b.addSolidPaint(dl::kDeviceRGB, v, alpha, m);
+        return groupColor(b, nchannel, i, alpha, m);
     };
     auto rect = [&](float x, float y, float w, float h, uint32_t paint) {
-        dl::PathBuilder r;
-        r.rect(x, y, w, h);
-        b.fillPath(b.addPath(r), 0, dl::FillRule::kNonZero, paint);
+        fillRect(b, x, y, w, h, paint);
     };
     for (int i = 0; i < 4; ++i)
         rect(16.0f * float(i), 0, 16, 64, color(i, i == 2 ? 0.5f : 1.0f));
@@ -660,15 +670,10 @@ TEST_F(GpuTest, AMeshIsShadedAsTheCpuShadesItAtEveryPixel) {
 dl::DisplayList knockoutNestingScene(bool nchannel) {
     dl::DisplayListBuilder b({0, 0, 64, 64});
     auto color = [&](int i, float alpha, dl::BlendMode m = dl::BlendMode::kNormal) {
-        const float v[4] = {0.12f * float(i % 6), 0.85f - 0.18f * float(i % 4),
-                            0.25f + 0.2f * float(i % 3), 0.08f * float(i % 3)};
-        return nchannel ? b.addSolidPaint(dl::kDeviceCMYK, v, alpha, m)
-                        : b.addSolidPaint(dl::kDeviceRGB, v, alpha, m);
+        return groupColor(b, nchannel, i, alpha, m);
     };
     auto rect = [&](float x, float y, float w, float h, uint32_t paint) {
-        dl::PathBuilder r;
-        r.rect(x, y, w, h);
-        b.fillPath(b.addPath(r), 0, dl::FillRule::kNonZero, paint);
+        fillRect(b, x, y, w, h, paint);
     };
     for (int i = 0; i < 4; ++i)
         rect(0, 16.0f * float(i), 64, 16, color(i, i == 1 ? 0.6f : 1.0f));
