@@ -82,9 +82,17 @@ void encodePamRow(const render::NChannelImage& image, uint32_t y, std::vector<ui
             row[at++] = value;
         }
     };
+    constexpr T kOpaque = T(~T(0));
     for (uint32_t x = 0; x < image.width(); ++x) {
         const size_t base = (size_t(y) * image.width() + x) * channels;
         const T alpha = loadSample<T>(image.data(), base + inks);
+        if constexpr (sizeof(T) == 1) {
+            if (alpha == kOpaque) { // straight = premultiplied: the common case, copied
+                std::memcpy(row.data() + at, image.data() + base, channels);
+                at += channels;
+                continue;
+            }
+        }
         for (uint32_t c = 0; c < inks; ++c) {
             const T ink = loadSample<T>(image.data(), base + c);
             if constexpr (sizeof(T) == 2)
