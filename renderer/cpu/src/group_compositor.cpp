@@ -215,6 +215,111 @@ uint32_t layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, in
     }
     return i;
 }
+
+/// NChannel8 pixels of n bytes (2 <= n <= 16) taken sixteen bytes at a time: the floor(16 / n)
+/// whole pixels a 16-byte chunk holds, the rest of its bytes (the next pixel's first ones) left
+/// as they are. Per byte: where its pixel's alpha is, whether it is that alpha, and whether it
+/// takes the mode's term (a process ink, or any ink when the mode applies to spots) or Normal's.
+struct NChannelChunks {
+    NChannelChunks(uint32_t n, uint32_t process, bool spotsBlend)
+        : pixels(16 / n), bytes(pixels * n) {
+        alignas(16) uint8_t alphaIndex[16], isAlpha[16], unused[16];
+        alignas(16) uint16_t modeTerm[16];
+        for (uint32_t b = 0; b < 16; ++b) {
+            const uint32_t c = b % n;
+            alphaIndex[b] = b < bytes ? uint8_t(b - c + n - 1) : 0x80; // 0x80: pshufb gives 0
+            isAlpha[b] = b < bytes && c == n - 1 ? 0xFF : 0;
+            unused[b] = b < bytes ? 0 : 0xFF;
+            modeTerm[b] = b < bytes && c + 1 < n && (c < process || spotsBlend) ? 0xFFFF : 0;
+        }
+        alpha = _mm_load_si128(reinterpret_cast<const __m128i*>(alphaIndex));
+        alphaBytes = _mm_load_si128(reinterpret_cast<const __m128i*>(isAlpha));
+        unusedBytes = _mm_load_si128(reinterpret_cast<const __m128i*>(unused));
+        modeWords = _mm256_load_si256(reinterpret_cast<const __m256i*>(modeTerm));
+    }
+    uint32_t pixels, bytes;
+    __m128i alpha, alphaBytes, unusedBytes;
+    __m256i modeWords;
+};
+
+/// Surface form Y → premultiplied P = max(0, Y − (255 − α)) per ink byte; alpha bytes as they are.
+inline __m128i premultipliedBytes(__m128i y, __m128i alpha, const NChannelChunks& k) {
+    return _mm_subs_epu8(y,
+                         _mm_andnot_si128(k.alphaBytes, _mm_xor_si128(alpha, _mm_set1_epi8(-1))));
+}
+
+/// layerRow8 for NChannel8 (n <= 16), a 16-byte chunk at a time: the same bytes as the scalar
+/// loop, which finishes the row; returns the pixels done.
+template <BlendMode M>
+uint32_t layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
+                              const uint8_t* layer, uint32_t count, int32_t opacity) {
+    const __m256i o = _mm256_set1_epi16(int16_t(opacity));
+    const __m256i k255 = _mm256_set1_epi16(255);
+    const size_t end = size_t(count) * n;
+    uint32_t i = 0;
+    for (size_t at = 0; at + 16 <= end; at += k.bytes, i += k.pixels) {
+        const __m128i l = _mm_loadu_si128(reinterpret_cast<const __m128i*>(layer + at));
+        const __m128i aL = _mm_shuffle_epi8(l, k.alpha);
+        if (_mm_testz_si128(aL, aL)) continue; // nothing painted in these pixels
+        __m128i* out = reinterpret_cast<__m128i*>(dst + at);
+        const __m128i y = _mm_loadu_si128(out);
+        const __m128i ad8 = _mm_shuffle_epi8(y, k.alpha);
+        const __m256i s =
+            div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k)), o));
+        const __m256i d = _mm256_cvtepu8_epi16(premultipliedBytes(y, ad8, k));
+        const __m256i a = div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o));
+        const __m256i ad = _mm256_cvtepu8_epi16(ad8);
+        const __m256i t = _mm256_blendv_epi8(_mm256_mullo_epi16(ad, s),
+                                             blendTermX16<M>(s, d, a, ad), k.modeWords);
+        const __m256i sum =
+            _mm256_add_epi16(_mm256_add_epi16(_mm256_mullo_epi16(_mm256_sub_epi16(k255, a), d),
+                                              _mm256_mullo_epi16(_mm256_sub_epi16(k255, ad), s)),
+                             t);
+        const __m256i ra =
+            _mm256_sub_epi16(_mm256_add_epi16(a, ad), div255x16(_mm256_mullo_epi16(a, ad)));
+        const __m256i r = _mm256_min_epu16(div255x16(sum), ra);
+        // Back to surface form: inks r + (255 − αr), alpha αr.
+        const __m256i offset =
+            _mm256_andnot_si256(_mm256_cvtepi8_epi16(k.alphaBytes), _mm256_sub_epi16(k255, ra));
+        const __m256i result = _mm256_add_epi16(r, offset);
+        const __m128i packed =
+            _mm_packus_epi16(_mm256_castsi256_si128(result), _mm256_extracti128_si256(result, 1));
+        // Pixels whose scaled alpha is 0 and the bytes past the whole pixels stay as they were.
+        const __m256i transparent = _mm256_cmpeq_epi16(a, _mm256_setzero_si256());
+        const __m128i keep =
+            _mm_or_si128(k.unusedBytes, _mm_packs_epi16(_mm256_castsi256_si128(transparent),
+                                                        _mm256_extracti128_si256(transparent, 1)));
+        _mm_storeu_si128(out, _mm_blendv_epi8(packed, y, keep));
+    }
+    return i;
+}
+
+/// compositeComplementedLayerN for NChannel8 (n <= 16), a 16-byte chunk at a time: the same
+/// bytes; returns the pixels done.
+uint32_t complementedLayerRowAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
+                                  const uint8_t* src, uint32_t count, int32_t opacity) {
+    const __m256i o = _mm256_set1_epi16(int16_t(opacity));
+    const __m256i k255 = _mm256_set1_epi16(255);
+    const size_t end = size_t(count) * n;
+    uint32_t i = 0;
+    for (size_t at = 0; at + 16 <= end; at += k.bytes, i += k.pixels) {
+        const __m128i l = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + at));
+        const __m128i aL = _mm_shuffle_epi8(l, k.alpha);
+        if (_mm_testz_si128(aL, aL)) continue;
+        __m128i* out = reinterpret_cast<__m128i*>(dst + at);
+        const __m256i y = _mm256_cvtepu8_epi16(_mm_loadu_si128(out));
+        // r = S·o + Y·(255 − α·o) with S = Y_layer − (255 − α) (alpha: S = α); where the
+        // layer's alpha is 0 (and past the whole pixels) S = 0 and r = Y.
+        const __m256i s = _mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k));
+        const __m256i inverse =
+            _mm256_sub_epi16(k255, div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o)));
+        const __m256i r = _mm256_add_epi16(div255x16(_mm256_mullo_epi16(s, o)),
+                                           div255x16(_mm256_mullo_epi16(y, inverse)));
+        _mm_storeu_si128(
+            out, _mm_packus_epi16(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1)));
+    }
+    return i;
+}
 #endif
 
 /// A paint's source pixels (premultiplied source form, `srcStep` bytes apart: 0 for a solid
@@ -322,17 +427,40 @@ void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* ds
     withIntegerMode(mode, [&]<BlendMode M>() {
         withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
 #if defined(__AVX2__)
+            // The same bytes as the scalar loop, which finishes the row's last few pixels.
+            uint32_t done = 0;
             if constexpr (!NChannel) {
-                // The same bytes as the scalar loop, which finishes the row's last few pixels.
-                const uint32_t done = layerRowRgbaAvx2<M>(dst, layer, count, int32_t(opacity));
-                dst += size_t(done) * 4;
-                layer += size_t(done) * 4;
-                count -= done;
+                done = layerRowRgbaAvx2<M>(dst, layer, count, int32_t(opacity));
+            } else if (codec.channels() <= 16) {
+                const NChannelChunks chunks(codec.channels(), codec.layout().process,
+                                            render::blend::appliesToSpots(M));
+                done = layerRowNChannelAvx2<M>(chunks, codec.channels(), dst, layer, count,
+                                               int32_t(opacity));
             }
+            dst += size_t(done) * codec.pixelBytes();
+            layer += size_t(done) * codec.pixelBytes();
+            count -= done;
 #endif
             layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), dst, layer, count,
                                              int32_t(opacity));
         });
+    });
+}
+
+void compositeComplementedLayerRow8(uint8_t* dst, const uint8_t* src, uint32_t count,
+                                    uint32_t channels, uint32_t opacity) {
+#if defined(__AVX2__)
+    if (channels <= 16) {
+        const NChannelChunks chunks(channels, 0, false);
+        const uint32_t done =
+            complementedLayerRowAvx2(chunks, channels, dst, src, count, int32_t(opacity));
+        dst += size_t(done) * channels;
+        src += size_t(done) * channels;
+        count -= done;
+    }
+#endif
+    withChannelCount(channels, [&]<uint32_t N>() {
+        render::compositeComplementedLayerN<uint8_t, int(N)>(dst, src, count, channels, opacity);
     });
 }
 

@@ -106,6 +106,12 @@ bool hasIntegerBlend(dl::BlendMode mode);
 void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
                         const uint8_t* layer, uint32_t count, uint32_t opacity);
 
+/// A complemented NChannel8 layer over a complemented surface row, scaled by `opacity`
+/// (0..255): render::compositeComplementedLayerN<uint8_t>'s bytes, sixteen bytes at a time where
+/// there is AVX2 and the pixel is at most 16 bytes.
+void compositeComplementedLayerRow8(uint8_t* dst, const uint8_t* src, uint32_t count,
+                                    uint32_t channels, uint32_t opacity);
+
 /// Whether compositePaintRow8 can stand in for compositeRow on `row` (8-bit formats): nothing
 /// kept beside the pixels, no overprint, and either an isolated knockout group's element (any
 /// mode) or a mode of hasIntegerBlend.

@@ -65,6 +65,8 @@ template <typename T, int Channels> struct NChannelPixels {
     /// A group's layer, stored complemented like the backdrop, over the backdrop.
     static void layer(uint8_t* dst, const uint8_t* src, uint32_t count, uint32_t opacity,
                       uint32_t channels) {
+        if constexpr (sizeof(T) == 1)
+            return compositeComplementedLayerRow8(dst, src, count, channels, opacity);
         render::compositeComplementedLayerN<T, Channels>(
             reinterpret_cast<T*>(dst), reinterpret_cast<const T*>(src), count, channels, opacity);
     }

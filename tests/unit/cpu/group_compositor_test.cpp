@@ -2,6 +2,7 @@
 // stands in for: every mode it takes, RGBA8 and NChannel8 with spots, random valid pixels.
 #include "group_compositor.h"
 #include "tessera/render/composite.h"
+#include "tessera/render/composite_n.h"
 
 #include <gtest/gtest.h>
 #include <random>
@@ -145,12 +146,15 @@ TEST(GroupCompositor, OnlyPlainRowsTakeTheIntegerPaint) {
 }
 
 TEST(GroupCompositor, ARowGivesTheBytesOfItsPixelsOneByOne) {
-    // Long rows go eight pixels at a time where the CPU has the vector instructions for it,
-    // single pixels never: both must give the same bytes, for every mode, with runs of empty
-    // layer pixels in between.
+    // Long rows go eight pixels (RGBA) or sixteen bytes (NChannel, up to 16 channels) at a time
+    // where the CPU has the vector instructions for it, single pixels never: both must give the
+    // same bytes, for every mode, with runs of empty layer pixels in between.
     std::mt19937 rng(5);
-    for (const auto& [format, channels] : {std::pair{render::PixelFormat::kRgba8Premultiplied, 4u},
-                                           std::pair{render::PixelFormat::kNChannel8, 6u}}) {
+    constexpr auto kNChannel8 = render::PixelFormat::kNChannel8;
+    for (const auto& [format, channels] :
+         {std::pair{render::PixelFormat::kRgba8Premultiplied, 4u}, std::pair{kNChannel8, 5u},
+          std::pair{kNChannel8, 6u}, std::pair{kNChannel8, 7u}, std::pair{kNChannel8, 9u},
+          std::pair{kNChannel8, 16u}, std::pair{kNChannel8, 17u}}) {
         const bool nchannel = render::isNChannel(format);
         const PixelCodec codec(format, channels);
         for (int m = 0; m < 16; ++m) {
@@ -231,6 +235,35 @@ TEST(GroupCompositor, ANormalLayerGivesTheBytesOfTheImageComposite) {
                            opacity);
         render::compositeSrcOverImage(reference.data(), layer.data(), count, opacity);
         ASSERT_EQ(fast, reference) << "trial " << trial << ", " << count << " pixels";
+    }
+}
+
+TEST(GroupCompositor, AComplementedLayerRowGivesTheBytesOfTheScalarComposite) {
+    // A Normal group's NChannel8 layer over its backdrop goes sixteen bytes at a time where the
+    // CPU has the vector instructions for it: the bytes of compositeComplementedLayerN.
+    std::mt19937 rng(17);
+    for (const uint32_t channels : {5u, 6u, 7u, 9u, 16u, 17u}) {
+        for (int trial = 0; trial < 300; ++trial) {
+            const uint32_t count = 1 + rng() % 90;
+            std::vector<uint8_t> layer, backdrop;
+            for (uint32_t i = 0; i < count; ++i) {
+                auto l = randomSurfacePixel(rng, channels, true);
+                if (i % 20 < 9) { // unpainted runs: no ink, alpha 0
+                    std::fill(l.begin(), l.end(), uint8_t(255));
+                    l.back() = 0;
+                }
+                const auto d = randomSurfacePixel(rng, channels, true);
+                layer.insert(layer.end(), l.begin(), l.end());
+                backdrop.insert(backdrop.end(), d.begin(), d.end());
+            }
+            const uint32_t opacity = rng() % 2 == 0 ? 255 : rng() % 256;
+            std::vector<uint8_t> fast = backdrop, reference = backdrop;
+            compositeComplementedLayerRow8(fast.data(), layer.data(), count, channels, opacity);
+            render::compositeComplementedLayerN<uint8_t>(reference.data(), layer.data(), count,
+                                                         channels, opacity);
+            ASSERT_EQ(fast, reference)
+                << channels << " channels, trial " << trial << ", " << count << " pixels";
+        }
     }
 }
 
