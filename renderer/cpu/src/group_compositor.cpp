@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #if defined(__AVX2__)
 #include <immintrin.h>
@@ -242,6 +243,20 @@ struct NChannelChunks {
     __m256i modeWords;
 };
 
+/// The chunk tables of a layout, built once per (channels, spotsBlend) for the CMYK process
+/// inks, which every NChannel layout has; `process` other than 4 builds them anew.
+template <typename F> void withChunks(uint32_t n, uint32_t process, bool spotsBlend, F&& f) {
+    static const auto kTables = [] {
+        std::vector<NChannelChunks> tables;
+        for (uint32_t channels = 0; channels <= 16; ++channels)
+            for (const bool spots : {false, true})
+                tables.emplace_back(std::max(channels, 2u), 4, spots);
+        return tables;
+    }();
+    if (process == 4) return f(kTables[n * 2 + (spotsBlend ? 1 : 0)]);
+    f(NChannelChunks(n, process, spotsBlend));
+}
+
 /// Surface form Y → premultiplied P = max(0, Y − (255 − α)) per ink byte; alpha bytes as they are.
 inline __m128i premultipliedBytes(__m128i y, __m128i alpha, const NChannelChunks& k) {
     return _mm_subs_epu8(y,
@@ -432,10 +447,11 @@ void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* ds
             if constexpr (!NChannel) {
                 done = layerRowRgbaAvx2<M>(dst, layer, count, int32_t(opacity));
             } else if (codec.channels() <= 16) {
-                const NChannelChunks chunks(codec.channels(), codec.layout().process,
-                                            render::blend::appliesToSpots(M));
-                done = layerRowNChannelAvx2<M>(chunks, codec.channels(), dst, layer, count,
-                                               int32_t(opacity));
+                withChunks(codec.channels(), codec.layout().process,
+                           render::blend::appliesToSpots(M), [&](const NChannelChunks& chunks) {
+                               done = layerRowNChannelAvx2<M>(chunks, codec.channels(), dst, layer,
+                                                              count, int32_t(opacity));
+                           });
             }
             dst += size_t(done) * codec.pixelBytes();
             layer += size_t(done) * codec.pixelBytes();
@@ -451,9 +467,10 @@ void compositeComplementedLayerRow8(uint8_t* dst, const uint8_t* src, uint32_t c
                                     uint32_t channels, uint32_t opacity) {
 #if defined(__AVX2__)
     if (channels <= 16) {
-        const NChannelChunks chunks(channels, 0, false);
-        const uint32_t done =
-            complementedLayerRowAvx2(chunks, channels, dst, src, count, int32_t(opacity));
+        uint32_t done = 0;
+        withChunks(channels, 4, false, [&](const NChannelChunks& chunks) {
+            done = complementedLayerRowAvx2(chunks, channels, dst, src, count, int32_t(opacity));
+        });
         dst += size_t(done) * channels;
         src += size_t(done) * channels;
         count -= done;
@@ -498,8 +515,15 @@ void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t 
             render::detail::storePixel(row.pixels + 4 * i, word);
         return;
     }
-    for (uint32_t i = 0; i < count; ++i)
-        std::memcpy(row.pixels + size_t(i) * n, surface, n);
+    // Sixteen copies of the pixel, then the run in moves of sixteen pixels (a per-pixel memcpy
+    // of a run-time size is a library call per pixel).
+    constexpr uint32_t kCopies = 16;
+    uint8_t pattern[kCopies * 64];
+    const uint32_t copies = std::min(count, kCopies);
+    for (uint32_t i = 0; i < copies; ++i)
+        std::memcpy(pattern + size_t(i) * n, surface, n);
+    for (uint32_t i = 0; i < count; i += kCopies)
+        std::memcpy(row.pixels + size_t(i) * n, pattern, size_t(std::min(kCopies, count - i)) * n);
 }
 
 } // namespace tessera::cpu
