@@ -263,6 +263,33 @@ inline __m128i premultipliedBytes(__m128i y, __m128i alpha, const NChannelChunks
                          _mm_andnot_si128(k.alphaBytes, _mm_xor_si128(alpha, _mm_set1_epi8(-1))));
 }
 
+/// Runs `chunk(l, aL, y)` over a row's 16-byte chunks: l the source's bytes, aL each byte's
+/// pixel alpha, y the destination's; it returns the destination's new bytes. Chunks where
+/// the source painted nothing are skipped. Each chunk's destination is loaded before the
+/// previous chunk is stored, which overlaps it by the bytes past the whole pixels: a load after
+/// an overlapping store waits for that store to land (it cannot be forwarded). Returns the
+/// pixels done.
+template <typename F>
+uint32_t forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
+                      uint32_t count, F&& chunk) {
+    const size_t end = size_t(count) * n;
+    if (end < 16) return 0;
+    auto at = [](uint8_t* p, size_t offset) { return reinterpret_cast<__m128i*>(p + offset); };
+    auto from = [](const uint8_t* p, size_t offset) {
+        return reinterpret_cast<const __m128i*>(p + offset);
+    };
+    __m128i y = _mm_loadu_si128(at(dst, 0));
+    for (size_t offset = 0, i = 0;; offset += k.bytes, i += k.pixels) {
+        const bool more = offset + k.bytes + 16 <= end;
+        const __m128i next = more ? _mm_loadu_si128(at(dst, offset + k.bytes)) : y;
+        const __m128i l = _mm_loadu_si128(from(src, offset));
+        const __m128i aL = _mm_shuffle_epi8(l, k.alpha);
+        if (!_mm_testz_si128(aL, aL)) _mm_storeu_si128(at(dst, offset), chunk(l, aL, y));
+        if (!more) return uint32_t(i + k.pixels);
+        y = next;
+    }
+}
+
 /// layerRow8 for NChannel8 (n <= 16), a 16-byte chunk at a time: the same bytes as the scalar
 /// loop, which finishes the row; returns the pixels done.
 template <BlendMode M>
@@ -270,14 +297,7 @@ uint32_t layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
                               const uint8_t* layer, uint32_t count, int32_t opacity) {
     const __m256i o = _mm256_set1_epi16(int16_t(opacity));
     const __m256i k255 = _mm256_set1_epi16(255);
-    const size_t end = size_t(count) * n;
-    uint32_t i = 0;
-    for (size_t at = 0; at + 16 <= end; at += k.bytes, i += k.pixels) {
-        const __m128i l = _mm_loadu_si128(reinterpret_cast<const __m128i*>(layer + at));
-        const __m128i aL = _mm_shuffle_epi8(l, k.alpha);
-        if (_mm_testz_si128(aL, aL)) continue; // nothing painted in these pixels
-        __m128i* out = reinterpret_cast<__m128i*>(dst + at);
-        const __m128i y = _mm_loadu_si128(out);
+    return forEachChunk(k, n, dst, layer, count, [&](__m128i l, __m128i aL, __m128i y) {
         const __m128i ad8 = _mm_shuffle_epi8(y, k.alpha);
         const __m256i s =
             div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k)), o));
@@ -304,9 +324,8 @@ uint32_t layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
         const __m128i keep =
             _mm_or_si128(k.unusedBytes, _mm_packs_epi16(_mm256_castsi256_si128(transparent),
                                                         _mm256_extracti128_si256(transparent, 1)));
-        _mm_storeu_si128(out, _mm_blendv_epi8(packed, y, keep));
-    }
-    return i;
+        return _mm_blendv_epi8(packed, y, keep);
+    });
 }
 
 /// compositeComplementedLayerN for NChannel8 (n <= 16), a 16-byte chunk at a time: the same
@@ -315,25 +334,17 @@ uint32_t complementedLayerRowAvx2(const NChannelChunks& k, uint32_t n, uint8_t* 
                                   const uint8_t* src, uint32_t count, int32_t opacity) {
     const __m256i o = _mm256_set1_epi16(int16_t(opacity));
     const __m256i k255 = _mm256_set1_epi16(255);
-    const size_t end = size_t(count) * n;
-    uint32_t i = 0;
-    for (size_t at = 0; at + 16 <= end; at += k.bytes, i += k.pixels) {
-        const __m128i l = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + at));
-        const __m128i aL = _mm_shuffle_epi8(l, k.alpha);
-        if (_mm_testz_si128(aL, aL)) continue;
-        __m128i* out = reinterpret_cast<__m128i*>(dst + at);
-        const __m256i y = _mm256_cvtepu8_epi16(_mm_loadu_si128(out));
+    return forEachChunk(k, n, dst, src, count, [&](__m128i l, __m128i aL, __m128i y8) {
         // r = S·o + Y·(255 − α·o) with S = Y_layer − (255 − α) (alpha: S = α); where the
         // layer's alpha is 0 (and past the whole pixels) S = 0 and r = Y.
+        const __m256i y = _mm256_cvtepu8_epi16(y8);
         const __m256i s = _mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k));
         const __m256i inverse =
             _mm256_sub_epi16(k255, div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o)));
         const __m256i r = _mm256_add_epi16(div255x16(_mm256_mullo_epi16(s, o)),
                                            div255x16(_mm256_mullo_epi16(y, inverse)));
-        _mm_storeu_si128(
-            out, _mm_packus_epi16(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1)));
-    }
-    return i;
+        return _mm_packus_epi16(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
+    });
 }
 #endif
 
