@@ -511,11 +511,34 @@ void TileRenderer::compositeLayer(const Layer& layer) {
     }
 }
 
+namespace {
+
+/// PDF's luminosity (§11.6.5.2, the Lum of §11.3.5.3) or CSS Masking's luminance (§7.2).
+struct LuminosityWeights {
+    explicit LuminosityWeights(dl::SoftMaskKind kind) {
+        if (kind == dl::SoftMaskKind::kLuminance) {
+            r = 0.2125f;
+            g = 0.7154f;
+            b = 0.0721f;
+        }
+    }
+    float r = 0.3f, g = 0.59f, b = 0.11f;
+};
+
+/// A mask value from the group's alpha or luminosity `v`, through the transfer function.
+float maskValue(const scene::PreparedSoftMask& mask, float v) {
+    v = std::clamp(v, 0.0f, 1.0f);
+    return mask.transfer.empty() ? v : mask.transfer[uint32_t(std::lround(v * 255.0f))];
+}
+
+} // namespace
+
 void TileRenderer::renderSoftMask(uint32_t index, Layer& masked) {
     // The mask's group (§11.6.5.2) is drawn like a page of its own in a layer above the masked
     // group: the clip in force does not apply to it (a fresh clip level), an alpha mask starts
     // transparent, a luminosity mask starts as its opaque backdrop color BC.
     const scene::PreparedSoftMask& mask = mScene->geometry().softMask(index);
+    if (mask.rgbContent) return renderRgbMask(mask, masked);
     if (mClips.size() <= mDepth + 1) mClips.resize(mDepth + 2);
     mClips[++mDepth].kind = Clip::Kind::kAll;
     if (mLayers.size() <= mLayerDepth) mLayers.resize(mLayerDepth + 1);
@@ -533,9 +556,7 @@ void TileRenderer::renderSoftMask(uint32_t index, Layer& masked) {
     layer.x1 = mWidth;
     layer.y1 = mHeight;
     const bool luminosity = mask.kind != dl::SoftMaskKind::kAlpha;
-    // PDF's luminosity (§11.6.5.2, the Lum of §11.3.5.3) or CSS Masking's luminance (§7.2).
-    const bool css = mask.kind == dl::SoftMaskKind::kLuminance;
-    const float kr = css ? 0.2125f : 0.3f, kg = css ? 0.7154f : 0.59f, kb = css ? 0.0721f : 0.11f;
+    const LuminosityWeights w(mask.kind);
     if (luminosity) {
         for (uint32_t y = masked.y0; y < masked.y1; ++y)
             for (uint32_t x = masked.x0; x < masked.x1; ++x)
@@ -570,15 +591,43 @@ void TileRenderer::renderSoftMask(uint32_t index, Layer& masked) {
             if (luminosity) {
                 // Over opaque BC the result is opaque: P is the color. NChannel: the process
                 // complements read as RGB through K, R = (1 − c)(1 − k) …; spots do not count.
-                const float lum = kr * p[0] + kg * p[1] + kb * p[2];
+                // This is §11.6.5.2's DeviceCMYK formula, Y = 0.30 (1 − C)(1 − K) + ….
+                const float lum = w.r * p[0] + w.g * p[1] + w.b * p[2];
                 v = nchannel ? lum * p[3] : lum;
             }
-            v = std::clamp(v, 0.0f, 1.0f);
-            if (!mask.transfer.empty()) v = mask.transfer[uint32_t(std::lround(v * 255.0f))];
-            out[i] = v;
+            out[i] = maskValue(mask, v);
         }
     --mLayerDepth;
     --mDepth;
+}
+
+void TileRenderer::renderRgbMask(const scene::PreparedSoftMask& mask, Layer& masked) {
+    if (!mMaskRenderer) {
+        mMaskRenderer = std::make_unique<TileRenderer>();
+        mMaskScene = std::make_unique<PreparedScene>();
+    }
+    // One tile: this one, in device pixels.
+    const uint32_t side = std::max(mWidth, mHeight);
+    mMaskScene->prepare(*mask.rgbContent, {int32_t(mOriginX), int32_t(mOriginY), mWidth, mHeight},
+                        side);
+    mMaskPixels.resize(size_t(mWidth) * mHeight * 4);
+    const render::RenderTarget target{render::PixelFormat::kRgba8Premultiplied,
+                                      mWidth,
+                                      mHeight,
+                                      size_t(mWidth) * 4,
+                                      mMaskPixels.data(),
+                                      {}};
+    mMaskRenderer->render(*mMaskScene, 0, target, side, mAntialias, mask.rgbBackdrop.data());
+    // Over opaque BC the result is opaque: the bytes are the color.
+    const LuminosityWeights w(mask.kind);
+    std::vector<float>& out = masked.mask;
+    out.resize(size_t(mWidth) * mHeight);
+    for (uint32_t y = masked.y0; y < masked.y1; ++y)
+        for (uint32_t x = masked.x0; x < masked.x1; ++x) {
+            const size_t i = size_t(y) * mWidth + x;
+            const uint8_t* rgb = mMaskPixels.data() + i * 4;
+            out[i] = maskValue(mask, (w.r * rgb[0] + w.g * rgb[1] + w.b * rgb[2]) / 255.0f);
+        }
 }
 
 void TileRenderer::removePaper() {
@@ -694,7 +743,8 @@ void TileRenderer::draw(uint32_t index) {
 }
 
 void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
-                          const render::RenderTarget& target, uint32_t tileSize, bool antialias) {
+                          const render::RenderTarget& target, uint32_t tileSize, bool antialias,
+                          const uint8_t* backdrop) {
     const uint32_t column = tile % scene.tileColumns(), row = tile / scene.tileColumns();
     const uint32_t x0 = column * tileSize, y0 = row * tileSize;
     mWidth = std::min(tileSize, target.width - x0);
@@ -709,7 +759,8 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
     prepareInkMask();
     mCodec = PixelCodec(mFormat, mChannels);
     mPaper = scene.geometry().paperBackdrop();
-    if (scene.bin(tile).empty() && !mPaper && scene.geometry().display() == nullptr) {
+    if (scene.bin(tile).empty() && !mPaper && backdrop == nullptr &&
+        scene.geometry().display() == nullptr) {
         // Nothing touches the tile (a page's margins): its pixels are transparent, all zero in
         // every format once NChannel's complement is undone, so the clear and the complement
         // pass over it collapse into one fill.
@@ -717,7 +768,12 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
             std::memset(mBaseOrigin + y * mBaseStride, 0, size_t(mWidth) * mPixelBytes);
         return;
     }
-    if (mPaper) {
+    if (backdrop != nullptr) {
+        for (uint32_t y = 0; y < mHeight; ++y)
+            for (uint32_t x = 0; x < mWidth; ++x)
+                std::memcpy(mBaseOrigin + y * mBaseStride + size_t(x) * mPixelBytes, backdrop,
+                            mPixelBytes);
+    } else if (mPaper) {
         // Opaque paper: every additive channel and alpha at 1, in every working format.
         for (uint32_t y = 0; y < mHeight; ++y)
             std::memset(mBaseOrigin + y * mBaseStride, 0xFF, size_t(mWidth) * mPixelBytes);

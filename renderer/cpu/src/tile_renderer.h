@@ -11,6 +11,7 @@
 #include "tessera/scene/prepared_scene.h"
 
 #include <deque>
+#include <memory>
 #include <vector>
 
 namespace tessera::cpu {
@@ -24,8 +25,10 @@ using scene::SceneGeometry;
 class TileRenderer {
   public:
     /// Renders tile `tile` of `scene`. `target` pixel (0, 0) is the region's top-left.
+    /// `backdrop`: an opaque pixel of the target's working format that the tile starts as and
+    /// keeps (a luminosity mask's BC, §11.6.5.2), instead of transparent; null = transparent.
     void render(const PreparedScene& scene, uint32_t tile, const render::RenderTarget& target,
-                uint32_t tileSize, bool antialias);
+                uint32_t tileSize, bool antialias, const uint8_t* backdrop = nullptr);
 
     /// The effective clip at one nesting level: the intersection of every clip up to it.
     struct Clip {
@@ -76,6 +79,9 @@ class TileRenderer {
     /// Renders soft mask `index`'s content in this tile into `layer.mask` (tile-sized, valid in
     /// the layer's rectangle).
     void renderSoftMask(uint32_t index, Layer& masked);
+    /// renderSoftMask for a mask composited in RGB (PreparedSoftMask::rgbContent): its content
+    /// drawn in this tile by a renderer of its own, over BC.
+    void renderRgbMask(const scene::PreparedSoftMask& mask, Layer& masked);
     /// Clears rows y0..y1, columns x0..x1 of a tile-sized working buffer to transparent.
     void clearRect(uint8_t* pixels, uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1);
     void pushClip(const PreparedCommand& command, uint32_t width, uint32_t height, bool antialias);
@@ -115,6 +121,10 @@ class TileRenderer {
     /// NChannel: one tile row of the transparent working pixel — every ink sample all ones,
     /// alpha zero. It is the clear pattern and, XORed in, the readback.
     std::vector<uint8_t> mInkMask;
+    /// renderRgbMask: the renderer, the tile's view of the content and its RGBA8 pixels.
+    std::unique_ptr<TileRenderer> mMaskRenderer;
+    std::unique_ptr<PreparedScene> mMaskScene;
+    std::vector<uint8_t> mMaskPixels;
     render::PixelFormat mInkMaskFormat = render::PixelFormat::kRgba8Premultiplied;
     uint32_t mInkMaskPixelBytes = 0; ///< the layout mInkMask was made for
 };

@@ -29,6 +29,10 @@ void GpuRendererImpl::alphaPass(const Program& p, FramebufferInstance& alpha, bo
 Result<FramebufferInstance*> GpuRendererImpl::renderSoftMask(uint32_t index) {
     const GlApi& gl = mContext->gl();
     const scene::PreparedSoftMask& mask = mGeometry->softMask(index);
+    if (mask.rgbContent)
+        return Status(ErrorCode::kUnsupported,
+                      "a luminosity soft mask whose group is RGB or gray in NChannel output (the "
+                      "cpu backend composites it in RGB) is not drawn by the gpu backend yet");
     auto made = mPool.acquire(mKey);
     if (!made) return made.status();
     FramebufferInstance* layer = *made;

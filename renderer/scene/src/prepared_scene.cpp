@@ -463,7 +463,43 @@ SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& o
     for (const PreparedSoftMask& mask : geometry->mSoftMasks)
         (void)geometry->planGroups(mask.first, mask.count, true);
     geometry->countNesting();
+    TESSERA_RETURN_IF_ERROR(geometry->prepareRgbMasks(pool, strokers));
     return std::shared_ptr<const SceneGeometry>(std::move(geometry));
+}
+
+Status SceneGeometry::prepareRgbMasks(ThreadPool& pool,
+                                      std::vector<std::unique_ptr<render::Stroker>>& strokers) {
+    if (!render::isNChannel(mLayout.format)) return Status::ok();
+    const dl::DisplayListData& d = mList.data();
+    for (uint32_t id = 0; id < d.softMasks.size(); ++id) {
+        if (mSoftMaskOf[id] == dl::kNone) continue;
+        const dl::SoftMask& in = d.softMasks[id];
+        const dl::ColorSpace& space = d.colorSpaces[in.backdropSpace];
+        const bool cmykGroup = space.components == 4 && (space.kind == dl::ColorSpaceKind::kCMYK ||
+                                                         space.kind == dl::ColorSpaceKind::kICC);
+        if (in.kind == dl::SoftMaskKind::kAlpha ||
+            (in.kind == dl::SoftMaskKind::kLuminosity && cmykGroup))
+            continue;
+        render::RenderOptions options = mOptions;
+        options.displaySpace.clear();
+        const render::PixelLayout rgb{render::PixelFormat::kRgba8Premultiplied, {}};
+        auto content =
+            build(mList, options, rgb, pool, strokers, mKind, mPatternPainter, in.content);
+        if (!content) return content.status();
+        PreparedSoftMask& out = mSoftMasks[mSoftMaskOf[id]];
+        // BC, default black (§11.6.5.2, Table 144), opaque, in RGB.
+        const float black = 0.0f;
+        float values[render::kMaxOutputInks];
+        const SceneGeometry& g = **content;
+        if (in.backdrop.empty())
+            g.mConverter->convert(dl::kDeviceGray, std::span<const float>(&black, 1),
+                                  std::span<float>(values, 3));
+        else
+            g.mConverter->convert(in.backdropSpace, in.backdrop, std::span<float>(values, 3));
+        toWorkingPixel(values, 3, 1.0f, rgb.format, out.rgbBackdrop.data());
+        out.rgbContent = std::move(content).value();
+    }
+    return Status::ok();
 }
 
 void SceneGeometry::collectCommands(uint32_t root) {

@@ -441,14 +441,14 @@ uint32_t linearFunction(dl::DisplayListBuilder& b, float a, float z) {
 template <typename Content>
 void beginMasked(Page& page, dl::SoftMaskKind kind, Content content,
                  std::vector<float> backdrop = {}, uint32_t transfer = dl::kNone,
-                 float opacity = 1.0f) {
+                 float opacity = 1.0f, uint32_t groupSpace = dl::kDeviceGray) {
     dl::DisplayListBuilder& b = page.builder();
     dl::SoftMask mask;
     mask.kind = kind;
     mask.content = b.beginSubList();
     content(page);
     b.endSubList();
-    mask.backdropSpace = dl::kDeviceGray;
+    mask.backdropSpace = groupSpace; // BC's space is the mask group's (§11.6.5.2)
     mask.backdrop = std::move(backdrop);
     mask.transfer = transfer;
     dl::Group g;
@@ -573,6 +573,49 @@ TEST(SoftMask, CmykLuminosityMaskAndTiles) {
     // The same in RGB with 16-pixel tiles as with one tile.
     EXPECT_EQ(0, std::memcmp(render(list, 16).data(), render(list, 256).data(),
                              size_t(kSize) * kSize * 4));
+}
+
+TEST(SoftMask, NChannelLuminosityOfAnRgbGroupIsTakenInRgb) {
+    // A gray or RGB mask group is composited in RGB even when the page is CMYK (§11.6.5.2: in
+    // the group's color space): green content over black BC gives Lum = .59, not the
+    // luminosity of green's CMYK (about .70 through the output profile); gray .5 gives .5.
+    // CSS luminance (SVG masks) weighs green .7154.
+    for (const auto& [kind, green] : {std::pair{dl::SoftMaskKind::kLuminosity, 0.59f},
+                                      std::pair{dl::SoftMaskKind::kLuminance, 0.7154f}}) {
+        for (const uint32_t space : {dl::kDeviceGray, dl::kDeviceRGB}) {
+            Page page;
+            beginMasked(
+                page, kind,
+                [](Page& p) {
+                    p.rect(0, 0, 8, kSize, {0, 1, 0})
+                        .rect(8, 0, 8, kSize, {0.5f}, 1, BlendMode::kNormal, dl::kDeviceGray);
+                },
+                space == dl::kDeviceRGB ? std::vector<float>{0, 0, 0} : std::vector<float>{},
+                dl::kNone, 1.0f, space);
+            page.all({0, 0, 0, 1}, 1, BlendMode::kNormal, dl::kDeviceCMYK).end();
+            const auto image = renderN(page.build());
+            expectInks(image, 4, 4, {0, 0, 0, green, green});
+            expectInks(image, 12, 4, {0, 0, 0, 0.5f, 0.5f}, 2.5f / 255.0f);
+            expectInks(image, 24, 4, {0, 0, 0, 0, 0});
+        }
+    }
+}
+
+TEST(SoftMask, NChannelLuminosityOfACmykGroupIsTheDeviceCmykFormula) {
+    // A CMYK mask group stays in the inks: Y = .30 (1 − C)(1 − K) + .59 (1 − M)(1 − K) +
+    // .11 (1 − Y)(1 − K) (§11.6.5.2's DeviceCMYK formula) of C .5, K .2 over BC K = 1.
+    Page page;
+    beginMasked(
+        page, dl::SoftMaskKind::kLuminosity,
+        [](Page& p) {
+            p.rect(0, 0, 16, kSize, {0.5f, 0, 0, 0.2f}, 1, BlendMode::kNormal, dl::kDeviceCMYK);
+        },
+        {0, 0, 0, 1}, dl::kNone, 1.0f, dl::kDeviceCMYK);
+    page.all({0, 0, 0, 1}, 1, BlendMode::kNormal, dl::kDeviceCMYK).end();
+    const auto image = renderN(page.build());
+    const float y = 0.3f * 0.5f * 0.8f + 0.59f * 0.8f + 0.11f * 0.8f;
+    expectInks(image, 4, 4, {0, 0, 0, y, y});
+    expectInks(image, 24, 4, {0, 0, 0, 0, 0});
 }
 
 // ---- Overprint (§11.7.4) ---------------------------------------------------------------------

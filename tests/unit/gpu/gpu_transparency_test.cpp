@@ -148,6 +148,12 @@ dl::DisplayList softMaskScene(dl::SoftMaskKind kind, bool withTransfer, bool nch
     b.endSubList();
     mask.backdropSpace = dl::kDeviceGray;
     if (kind == dl::SoftMaskKind::kLuminosity) mask.backdrop = {0.3f};
+    if (kind == dl::SoftMaskKind::kLuminosity && nchannel) {
+        // A CMYK group, composited in the output's inks by both backends (a gray or RGB one
+        // is composited in RGB, which only the cpu backend does).
+        mask.backdropSpace = dl::kDeviceCMYK;
+        mask.backdrop = {0, 0, 0, 0.7f};
+    }
     if (withTransfer) {
         dl::SampledFunction tr;
         tr.inputs = 1;
@@ -182,8 +188,16 @@ TEST_F(GpuTest, SoftMasksMatchTheCpu) {
                   render::PixelFormat::kNChannel16}) {
                 Frame f;
                 f.format = format;
-                const GpuCpuDiff d =
-                    compare(softMaskScene(kind, transfer, render::isNChannel(format)), f);
+                const bool nchannel = render::isNChannel(format);
+                if (kind == dl::SoftMaskKind::kLuminance && nchannel) {
+                    // Composited in RGB: refused by name (the daemon draws it on the cpu).
+                    std::vector<uint8_t> pixels;
+                    const Status s =
+                        renderInto(*sGpu, softMaskScene(kind, transfer, nchannel), f, pixels);
+                    EXPECT_EQ(s.code(), ErrorCode::kUnsupported) << s.toString();
+                    continue;
+                }
+                const GpuCpuDiff d = compare(softMaskScene(kind, transfer, nchannel), f);
                 EXPECT_TRUE(d.passes(kAllowedDelta, kBudget))
                     << "kind " << int(kind) << " transfer " << transfer << " format " << int(format)
                     << ": " << d.describe();
@@ -391,6 +405,8 @@ dl::DisplayList groupScene(bool nchannel, bool paper, dl::BlendMode groupBlend) 
     }
     dl::SoftMask mask;
     mask.kind = dl::SoftMaskKind::kLuminosity;
+    // NChannel: a CMYK group, which both backends composite in the inks.
+    if (nchannel) mask.backdropSpace = dl::kDeviceCMYK;
     mask.content = b.beginSubList();
     dl::PathBuilder disc;
     disc.ellipse(16, 48, 12, 12);

@@ -57,6 +57,8 @@ struct PreparedCommand {
 
 /// A soft mask (PDF 32000-1:2008 §11.6.5.2) ready to render per tile: its content's prepared
 /// commands (page space, like the main list's) and what turns the content into mask values.
+class SceneGeometry;
+
 struct PreparedSoftMask {
     dl::SoftMaskKind kind = dl::SoftMaskKind::kAlpha;
     uint32_t first = 0, count = 0; ///< the content's commands in SceneGeometry
@@ -65,6 +67,14 @@ struct PreparedSoftMask {
     std::vector<uint8_t> backdrop;
     /// The transfer function TR sampled at 256 points over [0, 1]; empty = identity.
     std::vector<float> transfer;
+    /// NChannel output only: a luminosity mask whose group is not in a CMYK space (PDF's /CS
+    /// DeviceGray, DeviceRGB or an ICC gray or RGB; SVG's luminance, sRGB) is composited in RGB,
+    /// where its luminosity is defined (§11.6.5.2, CSS Masking §7.2): the content prepared on
+    /// its own for premultiplied RGBA8, and BC there as an opaque pixel. Null: the content is
+    /// the commands [first, first + count) in the output's inks, where a CMYK group's
+    /// luminosity is §11.6.5.2's DeviceCMYK formula.
+    std::shared_ptr<const SceneGeometry> rgbContent;
+    std::array<uint8_t, 4> rgbBackdrop = {0, 0, 0, 255};
 };
 
 /// Makes what paints a tiling pattern (PDF 32000-1:2008 §8.7.3) pixel by pixel: the backend
@@ -187,6 +197,9 @@ class SceneGeometry final : public render::PreparedList {
     /// The commands to prepare (mSource): the main list, then each soft mask's content once.
     void collectCommands(uint32_t root);
     Status prepareSoftMasks();
+    /// NChannel: builds PreparedSoftMask::rgbContent for the luminosity masks composited in RGB.
+    Status prepareRgbMasks(ThreadPool& pool,
+                           std::vector<std::unique_ptr<render::Stroker>>& strokers);
     /// Plans the groups of prepared commands [first, first + count), one list; returns whether
     /// something at its root blends with the root's backdrop.
     bool planGroups(uint32_t first, uint32_t count, bool rootIsolated);
