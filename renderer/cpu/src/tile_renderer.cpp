@@ -601,23 +601,50 @@ void TileRenderer::renderSoftMask(uint32_t index, Layer& masked) {
     --mDepth;
 }
 
-void TileRenderer::renderRgbMask(const scene::PreparedSoftMask& mask, Layer& masked) {
-    if (!mMaskRenderer) {
-        mMaskRenderer = std::make_unique<TileRenderer>();
-        mMaskScene = std::make_unique<PreparedScene>();
+void TileRenderer::renderNested(const SceneGeometry& geometry, const uint8_t* backdrop) {
+    if (!mNestedRenderer) {
+        mNestedRenderer = std::make_unique<TileRenderer>();
+        mNestedScene = std::make_unique<PreparedScene>();
     }
     // One tile: this one, in device pixels.
     const uint32_t side = std::max(mWidth, mHeight);
-    mMaskScene->prepare(*mask.rgbContent, {int32_t(mOriginX), int32_t(mOriginY), mWidth, mHeight},
-                        side);
-    mMaskPixels.resize(size_t(mWidth) * mHeight * 4);
+    mNestedScene->prepare(geometry, {int32_t(mOriginX), int32_t(mOriginY), mWidth, mHeight}, side);
+    mNestedPixels.resize(size_t(mWidth) * mHeight * 4);
     const render::RenderTarget target{render::PixelFormat::kRgba8Premultiplied,
                                       mWidth,
                                       mHeight,
                                       size_t(mWidth) * 4,
-                                      mMaskPixels.data(),
+                                      mNestedPixels.data(),
                                       {}};
-    mMaskRenderer->render(*mMaskScene, 0, target, side, mAntialias, mask.rgbBackdrop.data());
+    mNestedRenderer->render(*mNestedScene, 0, target, side, mAntialias, backdrop);
+}
+
+void TileRenderer::renderRgbGroup(uint32_t index) {
+    const scene::PreparedRgbGroup& group = mScene->geometry().rgbGroup(index);
+    mSkipUntil = group.end;
+    Layer& layer = mLayers[mLayerDepth - 1];
+    const Clip& clip = top();
+    if (clip.kind == Clip::Kind::kNone) return; // clipped away: the layer stays transparent
+    renderNested(*group.content, nullptr);
+    // The clip in force scales what the group drew (its paints would each have been clipped:
+    // the same away from the clip's antialiased edge).
+    if (clip.kind == Clip::Kind::kMask)
+        for (uint32_t y = layer.y0; y < layer.y1; ++y)
+            for (uint32_t x = layer.x0; x < layer.x1; ++x) {
+                const size_t i = size_t(y) * mWidth + x;
+                uint8_t* px = mNestedPixels.data() + i * 4;
+                for (int c = 0; c < 4; ++c)
+                    px[c] = uint8_t(render::div255(uint32_t(px[c]) * clip.mask[i]));
+            }
+    for (uint32_t y = layer.y0; y < layer.y1; ++y) {
+        const size_t at = size_t(y) * mWidth + layer.x0;
+        mScene->geometry().surfaceFromRgba(mNestedPixels.data() + at * 4, layer.x1 - layer.x0,
+                                           layer.pixels.data() + at * mPixelBytes, mRgbaConversion);
+    }
+}
+
+void TileRenderer::renderRgbMask(const scene::PreparedSoftMask& mask, Layer& masked) {
+    renderNested(*mask.rgbContent, mask.rgbBackdrop.data());
     // Over opaque BC the result is opaque: the bytes are the color.
     const LuminosityWeights w(mask.kind);
     std::vector<float>& out = masked.mask;
@@ -625,7 +652,7 @@ void TileRenderer::renderRgbMask(const scene::PreparedSoftMask& mask, Layer& mas
     for (uint32_t y = masked.y0; y < masked.y1; ++y)
         for (uint32_t x = masked.x0; x < masked.x1; ++x) {
             const size_t i = size_t(y) * mWidth + x;
-            const uint8_t* rgb = mMaskPixels.data() + i * 4;
+            const uint8_t* rgb = mNestedPixels.data() + i * 4;
             out[i] = maskValue(mask, (w.r * rgb[0] + w.g * rgb[1] + w.b * rgb[2]) / 255.0f);
         }
 }
@@ -730,7 +757,9 @@ void TileRenderer::draw(uint32_t index) {
     case dl::CommandTag::kDrawImage:
     case dl::CommandTag::kDrawImageMask: paint(mScene->geometry(), command, mAntialias); break;
     case dl::CommandTag::kBeginGroup:
-        if (!command.elided) beginGroup(command, index);
+        if (command.elided) break;
+        beginGroup(command, index);
+        if (command.rgbGroup != dl::kNone) renderRgbGroup(command.rgbGroup);
         break;
     case dl::CommandTag::kEndGroup:
         if (!command.elided) endGroup();
@@ -793,8 +822,9 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
     mDepth = 0;
     mScene = &scene;
     mAntialias = antialias;
+    mSkipUntil = 0;
     for (uint32_t index : scene.bin(tile))
-        draw(index);
+        if (index >= mSkipUntil) draw(index);
     if (mPaper) removePaper();
     if (render::isNChannel(mFormat))
         for (uint32_t y = 0; y < mHeight; ++y)

@@ -82,6 +82,12 @@ class TileRenderer {
     /// renderSoftMask for a mask composited in RGB (PreparedSoftMask::rgbContent): its content
     /// drawn in this tile by a renderer of its own, over BC.
     void renderRgbMask(const scene::PreparedSoftMask& mask, Layer& masked);
+    /// The content of RGB group `index` (SceneGeometry::rgbGroup) drawn in this tile by a
+    /// renderer of its own, through the clip in force, into the group's layer just opened.
+    void renderRgbGroup(uint32_t index);
+    /// Draws the content of a sub-geometry (an RGB mask's or group's) in this tile into
+    /// mNestedPixels, premultiplied RGBA8, starting as `backdrop` or transparent.
+    void renderNested(const SceneGeometry& geometry, const uint8_t* backdrop);
     /// Clears rows y0..y1, columns x0..x1 of a tile-sized working buffer to transparent.
     void clearRect(uint8_t* pixels, uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1);
     void pushClip(const PreparedCommand& command, uint32_t width, uint32_t height, bool antialias);
@@ -121,10 +127,13 @@ class TileRenderer {
     /// NChannel: one tile row of the transparent working pixel — every ink sample all ones,
     /// alpha zero. It is the clear pattern and, XORed in, the readback.
     std::vector<uint8_t> mInkMask;
-    /// renderRgbMask: the renderer, the tile's view of the content and its RGBA8 pixels.
-    std::unique_ptr<TileRenderer> mMaskRenderer;
-    std::unique_ptr<PreparedScene> mMaskScene;
-    std::vector<uint8_t> mMaskPixels;
+    /// renderNested: the renderer, the tile's view of the content and its RGBA8 pixels.
+    std::unique_ptr<TileRenderer> mNestedRenderer;
+    std::unique_ptr<PreparedScene> mNestedScene;
+    std::vector<uint8_t> mNestedPixels;
+    scene::RgbaConversion mRgbaConversion;
+    /// Bin entries below this index are skipped: the content of an RGB group, drawn whole.
+    uint32_t mSkipUntil = 0;
     render::PixelFormat mInkMaskFormat = render::PixelFormat::kRgba8Premultiplied;
     uint32_t mInkMaskPixelBytes = 0; ///< the layout mInkMask was made for
 };

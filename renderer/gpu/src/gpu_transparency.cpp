@@ -74,6 +74,10 @@ Status GpuRendererImpl::beginGroup(uint32_t index, const IntRect& r) {
     // Inside a knockout group every element, a nested group too, starts from the knockout
     // group's initial backdrop (§11.4.6): its copy, or transparent; and keeps its shape.
     const scene::PreparedCommand& c = mGeometry->command(index);
+    if (c.rgbGroup != dl::kNone)
+        return Status(ErrorCode::kUnsupported,
+                      "a group whose blending space is gray or RGB in NChannel output (the cpu "
+                      "backend composites it in RGB) is not drawn by the gpu backend yet");
     const OpenGroup* enclosing = mGroups.empty() ? nullptr : &mGroups.back();
     const FramebufferInstance* backdrop =
         enclosing != nullptr && enclosing->knockout ? enclosing->initial : mStack.back();

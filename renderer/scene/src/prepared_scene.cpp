@@ -405,7 +405,8 @@ SceneGeometry::buildCell(const dl::DisplayList& list, uint32_t cell,
                          const render::RenderOptions& options, const render::PixelLayout& layout,
                          ThreadPool& pool, std::vector<std::unique_ptr<render::Stroker>>& strokers,
                          const PatternPainter& patterns) {
-    return build(list, options, layout, pool, strokers, render::BackendKind::kCpu, &patterns, cell);
+    return build(list, options, layout, pool, strokers, render::BackendKind::kCpu, &patterns,
+                 &list.data().subLists[cell]);
 }
 
 Result<std::shared_ptr<const SceneGeometry>>
@@ -413,14 +414,15 @@ SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& o
                      const render::PixelLayout& layout, ThreadPool& pool,
                      std::vector<std::unique_ptr<render::Stroker>>& strokers,
                      render::BackendKind kind, const PatternPainter* patterns) {
-    return build(list, options, layout, pool, strokers, kind, patterns, dl::kNone);
+    return build(list, options, layout, pool, strokers, kind, patterns, nullptr);
 }
 
 Result<std::shared_ptr<const SceneGeometry>>
 SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& options,
                      const render::PixelLayout& layout, ThreadPool& pool,
                      std::vector<std::unique_ptr<render::Stroker>>& strokers,
-                     render::BackendKind kind, const PatternPainter* patterns, uint32_t root) {
+                     render::BackendKind kind, const PatternPainter* patterns,
+                     const dl::SubList* root) {
     TESSERA_RETURN_IF_ERROR(checkSupported(list, kind, patterns != nullptr));
     std::shared_ptr<SceneGeometry> geometry(new SceneGeometry(list, options, layout));
     geometry->mKind = kind;
@@ -458,12 +460,13 @@ SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& o
     for (const Status& status : geometry->mImageErrors)
         TESSERA_RETURN_IF_ERROR(status);
     // A pattern cell is drawn on its own, as an isolated group (§11.6.7).
-    const bool paper = list.data().paperBackdrop && root == dl::kNone;
+    const bool paper = list.data().paperBackdrop && root == nullptr;
     geometry->mPaperBackdrop = geometry->planGroups(0, geometry->mMainSize, !paper) && paper;
     for (const PreparedSoftMask& mask : geometry->mSoftMasks)
         (void)geometry->planGroups(mask.first, mask.count, true);
     geometry->countNesting();
     TESSERA_RETURN_IF_ERROR(geometry->prepareRgbMasks(pool, strokers));
+    TESSERA_RETURN_IF_ERROR(geometry->prepareRgbGroups(pool, strokers));
     return std::shared_ptr<const SceneGeometry>(std::move(geometry));
 }
 
@@ -483,8 +486,8 @@ Status SceneGeometry::prepareRgbMasks(ThreadPool& pool,
         render::RenderOptions options = mOptions;
         options.displaySpace.clear();
         const render::PixelLayout rgb{render::PixelFormat::kRgba8Premultiplied, {}};
-        auto content =
-            build(mList, options, rgb, pool, strokers, mKind, mPatternPainter, in.content);
+        auto content = build(mList, options, rgb, pool, strokers, mKind, mPatternPainter,
+                             &d.subLists[in.content]);
         if (!content) return content.status();
         PreparedSoftMask& out = mSoftMasks[mSoftMaskOf[id]];
         // BC, default black (§11.6.5.2, Table 144), opaque, in RGB.
@@ -502,9 +505,140 @@ Status SceneGeometry::prepareRgbMasks(ThreadPool& pool,
     return Status::ok();
 }
 
-void SceneGeometry::collectCommands(uint32_t root) {
+bool SceneGeometry::paintsSpots(uint32_t first, uint32_t end) const {
     const dl::DisplayListData& d = mList.data();
-    const dl::SubList& top = root == dl::kNone ? d.main : d.subLists[root];
+    const uint64_t process = render::allInkChannels(4);
+    auto names = [&](uint32_t space) {
+        const std::vector<float> zeros(d.colorSpaces[space].components, 0.0f);
+        return (mConverter->namedChannels(space, zeros, false) & ~process) != 0;
+    };
+    for (uint32_t i = first; i < end; ++i) {
+        const dl::Command& c = d.commands[i];
+        if (c.tag == dl::CommandTag::kDrawImage && names(d.images[c.resource].space)) return true;
+        if (c.paint == dl::kNone) continue;
+        const dl::Paint& paint = d.paints[c.paint];
+        if (paint.kind == dl::PaintKind::kPattern) return true;
+        const uint32_t space =
+            paint.kind == dl::PaintKind::kShading ? d.shadings[paint.shading].space : paint.space;
+        if (names(space)) return true;
+    }
+    return false;
+}
+
+Status SceneGeometry::prepareRgbGroups(ThreadPool& pool,
+                                       std::vector<std::unique_ptr<render::Stroker>>& strokers) {
+    mRgbGroups.clear();
+    if (!render::isNChannel(mLayout.format)) return Status::ok();
+    const dl::DisplayListData& d = mList.data();
+    const bool spots = mConverter->output().inks() > 4;
+    for (uint32_t i = 0; i < mMainSize; ++i) {
+        PreparedCommand& begin = mCommands[i];
+        if (begin.tag != dl::CommandTag::kBeginGroup || begin.elided || begin.nonIsolated ||
+            begin.knockout)
+            continue;
+        const dl::Group& g = d.groups[d.commands[mSource[i]].resource];
+        if (g.colorSpace == dl::kNone) continue;
+        const dl::ColorSpace& space = d.colorSpaces[g.colorSpace];
+        const bool grayOrRgb =
+            (space.components == 1 || space.components == 3) &&
+            (space.kind == dl::ColorSpaceKind::kGray || space.kind == dl::ColorSpaceKind::kRGB ||
+             space.kind == dl::ColorSpaceKind::kICC);
+        if (!grayOrRgb) continue;
+        uint32_t end = i + 1;
+        for (uint32_t depth = 1; end < mMainSize; ++end) {
+            const dl::CommandTag tag = mCommands[end].tag;
+            depth += tag == dl::CommandTag::kBeginGroup ? 1 : 0;
+            depth -= tag == dl::CommandTag::kEndGroup ? 1 : 0;
+            if (depth == 0) break;
+        }
+        if (end >= mMainSize) continue; // the validator balances groups: not reached
+        // §11.7.3 keeps spot colorants out of a process blending space: a group that paints
+        // an output spot blends in the output's inks, where its spot plates keep their ink.
+        if (spots && paintsSpots(mSource[i] + 1, mSource[end])) continue;
+        const dl::SubList content{mSource[i] + 1, mSource[end] - mSource[i] - 1};
+        render::RenderOptions options = mOptions;
+        options.displaySpace.clear();
+        const render::PixelLayout rgb{render::PixelFormat::kRgba8Premultiplied, {}};
+        auto built = build(mList, options, rgb, pool, strokers, mKind, mPatternPainter, &content);
+        if (!built) return built.status();
+        begin.rgbGroup = uint32_t(mRgbGroups.size());
+        mRgbGroups.push_back({end, std::move(built).value()});
+        i = end; // the groups inside it are drawn in RGB with it
+    }
+    return Status::ok();
+}
+
+void SceneGeometry::surfaceFromRgba(const uint8_t* rgba, uint32_t count, uint8_t* out,
+                                    RgbaConversion& scratch) const {
+    const uint32_t inks = mConverter->output().inks();
+    if (scratch.serial != mSerial || scratch.cache.size() + count > RgbaConversion::kMaxColors) {
+        scratch.serial = mSerial;
+        scratch.cache.clear();
+        scratch.pixels.clear();
+    }
+    auto word = [&](uint32_t p) {
+        uint32_t w;
+        std::memcpy(&w, rgba + size_t(p) * 4, 4);
+        return w;
+    };
+    // The colors not met before, converted together (one lcms2 transform per batch).
+    scratch.pending.clear();
+    scratch.rgb.clear();
+    for (uint32_t p = 0; p < count; ++p) {
+        const uint8_t* px = rgba + size_t(p) * 4;
+        if (px[3] == 0) continue;
+        const auto [at, added] =
+            scratch.cache.try_emplace(word(p), uint32_t(scratch.pixels.size() / mPixelBytes));
+        if (!added) continue;
+        scratch.pixels.resize(scratch.pixels.size() + mPixelBytes);
+        scratch.pending.push_back(word(p));
+        for (int c = 0; c < 3; ++c)
+            scratch.rgb.push_back(std::min(1.0f, float(px[c]) / float(px[3])));
+    }
+    const size_t fresh = scratch.pending.size();
+    scratch.inks.resize(fresh * inks);
+    if (fresh > 0)
+        mConverter->convertMany(dl::kDeviceRGB, scratch.rgb.data(), fresh, scratch.inks.data());
+    for (size_t k = 0; k < fresh; ++k) {
+        // Source form S = α·(1 − ink), then surface form Y = S + (1 − α) per ink.
+        uint8_t* pixel =
+            scratch.pixels.data() + size_t(scratch.cache[scratch.pending[k]]) * mPixelBytes;
+        uint8_t bytes[4];
+        std::memcpy(bytes, &scratch.pending[k], 4);
+        const float alpha = float(bytes[3]) / 255.0f;
+        toWorkingPixel(scratch.inks.data() + k * inks, inks, alpha, mLayout.format, pixel);
+        if (mLayout.format == render::PixelFormat::kNChannel16) {
+            uint16_t samples[render::kMaxOutputInks + 1];
+            std::memcpy(samples, pixel, (inks + 1) * 2);
+            for (uint32_t c = 0; c < inks; ++c)
+                samples[c] = uint16_t(samples[c] + (65535 - samples[inks]));
+            std::memcpy(pixel, samples, (inks + 1) * 2);
+        } else {
+            for (uint32_t c = 0; c < inks; ++c)
+                pixel[c] = uint8_t(pixel[c] + (255 - pixel[inks]));
+        }
+    }
+    // Transparent: every ink sample all ones (no ink), alpha zero.
+    uint8_t transparent[(render::kMaxOutputInks + 1) * 2];
+    std::memset(transparent, 0xFF, mPixelBytes);
+    std::memset(transparent + mPixelBytes - render::bytesPerChannel(mLayout.format), 0,
+                render::bytesPerChannel(mLayout.format));
+    uint32_t lastWord = 0;
+    const uint8_t* last = transparent;
+    for (uint32_t p = 0; p < count; ++p) {
+        const uint32_t w = word(p);
+        if (rgba[size_t(p) * 4 + 3] == 0)
+            last = transparent;
+        else if (w != lastWord || last == transparent)
+            last = scratch.pixels.data() + size_t(scratch.cache.find(w)->second) * mPixelBytes;
+        lastWord = w;
+        std::memcpy(out + size_t(p) * mPixelBytes, last, mPixelBytes);
+    }
+}
+
+void SceneGeometry::collectCommands(const dl::SubList* root) {
+    const dl::DisplayListData& d = mList.data();
+    const dl::SubList& top = root == nullptr ? d.main : *root;
     mSource.clear();
     for (uint32_t i = 0; i < top.commandCount; ++i)
         mSource.push_back(top.firstCommand + i);

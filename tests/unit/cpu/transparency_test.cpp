@@ -3,6 +3,7 @@
 // groups, group opacity, in RGB and NChannel at 8 and 16 bits. Expected values are computed by
 // hand from the spec's formulas (in the comments).
 #include "render_helpers.h"
+#include "tessera/render/color_manager.h"
 
 #include <array>
 #include <cmath>
@@ -421,6 +422,98 @@ TEST(Transparency, GroupsNestToTheLimit) {
                 << list.status().message();
         }
     }
+}
+
+// ---- Blending color space (§11.3.4) ----------------------------------------------------------
+
+/// Opens an isolated group whose blending space is `space`.
+void beginGroupIn(Page& page, uint32_t space, BlendMode blend = BlendMode::kNormal,
+                  float opacity = 1.0f) {
+    dl::Group g;
+    g.isolated = true;
+    g.colorSpace = space;
+    g.blend = blend;
+    g.opacity = opacity;
+    page.builder().beginGroup(page.builder().addGroup(g));
+}
+
+/// DeviceRGB `rgb` in the default CMYK output, as ink amounts.
+std::vector<float> cmykOf(const dl::DisplayList& list, std::vector<float> rgb) {
+    render::OutputSpace output;
+    output.process = render::OutputSpace::Process::kCmyk;
+    auto converter = render::ColorConverter::create(list, output);
+    EXPECT_TRUE(converter.isOk());
+    std::vector<float> inks(4);
+    (*converter)->convert(dl::kDeviceRGB, rgb, inks);
+    return inks;
+}
+
+TEST(BlendingSpace, AnRgbGroupBlendsInRgbInCmykOutput) {
+    // Red, then green under Multiply, in a DeviceRGB group: RGB's Multiply gives black, which
+    // the output profile makes rich black. Blending the two CMYK conversions instead (ink adds
+    // under Multiply) gives no black ink at all.
+    for (const uint32_t depth : {8u, 16u}) {
+        Page page;
+        page.rect(24, 0, 8, kSize, {0, 0, 1, 0}, 1, BlendMode::kNormal, dl::kDeviceCMYK);
+        beginGroupIn(page, dl::kDeviceRGB, BlendMode::kNormal, 0.5f);
+        page.rect(0, 0, 16, kSize, {1, 0, 0})
+            .rect(8, 0, 16, kSize, {0, 1, 0}, 1, BlendMode::kMultiply);
+        page.end();
+        const auto list = page.build();
+        const auto image = renderN(list, {}, depth);
+        const std::vector<float> black = cmykOf(list, {0, 0, 0}), red = cmykOf(list, {1, 0, 0});
+        // The group at opacity .5 over transparent: half of each.
+        expectInks(image, 12, 4, {black[0] / 2, black[1] / 2, black[2] / 2, black[3] / 2, 0.5f},
+                   2.5f / 255.0f);
+        expectInks(image, 4, 4, {red[0] / 2, red[1] / 2, red[2] / 2, red[3] / 2, 0.5f},
+                   2.5f / 255.0f);
+        // Beside the group the page's yellow band is as it was.
+        expectInks(image, 28, 4, {0, 0, 1, 0, 1});
+    }
+}
+
+TEST(BlendingSpace, AGroupDrawnInPlaceKeepsItsInks) {
+    // A Normal, opaque group whose contents do not blend is drawn in place: black text in an RGB
+    // page group stays K only (no round trip through RGB into rich black).
+    Page page;
+    beginGroupIn(page, dl::kDeviceRGB);
+    page.rect(0, 0, 16, kSize, {0, 0, 0, 1}, 1, BlendMode::kNormal, dl::kDeviceCMYK);
+    page.end();
+    expectInks(renderN(page.build()), 4, 4, {0, 0, 0, 1, 1});
+}
+
+TEST(BlendingSpace, AnRgbGroupPaintingASpotBlendsInTheInks) {
+    // §11.7.3 keeps spot colorants out of a process blending space: the group that paints the
+    // output's spot stays in the inks, and the spot plate keeps its ink.
+    Page page;
+    const uint32_t orange = addSeparation(page.builder(), "Orange", {0, 0.5f, 1, 0});
+    beginGroupIn(page, dl::kDeviceRGB);
+    page.rect(0, 0, 16, kSize, {1}, 1, BlendMode::kNormal, orange)
+        .rect(8, 0, 16, kSize, {0, 0, 0, 0.5f}, 1, BlendMode::kMultiply, dl::kDeviceCMYK);
+    page.end();
+    const auto image = renderN(page.build(), {"Orange"});
+    expectInks(image, 12, 4, {0, 0, 0, 0.5f, 1, 1});
+}
+
+TEST(BlendingSpace, AnRgbGroupIsClippedByTheClipInForce) {
+    // A triangle: its bounds hold the whole tile, so only the clip's coverage keeps the group
+    // out of the lower right.
+    Page page;
+    dl::PathBuilder clip;
+    clip.moveTo(0, 0);
+    clip.lineTo(kSize, 0);
+    clip.lineTo(0, kSize);
+    clip.close();
+    page.builder().pushClipPath(page.builder().addPath(clip), 0, dl::FillRule::kNonZero);
+    beginGroupIn(page, dl::kDeviceRGB);
+    page.all({1, 0, 0}).all({0, 1, 0}, 1, BlendMode::kMultiply);
+    page.end();
+    page.builder().popClip();
+    const auto list = page.build();
+    const auto image = renderN(list);
+    const std::vector<float> black = cmykOf(list, {0, 0, 0});
+    expectInks(image, 4, 4, {black[0], black[1], black[2], black[3], 1}, 2.5f / 255.0f);
+    expectInks(image, 26, 20, {0, 0, 0, 0, 0});
 }
 
 // ---- Soft masks (§11.6.5) --------------------------------------------------------------------

@@ -16,6 +16,7 @@
 #include <bitset>
 #include <memory>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 namespace tessera::render {
@@ -44,6 +45,9 @@ struct PreparedCommand {
     /// knockout group (directly or through groups that keep theirs), which knocks out by shape.
     bool keepsShape = false;
     uint32_t softMask = dl::kNone; ///< beginGroup: SceneGeometry::softMask() index, or none
+    /// beginGroup: SceneGeometry::rgbGroup() index when the group is composited in RGB, its
+    /// blending space (NChannel output), or none.
+    uint32_t rgbGroup = dl::kNone;
     /// Overprint in NChannel output (PDF 32000-1 §11.7.4): the ink channels (bit i = ink i)
     /// this paint leaves as they are, because its color space does not name them; 0 = none.
     uint64_t keepInks = 0;
@@ -75,6 +79,28 @@ struct PreparedSoftMask {
     /// luminosity is §11.6.5.2's DeviceCMYK formula.
     std::shared_ptr<const SceneGeometry> rgbContent;
     std::array<uint8_t, 4> rgbBackdrop = {0, 0, 0, 255};
+};
+
+/// An isolated, non-knockout group whose blending color space (PDF 32000-1 §11.3.4, §11.4: the
+/// group's /CS) is gray or RGB, in NChannel output: its content is prepared on its own for
+/// premultiplied RGBA8 and composited there, and the result is converted to the output's inks
+/// (SceneGeometry::surfaceFromRgba) as the group's layer, which then composites into its parent
+/// in the parent's space with the group's blend mode, opacity and soft mask.
+struct PreparedRgbGroup {
+    uint32_t end = 0; ///< the prepared index of the group's endGroup
+    std::shared_ptr<const SceneGeometry> content;
+};
+
+/// Scratch of SceneGeometry::surfaceFromRgba, reused between calls.
+/// It keeps the working pixels of the colors it has converted (keyed by the premultiplied RGBA
+/// word), for one geometry at a time, up to kMaxColors.
+struct RgbaConversion {
+    static constexpr size_t kMaxColors = size_t(1) << 16;
+    uint64_t serial = 0; ///< SceneGeometry::serial() the cache holds colors of; 0 = none
+    std::unordered_map<uint32_t, uint32_t> cache; ///< RGBA word → index into `pixels`
+    std::vector<uint8_t> pixels;                  ///< working pixels (surface form)
+    std::vector<uint32_t> pending;                ///< RGBA words to convert in this call
+    std::vector<float> rgb, inks;
 };
 
 /// Makes what paints a tiling pattern (PDF 32000-1:2008 §8.7.3) pixel by pixel: the backend
@@ -137,6 +163,12 @@ class SceneGeometry final : public render::PreparedList {
     uint32_t size() const { return uint32_t(mCommands.size()); }
     uint32_t mainSize() const { return mMainSize; }
     const PreparedSoftMask& softMask(uint32_t i) const { return mSoftMasks[i]; }
+    const PreparedRgbGroup& rgbGroup(uint32_t i) const { return mRgbGroups[i]; }
+    /// NChannel: `count` premultiplied RGBA8 pixels (an RGB group's result, sRGB) converted as
+    /// DeviceRGB into the working format's surface form at `out` (premultiplied, inks stored
+    /// Y = 1 − α·ink); transparent pixels become the transparent working pixel.
+    void surfaceFromRgba(const uint8_t* rgba, uint32_t count, uint8_t* out,
+                         RgbaConversion& scratch) const;
     const PreparedCommand& command(uint32_t i) const { return mCommands[i]; }
     const render::PixelLayout& layout() const { return mLayout; }
     /// RGB output's display transform (RenderOptions::displaySpace), or null for sRGB.
@@ -172,12 +204,13 @@ class SceneGeometry final : public render::PreparedList {
   private:
     SceneGeometry(const dl::DisplayList& list, const render::RenderOptions& options,
                   const render::PixelLayout& layout);
-    /// `root`: the sub-list drawn in place of the main list, or kNone.
+    /// `root`: the commands drawn in place of the main list (a sub-list, or a group's
+    /// content), or null.
     static Result<std::shared_ptr<const SceneGeometry>>
     build(const dl::DisplayList& list, const render::RenderOptions& options,
           const render::PixelLayout& layout, ThreadPool& pool,
           std::vector<std::unique_ptr<render::Stroker>>& strokers, render::BackendKind kind,
-          const PatternPainter* patterns, uint32_t root);
+          const PatternPainter* patterns, const dl::SubList* root);
     Status convertColors();
     void buildImage(const dl::Command& c, PreparedCommand& out);
     bool isTransparent(const uint8_t* pixel) const;
@@ -195,11 +228,17 @@ class SceneGeometry final : public render::PreparedList {
     const uint64_t mSerial;
     render::BackendKind mKind = render::BackendKind::kCpu;
     /// The commands to prepare (mSource): the main list, then each soft mask's content once.
-    void collectCommands(uint32_t root);
+    void collectCommands(const dl::SubList* root);
     Status prepareSoftMasks();
     /// NChannel: builds PreparedSoftMask::rgbContent for the luminosity masks composited in RGB.
     Status prepareRgbMasks(ThreadPool& pool,
                            std::vector<std::unique_ptr<render::Stroker>>& strokers);
+    /// NChannel: builds the PreparedRgbGroups of the main list (after planGroups).
+    Status prepareRgbGroups(ThreadPool& pool,
+                            std::vector<std::unique_ptr<render::Stroker>>& strokers);
+    /// Whether something drawn by commands [first, end) of the list (dl indices) names an
+    /// output spot channel, or might (a tiling pattern).
+    bool paintsSpots(uint32_t first, uint32_t end) const;
     /// Plans the groups of prepared commands [first, first + count), one list; returns whether
     /// something at its root blends with the root's backdrop.
     bool planGroups(uint32_t first, uint32_t count, bool rootIsolated);
@@ -212,6 +251,7 @@ class SceneGeometry final : public render::PreparedList {
     std::vector<uint32_t> mSource; ///< per prepared command: its index in list.commands()
     uint32_t mMainSize = 0;
     std::vector<PreparedSoftMask> mSoftMasks;
+    std::vector<PreparedRgbGroup> mRgbGroups;
     std::vector<uint32_t> mSoftMaskOf; ///< per dl soft mask id: index into mSoftMasks, or none
     std::vector<uint8_t> mColors;      ///< one working pixel per paint (solid paints only)
     std::vector<uint32_t> mShadingOf;  ///< per paint: index into mShadings, or kNone
