@@ -165,7 +165,11 @@ uint64_t SceneGeometry::bytes() const {
              c.geometry.contourEnds.capacity() * sizeof(uint32_t) +
              c.geometry.contourClosed.capacity();
     for (const PreparedSoftMask& m : mSoftMasks)
-        n += m.backdrop.capacity() + m.transfer.capacity() * sizeof(float);
+        n += m.backdrop.capacity() + m.transfer.capacity() * sizeof(float) +
+             (m.rgbContent ? m.rgbContent->bytes() : 0);
+    n += mRgbGroups.capacity() * sizeof(PreparedRgbGroup);
+    for (const PreparedRgbGroup& g : mRgbGroups)
+        n += g.content->bytes();
     for (const ShadingPaint& s : mShadings)
         n += s.bytes();
     const auto sources = [&n](const auto& all) {

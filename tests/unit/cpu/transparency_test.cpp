@@ -36,13 +36,15 @@ class Page {
               uint32_t space = dl::kDeviceRGB) {
         return rect(0, 0, kSize, kSize, std::move(color), alpha, blend, space);
     }
+    /// `space`: the group's blending color space (§11.3.4), kNone = its parent's.
     Page& begin(bool isolated, bool knockout = false, BlendMode blend = BlendMode::kNormal,
-                float opacity = 1.0f) {
+                float opacity = 1.0f, uint32_t space = dl::kNone) {
         dl::Group g;
         g.isolated = isolated;
         g.knockout = knockout;
         g.blend = blend;
         g.opacity = opacity;
+        g.colorSpace = space;
         mBuilder.beginGroup(mBuilder.addGroup(g));
         return *this;
     }
@@ -429,12 +431,7 @@ TEST(Transparency, GroupsNestToTheLimit) {
 /// Opens an isolated group whose blending space is `space`.
 void beginGroupIn(Page& page, uint32_t space, BlendMode blend = BlendMode::kNormal,
                   float opacity = 1.0f) {
-    dl::Group g;
-    g.isolated = true;
-    g.colorSpace = space;
-    g.blend = blend;
-    g.opacity = opacity;
-    page.builder().beginGroup(page.builder().addGroup(g));
+    page.begin(true, false, blend, opacity, space);
 }
 
 /// DeviceRGB `rgb` in the default CMYK output, as ink amounts.
