@@ -166,7 +166,8 @@ class SeparationCaseRunner {
 
     /// Tessera at rasterAtDpi's size with exactly gs's spots. A size that differs from gs's
     /// (a page box with fractional sides: rasterAtDpi rounds it out as mutool does, gs rounds to
-    /// the nearest pixel) sets `sizeNote`; by more than 2 px it is an error.
+    /// the nearest pixel) sets `sizeNote`, and the planes are compared over the common area,
+    /// which is all of gs's; by more than 2 px it is an error.
     Result<render::NChannelImage> renderTessera(const dl::DisplayList& list,
                                                 SeparationCaseResult& result,
                                                 std::string& sizeNote) {
@@ -214,7 +215,9 @@ class SeparationCaseRunner {
         std::sort(failing.begin(), failing.end(),
                   [](const PlaneStats* a, const PlaneStats* b) { return a->meanAbs > b->meanAbs; });
         if (failing.empty()) {
-            result.verdict = sizeNote.empty() ? Verdict::kPass : Verdict::kFail;
+            // A size that differs by the rounding of a fractional page box is reported, not
+            // judged: every pixel gs wrote was compared.
+            result.verdict = Verdict::kPass;
             result.reason = "worst " + describePlane(*result.worstPlane(), mConfig.target);
         } else {
             result.verdict = Verdict::kFail;
