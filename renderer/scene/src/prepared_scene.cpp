@@ -588,9 +588,11 @@ void SceneGeometry::surfaceFromRgba(const uint8_t* rgba, uint32_t count, uint8_t
     // The colors not met before, converted together (one lcms2 transform per batch).
     scratch.pending.clear();
     scratch.rgb.clear();
+    uint32_t previous = 0; // a word of alpha 0: no pixel met yet
     for (uint32_t p = 0; p < count; ++p) {
         const uint8_t* px = rgba + size_t(p) * 4;
-        if (px[3] == 0) continue;
+        if (px[3] == 0 || word(p) == previous) continue; // runs of one color: one lookup
+        previous = word(p);
         const auto [at, added] =
             scratch.cache.try_emplace(word(p), uint32_t(scratch.pixels.size() / mPixelBytes));
         if (!added) continue;
@@ -627,16 +629,22 @@ void SceneGeometry::surfaceFromRgba(const uint8_t* rgba, uint32_t count, uint8_t
     std::memset(transparent, 0xFF, mPixelBytes);
     std::memset(transparent + mPixelBytes - render::bytesPerChannel(mLayout.format), 0,
                 render::bytesPerChannel(mLayout.format));
-    uint32_t lastWord = 0;
-    const uint8_t* last = transparent;
-    for (uint32_t p = 0; p < count; ++p) {
+    // Each run of one word: its pixel once, then doubled in place.
+    for (uint32_t p = 0; p < count;) {
         const uint32_t w = word(p);
-        if (rgba[size_t(p) * 4 + 3] == 0)
-            last = transparent;
-        else if (w != lastWord || last == transparent)
-            last = scratch.pixels.data() + size_t(scratch.cache.find(w)->second) * mPixelBytes;
-        lastWord = w;
-        std::memcpy(out + size_t(p) * mPixelBytes, last, mPixelBytes);
+        uint32_t end = p + 1;
+        while (end < count && word(end) == w)
+            ++end;
+        const uint8_t* pixel =
+            rgba[size_t(p) * 4 + 3] == 0
+                ? transparent
+                : scratch.pixels.data() + size_t(scratch.cache.find(w)->second) * mPixelBytes;
+        uint8_t* run = out + size_t(p) * mPixelBytes;
+        const size_t bytes = size_t(end - p) * mPixelBytes;
+        std::memcpy(run, pixel, mPixelBytes);
+        for (size_t filled = mPixelBytes; filled < bytes; filled *= 2)
+            std::memcpy(run + filled, run, std::min(filled, bytes - filled));
+        p = end;
     }
 }
 
