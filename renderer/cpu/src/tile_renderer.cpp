@@ -589,9 +589,9 @@ void TileRenderer::renderSoftMask(uint32_t index, Layer& masked) {
             mCodec.loadSurface(layer.pixels.data() + i * mPixelBytes, p);
             float v = p[n - 1];
             if (luminosity) {
-                // Over opaque BC the result is opaque: P is the color. NChannel: the process
-                // complements read as RGB through K, R = (1 − c)(1 − k) …; spots do not count.
-                // This is §11.6.5.2's DeviceCMYK formula, Y = 0.30 (1 − C)(1 − K) + ….
+                // Over opaque BC the result is opaque: P is the color. NChannel (a CMYK group):
+                // §11.6.5.2's DeviceCMYK formula from the stored complements, Y = 0.30 (1 − C)
+                // (1 − K) + 0.59 (1 − M)(1 − K) + 0.11 (1 − Y)(1 − K); spots do not count.
                 const float lum = w.r * p[0] + w.g * p[1] + w.b * p[2];
                 v = nchannel ? lum * p[3] : lum;
             }

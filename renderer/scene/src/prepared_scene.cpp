@@ -537,8 +537,10 @@ Status SceneGeometry::prepareRgbGroups(ThreadPool& pool,
     const bool spots = mConverter->output().inks() > 4;
     for (uint32_t i = 0; i < mMainSize; ++i) {
         PreparedCommand& begin = mCommands[i];
+        // A group in a knockout group keeps its shape, which only drawing its content in the
+        // inks gives.
         if (begin.tag != dl::CommandTag::kBeginGroup || begin.elided || begin.nonIsolated ||
-            begin.knockout)
+            begin.knockout || begin.keepsShape)
             continue;
         const dl::Group& g = d.groups[d.commands[mSource[i]].resource];
         if (g.colorSpace == dl::kNone) continue;

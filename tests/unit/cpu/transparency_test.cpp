@@ -492,6 +492,25 @@ TEST(BlendingSpace, AnRgbGroupPaintingASpotBlendsInTheInks) {
     expectInks(image, 12, 4, {0, 0, 0, 0.5f, 1, 1});
 }
 
+TEST(BlendingSpace, AGroupInAKnockoutGroupStaysInTheInks) {
+    // An element of a knockout group knocks out by its shape, which its content gives as it is
+    // drawn: an RGB group there blends in the inks, the same bytes as without a blending space.
+    auto scene = [](uint32_t space) {
+        Page page;
+        page.begin(true, true);
+        page.all({1, 0, 0, 0}, 0.8f, BlendMode::kNormal, dl::kDeviceCMYK);
+        page.begin(true, false, BlendMode::kNormal, 1.0f, space);
+        page.rect(0, 0, 16, kSize, {1, 0, 0}, 0.7f)
+            .rect(8, 0, 16, kSize, {0, 1, 0}, 0.7f, BlendMode::kMultiply);
+        page.end().end();
+        return renderN(page.build());
+    };
+    const auto inRgb = scene(dl::kDeviceRGB), inInks = scene(dl::kNone);
+    EXPECT_EQ(0, std::memcmp(inRgb.data(), inInks.data(), size_t(kSize) * kSize * 5));
+    // The knockout shows: the group replaced the cyan under it.
+    EXPECT_LT(inRgb.sample(12, 4, 0), 0.5f);
+}
+
 TEST(BlendingSpace, AnRgbGroupIsClippedByTheClipInForce) {
     // A triangle: its bounds hold the whole tile, so only the clip's coverage keeps the group
     // out of the lower right.

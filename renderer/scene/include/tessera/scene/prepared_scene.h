@@ -81,11 +81,11 @@ struct PreparedSoftMask {
     std::array<uint8_t, 4> rgbBackdrop = {0, 0, 0, 255};
 };
 
-/// An isolated, non-knockout group whose blending color space (PDF 32000-1 §11.3.4, §11.4: the
-/// group's /CS) is gray or RGB, in NChannel output: its content is prepared on its own for
-/// premultiplied RGBA8 and composited there, and the result is converted to the output's inks
-/// (SceneGeometry::surfaceFromRgba) as the group's layer, which then composites into its parent
-/// in the parent's space with the group's blend mode, opacity and soft mask.
+/// An isolated, non-knockout group, not an element of a knockout group, whose blending color space
+/// (PDF 32000-1 §11.3.4, §11.4: the group's /CS) is gray or RGB, in NChannel output: its content is
+/// prepared on its own for premultiplied RGBA8 and composited there, and the result is converted to
+/// the output's inks (SceneGeometry::surfaceFromRgba) as the group's layer, which then composites
+/// into its parent in the parent's space with the group's blend mode, opacity and soft mask.
 struct PreparedRgbGroup {
     uint32_t end = 0; ///< the prepared index of the group's endGroup
     std::shared_ptr<const SceneGeometry> content;
