@@ -509,10 +509,12 @@ Status SceneGeometry::prepareRgbMasks(ThreadPool& pool,
     return Status::ok();
 }
 
-bool SceneGeometry::paintsSpots(uint32_t first, uint32_t end) const {
+bool SceneGeometry::needsInks(uint32_t first, uint32_t end) const {
     const dl::DisplayListData& d = mList.data();
+    const bool spots = mConverter->output().inks() > 4;
     const uint64_t process = render::allInkChannels(4);
     auto names = [&](uint32_t space) {
+        if (!spots) return false;
         const std::vector<float> zeros(d.colorSpaces[space].components, 0.0f);
         return (mConverter->namedChannels(space, zeros, false) & ~process) != 0;
     };
@@ -521,7 +523,7 @@ bool SceneGeometry::paintsSpots(uint32_t first, uint32_t end) const {
         if (c.tag == dl::CommandTag::kDrawImage && names(d.images[c.resource].space)) return true;
         if (c.paint == dl::kNone) continue;
         const dl::Paint& paint = d.paints[c.paint];
-        if (paint.kind == dl::PaintKind::kPattern) return true;
+        if (paint.overprint || (spots && paint.kind == dl::PaintKind::kPattern)) return true;
         const uint32_t space =
             paint.kind == dl::PaintKind::kShading ? d.shadings[paint.shading].space : paint.space;
         if (names(space)) return true;
@@ -534,7 +536,6 @@ Status SceneGeometry::prepareRgbGroups(ThreadPool& pool,
     mRgbGroups.clear();
     if (!render::isNChannel(mLayout.format)) return Status::ok();
     const dl::DisplayListData& d = mList.data();
-    const bool spots = mConverter->output().inks() > 4;
     for (uint32_t i = 0; i < mMainSize; ++i) {
         PreparedCommand& begin = mCommands[i];
         // A group in a knockout group keeps its shape, which only drawing its content in the
@@ -559,8 +560,9 @@ Status SceneGeometry::prepareRgbGroups(ThreadPool& pool,
         }
         if (end >= mMainSize) continue; // the validator balances groups: not reached
         // §11.7.3 keeps spot colorants out of a process blending space: a group that paints
-        // an output spot blends in the output's inks, where its spot plates keep their ink.
-        if (spots && paintsSpots(mSource[i] + 1, mSource[end])) continue;
+        // an output spot blends in the output's inks, where its spot plates keep their ink;
+        // and overprint acts on the inks.
+        if (needsInks(mSource[i] + 1, mSource[end])) continue;
         const dl::SubList content{mSource[i] + 1, mSource[end] - mSource[i] - 1};
         render::RenderOptions options = mOptions;
         options.displaySpace.clear();

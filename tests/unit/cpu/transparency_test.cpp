@@ -492,6 +492,26 @@ TEST(BlendingSpace, AnRgbGroupPaintingASpotBlendsInTheInks) {
     expectInks(image, 12, 4, {0, 0, 0, 0.5f, 1, 1});
 }
 
+TEST(BlendingSpace, AnRgbGroupThatOverprintsBlendsInTheInks) {
+    // Overprint acts on the device's inks (§11.7.4): with OPM 1 the magenta paint's C of 0
+    // leaves the cyan under it, which a group blended in RGB would not.
+    Page page;
+    beginGroupIn(page, dl::kDeviceRGB);
+    page.rect(0, 0, 16, kSize, {1, 0, 0, 0}, 1, BlendMode::kNormal, dl::kDeviceCMYK)
+        .rect(24, 0, 8, kSize, {0, 1, 0}, 1, BlendMode::kMultiply); // keeps the group a layer
+    dl::Paint magenta;
+    magenta.space = dl::kDeviceCMYK;
+    magenta.overprint = true;
+    magenta.overprintMode = 1;
+    dl::PathBuilder band;
+    band.rect(8, 0, 16, kSize);
+    const std::vector<float> components{0, 1, 0, 0};
+    page.builder().fillPath(page.builder().addPath(band), 0, dl::FillRule::kNonZero,
+                            page.builder().addPaint(magenta, components));
+    page.end();
+    expectInks(renderN(page.build()), 12, 4, {1, 1, 0, 0, 1});
+}
+
 TEST(BlendingSpace, AGroupInAKnockoutGroupStaysInTheInks) {
     // An element of a knockout group knocks out by its shape, which its content gives as it is
     // drawn: an RGB group there blends in the inks, the same bytes as without a blending space.

@@ -236,9 +236,10 @@ class SceneGeometry final : public render::PreparedList {
     /// NChannel: builds the PreparedRgbGroups of the main list (after planGroups).
     Status prepareRgbGroups(ThreadPool& pool,
                             std::vector<std::unique_ptr<render::Stroker>>& strokers);
-    /// Whether something drawn by commands [first, end) of the list (dl indices) names an
-    /// output spot channel, or might (a tiling pattern).
-    bool paintsSpots(uint32_t first, uint32_t end) const;
+    /// Whether something drawn by commands [first, end) of the list (dl indices) needs the
+    /// output's inks: it overprints (§11.7.4, which acts on device inks), or it names an output
+    /// spot channel or might (a tiling pattern) when the output has spots.
+    bool needsInks(uint32_t first, uint32_t end) const;
     /// Plans the groups of prepared commands [first, first + count), one list; returns whether
     /// something at its root blends with the root's backdrop.
     bool planGroups(uint32_t first, uint32_t count, bool rootIsolated);
