@@ -202,8 +202,14 @@ Status SceneGeometry::convertColors() {
     mMeshOf.assign(paints.size(), dl::kNone);
     mMeshes.clear();
     float values[render::kMaxOutputInks];
+    // Only the paints the prepared commands use: a sub-scene (a cell, an RGB group or mask)
+    // converts its own, and a mesh is costly to build.
+    std::vector<bool> used(paints.size(), false);
+    for (uint32_t source : mSource)
+        if (const uint32_t id = list.commands()[source].paint; id != dl::kNone) used[id] = true;
     for (uint32_t i = 0; i < paints.size(); ++i) {
         const dl::Paint& paint = paints[i];
+        if (!used[i]) continue;
         if (paint.kind == dl::PaintKind::kShading &&
             isMesh(list.data().shadings[paint.shading].kind)) {
             // A Separation/DeviceN of "None" colorants never marks: no mesh, nothing painted.
@@ -427,7 +433,8 @@ SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& o
                      std::vector<std::unique_ptr<render::Stroker>>& strokers,
                      render::BackendKind kind, const PatternPainter* patterns,
                      const dl::SubList* root) {
-    TESSERA_RETURN_IF_ERROR(checkSupported(list, kind, patterns != nullptr));
+    // A sub-scene's list was checked whole, sub-lists included, when its parent was built.
+    if (root == nullptr) TESSERA_RETURN_IF_ERROR(checkSupported(list, kind, patterns != nullptr));
     std::shared_ptr<SceneGeometry> geometry(new SceneGeometry(list, options, layout));
     geometry->mKind = kind;
     geometry->mPatternPainter = patterns;
@@ -478,6 +485,7 @@ Status SceneGeometry::prepareRgbMasks(ThreadPool& pool,
                                       std::vector<std::unique_ptr<render::Stroker>>& strokers) {
     if (!render::isNChannel(mLayout.format)) return Status::ok();
     const dl::DisplayListData& d = mList.data();
+    size_t built = 0;
     for (uint32_t id = 0; id < d.softMasks.size(); ++id) {
         if (mSoftMaskOf[id] == dl::kNone) continue;
         const dl::SoftMask& in = d.softMasks[id];
@@ -487,6 +495,8 @@ Status SceneGeometry::prepareRgbMasks(ThreadPool& pool,
         if (in.kind == dl::SoftMaskKind::kAlpha ||
             (in.kind == dl::SoftMaskKind::kLuminosity && cmykGroup))
             continue;
+        if (built == kMaxRgbSubScenes) break; // the rest in the inks
+        ++built;
         render::RenderOptions options = mOptions;
         options.displaySpace.clear();
         const render::PixelLayout rgb{render::PixelFormat::kRgba8Premultiplied, {}};
@@ -551,6 +561,9 @@ Status SceneGeometry::prepareRgbGroups(ThreadPool& pool,
             (space.kind == dl::ColorSpaceKind::kGray || space.kind == dl::ColorSpaceKind::kRGB ||
              space.kind == dl::ColorSpaceKind::kICC);
         if (!grayOrRgb) continue;
+        // Each is a scene of its own (its paints' colors, its geometry): past the limit the
+        // rest blend in the inks.
+        if (mRgbGroups.size() == kMaxRgbSubScenes) break;
         uint32_t end = i + 1;
         for (uint32_t depth = 1; end < mMainSize; ++end) {
             const dl::CommandTag tag = mCommands[end].tag;

@@ -1,7 +1,7 @@
 add_executable(tessera_cpu_tests coverage_test.cpp image_test.cpp nchannel_test.cpp shading_test.cpp
   tiling_test.cpp transparency_test.cpp pattern_test.cpp group_compositor_test.cpp)
-target_link_libraries(tessera_cpu_tests PRIVATE tessera::render_cpu tessera::render_common tessera::dl
-  GTest::gtest_main)
+target_link_libraries(tessera_cpu_tests PRIVATE tessera::render_cpu tessera::render_scene
+  tessera::render_common tessera::dl GTest::gtest_main)
 gtest_discover_tests(tessera_cpu_tests)
 # image_test writes PNG and JPEG files with the dl tests' helper (OIIO, libjpeg).
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

@@ -4,6 +4,7 @@
 // hand from the spec's formulas (in the comments).
 #include "render_helpers.h"
 #include "tessera/render/color_manager.h"
+#include "tessera/scene/prepared_scene.h"
 
 #include <array>
 #include <cmath>
@@ -529,6 +530,70 @@ TEST(BlendingSpace, AGroupInAKnockoutGroupStaysInTheInks) {
     EXPECT_EQ(0, std::memcmp(inRgb.data(), inInks.data(), size_t(kSize) * kSize * 5));
     // The knockout shows: the group replaced the cyan under it.
     EXPECT_LT(inRgb.sample(12, 4, 0), 0.5f);
+}
+
+TEST(BlendingSpace, GroupsPastTheLimitBlendInTheInks) {
+    // kMaxRgbSubScenes + 1 RGB groups, one a column: red, then green under Multiply. The first
+    // kMaxRgbSubScenes blend in RGB (rich black: K ink), the one past the limit in the inks
+    // (the two conversions' inks multiplied: no K).
+    const auto columns = uint32_t(scene::kMaxRgbSubScenes + 1);
+    dl::DisplayListBuilder b({0, 0, float(columns), 4});
+    const float red[3] = {1, 0, 0}, green[3] = {0, 1, 0};
+    dl::Paint multiply;
+    multiply.space = dl::kDeviceRGB;
+    multiply.blend = BlendMode::kMultiply;
+    const uint32_t redPaint = b.addSolidPaint(dl::kDeviceRGB, red, 1.0f);
+    const uint32_t greenPaint = b.addPaint(multiply, green);
+    for (uint32_t x = 0; x < columns; ++x) {
+        dl::Group g;
+        g.isolated = true;
+        g.colorSpace = dl::kDeviceRGB;
+        b.beginGroup(b.addGroup(g));
+        dl::PathBuilder column;
+        column.rect(float(x), 0, 1, 4);
+        const uint32_t path = b.addPath(column);
+        b.fillPath(path, 0, dl::FillRule::kNonZero, redPaint);
+        b.fillPath(path, 0, dl::FillRule::kNonZero, greenPaint);
+        b.endGroup();
+    }
+    auto list = b.build();
+    ASSERT_TRUE(list.isOk()) << list.status().toString();
+    const auto image = renderCpuNChannel(*list, columns, 4, {});
+    EXPECT_GT(image.sample(0, 1, 3), 0.5f);
+    EXPECT_GT(image.sample(columns - 2, 1, 3), 0.5f);
+    EXPECT_LT(image.sample(columns - 1, 1, 3), 0.1f);
+}
+
+TEST(BlendingSpace, MasksPastTheLimitAreCompositedInTheInks) {
+    // kMaxRgbSubScenes + 1 luminosity masks of gray groups, one a column, each of green
+    // content: the first kMaxRgbSubScenes give Lum = .59 (in RGB), the one past the limit the
+    // luminosity of green's CMYK (about .70).
+    const auto columns = uint32_t(scene::kMaxRgbSubScenes + 1);
+    dl::DisplayListBuilder b({0, 0, float(columns), 4});
+    const float green[3] = {0, 1, 0}, black[4] = {0, 0, 0, 1};
+    const uint32_t greenPaint = b.addSolidPaint(dl::kDeviceRGB, green, 1.0f);
+    const uint32_t blackPaint = b.addSolidPaint(dl::kDeviceCMYK, black, 1.0f);
+    for (uint32_t x = 0; x < columns; ++x) {
+        dl::PathBuilder column;
+        column.rect(float(x), 0, 1, 4);
+        const uint32_t path = b.addPath(column);
+        dl::SoftMask mask;
+        mask.kind = dl::SoftMaskKind::kLuminosity;
+        mask.content = b.beginSubList();
+        b.fillPath(path, 0, dl::FillRule::kNonZero, greenPaint);
+        b.endSubList();
+        dl::Group g;
+        g.softMask = b.addSoftMask(std::move(mask));
+        b.beginGroup(b.addGroup(g));
+        b.fillPath(path, 0, dl::FillRule::kNonZero, blackPaint);
+        b.endGroup();
+    }
+    auto list = b.build();
+    ASSERT_TRUE(list.isOk()) << list.status().toString();
+    const auto image = renderCpuNChannel(*list, columns, 4, {});
+    EXPECT_NEAR(image.sample(0, 1, 3), 0.59f, 1.5f / 255.0f);
+    EXPECT_NEAR(image.sample(columns - 2, 1, 3), 0.59f, 1.5f / 255.0f);
+    EXPECT_GT(image.sample(columns - 1, 1, 3), 0.65f);
 }
 
 TEST(BlendingSpace, AnRgbGroupIsClippedByTheClipInForce) {

@@ -86,6 +86,11 @@ struct PreparedSoftMask {
 /// prepared on its own for premultiplied RGBA8 and composited there, and the result is converted to
 /// the output's inks (SceneGeometry::surfaceFromRgba) as the group's layer, which then composites
 /// into its parent in the parent's space with the group's blend mode, opacity and soft mask.
+/// The most soft masks, and the most groups, of one scene composited in RGB (each is prepared
+/// as a scene of its own, with its own colors); those past it are composited in the output's
+/// inks.
+inline constexpr size_t kMaxRgbSubScenes = 256;
+
 struct PreparedRgbGroup {
     uint32_t end = 0; ///< the prepared index of the group's endGroup
     std::shared_ptr<const SceneGeometry> content;
