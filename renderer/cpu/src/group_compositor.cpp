@@ -141,11 +141,7 @@ void layerRow8(const render::blend::ChannelLayout layout, uint32_t n, uint8_t* d
 }
 
 #if defined(__AVX2__)
-/// div255 on sixteen 16-bit lanes, x <= 65025.
-inline __m256i div255x16(__m256i x) {
-    const __m256i h = _mm256_add_epi16(x, _mm256_set1_epi16(128));
-    return _mm256_srli_epi16(_mm256_add_epi16(h, _mm256_srli_epi16(h, 8)), 8);
-}
+using render::detail::div255x16;
 
 /// blendTerm on sixteen 16-bit lanes (four RGBA pixels). The arithmetic wraps modulo 2^16
 /// where a partial sum may exceed it; the sum the caller forms is at most 255² for valid

@@ -22,6 +22,36 @@ std::vector<T> randomPixel(std::mt19937& rng, uint32_t channels, uint32_t max) {
     return p;
 }
 
+TEST(CompositeN, ALongSolidSpanGivesTheBytesOfItsPixelsOneByOne) {
+    // Spans go 32 bytes at a time where the CPU has the vector instructions for it; the mask
+    // path, one pixel at a time at the same coverage, is the reference. Spans of one paint
+    // share a pattern across coverages, as a rasterized row does.
+    std::mt19937 rng(23);
+    for (const uint32_t channels : {5u, 7u, 16u}) {
+        for (int trial = 0; trial < 300; ++trial) {
+            const auto src = randomPixel<uint8_t>(rng, channels, 255);
+            SolidSpanPattern<uint8_t> pattern;
+            for (int span = 0; span < 4; ++span) {
+                const uint32_t count = 1 + rng() % 200;
+                const uint32_t coverage = rng() % 3 == 0 ? 255 : rng() % 256;
+                std::vector<uint8_t> fast, reference;
+                for (uint32_t i = 0; i < count; ++i) {
+                    const auto d = randomPixel<uint8_t>(rng, channels, 255);
+                    fast.insert(fast.end(), d.begin(), d.end());
+                }
+                reference = fast;
+                compositeSrcOverSolidSpanN<uint8_t>(fast.data(), count, channels, src.data(),
+                                                    coverage, pattern);
+                const std::vector<uint8_t> cover(count, uint8_t(coverage));
+                compositeSrcOverSolidMaskN<uint8_t>(reference.data(), cover.data(), count, channels,
+                                                    src.data());
+                ASSERT_EQ(fast, reference)
+                    << channels << " channels, " << count << " pixels at coverage " << coverage;
+            }
+        }
+    }
+}
+
 TEST(CompositeN, FourChannels8BitEqualTheRgbaPathExactly) {
     std::mt19937 rng(7);
     for (int trial = 0; trial < 20000; ++trial) {

@@ -26,6 +26,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 namespace tessera::render {
 
 /// round(x / 65535) for 0 <= x <= 65535² (every intermediate stays under 2^32).
@@ -54,6 +58,33 @@ template <> struct ChannelCount<0> {
     uint32_t value() const { return n; }
     uint32_t n;
 };
+
+#if defined(__AVX2__)
+/// div255 on sixteen 16-bit lanes, x <= 65025: composite.h's rounding.
+inline __m256i div255x16(__m256i x) {
+    const __m256i h = _mm256_add_epi16(x, _mm256_set1_epi16(128));
+    return _mm256_srli_epi16(_mm256_add_epi16(h, _mm256_srli_epi16(h, 8)), 8);
+}
+
+/// p[i] = pattern[i] + div255(p[i] · inverse) for `samples` bytes, 32 at a time in 16-bit
+/// lanes (the scalar loop's 32-bit products take four times the instructions); returns the
+/// bytes done.
+inline size_t solidSpanRow8(uint8_t* p, const uint8_t* pattern, size_t samples, uint32_t inverse) {
+    const __m256i inv = _mm256_set1_epi16(int16_t(inverse));
+    size_t i = 0;
+    for (; i + 32 <= samples; i += 32) {
+        const __m256i d = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + i));
+        const __m256i lo =
+            div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(_mm256_castsi256_si128(d)), inv));
+        const __m256i hi = div255x16(
+            _mm256_mullo_epi16(_mm256_cvtepu8_epi16(_mm256_extracti128_si256(d, 1)), inv));
+        const __m256i scaled = _mm256_permute4x64_epi64(_mm256_packus_epi16(lo, hi), 0xD8);
+        const __m256i s = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pattern + i));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(p + i), _mm256_add_epi8(s, scaled));
+    }
+    return i;
+}
+#endif
 
 /// `Width` bytes from src + at to dst + at: a fixed-size move, one or two instructions.
 template <size_t Width> inline void moveAt(uint8_t* dst, const uint8_t* src, size_t at) {
@@ -139,7 +170,12 @@ inline void compositeSrcOverSolidSpanN(T* dst, uint32_t count, uint32_t channels
                               samples * sizeof(T));
             continue;
         }
-        for (size_t i = 0; i < samples; ++i)
+        size_t i = 0;
+#if defined(__AVX2__)
+        if constexpr (sizeof(T) == 1)
+            i = detail::solidSpanRow8(p, pattern.samples, samples, inverse);
+#endif
+        for (; i < samples; ++i)
             p[i] = T(pattern.samples[i] + S::mul(p[i], inverse));
     }
 }
