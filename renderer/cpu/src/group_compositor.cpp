@@ -522,15 +522,7 @@ void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t 
             render::detail::storePixel(row.pixels + 4 * i, word);
         return;
     }
-    // Sixteen copies of the pixel, then the run in moves of sixteen pixels (a per-pixel memcpy
-    // of a run-time size is a library call per pixel).
-    constexpr uint32_t kCopies = 16;
-    uint8_t pattern[kCopies * 64];
-    const uint32_t copies = std::min(count, kCopies);
-    for (uint32_t i = 0; i < copies; ++i)
-        std::memcpy(pattern + size_t(i) * n, surface, n);
-    for (uint32_t i = 0; i < count; i += kCopies)
-        std::memcpy(row.pixels + size_t(i) * n, pattern, size_t(std::min(kCopies, count - i)) * n);
+    render::detail::fillPixels(row.pixels, surface, n, count);
 }
 
 } // namespace tessera::cpu

@@ -559,9 +559,9 @@ void TileRenderer::renderSoftMask(uint32_t index, Layer& masked) {
     const LuminosityWeights w(mask.kind);
     if (luminosity) {
         for (uint32_t y = masked.y0; y < masked.y1; ++y)
-            for (uint32_t x = masked.x0; x < masked.x1; ++x)
-                std::memcpy(layer.pixels.data() + (size_t(y) * mWidth + x) * mPixelBytes,
-                            mask.backdrop.data(), mPixelBytes);
+            render::detail::fillPixels(layer.pixels.data() +
+                                           (size_t(y) * mWidth + masked.x0) * mPixelBytes,
+                                       mask.backdrop.data(), mPixelBytes, masked.x1 - masked.x0);
     } else {
         clearRect(layer.pixels.data(), masked.x0, masked.y0, masked.x1, masked.y1);
     }
@@ -799,9 +799,8 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
     }
     if (backdrop != nullptr) {
         for (uint32_t y = 0; y < mHeight; ++y)
-            for (uint32_t x = 0; x < mWidth; ++x)
-                std::memcpy(mBaseOrigin + y * mBaseStride + size_t(x) * mPixelBytes, backdrop,
-                            mPixelBytes);
+            render::detail::fillPixels(mBaseOrigin + y * mBaseStride, backdrop, mPixelBytes,
+                                       mWidth);
     } else if (mPaper) {
         // Opaque paper: every additive channel and alpha at 1, in every working format.
         for (uint32_t y = 0; y < mHeight; ++y)

@@ -481,6 +481,28 @@ SceneGeometry::build(const dl::DisplayList& list, const render::RenderOptions& o
     return std::shared_ptr<const SceneGeometry>(std::move(geometry));
 }
 
+Result<std::shared_ptr<const SceneGeometry>>
+SceneGeometry::buildRgb(ThreadPool& pool, std::vector<std::unique_ptr<render::Stroker>>& strokers,
+                        const dl::SubList& root) const {
+    render::RenderOptions options = mOptions;
+    options.displaySpace.clear();
+    const render::PixelLayout rgb{render::PixelFormat::kRgba8Premultiplied, {}};
+    return build(mList, options, rgb, pool, strokers, mKind, mPatternPainter, &root);
+}
+
+void SceneGeometry::backdropPixel(const dl::SoftMask& mask, uint8_t* out) const {
+    // BC, default black (§11.6.5.2, Table 144), opaque, in the working form.
+    const uint32_t inks = mConverter->output().inks();
+    float values[render::kMaxOutputInks];
+    const float black = 0.0f;
+    if (mask.backdrop.empty())
+        mConverter->convert(dl::kDeviceGray, std::span<const float>(&black, 1),
+                            std::span<float>(values, inks));
+    else
+        mConverter->convert(mask.backdropSpace, mask.backdrop, std::span<float>(values, inks));
+    toWorkingPixel(values, inks, 1.0f, mLayout.format, out);
+}
+
 Status SceneGeometry::prepareRgbMasks(ThreadPool& pool,
                                       std::vector<std::unique_ptr<render::Stroker>>& strokers) {
     if (!render::isNChannel(mLayout.format)) return Status::ok();
@@ -497,23 +519,10 @@ Status SceneGeometry::prepareRgbMasks(ThreadPool& pool,
             continue;
         if (built == kMaxRgbSubScenes) break; // the rest in the inks
         ++built;
-        render::RenderOptions options = mOptions;
-        options.displaySpace.clear();
-        const render::PixelLayout rgb{render::PixelFormat::kRgba8Premultiplied, {}};
-        auto content = build(mList, options, rgb, pool, strokers, mKind, mPatternPainter,
-                             &d.subLists[in.content]);
+        auto content = buildRgb(pool, strokers, d.subLists[in.content]);
         if (!content) return content.status();
         PreparedSoftMask& out = mSoftMasks[mSoftMaskOf[id]];
-        // BC, default black (§11.6.5.2, Table 144), opaque, in RGB.
-        const float black = 0.0f;
-        float values[render::kMaxOutputInks];
-        const SceneGeometry& g = **content;
-        if (in.backdrop.empty())
-            g.mConverter->convert(dl::kDeviceGray, std::span<const float>(&black, 1),
-                                  std::span<float>(values, 3));
-        else
-            g.mConverter->convert(in.backdropSpace, in.backdrop, std::span<float>(values, 3));
-        toWorkingPixel(values, 3, 1.0f, rgb.format, out.rgbBackdrop.data());
+        (*content)->backdropPixel(in, out.rgbBackdrop.data());
         out.rgbContent = std::move(content).value();
     }
     return Status::ok();
@@ -576,11 +585,7 @@ Status SceneGeometry::prepareRgbGroups(ThreadPool& pool,
         // an output spot blends in the output's inks, where its spot plates keep their ink;
         // and overprint acts on the inks.
         if (needsInks(mSource[i] + 1, mSource[end])) continue;
-        const dl::SubList content{mSource[i] + 1, mSource[end] - mSource[i] - 1};
-        render::RenderOptions options = mOptions;
-        options.displaySpace.clear();
-        const render::PixelLayout rgb{render::PixelFormat::kRgba8Premultiplied, {}};
-        auto built = build(mList, options, rgb, pool, strokers, mKind, mPatternPainter, &content);
+        auto built = buildRgb(pool, strokers, {mSource[i] + 1, mSource[end] - mSource[i] - 1});
         if (!built) return built.status();
         begin.rgbGroup = uint32_t(mRgbGroups.size());
         mRgbGroups.push_back({end, std::move(built).value()});
@@ -630,23 +635,14 @@ void SceneGeometry::surfaceFromRgba(const uint8_t* rgba, uint32_t count, uint8_t
         std::memcpy(bytes, &scratch.pending[k], 4);
         const float alpha = float(bytes[3]) / 255.0f;
         toWorkingPixel(scratch.inks.data() + k * inks, inks, alpha, mLayout.format, pixel);
-        if (mLayout.format == render::PixelFormat::kNChannel16) {
-            uint16_t samples[render::kMaxOutputInks + 1];
-            std::memcpy(samples, pixel, (inks + 1) * 2);
-            for (uint32_t c = 0; c < inks; ++c)
-                samples[c] = uint16_t(samples[c] + (65535 - samples[inks]));
-            std::memcpy(pixel, samples, (inks + 1) * 2);
-        } else {
-            for (uint32_t c = 0; c < inks; ++c)
-                pixel[c] = uint8_t(pixel[c] + (255 - pixel[inks]));
-        }
+        sourceToSurface(pixel, inks, mLayout.format);
     }
     // Transparent: every ink sample all ones (no ink), alpha zero.
     uint8_t transparent[(render::kMaxOutputInks + 1) * 2];
     std::memset(transparent, 0xFF, mPixelBytes);
     std::memset(transparent + mPixelBytes - render::bytesPerChannel(mLayout.format), 0,
                 render::bytesPerChannel(mLayout.format));
-    // Each run of one word: its pixel once, then doubled in place.
+    // Each run of one word: its working pixel, filled along the run.
     for (uint32_t p = 0; p < count;) {
         const uint32_t w = word(p);
         uint32_t end = p + 1;
@@ -656,11 +652,7 @@ void SceneGeometry::surfaceFromRgba(const uint8_t* rgba, uint32_t count, uint8_t
             rgba[size_t(p) * 4 + 3] == 0
                 ? transparent
                 : scratch.pixels.data() + size_t(scratch.cache.find(w)->second) * mPixelBytes;
-        uint8_t* run = out + size_t(p) * mPixelBytes;
-        const size_t bytes = size_t(end - p) * mPixelBytes;
-        std::memcpy(run, pixel, mPixelBytes);
-        for (size_t filled = mPixelBytes; filled < bytes; filled *= 2)
-            std::memcpy(run + filled, run, std::min(filled, bytes - filled));
+        render::detail::fillPixels(out + size_t(p) * mPixelBytes, pixel, mPixelBytes, end - p);
         p = end;
     }
 }
@@ -696,22 +688,13 @@ void SceneGeometry::collectCommands(const dl::SubList* root) {
 
 Status SceneGeometry::prepareSoftMasks() {
     const dl::DisplayListData& d = mList.data();
-    const uint32_t inks = mConverter->output().inks();
-    float values[render::kMaxOutputInks];
     for (uint32_t id = 0; id < d.softMasks.size(); ++id) {
         if (mSoftMaskOf[id] == dl::kNone) continue;
         const dl::SoftMask& in = d.softMasks[id];
         PreparedSoftMask& out = mSoftMasks[mSoftMaskOf[id]];
         if (in.kind != dl::SoftMaskKind::kAlpha) {
-            // BC, default black (§11.6.5.2, Table 144), opaque, in the working form.
-            const float black = 0.0f;
-            if (in.backdrop.empty())
-                mConverter->convert(dl::kDeviceGray, std::span<const float>(&black, 1),
-                                    std::span<float>(values, inks));
-            else
-                mConverter->convert(in.backdropSpace, in.backdrop, std::span<float>(values, inks));
             out.backdrop.assign(mPixelBytes, 0);
-            toWorkingPixel(values, inks, 1.0f, mLayout.format, out.backdrop.data());
+            backdropPixel(in, out.backdrop.data());
         }
         out.transfer.clear();
         if (in.transfer != dl::kNone) {

@@ -364,6 +364,23 @@ void fillRect(dl::DisplayListBuilder& b, float x, float y, float w, float h, uin
     b.fillPath(b.addPath(r), 0, dl::FillRule::kNonZero, paint);
 }
 
+/// A soft mask of `kind` (BC in `backdropSpace`, default black) whose content is one ellipse
+/// of DeviceGray `gray` at alpha `alpha`: its id.
+uint32_t discMask(dl::DisplayListBuilder& b, dl::SoftMaskKind kind, uint32_t backdropSpace,
+                  float cx, float cy, float rx, float ry, float gray, float alpha) {
+    dl::SoftMask mask;
+    mask.kind = kind;
+    mask.backdropSpace = backdropSpace;
+    mask.content = b.beginSubList();
+    dl::PathBuilder disc;
+    disc.ellipse(cx, cy, rx, ry);
+    const float g[1] = {gray};
+    b.fillPath(b.addPath(disc), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceGray, g, alpha));
+    b.endSubList();
+    return b.addSoftMask(std::move(mask));
+}
+
 /// Transparency groups over a backdrop of colored bands (PDF 32000-1 §11.4): a non-isolated
 /// group whose elements blend (its backdrop removed at the end, at opacity 0.7 and with a group
 /// blend mode), an isolated and a non-isolated knockout group of overlapping semi-transparent
@@ -403,19 +420,11 @@ dl::DisplayList groupScene(bool nchannel, bool paper, dl::BlendMode groupBlend) 
                    color(3, 0.4f, dl::BlendMode::kMultiply));
         b.endGroup();
     }
-    dl::SoftMask mask;
-    mask.kind = dl::SoftMaskKind::kLuminosity;
-    // NChannel: a CMYK group, which both backends composite in the inks.
-    if (nchannel) mask.backdropSpace = dl::kDeviceCMYK;
-    mask.content = b.beginSubList();
-    dl::PathBuilder disc;
-    disc.ellipse(16, 48, 12, 12);
-    const float white[1] = {1};
-    b.fillPath(b.addPath(disc), 0, dl::FillRule::kNonZero,
-               b.addSolidPaint(dl::kDeviceGray, white, 0.8f));
-    b.endSubList();
     dl::Group masked;
-    masked.softMask = b.addSoftMask(std::move(mask));
+    // NChannel: a CMYK group, which both backends composite in the inks.
+    masked.softMask =
+        discMask(b, dl::SoftMaskKind::kLuminosity, nchannel ? dl::kDeviceCMYK : dl::kDeviceGray, 16,
+                 48, 12, 12, 1, 0.8f);
     b.beginGroup(b.addGroup(masked));
     rect(2, 36, 28, 26, color(4, 0.9f, dl::BlendMode::kHardLight));
     b.endGroup();
@@ -723,17 +732,9 @@ dl::DisplayList knockoutNestingScene(bool nchannel) {
     knockout.isolated = false;
     b.beginGroup(b.addGroup(knockout));
     rect(36, 34, 24, 24, color(11, 0.6f, dl::BlendMode::kScreen));
-    dl::SoftMask mask;
-    mask.kind = dl::SoftMaskKind::kAlpha;
-    mask.content = b.beginSubList();
-    dl::PathBuilder disc;
-    disc.ellipse(48, 46, 12, 10);
-    const float black[1] = {0};
-    b.fillPath(b.addPath(disc), 0, dl::FillRule::kNonZero,
-               b.addSolidPaint(dl::kDeviceGray, black, 0.9f));
-    b.endSubList();
     dl::Group masked;
-    masked.softMask = b.addSoftMask(std::move(mask));
+    masked.softMask =
+        discMask(b, dl::SoftMaskKind::kAlpha, dl::kDeviceGray, 48, 46, 12, 10, 0, 0.9f);
     masked.blend = dl::BlendMode::kDifference;
     b.beginGroup(b.addGroup(masked));
     rect(40, 38, 22, 20, color(12, 0.8f));

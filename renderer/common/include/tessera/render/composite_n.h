@@ -86,6 +86,16 @@ inline size_t solidSpanRow8(uint8_t* p, const uint8_t* pattern, size_t samples, 
 }
 #endif
 
+/// `count` copies of the `pixelBytes`-byte `pixel` at `dst`: the pixel once, then doubled in
+/// place (a memcpy of a run-time size per pixel would be a library call per pixel).
+inline void fillPixels(uint8_t* dst, const uint8_t* pixel, size_t pixelBytes, size_t count) {
+    if (count == 0) return;
+    const size_t bytes = count * pixelBytes;
+    std::memcpy(dst, pixel, pixelBytes);
+    for (size_t filled = pixelBytes; filled < bytes; filled *= 2)
+        std::memcpy(dst + filled, dst, filled < bytes - filled ? filled : bytes - filled);
+}
+
 /// `Width` bytes from src + at to dst + at: a fixed-size move, one or two instructions.
 template <size_t Width> inline void moveAt(uint8_t* dst, const uint8_t* src, size_t at) {
     std::memcpy(dst + at, src + at, Width);

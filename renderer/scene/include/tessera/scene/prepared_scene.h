@@ -238,6 +238,13 @@ class SceneGeometry final : public render::PreparedList {
     /// NChannel: builds PreparedSoftMask::rgbContent for the luminosity masks composited in RGB.
     Status prepareRgbMasks(ThreadPool& pool,
                            std::vector<std::unique_ptr<render::Stroker>>& strokers);
+    /// A sub-scene of commands `root` of the list for premultiplied RGBA8 (sRGB, no display
+    /// space), with this scene's transform and backend: an RGB mask's or group's content.
+    Result<std::shared_ptr<const SceneGeometry>>
+    buildRgb(ThreadPool& pool, std::vector<std::unique_ptr<render::Stroker>>& strokers,
+             const dl::SubList& root) const;
+    /// Luminosity mask `mask`'s backdrop color BC as an opaque working pixel at `out`.
+    void backdropPixel(const dl::SoftMask& mask, uint8_t* out) const;
     /// NChannel: builds the PreparedRgbGroups of the main list (after planGroups).
     Status prepareRgbGroups(ThreadPool& pool,
                             std::vector<std::unique_ptr<render::Stroker>>& strokers);

@@ -39,4 +39,20 @@ inline void toWorkingPixel(const float* values, uint32_t inks, float alpha,
     }
 }
 
+/// A working pixel of `format` in source form (toWorkingPixel's) turned into surface form in
+/// place: NChannel stores each ink Y = S + (1 − α), the complement of the premultiplied ink
+/// (paper §5.1); premultiplied RGBA is the same in both.
+inline void sourceToSurface(uint8_t* pixel, uint32_t inks, render::PixelFormat format) {
+    if (format == render::PixelFormat::kNChannel16) {
+        uint16_t samples[64];
+        std::memcpy(samples, pixel, (inks + 1) * sizeof(uint16_t));
+        for (uint32_t c = 0; c < inks; ++c)
+            samples[c] = uint16_t(samples[c] + (65535 - samples[inks]));
+        std::memcpy(pixel, samples, (inks + 1) * sizeof(uint16_t));
+    } else if (render::isNChannel(format)) {
+        for (uint32_t c = 0; c < inks; ++c)
+            pixel[c] = uint8_t(pixel[c] + (255 - pixel[inks]));
+    }
+}
+
 } // namespace tessera::scene
