@@ -75,12 +75,17 @@ class CpuRenderer final : public render::Renderer {
         mScene.prepare(*geometry, region, options.tileSize);
         const uint32_t tiles = mScene.tileColumns() * mScene.tileRows();
         std::atomic<bool> cancelled = false;
+        const uint32_t threads = options.threads == 0
+                                     ? mPool.threadCount()
+                                     : std::min(options.threads, mPool.threadCount());
+        const bool shared = threads > 1 && tiles > 1; // tiles drawn by several threads at once
         mPool.parallelFor(tiles, options.threads, [&](uint32_t tile, uint32_t thread) {
             if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) {
                 cancelled = true;
                 return;
             }
-            mTiles[thread].render(mScene, tile, target, options.tileSize, options.antialias);
+            mTiles[thread].render(mScene, tile, target, options.tileSize, options.antialias,
+                                  nullptr, shared);
         });
         if (cancelled) return {ErrorCode::kCancelled, "render cancelled"};
         return Status::ok();

@@ -266,6 +266,13 @@ void xorRow(uint8_t* row, const uint8_t* mask, size_t bytes) {
         row[i] ^= mask[i];
 }
 
+/// xorRow from a staged tile's row `src` into the target's row `dst`.
+void xorCopyRow(uint8_t* __restrict dst, const uint8_t* __restrict src,
+                const uint8_t* __restrict mask, size_t bytes) {
+    for (size_t i = 0; i < bytes; ++i)
+        dst[i] = src[i] ^ mask[i];
+}
+
 /// Writes coverage × parent clip into a new clip mask and counts full and empty pixels.
 class ClipSink final : public CoverageSink {
   public:
@@ -773,7 +780,7 @@ void TileRenderer::draw(uint32_t index) {
 
 void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
                           const render::RenderTarget& target, uint32_t tileSize, bool antialias,
-                          const uint8_t* backdrop) {
+                          const uint8_t* backdrop, bool sharedTarget) {
     const uint32_t column = tile % scene.tileColumns(), row = tile / scene.tileColumns();
     const uint32_t x0 = column * tileSize, y0 = row * tileSize;
     mWidth = std::min(tileSize, target.width - x0);
@@ -783,8 +790,22 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
     mFormat = target.format;
     mChannels = target.channels();
     mPixelBytes = uint32_t(target.bytesPerPixel());
-    mBaseOrigin = target.row(y0) + size_t(x0) * mPixelBytes;
-    mBaseStride = target.strideBytes;
+    uint8_t* const targetOrigin = target.row(y0) + size_t(x0) * mPixelBytes;
+    const size_t rowBytes = size_t(mWidth) * mPixelBytes;
+    // A tile of a target that other threads draw too is drawn in this thread's own buffer and
+    // copied out once (the readback's pass), unless that buffer would be over
+    // kMaxStagedTileBytes. Drawn in place, two threads on the tiles of one image slowed each
+    // other down: NChannel 8-bit cmyk + 2 spots, boston at 4K, 19.3 ms in place against
+    // 12.1 ms staged (one thread: 22.8 ms).
+    const bool staged = sharedTarget && rowBytes * mHeight <= kMaxStagedTileBytes;
+    if (staged) {
+        if (mStage.size() < rowBytes * mHeight) mStage.resize(rowBytes * mHeight);
+        mBaseOrigin = mStage.data();
+        mBaseStride = rowBytes;
+    } else {
+        mBaseOrigin = targetOrigin;
+        mBaseStride = target.strideBytes;
+    }
     prepareInkMask();
     mCodec = PixelCodec(mFormat, mChannels);
     mPaper = scene.geometry().paperBackdrop();
@@ -794,7 +815,7 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
         // every format once NChannel's complement is undone, so the clear and the complement
         // pass over it collapse into one fill.
         for (uint32_t y = 0; y < mHeight; ++y)
-            std::memset(mBaseOrigin + y * mBaseStride, 0, size_t(mWidth) * mPixelBytes);
+            std::memset(targetOrigin + y * target.strideBytes, 0, rowBytes);
         return;
     }
     if (backdrop != nullptr) {
@@ -825,13 +846,22 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
     for (uint32_t index : scene.bin(tile))
         if (index >= mSkipUntil) draw(index);
     if (mPaper) removePaper();
-    if (render::isNChannel(mFormat))
-        for (uint32_t y = 0; y < mHeight; ++y)
-            xorRow(mBaseOrigin + y * mBaseStride, mInkMask.data(), size_t(mWidth) * mPixelBytes);
     // RGB into its display space, on the final pixels of the tile (paper §5).
     if (const render::DisplayTransform* display = scene.geometry().display())
         for (uint32_t y = 0; y < mHeight; ++y)
             display->apply(mBaseOrigin + y * mBaseStride, mWidth);
+    for (uint32_t y = 0; y < mHeight; ++y) {
+        uint8_t* const row = mBaseOrigin + y * mBaseStride;
+        uint8_t* const out = targetOrigin + y * target.strideBytes;
+        if (render::isNChannel(mFormat)) {
+            if (staged)
+                xorCopyRow(out, row, mInkMask.data(), rowBytes);
+            else
+                xorRow(row, mInkMask.data(), rowBytes);
+        } else if (staged) {
+            std::memcpy(out, row, rowBytes);
+        }
+    }
 }
 
 } // namespace tessera::cpu

@@ -1,9 +1,10 @@
 #pragma once
 /// \file
 /// Renders one tile of a PreparedScene into the target: clears it, then rasterizes the tile's
-/// bin in paint order with a stack of clip masks. NChannel tiles are composited in the target
-/// in the complemented working form, Y = 1 − α·ink per ink (paper §5.1: cleared to color 1,
-/// alpha 0), and uncomplemented at the end.
+/// bin in paint order with a stack of clip masks. A tile of a larger target is drawn in the
+/// thread's own buffer and copied into the target at the end. NChannel tiles are composited in
+/// the complemented working form, Y = 1 − α·ink per ink (paper §5.1: cleared to color 1,
+/// alpha 0), and uncomplemented as they are copied out.
 
 #include "coverage_rasterizer.h"
 #include "group_compositor.h"
@@ -27,8 +28,11 @@ class TileRenderer {
     /// Renders tile `tile` of `scene`. `target` pixel (0, 0) is the region's top-left.
     /// `backdrop`: an opaque pixel of the target's working format that the tile starts as and
     /// keeps (a luminosity mask's BC, §11.6.5.2), instead of transparent; null = transparent.
+    /// `sharedTarget`: other threads draw other tiles of `target` meanwhile; the tile is then
+    /// drawn in this renderer's own buffer and copied into the target at the end.
     void render(const PreparedScene& scene, uint32_t tile, const render::RenderTarget& target,
-                uint32_t tileSize, bool antialias, const uint8_t* backdrop = nullptr);
+                uint32_t tileSize, bool antialias, const uint8_t* backdrop = nullptr,
+                bool sharedTarget = false);
 
     /// The effective clip at one nesting level: the intersection of every clip up to it.
     struct Clip {
@@ -113,8 +117,13 @@ class TileRenderer {
     uint32_t mLayerDepth = 0;
     render::PixelFormat mFormat = render::PixelFormat::kRgba8Premultiplied;
     uint32_t mChannels = 4, mPixelBytes = 4; ///< of the working format (= the target's)
-    uint8_t* mBaseOrigin = nullptr;          ///< the target's pixel at the tile's top-left
+    /// The tile's top-left pixel: in mStage, or in the target when the tile is drawn in place.
+    uint8_t* mBaseOrigin = nullptr;
     size_t mBaseStride = 0;
+    /// A shared target's tile larger than this is drawn in place (a tile of 256 x 256 pixels of
+    /// 16-bit CMYK + 12 spots is 2.2 MiB).
+    static constexpr size_t kMaxStagedTileBytes = size_t(4) << 20;
+    std::vector<uint8_t> mStage; ///< the tile of a shared target, while it is drawn
     uint32_t mWidth = 0, mHeight = 0;
     const PreparedScene* mScene = nullptr; ///< the scene being rendered
     bool mAntialias = true;

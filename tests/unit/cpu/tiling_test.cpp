@@ -2,6 +2,7 @@
 // gives the same bytes as one big tile on one thread.
 #include "render_helpers.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 
@@ -61,6 +62,91 @@ TEST(Tiling, ThreadCountsGiveIdenticalPixels) {
                 << "tile " << tile << " threads " << threads;
         }
     }
+}
+
+/// The star scene inside a non-isolated Multiply group at 0.6 over a backdrop, then a knockout
+/// group of two overlapping CMYK discs and a spot: paints that read the backdrop they draw on.
+dl::DisplayList groupScene() {
+    dl::DisplayListBuilder b({0, 0, 300, 200});
+    dl::PathBuilder backdrop;
+    backdrop.rect(10, 10, 280, 180);
+    const float gray[1] = {0.7f};
+    b.fillPath(b.addPath(backdrop), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceGray, gray));
+    dl::Group multiply;
+    multiply.blend = dl::BlendMode::kMultiply;
+    multiply.opacity = 0.6f;
+    b.beginGroup(b.addGroup(multiply));
+    for (int i = 0; i < 8; ++i) {
+        dl::PathBuilder p;
+        p.ellipse(30.0f + 33.0f * float(i), 60.0f + 9.0f * float(i % 3), 26, 34);
+        const float color[3] = {float(i) / 8.0f, 0.3f, 1.0f - float(i) / 8.0f};
+        b.fillPath(b.addPath(p), 0, dl::FillRule::kNonZero,
+                   b.addSolidPaint(dl::kDeviceRGB, color, 0.8f));
+    }
+    b.endGroup();
+    dl::Group knockout;
+    knockout.knockout = true;
+    knockout.isolated = true;
+    b.beginGroup(b.addGroup(knockout));
+    const float cyan[4] = {0.9f, 0.1f, 0, 0.05f}, magenta[4] = {0, 0.8f, 0.2f, 0};
+    dl::PathBuilder left, right;
+    left.ellipse(120, 140, 50, 40);
+    right.ellipse(170, 140, 50, 40);
+    b.fillPath(b.addPath(left), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceCMYK, cyan, 0.7f));
+    b.fillPath(b.addPath(right), 0, dl::FillRule::kNonZero,
+               b.addSolidPaint(dl::kDeviceCMYK, magenta, 0.5f));
+    b.endGroup();
+    const uint32_t orange = addSeparation(b, "Orange", {0, 0.5f, 1, 0});
+    const float tint[1] = {0.6f};
+    dl::PathBuilder band;
+    band.rect(0, 20, 300, 12);
+    b.fillPath(b.addPath(band), 0, dl::FillRule::kNonZero, b.addSolidPaint(orange, tint, 0.9f));
+    auto list = b.build();
+    EXPECT_TRUE(list.isOk()) << list.status().toString();
+    return std::move(list).value();
+}
+
+TEST(Tiling, TilesOfASharedTargetMatchTilesDrawnInPlace) {
+    // One thread draws each tile in the target; several draw theirs in their own buffers and
+    // copy them out (TileRenderer's sharedTarget). The bytes must not tell the two apart, in
+    // every format, with a display transform, for paints that read their backdrop.
+    const auto list = groupScene();
+    auto render = [&](render::PixelFormat format, uint32_t threads, uint32_t tile,
+                      const std::string& displaySpace) {
+        const bool rgb = format == render::PixelFormat::kRgba8Premultiplied;
+        render::RgbaImage rgba(rgb ? 300 : 0, rgb ? 200 : 0);
+        render::NChannelImage inks(rgb ? 0 : 300, rgb ? 0 : 200, {"Orange"},
+                                   format == render::PixelFormat::kNChannel16 ? 16 : 8);
+        auto renderer = cpu::createCpuRenderer(threads);
+        render::RenderOptions options;
+        options.width = 300;
+        options.height = 200;
+        options.tileSize = tile;
+        options.threads = threads;
+        options.displaySpace = displaySpace;
+        const Status status = renderer->render(list, rgb ? rgba.target() : inks.target(), options);
+        EXPECT_TRUE(status.isOk()) << status.toString();
+        return rgb ? std::vector<uint8_t>(rgba.data(), rgba.data() + rgba.sizeBytes())
+                   : std::vector<uint8_t>(inks.data(), inks.data() + inks.sizeBytes());
+    };
+    const struct {
+        render::PixelFormat format;
+        std::string displaySpace;
+    } cases[] = {{render::PixelFormat::kRgba8Premultiplied, ""},
+                 {render::PixelFormat::kRgba8Premultiplied, "Linear sRGB"},
+                 {render::PixelFormat::kNChannel8, ""},
+                 {render::PixelFormat::kNChannel16, ""}};
+    for (const auto& c : cases)
+        for (uint32_t tile : {16u, 40u, 256u}) {
+            const auto inPlace = render(c.format, 1, tile, c.displaySpace);
+            const auto shared = render(c.format, 2, tile, c.displaySpace);
+            EXPECT_NE(std::count(inPlace.begin(), inPlace.end(), 0),
+                      std::ptrdiff_t(inPlace.size()));
+            EXPECT_TRUE(inPlace == shared) << "format " << int(c.format) << " tile " << tile
+                                           << " display '" << c.displaySpace << "'";
+        }
 }
 
 TEST(Tiling, TileSizesAgreeToOneLevel) {
