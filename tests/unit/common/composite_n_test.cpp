@@ -52,6 +52,38 @@ TEST(CompositeN, ALongSolidSpanGivesTheBytesOfItsPixelsOneByOne) {
     }
 }
 
+TEST(CompositeN, AMaskRunGivesTheFormulasBytesAndWritesNothingPastIt) {
+    // The mask path goes a pixel a step where the CPU has the vector instructions for it, with
+    // steps wider than a pixel; the per-sample formula is the reference, and the bytes after
+    // the run must stay as they were.
+    std::mt19937 rng(41);
+    for (uint32_t channels = 2; channels <= 18; ++channels) {
+        for (int trial = 0; trial < 200; ++trial) {
+            const auto src = randomPixel<uint8_t>(rng, channels, 255);
+            const uint32_t count = 1 + rng() % 40;
+            std::vector<uint8_t> fast, cover(count);
+            for (uint32_t i = 0; i < count; ++i) {
+                const auto d = randomPixel<uint8_t>(rng, channels, 255);
+                fast.insert(fast.end(), d.begin(), d.end());
+                const uint32_t kind = rng() % 4;
+                cover[i] = uint8_t(kind == 0 ? 0 : kind == 1 ? 255 : rng() % 256);
+            }
+            for (int guard = 0; guard < 32; ++guard)
+                fast.push_back(uint8_t(rng()));
+            std::vector<uint8_t> reference = fast;
+            for (uint32_t i = 0; i < count; ++i) {
+                uint8_t* p = reference.data() + size_t(i) * channels;
+                const uint32_t inverse = 255 - div255(src[channels - 1] * cover[i]);
+                for (uint32_t c = 0; c < channels; ++c)
+                    p[c] = uint8_t(div255(src[c] * cover[i]) + div255(p[c] * inverse));
+            }
+            compositeSrcOverSolidMaskN<uint8_t>(fast.data(), cover.data(), count, channels,
+                                                src.data());
+            ASSERT_EQ(fast, reference) << channels << " channels, " << count << " pixels";
+        }
+    }
+}
+
 TEST(CompositeN, FourChannels8BitEqualTheRgbaPathExactly) {
     std::mt19937 rng(7);
     for (int trial = 0; trial < 20000; ++trial) {

@@ -84,6 +84,70 @@ inline size_t solidSpanRow8(uint8_t* p, const uint8_t* pattern, size_t samples, 
     }
     return i;
 }
+
+/// div255 on eight 16-bit lanes, x <= 65025.
+inline __m128i div255x8(__m128i x) {
+    const __m128i h = _mm_add_epi16(x, _mm_set1_epi16(128));
+    return _mm_srli_epi16(_mm_add_epi16(h, _mm_srli_epi16(h, 8)), 8);
+}
+
+/// compositeSrcOverSolidMaskN's pixels of 8-bit samples, one pixel a step in 16-bit lanes:
+/// W = 8 lanes for n <= 8, W = 16 for n <= 16. A step reads and writes W bytes; those past
+/// the pixel are written back as read (the next pixel's, done after it). Returns the pixels
+/// done: every pixel whose W bytes lie inside the run, so nothing past the run is touched.
+template <uint32_t W>
+inline uint32_t solidMaskRow8(uint8_t* dst, const uint8_t* coverage, uint32_t count, uint32_t n,
+                              const uint8_t* src) {
+    static_assert(W == 8 || W == 16);
+    const size_t bytes = size_t(count) * n;
+    if (bytes < W) return 0;
+    const auto pixels = uint32_t((bytes - W) / n + 1);
+    alignas(16) uint8_t color[16] = {};
+    alignas(32) int16_t keep[16]; // all ones: a lane past the pixel, kept as read
+    for (uint32_t c = 0; c < 16; ++c) {
+        color[c] = c < n ? src[c] : 0;
+        keep[c] = c < n ? 0 : -1;
+    }
+    const uint32_t alpha = src[n - 1];
+    if constexpr (W == 8) {
+        const __m128i s =
+            _mm_cvtepu8_epi16(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(color)));
+        const __m128i k = _mm_load_si128(reinterpret_cast<const __m128i*>(keep));
+        for (uint32_t i = 0; i < pixels; ++i) {
+            const uint32_t cov = coverage[i];
+            if (cov == 0) continue;
+            uint8_t* p = dst + size_t(i) * n;
+            const auto inverse = int16_t(255 - div255(alpha * cov));
+            const __m128i d =
+                _mm_cvtepu8_epi16(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)));
+            const __m128i r =
+                _mm_add_epi16(div255x8(_mm_mullo_epi16(s, _mm_set1_epi16(int16_t(cov)))),
+                              div255x8(_mm_mullo_epi16(d, _mm_set1_epi16(inverse))));
+            const __m128i out = _mm_blendv_epi8(r, d, k);
+            _mm_storel_epi64(reinterpret_cast<__m128i*>(p), _mm_packus_epi16(out, out));
+        }
+    } else {
+        const __m256i s =
+            _mm256_cvtepu8_epi16(_mm_load_si128(reinterpret_cast<const __m128i*>(color)));
+        const __m256i k = _mm256_load_si256(reinterpret_cast<const __m256i*>(keep));
+        for (uint32_t i = 0; i < pixels; ++i) {
+            const uint32_t cov = coverage[i];
+            if (cov == 0) continue;
+            uint8_t* p = dst + size_t(i) * n;
+            const auto inverse = int16_t(255 - div255(alpha * cov));
+            const __m256i d =
+                _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+            const __m256i r =
+                _mm256_add_epi16(div255x16(_mm256_mullo_epi16(s, _mm256_set1_epi16(int16_t(cov)))),
+                                 div255x16(_mm256_mullo_epi16(d, _mm256_set1_epi16(inverse))));
+            const __m256i out = _mm256_blendv_epi8(r, d, k);
+            _mm_storeu_si128(
+                reinterpret_cast<__m128i*>(p),
+                _mm_packus_epi16(_mm256_castsi256_si128(out), _mm256_extracti128_si256(out, 1)));
+        }
+    }
+    return pixels;
+}
 #endif
 
 /// `count` copies of the `pixelBytes`-byte `pixel` at `dst`: the pixel once, then doubled in
@@ -204,7 +268,17 @@ inline void compositeSrcOverSolidMaskN(T* dst, const uint8_t* coverage, uint32_t
                                        uint32_t channels, const T* src) {
     using S = SampleTraits<T>;
     const uint32_t n = detail::ChannelCount<Channels>(channels).value();
-    for (uint32_t i = 0; i < count; ++i) {
+    uint32_t i = 0;
+#if defined(__AVX2__)
+    // The antialiased edges of every fill: a pixel a step instead of a sample a step.
+    if constexpr (sizeof(T) == 1) {
+        if (n <= 8)
+            i = detail::solidMaskRow8<8>(dst, coverage, count, n, src);
+        else if (n <= 16)
+            i = detail::solidMaskRow8<16>(dst, coverage, count, n, src);
+    }
+#endif
+    for (; i < count; ++i) {
         const uint32_t cov = S::widenCoverage(coverage[i]);
         if (cov == 0) continue;
         T* p = dst + size_t(i) * n;
