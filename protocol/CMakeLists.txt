@@ -17,19 +17,23 @@ add_library(tessera_dl
   src/json_read_resources.cpp
   src/json_write.cpp
   src/json_write_resources.cpp
+  src/codec_load.cpp
+  src/encoded_image_header.cpp
 )
 add_library(tessera::dl ALIAS tessera_dl)
 target_include_directories(tessera_dl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tessera_dl PUBLIC tessera::options PRIVATE nlohmann_json::nlohmann_json)
-# OpenImageIO reads the headers of encoded images (encoded_image_header.cpp) so the validator
-# checks their sizes before anything decodes them; private: no OIIO type is in a public header.
-# Without it (TESSERA_DEVICE_CHECK) encoded images are kUnsupported.
+# Encoded images are read and written through the codec module (tessera/codec/codec.h), loaded
+# on first use: tessera_dl links only libdl for it. Its headers are read so the validator checks
+# their sizes before anything decodes them. Without OpenImageIO (TESSERA_DEVICE_CHECK) there is
+# no module and codecs() answers kUnsupported.
+target_link_libraries(tessera_dl PRIVATE ${CMAKE_DL_LIBS})
 if(TESSERA_WITH_OIIO)
-  pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-  target_sources(tessera_dl PRIVATE src/encoded_image_header.cpp)
-  target_link_libraries(tessera_dl PRIVATE PkgConfig::OIIO)
-else()
-  target_sources(tessera_dl PRIVATE src/encoded_image_header_without_oiio.cpp)
+  add_subdirectory(codec_oiio)
+  # Anything that links tessera_dl may load the module: build it with them.
+  add_dependencies(tessera_dl tessera_codec_oiio)
+  target_compile_definitions(tessera_dl PRIVATE
+    TESSERA_CODEC_MODULE_BUILD_PATH="$<TARGET_FILE:tessera_codec_oiio>")
 endif()
 if(NOT TESSERA_DEVICE_CHECK)
   add_subdirectory(wire)

@@ -42,7 +42,6 @@ target_compile_definitions(tessera_import PRIVATE FZ_ENABLE_ICC=0)
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 find_path(TESSERA_SVGPP_INCLUDE_DIR svgpp/svgpp.hpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO) # GIF and WebP images (svg_raster)
 target_include_directories(tessera_import SYSTEM PRIVATE ${TESSERA_SVGPP_INCLUDE_DIR})
 target_link_libraries(tessera_import PUBLIC tessera::dl tessera::options
-  PRIVATE ${tessera_mupdf_libs} PkgConfig::LIBXML2 Boost::headers PkgConfig::OIIO)
+  PRIVATE ${tessera_mupdf_libs} PkgConfig::LIBXML2 Boost::headers)

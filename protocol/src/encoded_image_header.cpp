@@ -1,10 +1,9 @@
-// readEncodedImageHeader (image_format.h): OpenImageIO's ImageInput::open on the bytes in
-// memory, then its ImageSpec. open() parses headers only (png_read_info, jpeg_read_header, the
-// first TIFF directory); no pixel is decoded.
+// readEncodedImageHeader (image_format.h): the codec module's reader (OpenImageIO's
+// ImageInput::open) on the bytes in memory, then its spec. Opening parses headers only
+// (png_read_info, jpeg_read_header, the first TIFF directory); no pixel is decoded.
+#include "tessera/codec/load.h"
 #include "tessera/dl/image_format.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <exception>
 #include <memory>
 #include <string>
@@ -28,16 +27,16 @@ Status invalidFile(const char* format, const std::string& why) {
 }
 
 /// Channels → color components and alpha, by format (see EncodedImageHeader).
-Status interpret(ImageEncoding encoding, const OIIO::ImageSpec& spec, EncodedImageHeader& out) {
-    const int n = spec.nchannels;
+Status interpret(ImageEncoding encoding, const codec::ImageSpec& spec, EncodedImageHeader& out) {
+    const int n = spec.channels;
     if (encoding == ImageEncoding::kJpeg) {
         // OpenImageIO 2.4 turns CMYK JPEGs into RGB itself and says so in jpeg:ColorSpace.
-        const std::string space = spec.get_string_attribute("jpeg:ColorSpace");
+        const std::string space = spec.stringAttribute("jpeg:ColorSpace");
         out.cmykJpeg = space == "CMYK" || space == "YCCK";
         out.colorComponents = out.cmykJpeg ? 4u : uint32_t(n);
         out.hasAlpha = false;
     } else if (encoding == ImageEncoding::kTiff &&
-               spec.get_int_attribute("tiff:PhotometricInterpretation", -1) == 5) {
+               spec.intAttribute("tiff:PhotometricInterpretation", -1) == 5) {
         // Separated (CMYK) with oiio:RawColor: the inks as stored, then an extra sample. OIIO
         // 2.4 reports K as the alpha channel here, so the channel count decides.
         out.colorComponents = 4;
@@ -46,20 +45,19 @@ Status interpret(ImageEncoding encoding, const OIIO::ImageSpec& spec, EncodedIma
             return Status(ErrorCode::kUnsupported,
                           "a separated TIFF of " + std::to_string(n) + " channels (only CMYK)");
     } else {
-        out.hasAlpha = spec.alpha_channel >= 0;
-        if (out.hasAlpha && spec.alpha_channel != n - 1)
+        out.hasAlpha = spec.alphaChannel >= 0;
+        if (out.hasAlpha && spec.alphaChannel != n - 1)
             return Status(ErrorCode::kUnsupported, "an alpha channel that is not the last");
         out.colorComponents = uint32_t(n) - (out.hasAlpha ? 1u : 0u);
     }
     if (out.colorComponents != 1 && out.colorComponents != 3 && out.colorComponents != 4)
         return Status(ErrorCode::kUnsupported, std::to_string(n) + " channels");
-    if (spec.format == OIIO::TypeDesc::UINT8)
+    if (spec.format == codec::SampleType::kUInt8)
         out.bitsPerSample = 8;
-    else if (spec.format == OIIO::TypeDesc::UINT16)
+    else if (spec.format == codec::SampleType::kUInt16)
         out.bitsPerSample = 16;
     else
-        return Status(ErrorCode::kUnsupported,
-                      std::string("samples of type ") + spec.format.c_str());
+        return Status(ErrorCode::kUnsupported, "samples of type " + spec.formatName);
     return Status::ok();
 }
 
@@ -67,21 +65,18 @@ Result<EncodedImageHeader> readHeader(ImageEncoding encoding, std::span<const ui
     const char* format = formatName(encoding);
     if (format == nullptr)
         return Status(ErrorCode::kInvalidArgument, "raw images have no file header");
-    OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
-    OIIO::Filesystem::IOProxy* proxy = &reader;
-    OIIO::ImageSpec config;
-    // OIIO 2.4 ignores open()'s ioproxy argument once a config is given: pass it in the config.
-    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-    config.attribute("oiio:RawColor", 1);
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    // Created by format name, so a TIFF labelled PNG is not opened by another plugin.
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(format, false, &config);
-    if (!in) return invalidFile(format, OIIO::geterror());
-    OIIO::ImageSpec spec;
-    const std::string name = std::string("memory.") + format;
-    if (!in->open(name, spec, config)) return invalidFile(format, in->geterror());
+    auto codecs = codec::codecs();
+    if (!codecs) return codecs.status();
+    codec::ReadOptions options;
+    options.rawColor = true;
+    options.unassociatedAlpha = true;
+    std::string why;
+    const std::unique_ptr<codec::ImageReader> in =
+        (*codecs)->openMemory(format, bytes, options, why);
+    if (!in) return invalidFile(format, why);
+    const codec::ImageSpec& spec = in->spec();
     EncodedImageHeader header;
-    if (spec.width < 1 || spec.height < 1 || spec.depth > 1 || spec.nchannels < 1)
+    if (spec.width < 1 || spec.height < 1 || spec.depth > 1 || spec.channels < 1)
         return invalidFile(format, "no 2D pixels");
     header.width = uint32_t(spec.width);
     header.height = uint32_t(spec.height);

@@ -39,17 +39,11 @@ target_sources(tessera_render_common PRIVATE src/display_space.cpp)
 target_include_directories(tessera_render_common PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(tessera_render_common PRIVATE PkgConfig::OCIO)
 
-# Image samples for the backends (image_decode.h): raw 1..16-bit rows, and PNG/JPEG/TIFF files
-# through OpenImageIO 2.4, plus libjpeg for the CMYK JPEGs OIIO turns into RGB; private: no OIIO
-# or libjpeg type is in a public header.
+# Image samples for the backends (image_decode.h): raw 1..16-bit rows, PNG/JPEG/TIFF files
+# through the codec module (tessera/codec/codec.h: OpenImageIO, loaded on first use), plus
+# libjpeg for the CMYK JPEGs OpenImageIO turns into RGB; private: no libjpeg type is in a public
+# header.
 pkg_check_modules(JPEG REQUIRED IMPORTED_TARGET libjpeg)
 target_sources(tessera_render_common PRIVATE src/image_decode.cpp src/cmyk_jpeg_source.cpp
-  src/soft_mask_resampler.cpp)
+  src/soft_mask_resampler.cpp src/image_file_source.cpp)
 target_link_libraries(tessera_render_common PRIVATE PkgConfig::JPEG)
-if(TESSERA_WITH_OIIO)
-  pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-  target_sources(tessera_render_common PRIVATE src/image_file_source.cpp)
-  target_link_libraries(tessera_render_common PRIVATE PkgConfig::OIIO)
-else()
-  target_sources(tessera_render_common PRIVATE src/image_file_source_without_oiio.cpp)
-endif()

@@ -3,18 +3,29 @@
 #include "tessera/cli/document_loader.h"
 #include "tessera/cli/nchannel_output.h"
 #include "tessera/cli/remote_render.h"
+#include "tessera/codec/load.h"
 #include "tessera/imageio/image_io.h"
 #include "tessera/render/backends.h"
 
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <iostream>
 #include <optional>
 #include <ostream>
+#include <system_error>
 #include <unistd.h>
 
 namespace tessera::cli {
 namespace {
+
+/// Whether an output of `request` is written through the codec module: every RGB file, an
+/// NChannel job's PNG proof and its separations (PAM and the separated TIFF are written here).
+bool writesThroughCodecs(const RenderRequest& request) {
+    if (!request.separations.empty()) return true;
+    if (request.output.empty()) return false;
+    return !request.cmyk || extensionOf(request.output) == ".png";
+}
 
 /// The resolution the page is rendered at, from its transform (page units are 1/72 inch): --dpi
 /// as given, or the scale a fitted size gave it.
@@ -103,6 +114,14 @@ Result<RenderedPage> renderOnServer(const dl::DisplayList& list, const RenderReq
 
 Status runRender(const RenderRequest& request, std::ostream& out, std::ostream& err) {
     TESSERA_RETURN_IF_ERROR(validateRequest(request));
+    // The codec module (OpenImageIO: 0.3 s of loading libraries, most of a small job) loads on
+    // the other core while the document is imported and rendered. The future waits for it.
+    std::future<void> codecs;
+    if (writesThroughCodecs(request)) try {
+            codecs = std::async(std::launch::async, [] { (void)codec::codecs(); });
+        } catch (const std::system_error&) {
+            // No thread to spare: the writer loads it when it needs it.
+        }
     auto document = loadDocument(request.input, request.page);
     if (!document) return document.status();
     for (const LoadWarning& warning : document->warnings)

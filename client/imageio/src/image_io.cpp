@@ -1,14 +1,14 @@
-// OpenImageIO adapter. OIIO keeps pixels associated (premultiplied) in memory and converts to a
-// file's straight alpha itself, with float rounding; for PNG we convert ourselves with exact
-// 8-bit rounding (alpha.h) and tell OIIO the data is already unassociated. OIIO may throw
+// RGBA image files through the codec module (tessera/codec/codec.h: OpenImageIO, loaded on
+// first use). OIIO keeps pixels associated (premultiplied) in memory and converts to a file's
+// straight alpha itself, with float rounding; for PNG we convert ourselves with exact 8-bit
+// rounding (alpha.h) and tell OIIO the data is already unassociated. OIIO may throw
 // (std::bad_alloc, fmt errors): every entry point catches, so no exception leaves this module.
 
 #include "tessera/imageio/image_io.h"
 
+#include "tessera/codec/load.h"
 #include "tessera/imageio/alpha.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <filesystem>
 #include <new>
@@ -19,10 +19,9 @@ namespace tessera::imageio {
 namespace {
 
 namespace fs = std::filesystem;
-using OIIO::ImageInput;
-using OIIO::ImageOutput;
-using OIIO::ImageSpec;
-using OIIO::TypeDesc;
+using codec::ImageSpec;
+using codec::ImageWriter;
+using codec::SampleType;
 
 /// Readers refuse images over this many pixels (4 GiB of RGBA8) before allocating.
 constexpr uint64_t kMaxReadPixels = 1ull << 30;
@@ -52,61 +51,70 @@ struct EncodedPixels {
     std::vector<uint8_t> converted; ///< empty: write the image's own pixels
 };
 
-EncodedPixels pixelsFor(ImageOutput& out, const render::RgbaImage& image) {
-    const bool hasAlpha = out.supports("alpha");
-    const bool straight = hasAlpha && std::string(out.format_name()) == "png";
-    EncodedPixels encoded{
-        ImageSpec(int(image.width()), int(image.height()), hasAlpha ? 4 : 3, TypeDesc::UINT8), {}};
+EncodedPixels pixelsFor(const ImageWriter& out, const render::RgbaImage& image) {
+    const bool hasAlpha = out.supportsAlpha();
+    const bool straight = hasAlpha && out.formatName() == "png";
+    EncodedPixels encoded;
+    encoded.spec.width = int(image.width());
+    encoded.spec.height = int(image.height());
+    encoded.spec.channels = hasAlpha ? 4 : 3;
+    encoded.spec.alphaChannel = hasAlpha ? 3 : -1;
     if (!hasAlpha) {
         encoded.converted = flattenOverWhite(image);
     } else if (straight) {
         encoded.converted.assign(image.data(), image.data() + image.sizeBytes());
         unpremultiplyPixels(encoded.converted.data(), uint64_t(image.width()) * image.height());
-        encoded.spec.attribute("oiio:UnassociatedAlpha", 1);
+        encoded.spec.set("oiio:UnassociatedAlpha", 1);
     }
     return encoded;
 }
 
-/// Opens `out` on `path` (or on its I/O proxy, set before), writes `image` and closes it.
-Status writeThrough(ImageOutput& out, const std::string& path, const render::RgbaImage& image) {
+/// A writer of `path` (in memory: of the format its extension names), or its error.
+Result<std::unique_ptr<ImageWriter>> createWriter(const std::string& path, bool inMemory) {
+    auto codecs = codec::codecs();
+    if (!codecs) return codecs.status();
+    std::string why;
+    std::unique_ptr<ImageWriter> out = (*codecs)->create(path, inMemory, why);
+    if (!out) return ioError("no image writer for", path, why);
+    return out;
+}
+
+/// Opens `out` (made for `path`), writes `image` and closes it.
+Status writeThrough(ImageWriter& out, const std::string& path, const render::RgbaImage& image) {
     const EncodedPixels encoded = pixelsFor(out, image);
     const void* data = encoded.converted.empty() ? static_cast<const void*>(image.data())
                                                  : encoded.converted.data();
-    if (!out.open(path, encoded.spec))
-        return ioError("cannot open for writing", path, out.geterror());
-    const bool written = out.write_image(TypeDesc::UINT8, data);
+    if (!out.open(encoded.spec)) return ioError("cannot open for writing", path, out.error());
+    const bool written = out.writeImage(SampleType::kUInt8, data);
     const bool closed = out.close();
-    if (!written || !closed) return ioError("cannot write", path, out.geterror());
+    if (!written || !closed) return ioError("cannot write", path, out.error());
     return Status::ok();
 }
 
 Status writeWithOiio(const std::string& path, const render::RgbaImage& image) {
-    auto out = ImageOutput::create(path);
-    if (!out) return ioError("no image writer for", path, OIIO::geterror());
-    return writeThrough(*out, path, image);
+    auto out = createWriter(path, false);
+    if (!out) return out.status();
+    return writeThrough(**out, path, image);
 }
 
 Result<std::vector<uint8_t>> encodePngWithOiio(const render::RgbaImage& image) {
     const std::string name = "memory.png"; // picks the PNG writer; nothing is written to disk
-    auto out = ImageOutput::create(name);
-    if (!out) return ioError("no image writer for", name, OIIO::geterror());
-    std::vector<unsigned char> bytes;
-    OIIO::Filesystem::IOVecOutput proxy(bytes);
-    if (!out->set_ioproxy(&proxy)) return ioError("no in-memory output for", name, out->geterror());
-    TESSERA_RETURN_IF_ERROR(writeThrough(*out, name, image));
-    return std::vector<uint8_t>(bytes.begin(), bytes.end());
+    auto out = createWriter(name, true);
+    if (!out) return out.status();
+    TESSERA_RETURN_IF_ERROR(writeThrough(**out, name, image));
+    return (*out)->takeBytes();
 }
 
 /// Index of the alpha channel of a file, or -1.
 int alphaChannelOf(const ImageSpec& spec) {
-    if (spec.alpha_channel >= 0) return spec.alpha_channel;
-    if (spec.nchannels == 2 || spec.nchannels == 4) return spec.nchannels - 1;
+    if (spec.alphaChannel >= 0) return spec.alphaChannel;
+    if (spec.channels == 2 || spec.channels == 4) return spec.channels - 1;
     return -1;
 }
 
 /// Maps a file's channels (gray, gray + alpha, RGB, RGBA, more) onto RGBA8.
 void expandToRgba(const std::vector<uint8_t>& src, const ImageSpec& spec, render::RgbaImage& dst) {
-    const int n = spec.nchannels, alpha = alphaChannelOf(spec);
+    const int n = spec.channels, alpha = alphaChannelOf(spec);
     const bool gray = n < 3 || (alpha >= 0 && alpha < 3);
     const uint64_t count = uint64_t(dst.width()) * dst.height();
     uint8_t* out = dst.data();
@@ -120,21 +128,24 @@ void expandToRgba(const std::vector<uint8_t>& src, const ImageSpec& spec, render
 }
 
 Result<render::RgbaImage> readWithOiio(const std::string& path) {
-    ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1); // leave straight files straight: see above
-    auto in = ImageInput::open(path, &config);
-    if (!in) return ioError("cannot read image", path, OIIO::geterror());
+    auto codecs = codec::codecs();
+    if (!codecs) return codecs.status();
+    codec::ReadOptions options;
+    options.unassociatedAlpha = true; // leave straight files straight: see above
+    std::string why;
+    const std::unique_ptr<codec::ImageReader> in = (*codecs)->openFile(path, options, why);
+    if (!in) return ioError("cannot read image", path, why);
     const ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1)
+    if (spec.width <= 0 || spec.height <= 0 || spec.channels <= 0 || spec.depth > 1)
         return ioError("unsupported image layout in", path, "");
     if (uint64_t(spec.width) * uint64_t(spec.height) > kMaxReadPixels)
         return Status(ErrorCode::kLimitExceeded, "image '" + path + "' is over 2^30 pixels");
-    std::vector<uint8_t> raw(uint64_t(spec.width) * spec.height * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::UINT8, raw.data()))
-        return ioError("cannot decode", path, in->geterror());
+    std::vector<uint8_t> raw(uint64_t(spec.width) * spec.height * spec.channels);
+    if (!in->readImage(SampleType::kUInt8, raw.data()))
+        return ioError("cannot decode", path, in->error());
     render::RgbaImage image(uint32_t(spec.width), uint32_t(spec.height));
     expandToRgba(raw, spec, image);
-    if (alphaChannelOf(spec) >= 0 && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0)
+    if (alphaChannelOf(spec) >= 0 && spec.intAttribute("oiio:UnassociatedAlpha", 0) != 0)
         premultiplyPixels(image.data(), uint64_t(spec.width) * spec.height);
     return image;
 }

@@ -1,12 +1,13 @@
 // NChannel PAM and tiffsep-style separations, and the gray-plane reader. PAM is written by hand
 // (OpenImageIO's PNM writer has no P7 with more than four channels); separations and the reader go
-// through OpenImageIO. Every entry point catches, so no exception leaves this module, and every
-// OpenImageIO error is retrieved into the Status (unretrieved, OpenImageIO may print it).
+// through the codec module (OpenImageIO, loaded on first use). Every entry point catches, so no
+// exception leaves this module, and every OpenImageIO error is retrieved into the Status
+// (unretrieved, OpenImageIO may print it).
 
 #include "nchannel_common.h"
+#include "tessera/codec/load.h"
 #include "tessera/imageio/alpha.h"
 
-#include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -52,12 +53,9 @@ std::string errnoText(int error) {
 namespace {
 
 namespace fs = std::filesystem;
+using codec::SampleType;
 using detail::loadSample;
 using detail::nchannelIoError;
-using OIIO::ImageInput;
-using OIIO::ImageOutput;
-using OIIO::ImageSpec;
-using OIIO::TypeDesc;
 
 // ---- PAM ---------------------------------------------------------------------------------------
 
@@ -169,17 +167,23 @@ Status checkSeparationNames(const std::string& prefix, const render::NChannelIma
 /// Writes ink `ink` of `image` to `path` as a min-is-black gray TIFF holding 1 − ink.
 template <typename T>
 Status writeSeparation(const std::string& path, const render::NChannelImage& image, uint32_t ink) {
-    const TypeDesc type = sizeof(T) == 2 ? TypeDesc::UINT16 : TypeDesc::UINT8;
+    const SampleType type = sizeof(T) == 2 ? SampleType::kUInt16 : SampleType::kUInt8;
     constexpr T kNoInk = sizeof(T) == 2 ? T(65535) : T(255);
-    auto out = ImageOutput::create(path);
-    if (!out) return nchannelIoError("no image writer for", path, OIIO::geterror());
-    ImageSpec spec(int(image.width()), int(image.height()), 1, type);
-    spec.attribute("compression", "lzw"); // what tiffsep writes
-    spec.attribute("XResolution", detail::resolutionOf(image));
-    spec.attribute("YResolution", detail::resolutionOf(image));
-    spec.attribute("ResolutionUnit", "in");
-    if (!out->open(path, spec))
-        return nchannelIoError("cannot open for writing", path, out->geterror());
+    auto codecs = codec::codecs();
+    if (!codecs) return codecs.status();
+    std::string why;
+    const std::unique_ptr<codec::ImageWriter> out = (*codecs)->create(path, false, why);
+    if (!out) return nchannelIoError("no image writer for", path, why);
+    codec::ImageSpec spec;
+    spec.width = int(image.width());
+    spec.height = int(image.height());
+    spec.channels = 1;
+    spec.format = type;
+    spec.set("compression", std::string("lzw")); // what tiffsep writes
+    spec.set("XResolution", detail::resolutionOf(image));
+    spec.set("YResolution", detail::resolutionOf(image));
+    spec.set("ResolutionUnit", std::string("in"));
+    if (!out->open(spec)) return nchannelIoError("cannot open for writing", path, out->error());
     std::vector<T> row(image.width());
     bool ok = true;
     for (uint32_t y = 0; ok && y < image.height(); ++y) {
@@ -187,11 +191,11 @@ Status writeSeparation(const std::string& path, const render::NChannelImage& ima
             row[x] =
                 T(kNoInk - loadSample<T>(image.data(),
                                          (size_t(y) * image.width() + x) * image.channels() + ink));
-        ok = out->write_scanline(int(y), 0, type, row.data());
+        ok = out->writeScanline(int(y), type, row.data());
     }
     ok = out->close() && ok;
     if (ok) return Status::ok();
-    const std::string why = out->geterror();
+    why = out->error();
     std::error_code ignored;
     fs::remove(path, ignored);
     return nchannelIoError("cannot write", path, why);
@@ -246,23 +250,26 @@ Status writeAllSeparations(const std::string& prefix, const render::NChannelImag
 /// Reads the one channel of `in` as T and stores value / max(T) in `samples`: exactly the
 /// float nearest stored / 255 (or / 65535), which OpenImageIO's conversion (a multiply by the
 /// reciprocal) misses by an ulp for some values.
-template <typename T> bool readScaled(ImageInput& in, std::vector<float>& samples) {
-    const TypeDesc type = sizeof(T) == 2 ? TypeDesc::UINT16 : TypeDesc::UINT8;
+template <typename T> bool readScaled(codec::ImageReader& in, std::vector<float>& samples) {
+    const SampleType type = sizeof(T) == 2 ? SampleType::kUInt16 : SampleType::kUInt8;
     const float maxValue = sizeof(T) == 2 ? 65535.0f : 255.0f;
     std::vector<T> stored(samples.size());
-    if (!in.read_image(0, 0, 0, 1, type, stored.data())) return false;
+    if (!in.readImage(type, stored.data())) return false;
     std::transform(stored.begin(), stored.end(), samples.begin(),
                    [maxValue](T v) { return float(v) / maxValue; });
     return true;
 }
 
 Result<GrayPlane> readGrayPlaneWithOiio(const std::string& path) {
-    auto in = ImageInput::open(path);
-    if (!in) return nchannelIoError("cannot read image", path, OIIO::geterror());
-    const ImageSpec& spec = in->spec();
-    if (spec.nchannels != 1)
+    auto codecs = codec::codecs();
+    if (!codecs) return codecs.status();
+    std::string why;
+    const std::unique_ptr<codec::ImageReader> in = (*codecs)->openFile(path, {}, why);
+    if (!in) return nchannelIoError("cannot read image", path, why);
+    const codec::ImageSpec& spec = in->spec();
+    if (spec.channels != 1)
         return Status(ErrorCode::kUnsupported, "image '" + path + "' has " +
-                                                   std::to_string(spec.nchannels) +
+                                                   std::to_string(spec.channels) +
                                                    " channels; a gray plane has one");
     if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1)
         return nchannelIoError("unsupported image layout in", path, "");
@@ -275,13 +282,13 @@ Result<GrayPlane> readGrayPlaneWithOiio(const std::string& path) {
     plane.height = uint32_t(spec.height);
     plane.samples.resize(size_t(plane.width) * plane.height);
     bool ok;
-    if (spec.format == TypeDesc::UINT8)
+    if (spec.format == SampleType::kUInt8)
         ok = readScaled<uint8_t>(*in, plane.samples);
-    else if (spec.format == TypeDesc::UINT16)
+    else if (spec.format == SampleType::kUInt16)
         ok = readScaled<uint16_t>(*in, plane.samples);
     else // float or other integer files: OpenImageIO's own conversion to [0, 1]
-        ok = in->read_image(0, 0, 0, 1, TypeDesc::FLOAT, plane.samples.data());
-    if (!ok) return nchannelIoError("cannot decode", path, in->geterror());
+        ok = in->readImage(SampleType::kFloat, plane.samples.data());
+    if (!ok) return nchannelIoError("cannot decode", path, in->error());
     return plane;
 }
 

@@ -1,9 +1,9 @@
-// PNG, JPEG and TIFF files through OpenImageIO, scanline by scanline from memory (an IOProxy
-// over the image's bytes). OIIO errors become Status here; nothing OIIO throws escapes.
+// PNG, JPEG and TIFF files through the codec module (OpenImageIO, loaded on first use),
+// scanline by scanline from the image's bytes in memory. Its errors become Status here; nothing
+// it throws escapes.
 #include "image_sample_source.h"
+#include "tessera/codec/load.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <exception>
 #include <new>
@@ -60,37 +60,30 @@ class OiioSamples final : public SampleSource {
   public:
     OiioSamples(const dl::Image& image, const dl::EncodedImageHeader& header)
         : mBytes(image.pixels), mFormat(formatName(image.encoding)), mWidth(header.width),
-          mChannels(header.channels()), mAlpha(header.hasAlpha),
-          mReader(mBytes.data(), mBytes.size()) {}
+          mChannels(header.channels()), mAlpha(header.hasAlpha) {}
 
     /// Opens (or reopens, to go back) the file at its first scanline.
     Status open() {
         mInput.reset();
-        mReader.seek(0);
-        OIIO::Filesystem::IOProxy* proxy = &mReader;
-        OIIO::ImageSpec config;
-        // As in readEncodedImageHeader: the proxy goes in the config (OIIO 2.4 ignores open()'s
-        // argument once there is a config), CMYK TIFF stays CMYK, alpha stays as stored.
-        config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-        config.attribute("oiio:RawColor", 1);
-        config.attribute("oiio:UnassociatedAlpha", 1);
-        mInput = OIIO::ImageInput::create(mFormat, false, &config);
-        if (!mInput) return decodeError(mFormat, OIIO::geterror());
-        // Our callers already run one image per worker thread.
-        mInput->threads(1);
-        OIIO::ImageSpec spec;
-        if (!mInput->open(std::string("memory.") + mFormat, spec, config)) {
-            const std::string why = mInput->geterror();
-            mInput.reset();
-            return decodeError(mFormat, why);
-        }
-        if (uint32_t(spec.width) != mWidth || spec.nchannels != int(mChannels))
+        auto codecs = codec::codecs();
+        if (!codecs) return codecs.status();
+        // As in readEncodedImageHeader: CMYK TIFF stays CMYK, alpha stays as stored. Our
+        // callers already run one image per worker thread.
+        codec::ReadOptions options;
+        options.rawColor = true;
+        options.unassociatedAlpha = true;
+        options.oneThread = true;
+        std::string why;
+        mInput = (*codecs)->openMemory(mFormat, mBytes, options, why);
+        if (!mInput) return decodeError(mFormat, why);
+        const codec::ImageSpec& spec = mInput->spec();
+        if (uint32_t(spec.width) != mWidth || spec.channels != int(mChannels))
             return decodeError(mFormat, "its header changed");
         mFirstScanline = spec.y;
         // Associated (premultiplied) alpha, as TIFF may store it: OIIO marks unassociated
         // alpha with this attribute when asked to keep it (PNG's always is).
-        mPremultiplied = mAlpha && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) != 1;
-        if (mAlpha && spec.get_int_attribute("tiff:PhotometricInterpretation", -1) == 5)
+        mPremultiplied = mAlpha && spec.intAttribute("oiio:UnassociatedAlpha", 0) != 1;
+        if (mAlpha && spec.intAttribute("tiff:PhotometricInterpretation", -1) == 5)
             mPremultiplied = tiffExtraSamples(mBytes) == 1;
         mNextRow = 0;
         return Status::ok();
@@ -99,9 +92,8 @@ class OiioSamples final : public SampleSource {
     Status read(uint32_t y0, uint32_t count, float* out) override {
         if (!mInput || y0 < mNextRow) TESSERA_RETURN_IF_ERROR(open());
         const int first = mFirstScanline + int(y0);
-        if (!mInput->read_scanlines(0, 0, first, first + int(count), 0, 0, int(mChannels),
-                                    OIIO::TypeDesc::FLOAT, out)) {
-            const std::string why = mInput->geterror();
+        if (!mInput->readScanlines(first, first + int(count), codec::SampleType::kFloat, out)) {
+            const std::string why = mInput->error();
             mInput.reset();
             return decodeError(mFormat, why);
         }
@@ -124,9 +116,8 @@ class OiioSamples final : public SampleSource {
     std::span<const uint8_t> mBytes;
     const char* mFormat;
     uint32_t mWidth, mChannels;
-    bool mAlpha;                           ///< the last channel
-    OIIO::Filesystem::IOMemReader mReader; ///< outlives mInput (declared before it)
-    std::unique_ptr<OIIO::ImageInput> mInput;
+    bool mAlpha; ///< the last channel
+    std::unique_ptr<codec::ImageReader> mInput;
     int mFirstScanline = 0;
     uint32_t mNextRow = 0;
     bool mPremultiplied = false;

@@ -1,6 +1,7 @@
 #include "daemon_impl.h"
 #include "daemon_log.h"
 #include "systemd_notify.h"
+#include "tessera/codec/load.h"
 #include "tessera/server/thread_name.h"
 
 #include <boost/asio/post.hpp>
@@ -102,6 +103,14 @@ Status Daemon::Impl::buildScheduler() {
         event.emit();
         break;
     }
+    // The image codecs (OpenImageIO: 0.3 s to load its libraries) are loaded now, as the
+    // renderers are warmed, so that the first job with an image does not wait for them.
+    if (auto codecs = codec::codecs(); codecs.isOk())
+        LogEvent(spdlog::level::debug, "image codecs loaded").emit();
+    else
+        LogEvent(spdlog::level::warn, "image codecs unavailable: encoded images fail")
+            .field("reason", codecs.status().toString())
+            .emit();
     mContext = std::make_unique<SessionContext>(mConfig, mTuning, *mScheduler);
     return Status::ok();
 }

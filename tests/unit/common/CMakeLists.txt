@@ -19,11 +19,11 @@ target_link_libraries(tessera_common_tests PRIVATE tessera::render_common tesser
 target_compile_definitions(tessera_common_tests PRIVATE
   TESSERA_SCENES_DIR="${TESSERA_SCENES_DIR}")
 gtest_discover_tests(tessera_common_tests)
-# image_decode_test writes PNG/JPEG/TIFF files with the dl tests' helper (OIIO, libjpeg).
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# image_decode_test writes PNG/JPEG/TIFF files with the dl tests' helper (the codec module,
+# libjpeg).
 pkg_check_modules(JPEG REQUIRED IMPORTED_TARGET libjpeg)
 target_sources(tessera_common_tests PRIVATE image_decode_test.cpp ../dl/encoded_images.cpp)
 # ../dl: the encoded-image helper; renderer/common/src: combinedGridSize (soft_mask_resampler.h).
 target_include_directories(tessera_common_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../dl
   ${PROJECT_SOURCE_DIR}/renderer/common/src)
-target_link_libraries(tessera_common_tests PRIVATE PkgConfig::OIIO PkgConfig::JPEG)
+target_link_libraries(tessera_common_tests PRIVATE PkgConfig::JPEG)

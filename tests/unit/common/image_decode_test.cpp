@@ -2,13 +2,13 @@
 // JPEG and TIFF included), soft masks resampled onto the image's grid, limits and bad files.
 #include "encoded_images.h"
 #include "soft_mask_resampler.h" // render_common private: combinedGridSize
+#include "tessera/codec/load.h"
 #include "tessera/dl/builder.h"
 #include "tessera/render/image_decode.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <cmath>
 #include <gtest/gtest.h>
+#include <string>
 
 namespace tessera::render {
 namespace {
@@ -140,22 +140,26 @@ TEST(ImageDecode, TiffRgbCmykAndAlpha) {
 
 TEST(ImageDecode, TiffWithAssociatedAlphaIsUnpremultiplied) {
     // 0.4 gray at alpha 0.5, stored premultiplied (ExtraSamples = associated alpha).
-    std::vector<unsigned char> bytes = {51, 128};
-    std::vector<unsigned char> file;
+    const std::vector<uint8_t> bytes = {51, 128};
+    std::vector<uint8_t> file;
     {
-        OIIO::Filesystem::IOVecOutput out(file);
-        auto writer = OIIO::ImageOutput::create("tiff");
-        OIIO::ImageSpec spec(1, 1, 2, OIIO::TypeDesc::UINT8);
-        spec.alpha_channel = 1;
-        writer->set_ioproxy(&out);
-        ASSERT_TRUE(writer->open("m.tif", spec));
+        auto codecs = codec::codecs();
+        ASSERT_TRUE(codecs.isOk()) << codecs.status().toString();
+        std::string why;
+        auto writer = (*codecs)->create("m.tif", true, why);
+        ASSERT_TRUE(writer) << why;
+        codec::ImageSpec spec;
+        spec.width = spec.height = 1;
+        spec.channels = 2;
+        spec.alphaChannel = 1;
+        ASSERT_TRUE(writer->open(spec));
         // OIIO writes associated alpha unless told otherwise: these bytes go in as they are.
-        ASSERT_TRUE(writer->write_image(OIIO::TypeDesc::UINT8, bytes.data()));
-        writer->close();
+        ASSERT_TRUE(writer->writeImage(codec::SampleType::kUInt8, bytes.data()));
+        ASSERT_TRUE(writer->close());
+        file = writer->takeBytes();
     }
     const auto list =
-        listOf({encoded(dl::ImageEncoding::kTiff, std::vector<uint8_t>(file.begin(), file.end()), 1,
-                        1, dl::kDeviceGray, true)});
+        listOf({encoded(dl::ImageEncoding::kTiff, file, 1, 1, dl::kDeviceGray, true)});
     expectNear(allRows(list), {(51 / 255.0f) / (128 / 255.0f), 128 / 255.0f}, 1e-5f);
 }
 

@@ -9,10 +9,10 @@ add_executable(tessera_dl_tests
   validate_encoded_test.cpp
   sample_lists.cpp
   encoded_images.cpp
+  codec_load_test.cpp
 )
-# OpenImageIO and libjpeg directly: encoded_images.cpp writes the files the tests validate.
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# The codec module and libjpeg: encoded_images.cpp writes the files the tests validate.
 pkg_check_modules(JPEG REQUIRED IMPORTED_TARGET libjpeg)
-target_link_libraries(tessera_dl_tests PRIVATE tessera::dl PkgConfig::OIIO PkgConfig::JPEG
+target_link_libraries(tessera_dl_tests PRIVATE tessera::dl PkgConfig::JPEG
   GTest::gtest_main)
 gtest_discover_tests(tessera_dl_tests)

@@ -1,7 +1,7 @@
 #include "encoded_images.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+#include "tessera/codec/load.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <jpeglib.h>
@@ -12,25 +12,30 @@ namespace tessera::testing {
 std::vector<uint8_t> encodeImage(const std::string& format, uint32_t width, uint32_t height,
                                  uint32_t channels, const void* samples, uint32_t bits, bool alpha,
                                  bool cmyk) {
-    std::vector<unsigned char> bytes;
-    OIIO::Filesystem::IOVecOutput output(bytes);
-    auto out = OIIO::ImageOutput::create(format);
-    if (!out) throw std::runtime_error("no OIIO writer for " + format);
-    const OIIO::TypeDesc type = bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8;
-    OIIO::ImageSpec spec(int(width), int(height), int(channels), type);
-    spec.alpha_channel = alpha ? int(channels) - 1 : -1;
-    spec.attribute("oiio:UnassociatedAlpha", 1); // the samples are straight
-    if (format == "jpeg") spec.attribute("Compression", "jpeg:100");
-    if (format == "jpeg") spec.attribute("jpeg:subsampling", "4:4:4");
+    auto codecs = codec::codecs();
+    if (!codecs) throw std::runtime_error(codecs.status().toString());
+    std::string why;
+    auto out = (*codecs)->create("memory." + format, true, why);
+    if (!out) throw std::runtime_error("no writer for " + format + ": " + why);
+    const codec::SampleType type =
+        bits == 16 ? codec::SampleType::kUInt16 : codec::SampleType::kUInt8;
+    codec::ImageSpec spec;
+    spec.width = int(width);
+    spec.height = int(height);
+    spec.channels = int(channels);
+    spec.format = type;
+    spec.alphaChannel = alpha ? int(channels) - 1 : -1;
+    spec.set("oiio:UnassociatedAlpha", 1); // the samples are straight
+    if (format == "jpeg") spec.set("Compression", std::string("jpeg:100"));
+    if (format == "jpeg") spec.set("jpeg:subsampling", std::string("4:4:4"));
     if (cmyk) {
-        spec.attribute("tiff:ColorSpace", "CMYK");
-        spec.channelnames = {"C", "M", "Y", "K"};
-        if (alpha) spec.channelnames.push_back("A");
+        spec.set("tiff:ColorSpace", std::string("CMYK"));
+        spec.channelNames = {"C", "M", "Y", "K"};
+        if (alpha) spec.channelNames.push_back("A");
     }
-    out->set_ioproxy(&output);
-    if (!out->open("memory." + format, spec) || !out->write_image(type, samples) || !out->close())
-        throw std::runtime_error("OIIO failed to write " + format + ": " + out->geterror());
-    return std::vector<uint8_t>(bytes.begin(), bytes.end());
+    if (!out->open(spec) || !out->writeImage(type, samples) || !out->close())
+        throw std::runtime_error("failed to write " + format + ": " + out->error());
+    return out->takeBytes();
 }
 
 std::vector<uint8_t> encodeCmykJpeg(uint32_t width, uint32_t height,

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Test helpers: image files written into memory (OpenImageIO; libjpeg for CMYK JPEG, which
+/// Test helpers: image files written into memory (the codec module; libjpeg for CMYK JPEG, which
 /// OpenImageIO 2.4 cannot write), for dl::Image records with an encoding.
 
 #include <cstdint>

@@ -1,9 +1,8 @@
 #include "svg_raster.h"
 
+#include "tessera/codec/load.h"
 #include "tessera/dl/limits.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <exception>
 #include <memory>
 #include <string>
@@ -13,18 +12,18 @@ namespace {
 
 Result<dl::Image> decode(std::span<const uint8_t> bytes, const char* format,
                          const dl::Limits& limits) {
-    OIIO::Filesystem::IOMemReader reader(const_cast<uint8_t*>(bytes.data()), bytes.size());
-    OIIO::Filesystem::IOProxy* proxy = &reader;
-    OIIO::ImageSpec config;
-    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(format, false, &config);
-    if (!in) return Status(ErrorCode::kInvalidArgument, std::string("no ") + format + " reader");
-    OIIO::ImageSpec spec;
-    if (!in->open(std::string("memory.") + format, spec, config))
+    auto codecs = codec::codecs();
+    if (!codecs) return codecs.status();
+    codec::ReadOptions options;
+    options.unassociatedAlpha = true;
+    std::string why;
+    const std::unique_ptr<codec::ImageReader> in =
+        (*codecs)->openMemory(format, bytes, options, why);
+    if (!in)
         return Status(ErrorCode::kInvalidArgument,
-                      std::string("not a readable ") + format + " file: " + in->geterror());
-    if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
+                      std::string("not a readable ") + format + " file: " + why);
+    const codec::ImageSpec& spec = in->spec();
+    if (spec.width < 1 || spec.height < 1 || spec.channels < 1)
         return Status(ErrorCode::kInvalidArgument, "an image without pixels");
     const uint64_t w = uint64_t(spec.width), h = uint64_t(spec.height);
     if (w > limits.maxImageDimension || h > limits.maxImageDimension ||
@@ -33,10 +32,10 @@ Result<dl::Image> decode(std::span<const uint8_t> bytes, const char* format,
                       "image " + std::to_string(w) + "x" + std::to_string(h) +
                           " over the limits maxImageDimension / maxImagePixels");
     // Gray, gray + alpha, RGB or RGBA: read as four channels, alpha opaque where missing.
-    const int n = spec.nchannels;
+    const int n = spec.channels;
     std::vector<uint8_t> samples(size_t(w * h) * size_t(n));
-    if (!in->read_image(0, 0, 0, n, OIIO::TypeDesc::UINT8, samples.data()))
-        return Status(ErrorCode::kInvalidArgument, "cannot decode: " + in->geterror());
+    if (!in->readImage(codec::SampleType::kUInt8, samples.data()))
+        return Status(ErrorCode::kInvalidArgument, "cannot decode: " + in->error());
     dl::Image image;
     image.width = uint32_t(w);
     image.height = uint32_t(h);

@@ -1,0 +1,214 @@
+// The codec module (tessera/codec/codec.h) on OpenImageIO 2.4: the only code that includes or
+// links OpenImageIO. Built as its own shared object and loaded on first use.
+#include "tessera/codec/codec.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <memory>
+#include <string>
+
+namespace tessera::codec {
+namespace {
+
+OIIO::TypeDesc typeOf(SampleType type) {
+    switch (type) {
+    case SampleType::kUInt8: return OIIO::TypeDesc::UINT8;
+    case SampleType::kUInt16: return OIIO::TypeDesc::UINT16;
+    case SampleType::kFloat: return OIIO::TypeDesc::FLOAT;
+    case SampleType::kOther: break;
+    }
+    return OIIO::TypeDesc::UNKNOWN;
+}
+
+SampleType sampleTypeOf(OIIO::TypeDesc type) {
+    if (type == OIIO::TypeDesc::UINT8) return SampleType::kUInt8;
+    if (type == OIIO::TypeDesc::UINT16) return SampleType::kUInt16;
+    if (type == OIIO::TypeDesc::FLOAT) return SampleType::kFloat;
+    return SampleType::kOther;
+}
+
+/// OpenImageIO's spec as ours: the layout and the int, float and string attributes.
+ImageSpec specOf(const OIIO::ImageSpec& in) {
+    ImageSpec out;
+    out.x = in.x;
+    out.y = in.y;
+    out.width = in.width;
+    out.height = in.height;
+    out.depth = in.depth;
+    out.channels = in.nchannels;
+    out.alphaChannel = in.alpha_channel;
+    out.format = sampleTypeOf(in.format);
+    out.formatName = in.format.c_str();
+    for (const OIIO::ParamValue& p : in.extra_attribs) {
+        if (p.nvalues() != 1) continue;
+        if (p.type() == OIIO::TypeDesc::INT)
+            out.set(p.name().string(), p.get_int());
+        else if (p.type() == OIIO::TypeDesc::FLOAT)
+            out.set(p.name().string(), p.get_float());
+        else if (p.type() == OIIO::TypeDesc::STRING)
+            out.set(p.name().string(), p.get_string());
+    }
+    return out;
+}
+
+/// Ours as OpenImageIO's, for a writer.
+OIIO::ImageSpec oiioSpecOf(const ImageSpec& in) {
+    OIIO::ImageSpec out(in.width, in.height, in.channels, typeOf(in.format));
+    out.x = in.x;
+    out.y = in.y;
+    out.alpha_channel = in.alphaChannel;
+    if (!in.channelNames.empty()) out.channelnames = in.channelNames;
+    for (const Attribute& a : in.attributes) {
+        if (const int* i = std::get_if<int>(&a.value))
+            out.attribute(a.name, *i);
+        else if (const float* f = std::get_if<float>(&a.value))
+            out.attribute(a.name, *f);
+        else
+            out.attribute(a.name, std::get<std::string>(a.value));
+    }
+    return out;
+}
+
+/// The open options as OpenImageIO's configuration.
+OIIO::ImageSpec configOf(const ReadOptions& options) {
+    OIIO::ImageSpec config;
+    if (options.rawColor) config.attribute("oiio:RawColor", 1);
+    if (options.unassociatedAlpha) config.attribute("oiio:UnassociatedAlpha", 1);
+    return config;
+}
+
+class Reader final : public ImageReader {
+  public:
+    /// Over `bytes` when `memory`, else the file `path` (bytes unused).
+    Reader(std::span<const uint8_t> bytes) : mMemory(bytes.data(), bytes.size()) {}
+
+    bool openMemory(std::string_view format, const ReadOptions& options, std::string& error) {
+        const std::string name(format);
+        OIIO::Filesystem::IOProxy* proxy = &mMemory;
+        OIIO::ImageSpec config = configOf(options);
+        // OIIO 2.4 ignores open()'s ioproxy argument once a config is given: it goes in the
+        // config. Created by format name, so a TIFF labelled PNG is not opened by another plugin.
+        config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+        mInput = OIIO::ImageInput::create(name, false, &config);
+        if (!mInput) {
+            error = OIIO::geterror();
+            if (error.empty()) error = "no " + name + " reader";
+            return false;
+        }
+        if (options.oneThread) mInput->threads(1);
+        OIIO::ImageSpec spec;
+        if (!mInput->open("memory." + name, spec, config)) {
+            error = mInput->geterror();
+            return false;
+        }
+        mSpec = specOf(spec);
+        return true;
+    }
+
+    bool openFile(const std::string& path, const ReadOptions& options, std::string& error) {
+        const OIIO::ImageSpec config = configOf(options);
+        mInput = OIIO::ImageInput::open(path, &config);
+        if (!mInput) {
+            error = OIIO::geterror();
+            return false;
+        }
+        if (options.oneThread) mInput->threads(1);
+        mSpec = specOf(mInput->spec());
+        return true;
+    }
+
+    const ImageSpec& spec() const override { return mSpec; }
+
+    bool readScanlines(int y0, int y1, SampleType type, void* out) override {
+        return mInput->read_scanlines(0, 0, y0, y1, 0, 0, mSpec.channels, typeOf(type), out);
+    }
+
+    bool readImage(SampleType type, void* out) override {
+        return mInput->read_image(0, 0, 0, mSpec.channels, typeOf(type), out);
+    }
+
+    std::string error() override { return mInput ? mInput->geterror() : OIIO::geterror(); }
+
+  private:
+    OIIO::Filesystem::IOMemReader mMemory; ///< outlives mInput (declared before it)
+    std::unique_ptr<OIIO::ImageInput> mInput;
+    ImageSpec mSpec;
+};
+
+class Writer final : public ImageWriter {
+  public:
+    Writer(std::string path, std::unique_ptr<OIIO::ImageOutput> output, bool inMemory)
+        : mPath(std::move(path)), mOutput(std::move(output)), mVecOutput(mBytes),
+          mInMemory(inMemory) {}
+
+    bool prepare(std::string& error) {
+        if (mInMemory && !mOutput->set_ioproxy(&mVecOutput)) {
+            error = "no in-memory output for '" + mPath + "': " + mOutput->geterror();
+            return false;
+        }
+        return true;
+    }
+
+    std::string formatName() const override { return mOutput->format_name(); }
+    bool supportsAlpha() const override { return mOutput->supports("alpha") != 0; }
+    bool open(const ImageSpec& spec) override { return mOutput->open(mPath, oiioSpecOf(spec)); }
+    bool writeScanline(int y, SampleType type, const void* data) override {
+        return mOutput->write_scanline(y, 0, typeOf(type), data);
+    }
+    bool writeImage(SampleType type, const void* data) override {
+        return mOutput->write_image(typeOf(type), data);
+    }
+    bool close() override { return mOutput->close(); }
+    std::vector<uint8_t> takeBytes() override {
+        std::vector<uint8_t> bytes(mBytes.begin(), mBytes.end());
+        mBytes.clear();
+        return bytes;
+    }
+    std::string error() override { return mOutput->geterror(); }
+
+  private:
+    std::string mPath;
+    std::unique_ptr<OIIO::ImageOutput> mOutput;
+    std::vector<unsigned char> mBytes;
+    OIIO::Filesystem::IOVecOutput mVecOutput; ///< over mBytes (declared after it)
+    bool mInMemory;
+};
+
+class OiioCodecs final : public Codecs {
+  public:
+    std::unique_ptr<ImageReader> openMemory(std::string_view format, std::span<const uint8_t> bytes,
+                                            const ReadOptions& options,
+                                            std::string& error) const override {
+        auto reader = std::make_unique<Reader>(bytes);
+        if (!reader->openMemory(format, options, error)) return nullptr;
+        return reader;
+    }
+
+    std::unique_ptr<ImageReader> openFile(const std::string& path, const ReadOptions& options,
+                                          std::string& error) const override {
+        auto reader = std::make_unique<Reader>(std::span<const uint8_t>());
+        if (!reader->openFile(path, options, error)) return nullptr;
+        return reader;
+    }
+
+    std::unique_ptr<ImageWriter> create(const std::string& path, bool inMemory,
+                                        std::string& error) const override {
+        auto output = OIIO::ImageOutput::create(path);
+        if (!output) {
+            error = OIIO::geterror();
+            return nullptr;
+        }
+        auto writer = std::make_unique<Writer>(path, std::move(output), inMemory);
+        if (!writer->prepare(error)) return nullptr;
+        return writer;
+    }
+};
+
+} // namespace
+} // namespace tessera::codec
+
+extern "C" __attribute__((visibility("default"))) const tessera::codec::Codecs*
+tessera_codecs_v1(int abiVersion) {
+    static const tessera::codec::OiioCodecs codecs;
+    return abiVersion == tessera::codec::kAbiVersion ? &codecs : nullptr;
+}
