@@ -120,9 +120,38 @@ inline void blendPixel8(render::blend::ChannelLayout layout, uint32_t n, uint8_t
     dst[colors] = uint8_t(ra);
 }
 
+/// Multiply in NChannel's surface form, where it is a product. A surface byte is the
+/// premultiplied additive value over white, Y = P + (1 − α); put S = Ys − (1 − A) and
+/// D = Yd − (1 − Ad) into R = (1 − A)·D + (1 − Ad)·S + S·D (§11.3.5.2's Multiply term S·D) and
+/// Yr = R + (1 − αr), with (1 − αr) = (1 − A)(1 − Ad): every other term cancels and Yr = Ys·Yd.
+/// Multiply applies to spots too (blend::appliesToSpots), so every ink byte takes it; alpha is
+/// the union. The layer's premultiplied ink is scaled by the opacity as layerRow8 does.
+/// Yr >= 1 − αr holds after rounding (div255 is monotonic and has no ties), so the result is
+/// valid premultiplied ink.
+template <uint32_t Channels>
+void multiplyLayerRow8(uint32_t n, uint8_t* dst, const uint8_t* layer, uint32_t count,
+                       int32_t opacity) {
+    static_assert(render::blend::appliesToSpots(BlendMode::kMultiply));
+    n = channelCount<Channels>(n);
+    const uint32_t colors = n - 1;
+    for (uint32_t i = 0; i < count; ++i, dst += n, layer += n) {
+        const int32_t alphaL = layer[colors], a = div255(alphaL * opacity);
+        if (a == 0) continue; // the isolated group painted nothing here
+        for (uint32_t c = 0; c < colors; ++c) {
+            const int32_t p = std::max(0, int32_t(layer[c]) - (255 - alphaL));
+            const int32_t ys = div255(p * opacity) + 255 - a;
+            dst[c] = uint8_t(div255(ys * dst[c]));
+        }
+        const int32_t ad = dst[colors];
+        dst[colors] = uint8_t(a + ad - div255(a * ad));
+    }
+}
+
 template <BlendMode M, bool NChannel, uint32_t Channels>
 void layerRow8(const render::blend::ChannelLayout layout, uint32_t n, uint8_t* dst,
                const uint8_t* layer, uint32_t count, int32_t opacity) {
+    if constexpr (NChannel && M == BlendMode::kMultiply)
+        return multiplyLayerRow8<Channels>(n, dst, layer, count, opacity);
     n = channelCount<Channels>(n);
     const uint32_t colors = n - 1;
     int32_t s[Channels != 0 ? Channels : 64];
@@ -293,6 +322,26 @@ uint32_t layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
                               const uint8_t* layer, uint32_t count, int32_t opacity) {
     const __m256i o = _mm256_set1_epi16(int16_t(opacity));
     const __m256i k255 = _mm256_set1_epi16(255);
+    if constexpr (M == BlendMode::kMultiply) // multiplyLayerRow8: Yr = Ys·Yd, alpha the union
+        return forEachChunk(k, n, dst, layer, count, [&](__m128i l, __m128i aL, __m128i y) {
+            const __m256i a = div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o));
+            const __m256i s = div255x16(
+                _mm256_mullo_epi16(_mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k)), o));
+            const __m256i ys = _mm256_add_epi16(s, _mm256_sub_epi16(k255, a));
+            const __m256i yd = _mm256_cvtepu8_epi16(y);
+            const __m256i ad = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(y, k.alpha));
+            const __m256i ra =
+                _mm256_sub_epi16(_mm256_add_epi16(a, ad), div255x16(_mm256_mullo_epi16(a, ad)));
+            const __m256i result = _mm256_blendv_epi8(div255x16(_mm256_mullo_epi16(ys, yd)), ra,
+                                                      _mm256_cvtepi8_epi16(k.alphaBytes));
+            const __m128i packed = _mm_packus_epi16(_mm256_castsi256_si128(result),
+                                                    _mm256_extracti128_si256(result, 1));
+            const __m256i transparent = _mm256_cmpeq_epi16(a, _mm256_setzero_si256());
+            const __m128i keep = _mm_or_si128(
+                k.unusedBytes, _mm_packs_epi16(_mm256_castsi256_si128(transparent),
+                                               _mm256_extracti128_si256(transparent, 1)));
+            return _mm_blendv_epi8(packed, y, keep);
+        });
     return forEachChunk(k, n, dst, layer, count, [&](__m128i l, __m128i aL, __m128i y) {
         const __m128i ad8 = _mm_shuffle_epi8(y, k.alpha);
         const __m256i s =

@@ -60,13 +60,13 @@ inline float difference(float cb, float cs) { return std::fabs(cb - cs); }
 inline float exclusion(float cb, float cs) { return cb + cs - 2.0f * cb * cs; }
 
 /// Normal … Exclusion: the modes that apply to each component alone.
-inline bool isSeparable(dl::BlendMode mode) {
+constexpr bool isSeparable(dl::BlendMode mode) {
     return static_cast<int>(mode) <= static_cast<int>(dl::BlendMode::kExclusion);
 }
 
 /// Separable and white-preserving, B(1, 1) = 1: may blend spot colorants (§11.7.3; all
 /// separable modes but Difference and Exclusion).
-inline bool appliesToSpots(dl::BlendMode mode) {
+constexpr bool appliesToSpots(dl::BlendMode mode) {
     return isSeparable(mode) && mode != dl::BlendMode::kDifference &&
            mode != dl::BlendMode::kExclusion;
 }
