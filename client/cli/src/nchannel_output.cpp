@@ -7,8 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <future>
 #include <iterator>
 #include <set>
+#include <system_error>
 
 namespace tessera::cli {
 namespace {
@@ -59,26 +62,43 @@ writeNChannelOutputs(const RenderRequest& request, const dl::DisplayList& list,
                      const render::NChannelImage& image,
                      const std::shared_ptr<const std::vector<uint8_t>>& profile) {
     std::vector<std::string> written;
+    std::function<Status()> writeOutput;
     if (!request.output.empty()) {
         const std::string ext = extensionOf(request.output);
-        if (ext == ".png") {
-            auto proof = render::proofImage(list, image, profile);
-            if (!proof) return proof.status();
-            TESSERA_RETURN_IF_ERROR(imageio::writeImage(request.output, *proof));
-        } else if (ext == ".pam") {
-            TESSERA_RETURN_IF_ERROR(imageio::writeNChannelPam(request.output, image));
-        } else if (ext == ".tif" || ext == ".tiff") {
-            TESSERA_RETURN_IF_ERROR(
-                imageio::writeNChannelTiff(request.output, image, embeddedProfile(profile)));
-        } else {
+        if (ext == ".png")
+            writeOutput = [&] {
+                auto proof = render::proofImage(list, image, profile);
+                if (!proof) return proof.status();
+                return imageio::writeImage(request.output, *proof);
+            };
+        else if (ext == ".pam")
+            writeOutput = [&] { return imageio::writeNChannelPam(request.output, image); };
+        else if (ext == ".tif" || ext == ".tiff")
+            writeOutput = [&] {
+                return imageio::writeNChannelTiff(request.output, image, embeddedProfile(profile));
+            };
+        else
             return usage("--color cmyk writes .tif, .pam or .png, not '" + request.output + "'");
-        }
         written.push_back(request.output);
     }
-    if (!request.separations.empty()) {
-        TESSERA_RETURN_IF_ERROR(imageio::writeSeparations(request.separations, image));
-        written.push_back(request.separations + "(…).tif × " + std::to_string(image.inks()));
+    if (request.separations.empty()) {
+        if (writeOutput) TESSERA_RETURN_IF_ERROR(writeOutput());
+        return written;
     }
+    // The output file and the plates at once: each is its own compressor (a print page's CMYK
+    // TIFF is as much LZW as its four plates together), so neither waits for the other.
+    std::future<Status> output;
+    if (writeOutput) {
+        try {
+            output = std::async(std::launch::async, writeOutput);
+        } catch (const std::system_error&) {
+            TESSERA_RETURN_IF_ERROR(writeOutput()); // no thread to spare: one after the other
+        }
+    }
+    const Status plates = imageio::writeSeparations(request.separations, image);
+    if (output.valid()) TESSERA_RETURN_IF_ERROR(output.get());
+    TESSERA_RETURN_IF_ERROR(plates);
+    written.push_back(request.separations + "(…).tif × " + std::to_string(image.inks()));
     return written;
 }
 
