@@ -62,8 +62,10 @@ template <> struct ChannelCount<0> {
 #if defined(__AVX2__)
 /// div255 on sixteen 16-bit lanes, x <= 65025: composite.h's rounding.
 inline __m256i div255x16(__m256i x) {
-    const __m256i h = _mm256_add_epi16(x, _mm256_set1_epi16(128));
-    return _mm256_srli_epi16(_mm256_add_epi16(h, _mm256_srli_epi16(h, 8)), 8);
+    // (h + (h >> 8)) >> 8 with h = x + 128 is (h · 257) >> 16, the high half of one multiply:
+    // the two differ by (h mod 256) / 65536, which never crosses an integer (checked for every
+    // x <= 65407), so one multiply replaces a shift and an add.
+    return _mm256_mulhi_epu16(_mm256_add_epi16(x, _mm256_set1_epi16(128)), _mm256_set1_epi16(257));
 }
 
 /// p[i] = pattern[i] + div255(p[i] · inverse) for `samples` bytes, 32 at a time in 16-bit
@@ -87,8 +89,7 @@ inline size_t solidSpanRow8(uint8_t* p, const uint8_t* pattern, size_t samples, 
 
 /// div255 on eight 16-bit lanes, x <= 65025.
 inline __m128i div255x8(__m128i x) {
-    const __m128i h = _mm_add_epi16(x, _mm_set1_epi16(128));
-    return _mm_srli_epi16(_mm_add_epi16(h, _mm_srli_epi16(h, 8)), 8);
+    return _mm_mulhi_epu16(_mm_add_epi16(x, _mm_set1_epi16(128)), _mm_set1_epi16(257));
 }
 
 /// compositeSrcOverSolidMaskN's pixels of 8-bit samples, one pixel a step in 16-bit lanes:
