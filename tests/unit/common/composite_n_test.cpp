@@ -3,6 +3,7 @@
 #include "tessera/render/composite.h"
 #include "tessera/render/composite_n.h"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <random>
@@ -83,6 +84,28 @@ TEST(CompositeN, AMaskRunGivesTheFormulasBytesAndWritesNothingPastIt) {
         }
     }
 }
+
+#if defined(__AVX2__)
+TEST(CompositeN, VectorDiv255IsTheScalarOneForEveryProduct) {
+    // div255x16 and div255x8 take the high half of one multiply; composite.h's div255 is the
+    // reference, for every 16-bit input a caller can give (products up to 255 * 255) and past.
+    for (uint32_t x0 = 0; x0 <= 65407; x0 += 16) {
+        alignas(32) uint16_t in[16], out16[16], out8[8];
+        for (uint32_t i = 0; i < 16; ++i)
+            in[i] = uint16_t(std::min(x0 + i, 65407u));
+        _mm256_store_si256(reinterpret_cast<__m256i*>(out16),
+                           detail::div255x16(_mm256_load_si256(reinterpret_cast<__m256i*>(in))));
+        _mm_store_si128(reinterpret_cast<__m128i*>(out8),
+                        detail::div255x8(_mm_load_si128(reinterpret_cast<__m128i*>(in))));
+        for (uint32_t i = 0; i < 16; ++i) {
+            ASSERT_EQ(out16[i], div255(in[i])) << in[i];
+            if (i < 8) {
+                ASSERT_EQ(out8[i], div255(in[i])) << in[i];
+            }
+        }
+    }
+}
+#endif
 
 TEST(CompositeN, FourChannels8BitEqualTheRgbaPathExactly) {
     std::mt19937 rng(7);
