@@ -4,6 +4,8 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <algorithm>
+#include <iterator>
 #include <memory>
 #include <string>
 
@@ -69,6 +71,68 @@ OIIO::ImageSpec oiioSpecOf(const ImageSpec& in) {
     return out;
 }
 
+/// Big-endian 32 and 16-bit numbers.
+uint32_t be32(const uint8_t* p) {
+    return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3];
+}
+uint32_t be16(const uint8_t* p) { return uint32_t(p[0]) << 8 | p[1]; }
+
+/// A PNG without the chunks OpenImageIO 2.4 parses as metadata (iCCP, eXIf, tEXt, zTXt, iTXt,
+/// and any other ancillary chunk decoding does not need): its ICC and Exif decoders read past
+/// their buffers on malformed profiles (a fuzzed iCCP crashed decode_icc_profile), and nothing
+/// here uses what they give. Kept: IHDR, PLTE, IDAT, IEND and the ancillary chunks libpng applies
+/// or reports in fixed layouts (tRNS, gAMA, cHRM, sRGB, sBIT, bKGD, pHYs). A malformed chunk
+/// list is copied from there on as it is, for libpng to refuse.
+std::vector<uint8_t> pngWithoutMetadata(std::span<const uint8_t> in) {
+    static constexpr uint8_t kSignature[8] = {137, 'P', 'N', 'G', '\r', '\n', 26, '\n'};
+    if (in.size() < 8 || !std::equal(kSignature, kSignature + 8, in.begin()))
+        return {in.begin(), in.end()};
+    std::vector<uint8_t> out(in.begin(), in.begin() + 8);
+    size_t at = 8;
+    while (at + 12 <= in.size()) {
+        const uint32_t length = be32(&in[at]);
+        if (length > in.size() - at - 12) break;
+        const std::string_view type(reinterpret_cast<const char*>(&in[at + 4]), 4);
+        static constexpr std::string_view kKept[] = {"IHDR", "PLTE", "IDAT", "IEND", "tRNS", "gAMA",
+                                                     "cHRM", "sRGB", "sBIT", "bKGD", "pHYs"};
+        if (std::find(std::begin(kKept), std::end(kKept), type) != std::end(kKept))
+            out.insert(out.end(), in.begin() + at, in.begin() + at + 12 + length);
+        at += 12 + size_t(length);
+        if (type == "IEND") return out;
+    }
+    out.insert(out.end(), in.begin() + at, in.end());
+    return out;
+}
+
+/// A JPEG without the segments OpenImageIO 2.4 parses as metadata (APP1 Exif and XMP, APP2 ICC,
+/// APP3..APP13, APP15, COM), for the reason pngWithoutMetadata gives. Kept: APP0 (JFIF) and
+/// APP14 (Adobe: whether the samples are YCCK or CMYK), every other marker, and everything from
+/// the first scan on. A malformed segment list is copied from there on as it is.
+std::vector<uint8_t> jpegWithoutMetadata(std::span<const uint8_t> in) {
+    if (in.size() < 4 || in[0] != 0xFF || in[1] != 0xD8) return {in.begin(), in.end()};
+    std::vector<uint8_t> out(in.begin(), in.begin() + 2);
+    size_t at = 2;
+    while (at + 4 <= in.size() && in[at] == 0xFF) {
+        const uint8_t marker = in[at + 1];
+        if (marker == 0xDA || marker == 0xD9 || marker == 0xFF) break; // scan, end, fill byte
+        const size_t length = be16(&in[at + 2]);
+        if (length < 2 || length > in.size() - at - 2) break;
+        const bool metadata =
+            (marker >= 0xE1 && marker <= 0xED) || marker == 0xEF || marker == 0xFE;
+        if (!metadata) out.insert(out.end(), in.begin() + at, in.begin() + at + 2 + length);
+        at += 2 + length;
+    }
+    out.insert(out.end(), in.begin() + at, in.end());
+    return out;
+}
+
+/// The bytes OpenImageIO is given for a file of `format` from a client.
+std::vector<uint8_t> withoutMetadata(std::string_view format, std::span<const uint8_t> bytes) {
+    if (format == "png") return pngWithoutMetadata(bytes);
+    if (format == "jpeg") return jpegWithoutMetadata(bytes);
+    return {bytes.begin(), bytes.end()};
+}
+
 /// The open options as OpenImageIO's configuration.
 OIIO::ImageSpec configOf(const ReadOptions& options) {
     OIIO::ImageSpec config;
@@ -79,8 +143,10 @@ OIIO::ImageSpec configOf(const ReadOptions& options) {
 
 class Reader final : public ImageReader {
   public:
-    /// Over `bytes` when `memory`, else the file `path` (bytes unused).
-    Reader(std::span<const uint8_t> bytes) : mMemory(bytes.data(), bytes.size()) {}
+    /// A reader of a file in memory: a copy of `bytes` with its metadata dropped (see
+    /// withoutMetadata), or of nothing, for a reader of a file on disk.
+    Reader(std::vector<uint8_t> bytes)
+        : mBytes(std::move(bytes)), mMemory(mBytes.data(), mBytes.size()) {}
 
     bool openMemory(std::string_view format, const ReadOptions& options, std::string& error) {
         const std::string name(format);
@@ -130,6 +196,7 @@ class Reader final : public ImageReader {
     std::string error() override { return mInput ? mInput->geterror() : OIIO::geterror(); }
 
   private:
+    std::vector<uint8_t> mBytes;           ///< what mMemory reads (declared before it)
     OIIO::Filesystem::IOMemReader mMemory; ///< outlives mInput (declared before it)
     std::unique_ptr<OIIO::ImageInput> mInput;
     ImageSpec mSpec;
@@ -179,14 +246,14 @@ class OiioCodecs final : public Codecs {
     std::unique_ptr<ImageReader> openMemory(std::string_view format, std::span<const uint8_t> bytes,
                                             const ReadOptions& options,
                                             std::string& error) const override {
-        auto reader = std::make_unique<Reader>(bytes);
+        auto reader = std::make_unique<Reader>(withoutMetadata(format, bytes));
         if (!reader->openMemory(format, options, error)) return nullptr;
         return reader;
     }
 
     std::unique_ptr<ImageReader> openFile(const std::string& path, const ReadOptions& options,
                                           std::string& error) const override {
-        auto reader = std::make_unique<Reader>(std::span<const uint8_t>());
+        auto reader = std::make_unique<Reader>(std::vector<uint8_t>());
         if (!reader->openFile(path, options, error)) return nullptr;
         return reader;
     }

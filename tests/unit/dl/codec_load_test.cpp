@@ -8,6 +8,7 @@
 
 #include <fstream>
 #include <gtest/gtest.h>
+#include <iterator>
 #include <string>
 
 namespace tessera::codec {
@@ -62,6 +63,62 @@ TEST(CodecModule, TheBuiltModuleIsTheOneCodecsLoads) {
     auto codecs = codec::codecs();
     ASSERT_TRUE(codecs.isOk()) << codecs.status().toString();
     EXPECT_EQ(*built, *codecs);
+}
+
+std::vector<uint8_t> readFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(CodecModule, APngsMalformedIccProfileDoesNotReachOpenImageIo) {
+    // tessera_svg_fuzz found this file: OpenImageIO 2.4's decode_icc_profile read past its
+    // buffer on its iCCP chunk (a segfault in memcpy). The module drops PNG and JPEG metadata.
+    const auto png = readFile(std::string(TESSERA_DL_TEST_DATA) + "/malformed-iccp.png");
+    ASSERT_EQ(png.size(), 1309u);
+    auto header = dl::readEncodedImageHeader(dl::ImageEncoding::kPng, png);
+    ASSERT_TRUE(header.isOk()) << header.status().toString();
+    EXPECT_EQ(header->width, 10u);
+    EXPECT_EQ(header->height, 15u);
+}
+
+TEST(CodecModule, DroppingMetadataKeepsThePixels) {
+    // A PNG and a JPEG, each with an ICC profile, Exif or text added by the writer, decode to the
+    // same pixels as they would with it.
+    auto codecs = codec::codecs();
+    ASSERT_TRUE(codecs.isOk()) << codecs.status().toString();
+    std::vector<uint8_t> samples(8 * 4 * 3);
+    for (size_t i = 0; i < samples.size(); ++i) // two flat colors: JPEG keeps them to a level
+        samples[i] = uint8_t((i / 3) % 8 < 4 ? 40 + 60 * (i % 3) : 200 - 50 * (i % 3));
+    for (const std::string format : {"png", "jpeg"}) {
+        std::string why;
+        auto writer = (*codecs)->create("memory." + format, true, why);
+        ASSERT_TRUE(writer) << why;
+        ImageSpec spec;
+        spec.width = 8;
+        spec.height = 4;
+        spec.channels = 3;
+        spec.set("ImageDescription", std::string("a description OpenImageIO stores as text"));
+        spec.set("Exif:UserComment", std::string("and an Exif block"));
+        if (format == "jpeg") {
+            spec.set("Compression", std::string("jpeg:100"));
+            spec.set("jpeg:subsampling", std::string("4:4:4"));
+        }
+        ASSERT_TRUE(writer->open(spec));
+        ASSERT_TRUE(writer->writeImage(SampleType::kUInt8, samples.data()));
+        ASSERT_TRUE(writer->close());
+        const std::vector<uint8_t> file = writer->takeBytes();
+        auto reader = (*codecs)->openMemory(format, file, {}, why);
+        ASSERT_TRUE(reader) << why;
+        EXPECT_TRUE(reader->spec().stringAttribute("ImageDescription").empty()) << format;
+        std::vector<uint8_t> decoded(samples.size());
+        ASSERT_TRUE(reader->readImage(SampleType::kUInt8, decoded.data()));
+        if (format == "png") {
+            EXPECT_EQ(decoded, samples);
+        } else { // lossy: near
+            for (size_t i = 0; i < samples.size(); ++i)
+                ASSERT_NEAR(decoded[i], samples[i], 8) << i;
+        }
+    }
 }
 
 } // namespace

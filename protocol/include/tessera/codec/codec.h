@@ -115,8 +115,10 @@ class ImageWriter {
 class Codecs {
   public:
     virtual ~Codecs() = default;
-    /// A reader of `format` ("png", "jpeg", "tiff", "gif", "webp", ...) over `bytes`, which must
-    /// outlive it; null with the reason in `error` when the bytes do not open as that format.
+    /// A reader of `format` ("png", "jpeg", "tiff", "gif", "webp", ...) over a copy of `bytes`;
+    /// null with the reason in `error` when the bytes do not open as that format. A PNG's or
+    /// JPEG's metadata (ICC profiles, Exif, XMP, text) is dropped first: these bytes come from
+    /// clients, and OpenImageIO 2.4's decoders of it read past their buffers on malformed input.
     virtual std::unique_ptr<ImageReader> openMemory(std::string_view format,
                                                     std::span<const uint8_t> bytes,
                                                     const ReadOptions& options,
