@@ -42,6 +42,12 @@ ImageSpec specOf(const OIIO::ImageSpec& in) {
     out.format = sampleTypeOf(in.format);
     out.formatName = in.format.c_str();
     for (const OIIO::ParamValue& p : in.extra_attribs) {
+        if (p.type().basetype == OIIO::TypeDesc::UINT8 && p.type().aggregate == 1) {
+            const auto* data = static_cast<const uint8_t*>(p.data());
+            const size_t size = size_t(p.type().numelements()) * size_t(p.nvalues());
+            out.set(p.name().string(), std::vector<uint8_t>(data, data + size));
+            continue;
+        }
         if (p.nvalues() != 1) continue;
         if (p.type() == OIIO::TypeDesc::INT)
             out.set(p.name().string(), p.get_int());
@@ -65,8 +71,11 @@ OIIO::ImageSpec oiioSpecOf(const ImageSpec& in) {
             out.attribute(a.name, *i);
         else if (const float* f = std::get_if<float>(&a.value))
             out.attribute(a.name, *f);
-        else
-            out.attribute(a.name, std::get<std::string>(a.value));
+        else if (const std::string* text = std::get_if<std::string>(&a.value))
+            out.attribute(a.name, *text);
+        else if (const auto& bytes = std::get<std::vector<uint8_t>>(a.value); !bytes.empty())
+            out.attribute(a.name, OIIO::TypeDesc(OIIO::TypeDesc::UINT8, int(bytes.size())),
+                          bytes.data());
     }
     return out;
 }
@@ -126,10 +135,55 @@ std::vector<uint8_t> jpegWithoutMetadata(std::span<const uint8_t> in) {
     return out;
 }
 
+/// A TIFF whose metadata tags (ICC profile, the Exif and GPS directories, XMP, IPTC,
+/// Photoshop) OpenImageIO does not read, for the reason pngWithoutMetadata gives. Their entries
+/// sit in each directory among those decoding needs, so rather than rewrite the directory, each
+/// such entry's field type is set to 0, which is no TIFF type: libtiff ignores the entry (with a
+/// warning) and OpenImageIO never sees it. Classic TIFF and BigTIFF, every directory of the
+/// chain up to kMaxDirectories; what is malformed is left as it is, for libtiff to refuse.
+std::vector<uint8_t> tiffWithoutMetadata(std::span<const uint8_t> in) {
+    std::vector<uint8_t> out(in.begin(), in.end());
+    if (out.size() < 16 || out[0] != out[1] || (out[0] != 'I' && out[0] != 'M')) return out;
+    const bool bigEndian = out[0] == 'M';
+    auto number = [&](size_t at, size_t bytes) {
+        uint64_t v = 0;
+        for (size_t i = 0; i < bytes; ++i)
+            v |= uint64_t(out[at + i]) << (8 * (bigEndian ? bytes - 1 - i : i));
+        return v;
+    };
+    const uint64_t version = number(2, 2);
+    if (version != 42 && version != 43) return out;
+    const bool bigTiff = version == 43;
+    const size_t offsetBytes = bigTiff ? 8 : 4, countBytes = bigTiff ? 8 : 2;
+    const size_t entryBytes = bigTiff ? 20 : 12;
+    static constexpr uint64_t kMetadataTags[] = {700, 33723, 34377, 34665, 34675, 34853};
+    constexpr int kMaxDirectories = 64;
+    uint64_t ifd = number(bigTiff ? 8 : 4, offsetBytes);
+    for (int directory = 0; directory < kMaxDirectories && ifd != 0; ++directory) {
+        if (ifd > out.size() || out.size() - ifd < countBytes) break;
+        const uint64_t entries = number(size_t(ifd), countBytes);
+        const size_t first = size_t(ifd) + countBytes;
+        if (entries > (out.size() - first) / entryBytes) break;
+        for (size_t e = 0; e < size_t(entries); ++e) {
+            const size_t at = first + e * entryBytes;
+            if (std::find(std::begin(kMetadataTags), std::end(kMetadataTags), number(at, 2)) !=
+                std::end(kMetadataTags))
+                out[at + 2] = out[at + 3] = 0;
+        }
+        const size_t next = first + size_t(entries) * entryBytes;
+        if (out.size() - next < offsetBytes) break;
+        const uint64_t following = number(next, offsetBytes);
+        if (following <= ifd) break; // a loop or a backward chain: stop
+        ifd = following;
+    }
+    return out;
+}
+
 /// The bytes OpenImageIO is given for a file of `format` from a client.
 std::vector<uint8_t> withoutMetadata(std::string_view format, std::span<const uint8_t> bytes) {
     if (format == "png") return pngWithoutMetadata(bytes);
     if (format == "jpeg") return jpegWithoutMetadata(bytes);
+    if (format == "tiff") return tiffWithoutMetadata(bytes);
     return {bytes.begin(), bytes.end()};
 }
 

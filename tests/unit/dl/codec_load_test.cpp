@@ -81,15 +81,26 @@ TEST(CodecModule, APngsMalformedIccProfileDoesNotReachOpenImageIo) {
     EXPECT_EQ(header->height, 15u);
 }
 
+/// Whether the first directory of a little-endian classic TIFF has an entry for `tag`.
+bool tiffHasTag(const std::vector<uint8_t>& f, uint32_t tag) {
+    if (f.size() < 8 || f[0] != 'I') return false;
+    auto u16 = [&](size_t at) { return uint32_t(f[at]) | uint32_t(f[at + 1]) << 8; };
+    const size_t ifd = u16(4) | u16(6) << 16;
+    if (ifd + 2 > f.size()) return false;
+    for (uint32_t e = 0, n = u16(ifd); e < n && ifd + 2 + 12 * (e + 1) <= f.size(); ++e)
+        if (u16(ifd + 2 + 12 * e) == tag) return true;
+    return false;
+}
+
 TEST(CodecModule, DroppingMetadataKeepsThePixels) {
-    // A PNG and a JPEG, each with an ICC profile, Exif or text added by the writer, decode to the
-    // same pixels as they would with it.
+    // A PNG, a JPEG and a TIFF, each written with a description, Exif and an ICC profile,
+    // decode to the same pixels, without them.
     auto codecs = codec::codecs();
     ASSERT_TRUE(codecs.isOk()) << codecs.status().toString();
     std::vector<uint8_t> samples(8 * 4 * 3);
     for (size_t i = 0; i < samples.size(); ++i) // two flat colors: JPEG keeps them to a level
         samples[i] = uint8_t((i / 3) % 8 < 4 ? 40 + 60 * (i % 3) : 200 - 50 * (i % 3));
-    for (const std::string format : {"png", "jpeg"}) {
+    for (const std::string format : {"png", "jpeg", "tiff"}) {
         std::string why;
         auto writer = (*codecs)->create("memory." + format, true, why);
         ASSERT_TRUE(writer) << why;
@@ -99,6 +110,8 @@ TEST(CodecModule, DroppingMetadataKeepsThePixels) {
         spec.channels = 3;
         spec.set("ImageDescription", std::string("a description OpenImageIO stores as text"));
         spec.set("Exif:UserComment", std::string("and an Exif block"));
+        if (format == "tiff") // libtiff stores any bytes; libpng and libjpeg check a profile
+            spec.set("ICCProfile", std::vector<uint8_t>(200, 7));
         if (format == "jpeg") {
             spec.set("Compression", std::string("jpeg:100"));
             spec.set("jpeg:subsampling", std::string("4:4:4"));
@@ -107,13 +120,20 @@ TEST(CodecModule, DroppingMetadataKeepsThePixels) {
         ASSERT_TRUE(writer->writeImage(SampleType::kUInt8, samples.data()));
         ASSERT_TRUE(writer->close());
         const std::vector<uint8_t> file = writer->takeBytes();
+        if (format == "tiff") {
+            ASSERT_TRUE(tiffHasTag(file, 34675)) << "no ICC profile tag written";
+        }
         auto reader = (*codecs)->openMemory(format, file, {}, why);
         ASSERT_TRUE(reader) << why;
-        EXPECT_TRUE(reader->spec().stringAttribute("ImageDescription").empty()) << format;
+        if (format != "tiff") { // TIFF's description is a plain tag, kept
+            EXPECT_TRUE(reader->spec().stringAttribute("ImageDescription").empty()) << format;
+        }
+        for (const Attribute& a : reader->spec().attributes)
+            EXPECT_NE(a.name, "ICCProfile") << format;
         std::vector<uint8_t> decoded(samples.size());
         ASSERT_TRUE(reader->readImage(SampleType::kUInt8, decoded.data()));
-        if (format == "png") {
-            EXPECT_EQ(decoded, samples);
+        if (format != "jpeg") {
+            EXPECT_EQ(decoded, samples) << format;
         } else { // lossy: near
             for (size_t i = 0; i < samples.size(); ++i)
                 ASSERT_NEAR(decoded[i], samples[i], 8) << i;

@@ -28,7 +28,7 @@
 namespace tessera::codec {
 
 /// Bumped whenever anything in this header changes layout or meaning.
-inline constexpr int kAbiVersion = 1;
+inline constexpr int kAbiVersion = 2;
 
 /// The module's entry point: `extern "C" const Codecs* tessera_codecs_v1(int abiVersion)`,
 /// null when `abiVersion` is not the module's kAbiVersion.
@@ -38,10 +38,10 @@ inline constexpr const char* kEntryPoint = "tessera_codecs_v1";
 enum class SampleType : uint8_t { kUInt8, kUInt16, kFloat, kOther };
 
 /// A header attribute by OpenImageIO's name ("jpeg:ColorSpace", "tiff:PhotometricInterpretation",
-/// "oiio:UnassociatedAlpha", "compression", "XResolution", ...).
+/// "oiio:UnassociatedAlpha", "compression", "XResolution", "ICCProfile" (bytes), ...).
 struct Attribute {
     std::string name;
-    std::variant<int, float, std::string> value;
+    std::variant<int, float, std::string, std::vector<uint8_t>> value;
 };
 
 /// An image file's layout: what a reader found, or what a writer is to write.
@@ -54,7 +54,8 @@ struct ImageSpec {
     std::vector<std::string> channelNames;
     SampleType format = SampleType::kUInt8;
     std::string formatName = "uint8"; ///< the sample type as the library names it
-    /// Integer, float and string attributes (a reader's: those of the file's header).
+    /// Integer, float, string and byte-array attributes (a reader's: those of the file's
+    /// header).
     std::vector<Attribute> attributes;
 
     int intAttribute(std::string_view name, int fallback) const {
@@ -71,7 +72,7 @@ struct ImageSpec {
             }
         return {};
     }
-    void set(std::string name, std::variant<int, float, std::string> value) {
+    void set(std::string name, std::variant<int, float, std::string, std::vector<uint8_t>> value) {
         attributes.push_back({std::move(name), std::move(value)});
     }
 };
@@ -116,9 +117,10 @@ class Codecs {
   public:
     virtual ~Codecs() = default;
     /// A reader of `format` ("png", "jpeg", "tiff", "gif", "webp", ...) over a copy of `bytes`;
-    /// null with the reason in `error` when the bytes do not open as that format. A PNG's or
-    /// JPEG's metadata (ICC profiles, Exif, XMP, text) is dropped first: these bytes come from
-    /// clients, and OpenImageIO 2.4's decoders of it read past their buffers on malformed input.
+    /// null with the reason in `error` when the bytes do not open as that format. A PNG's,
+    /// JPEG's or TIFF's metadata (ICC profiles, Exif, XMP, text) is dropped first: these bytes
+    /// come from clients, and OpenImageIO 2.4's decoders of it read past their buffers on
+    /// malformed input.
     virtual std::unique_ptr<ImageReader> openMemory(std::string_view format,
                                                     std::span<const uint8_t> bytes,
                                                     const ReadOptions& options,
