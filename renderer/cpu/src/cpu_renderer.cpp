@@ -75,10 +75,8 @@ class CpuRenderer final : public render::Renderer {
         mScene.prepare(*geometry, region, options.tileSize);
         const uint32_t tiles = mScene.tileColumns() * mScene.tileRows();
         std::atomic<bool> cancelled = false;
-        const uint32_t threads = options.threads == 0
-                                     ? mPool.threadCount()
-                                     : std::min(options.threads, mPool.threadCount());
-        const bool shared = threads > 1 && tiles > 1; // tiles drawn by several threads at once
+        // Tiles drawn by several threads at once.
+        const bool shared = mPool.threadsFor(options.threads) > 1 && tiles > 1;
         mPool.parallelFor(tiles, options.threads, [&](uint32_t tile, uint32_t thread) {
             if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) {
                 cancelled = true;

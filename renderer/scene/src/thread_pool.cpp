@@ -55,7 +55,7 @@ void ThreadPool::workerLoop(uint32_t threadIndex) {
 void ThreadPool::parallelFor(uint32_t count, uint32_t maxThreads,
                              const std::function<void(uint32_t, uint32_t)>& fn) {
     if (count == 0) return;
-    const uint32_t threads = maxThreads == 0 ? threadCount() : std::min(maxThreads, threadCount());
+    const uint32_t threads = threadsFor(maxThreads);
     if (threads <= 1 || count == 1) {
         for (uint32_t i = 0; i < count; ++i)
             fn(i, 0);

@@ -2,6 +2,7 @@
 /// \file
 /// A fixed pool of worker threads kept warm between renders.
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -22,6 +23,10 @@ class ThreadPool {
     ThreadPool& operator=(const ThreadPool&) = delete;
 
     uint32_t threadCount() const { return static_cast<uint32_t>(mWorkers.size()) + 1; }
+    /// The threads a parallelFor with `maxThreads` (0 = all) runs on.
+    uint32_t threadsFor(uint32_t maxThreads) const {
+        return maxThreads == 0 ? threadCount() : std::min(maxThreads, threadCount());
+    }
 
     /// Calls fn(index, threadIndex) for every index in [0, count), spread over at most
     /// `maxThreads` threads (0 = all). threadIndex is in [0, threadCount()) and identifies the
