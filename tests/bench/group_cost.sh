@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Issue 6's group-cost figure: tiger with every paint in a transparency group of its own
-# (opacity, Multiply, knockout, non-isolated Multiply) against the same page flat and the page
-# with each element's bounds rendered once more (the goal: a non-trivial group costs no more
-# than rendering its bounds once more). ROUNDS alternating rounds, best median per variant, on
-# one thread. Speed is measured here, never asserted.
+# Issue 6's group-cost figure: tiger with every paint (or run of SIZE paints) in a transparency
+# group of its own (opacity, Multiply, knockout, non-isolated Multiply) against the same page
+# flat and the page with each group's bounds rendered once more (the goal: a non-trivial group
+# costs no more than rendering its bounds once more). ROUNDS alternating rounds, best median
+# per variant, on one thread. Speed is measured here, never asserted.
 #
 # Usage: tests/bench/group_cost.sh [BUILD_DIR]     (default: build)
 # Environment: SCENE (default ../shared/scenes/tiger.svg), WIDTH x HEIGHT (1920 x 1080),
-#              ROUNDS (3), ITERATIONS (9), COLOR (rgb; or cmyk).
+#              ROUNDS (3), ITERATIONS (9), COLOR (rgb; or cmyk), SIZE (1: the paints each
+#              group holds; a group of one is folded into its paint, so SIZE=4 measures layers).
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -18,7 +19,7 @@ trap 'rm -rf "$work"' EXIT
 
 "$build/bin/tessera" render "$scene" -o "$work/page.png" --width 64 --height 64 \
     --dump-json "$work/page.json" >/dev/null
-python3 "$repo/tests/bench/group_cost.py" "$work/page.json" "$work"
+python3 "$repo/tests/bench/group_cost.py" "$work/page.json" "$work" "${SIZE:-1}"
 variants=(flat bounds opacity multiply knockout nonisolated)
 for ((round = 0; round < ${ROUNDS:-3}; ++round)); do
     for v in "${variants[@]}"; do

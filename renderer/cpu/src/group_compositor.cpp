@@ -222,24 +222,34 @@ template <BlendMode M> inline __m256i layerX16(__m256i layer, __m256i d, __m256i
     return _mm256_min_epu16(r, _mm256_shuffle_epi8(r, spread));
 }
 
-/// layerRow8 for RGBA, eight pixels at a time; returns the pixels done (a multiple of 8).
-template <BlendMode M>
-uint32_t layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_t opacity) {
+/// layerRow8 for RGBA, eight pixels at a time, the last ones (fewer than eight) through a copy
+/// padded with transparent layer pixels: the same bytes, the whole row. `Solid`: `layer` is
+/// eight pixels of one color, used for every eight.
+template <BlendMode M, bool Solid = false>
+void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_t opacity) {
     const __m256i o = _mm256_set1_epi16(int16_t(opacity));
     const __m256i alphaBytes = _mm256_set1_epi32(int32_t(0xFF000000u));
-    uint32_t i = 0;
-    for (; i + 8 <= count; i += 8) {
-        const __m256i l = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(layer + 4 * i));
-        if (_mm256_testz_si256(l, alphaBytes)) continue; // nothing painted in these eight
-        __m256i* out = reinterpret_cast<__m256i*>(dst + 4 * i);
+    auto eight = [&](uint8_t* to, const uint8_t* from) {
+        const __m256i l = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(from));
+        if (_mm256_testz_si256(l, alphaBytes)) return; // nothing painted in these eight
+        __m256i* out = reinterpret_cast<__m256i*>(to);
         const __m256i d = _mm256_loadu_si256(out);
         const __m256i lo = layerX16<M>(_mm256_cvtepu8_epi16(_mm256_castsi256_si128(l)),
                                        _mm256_cvtepu8_epi16(_mm256_castsi256_si128(d)), o);
         const __m256i hi = layerX16<M>(_mm256_cvtepu8_epi16(_mm256_extracti128_si256(l, 1)),
                                        _mm256_cvtepu8_epi16(_mm256_extracti128_si256(d, 1)), o);
         _mm256_storeu_si256(out, _mm256_permute4x64_epi64(_mm256_packus_epi16(lo, hi), 0xD8));
-    }
-    return i;
+    };
+    uint32_t i = 0;
+    for (; i + 8 <= count; i += 8)
+        eight(dst + 4 * i, layer + (Solid ? 0 : 4 * i));
+    if (i == count) return;
+    alignas(32) uint8_t d[32] = {}, l[32] = {};
+    const size_t rest = size_t(count - i) * 4;
+    std::memcpy(d, dst + 4 * i, rest);
+    std::memcpy(l, layer + (Solid ? 0 : 4 * i), rest);
+    eight(d, l);
+    std::memcpy(dst + 4 * i, d, rest);
 }
 
 /// NChannel8 pixels of n bytes (2 <= n <= 16) taken sixteen bytes at a time: the floor(16 / n)
@@ -292,38 +302,56 @@ inline __m128i premultipliedBytes(__m128i y, __m128i alpha, const NChannelChunks
 /// pixel alpha, y the destination's; it returns the destination's new bytes. Chunks where
 /// the source painted nothing are skipped. Each chunk's destination is loaded before the
 /// previous chunk is stored, which overlaps it by the bytes past the whole pixels: a load after
-/// an overlapping store waits for that store to land (it cannot be forwarded). Returns the
-/// pixels done.
-template <typename F>
-uint32_t forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
-                      uint32_t count, F&& chunk) {
+/// an overlapping store waits for that store to land (it cannot be forwarded). The last pixels,
+/// fewer than 16 bytes, go as one chunk through a copy padded with transparent source pixels.
+/// Does the whole row. `Solid`: `src` is one chunk, the whole pixels of one color (a solid
+/// span), used for every chunk.
+template <bool Solid = false, typename F>
+void forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
+                  uint32_t count, F&& chunk) {
     const size_t end = size_t(count) * n;
-    if (end < 16) return 0;
     auto at = [](uint8_t* p, size_t offset) { return reinterpret_cast<__m128i*>(p + offset); };
     auto from = [](const uint8_t* p, size_t offset) {
         return reinterpret_cast<const __m128i*>(p + offset);
     };
-    __m128i y = _mm_loadu_si128(at(dst, 0));
-    for (size_t offset = 0, i = 0;; offset += k.bytes, i += k.pixels) {
-        const bool more = offset + k.bytes + 16 <= end;
-        const __m128i next = more ? _mm_loadu_si128(at(dst, offset + k.bytes)) : y;
-        const __m128i l = _mm_loadu_si128(from(src, offset));
-        const __m128i aL = _mm_shuffle_epi8(l, k.alpha);
-        if (!_mm_testz_si128(aL, aL)) _mm_storeu_si128(at(dst, offset), chunk(l, aL, y));
-        if (!more) return uint32_t(i + k.pixels);
-        y = next;
+    size_t done = 0;
+    if (end >= 16) {
+        __m128i y = _mm_loadu_si128(at(dst, 0));
+        for (size_t offset = 0;; offset += k.bytes) {
+            const bool more = offset + k.bytes + 16 <= end;
+            const __m128i next = more ? _mm_loadu_si128(at(dst, offset + k.bytes)) : y;
+            const __m128i l = _mm_loadu_si128(from(src, Solid ? 0 : offset));
+            const __m128i aL = _mm_shuffle_epi8(l, k.alpha);
+            if (!_mm_testz_si128(aL, aL)) _mm_storeu_si128(at(dst, offset), chunk(l, aL, y));
+            if (!more) {
+                done = offset + k.bytes;
+                break;
+            }
+            y = next;
+        }
     }
+    // Fewer than 16 bytes are left: at most floor(15 / n) pixels, which one chunk holds.
+    const size_t rest = end - done;
+    if (rest == 0) return;
+    alignas(16) uint8_t d[16] = {}, l[16] = {};
+    std::memcpy(d, dst + done, rest);
+    std::memcpy(l, src + (Solid ? 0 : done), rest);
+    const __m128i lv = _mm_load_si128(from(l, 0));
+    const __m128i aL = _mm_shuffle_epi8(lv, k.alpha);
+    if (_mm_testz_si128(aL, aL)) return;
+    _mm_store_si128(at(d, 0), chunk(lv, aL, _mm_load_si128(at(d, 0))));
+    std::memcpy(dst + done, d, rest);
 }
 
 /// layerRow8 for NChannel8 (n <= 16), a 16-byte chunk at a time: the same bytes as the scalar
-/// loop, which finishes the row; returns the pixels done.
-template <BlendMode M>
-uint32_t layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
+/// loop, the whole row. `Solid`: forEachChunk's (`layer` is one chunk of one color).
+template <BlendMode M, bool Solid = false>
+void layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
                               const uint8_t* layer, uint32_t count, int32_t opacity) {
     const __m256i o = _mm256_set1_epi16(int16_t(opacity));
     const __m256i k255 = _mm256_set1_epi16(255);
     if constexpr (M == BlendMode::kMultiply) // multiplyLayerRow8: Yr = Ys·Yd, alpha the union
-        return forEachChunk(k, n, dst, layer, count, [&](__m128i l, __m128i aL, __m128i y) {
+        return forEachChunk<Solid>(k, n, dst, layer, count, [&](__m128i l, __m128i aL, __m128i y) {
             const __m256i a = div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o));
             const __m256i s = div255x16(
                 _mm256_mullo_epi16(_mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k)), o));
@@ -342,7 +370,7 @@ uint32_t layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
                                                _mm256_extracti128_si256(transparent, 1)));
             return _mm_blendv_epi8(packed, y, keep);
         });
-    return forEachChunk(k, n, dst, layer, count, [&](__m128i l, __m128i aL, __m128i y) {
+    return forEachChunk<Solid>(k, n, dst, layer, count, [&](__m128i l, __m128i aL, __m128i y) {
         const __m128i ad8 = _mm_shuffle_epi8(y, k.alpha);
         const __m256i s =
             div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k)), o));
@@ -374,8 +402,8 @@ uint32_t layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
 }
 
 /// compositeComplementedLayerN for NChannel8 (n <= 16), a 16-byte chunk at a time: the same
-/// bytes; returns the pixels done.
-uint32_t complementedLayerRowAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
+/// bytes, the whole row.
+void complementedLayerRowAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
                                   const uint8_t* src, uint32_t count, int32_t opacity) {
     const __m256i o = _mm256_set1_epi16(int16_t(opacity));
     const __m256i k255 = _mm256_set1_epi16(255);
@@ -393,20 +421,33 @@ uint32_t complementedLayerRowAvx2(const NChannelChunks& k, uint32_t n, uint8_t* 
 }
 #endif
 
-/// A paint's source pixels (premultiplied source form, `srcStep` bytes apart: 0 for a solid
-/// color) through `cover` into a plain surface row with `M`.
-template <BlendMode M, bool NChannel, uint32_t Channels>
-void paintRow8(const render::blend::ChannelLayout layout, uint32_t n, uint8_t* dst,
-               const uint8_t* src, size_t srcStep, const uint8_t* cover, uint32_t count) {
-    n = channelCount<Channels>(n);
-    int32_t s[Channels != 0 ? Channels : 64];
-    for (uint32_t i = 0; i < count; ++i, dst += n, src += srcStep) {
-        const int32_t f = cover[i];
-        if (f == 0 || src[n - 1] == 0) continue;
-        for (uint32_t c = 0; c < n; ++c)
-            s[c] = div255(src[c] * f);
-        if (s[n - 1] == 0) continue;
-        blendPixel8<M, NChannel, Channels>(layout, n, dst, s);
+/// A paint's source pixels (source form, `srcStep` bytes apart: 0 for a solid color), each
+/// scaled by its shape `cover`, as surface-form pixels at `out`: the layer compositeLayerRow8
+/// takes at opacity 255, which gives its blend exactly these pixels back (div255(v·255) = v,
+/// and Y − (255 − α) undoes the surface form). A run of one cover value over a solid color is
+/// one pixel, filled along the run.
+void paintAsLayer8(const PixelCodec& codec, const uint8_t* src, size_t srcStep,
+                   const uint8_t* cover, uint32_t count, uint8_t* out) {
+    const uint32_t n = codec.channels();
+    const bool nchannel = codec.nchannel();
+    auto scaled = [&](const uint8_t* pixel, uint32_t f, uint8_t* to) {
+        const uint8_t alpha = uint8_t(div255(int32_t(pixel[n - 1] * f)));
+        for (uint32_t c = 0; c + 1 < n; ++c)
+            to[c] = uint8_t(div255(int32_t(pixel[c] * f)) + (nchannel ? 255 - alpha : 0));
+        to[n - 1] = alpha;
+    };
+    if (srcStep != 0) {
+        for (uint32_t i = 0; i < count; ++i)
+            scaled(src + i * srcStep, cover[i], out + size_t(i) * n);
+        return;
+    }
+    for (uint32_t i = 0; i < count;) {
+        uint32_t end = i + 1;
+        while (end < count && cover[end] == cover[i])
+            ++end;
+        scaled(src, cover[i], out + size_t(i) * n);
+        render::detail::fillPixels(out + size_t(i) * n, out + size_t(i) * n, n, end - i);
+        i = end;
     }
 }
 
@@ -498,20 +539,18 @@ void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* ds
     withIntegerMode(mode, [&]<BlendMode M>() {
         withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
 #if defined(__AVX2__)
-            // The same bytes as the scalar loop, which finishes the row's last few pixels.
-            uint32_t done = 0;
+            // The bytes of the scalar loop, eight RGBA pixels or a 16-byte NChannel chunk at a
+            // time.
             if constexpr (!NChannel) {
-                done = layerRowRgbaAvx2<M>(dst, layer, count, int32_t(opacity));
+                return layerRowRgbaAvx2<M>(dst, layer, count, int32_t(opacity));
             } else if (codec.channels() <= 16) {
-                withChunks(codec.channels(), codec.layout().process,
-                           render::blend::appliesToSpots(M), [&](const NChannelChunks& chunks) {
-                               done = layerRowNChannelAvx2<M>(chunks, codec.channels(), dst, layer,
+                return withChunks(codec.channels(), codec.layout().process,
+                                  render::blend::appliesToSpots(M),
+                                  [&](const NChannelChunks& chunks) {
+                                      layerRowNChannelAvx2<M>(chunks, codec.channels(), dst, layer,
                                                               count, int32_t(opacity));
-                           });
+                                  });
             }
-            dst += size_t(done) * codec.pixelBytes();
-            layer += size_t(done) * codec.pixelBytes();
-            count -= done;
 #endif
             layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), dst, layer, count,
                                              int32_t(opacity));
@@ -519,18 +558,58 @@ void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* ds
     });
 }
 
+void detail::compositeLayerRow8Scalar(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
+                                      const uint8_t* layer, uint32_t count, uint32_t opacity) {
+    withIntegerMode(mode, [&]<BlendMode M>() {
+        withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
+            layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), dst, layer, count,
+                                             int32_t(opacity));
+        });
+    });
+}
+
+void compositeSolidLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
+                             const uint8_t* pixel, uint32_t count, uint32_t opacity) {
+    const uint32_t n = codec.pixelBytes();
+    if (pixel[n - 1] == 0 || count == 0) return; // an isolated layer adds nothing where empty
+    withIntegerMode(mode, [&]<BlendMode M>() {
+        withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
+#if defined(__AVX2__)
+            // The vector loops with one chunk of the color for every chunk of the row.
+            if constexpr (!NChannel) {
+                alignas(32) uint8_t eight[32];
+                render::detail::fillPixels(eight, pixel, 4, 8);
+                return layerRowRgbaAvx2<M, true>(dst, eight, count, int32_t(opacity));
+            } else if (n <= 16) {
+                return withChunks(n, codec.layout().process, render::blend::appliesToSpots(M),
+                                  [&](const NChannelChunks& chunks) {
+                                      alignas(16) uint8_t chunk[16] = {};
+                                      render::detail::fillPixels(chunk, pixel, n, chunks.pixels);
+                                      layerRowNChannelAvx2<M, true>(chunks, n, dst, chunk, count,
+                                                                    int32_t(opacity));
+                                  });
+            }
+#endif
+            // The scalar loop over a row of the color, a stretch at a time.
+            constexpr uint32_t kStretch = 256;
+            alignas(32) uint8_t layer[kStretch * 64];
+            render::detail::fillPixels(layer, pixel, n, std::min(kStretch, count));
+            for (uint32_t done = 0; done < count; done += kStretch)
+                layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(),
+                                                 dst + size_t(done) * n, layer,
+                                                 std::min(kStretch, count - done),
+                                                 int32_t(opacity));
+        });
+    });
+}
+
 void compositeComplementedLayerRow8(uint8_t* dst, const uint8_t* src, uint32_t count,
                                     uint32_t channels, uint32_t opacity) {
 #if defined(__AVX2__)
-    if (channels <= 16) {
-        uint32_t done = 0;
-        withChunks(channels, 4, false, [&](const NChannelChunks& chunks) {
-            done = complementedLayerRowAvx2(chunks, channels, dst, src, count, int32_t(opacity));
+    if (channels <= 16)
+        return withChunks(channels, 4, false, [&](const NChannelChunks& chunks) {
+            complementedLayerRowAvx2(chunks, channels, dst, src, count, int32_t(opacity));
         });
-        dst += size_t(done) * channels;
-        src += size_t(done) * channels;
-        count -= done;
-    }
 #endif
     withChannelCount(channels, [&]<uint32_t N>() {
         render::compositeComplementedLayerN<uint8_t, int(N)>(dst, src, count, channels, opacity);
@@ -544,15 +623,29 @@ bool hasIntegerPaint(dl::BlendMode mode, const SurfaceRow& row, uint64_t keepInk
 
 void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
                         uint32_t count, const uint8_t* src, size_t srcStep, const uint8_t* cover) {
-    withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
-        if (row.knockout)
-            return knockoutRow8<NChannel, Channels>(codec.channels(), row.pixels, src, srcStep,
-                                                    cover, count);
-        withIntegerMode(mode, [&]<BlendMode M>() {
-            paintRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), row.pixels, src,
-                                             srcStep, cover, count);
+    if (row.knockout)
+        return withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
+            knockoutRow8<NChannel, Channels>(codec.channels(), row.pixels, src, srcStep, cover,
+                                             count);
         });
-    });
+    // The paint as a layer row of its own at opacity 255, through the layer compositor (its
+    // vector loops), a stretch at a time.
+    constexpr uint32_t kStretch = 256;
+    alignas(32) uint8_t layer[kStretch * 64];
+    const uint32_t n = codec.pixelBytes();
+    for (uint32_t done = 0; done < count;) {
+        const uint32_t m = std::min(kStretch, count - done);
+        paintAsLayer8(codec, src + done * srcStep, srcStep, cover + done, m, layer);
+        compositeLayerRow8(codec, mode, row.pixels + size_t(done) * n, layer, m, 255);
+        done += m;
+    }
+}
+
+void compositePaintSpan8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
+                         uint32_t count, const uint8_t* color, uint8_t cover) {
+    uint8_t pixel[64];
+    paintAsLayer8(codec, color, 0, &cover, 1, pixel);
+    compositeSolidLayerRow8(codec, mode, row.pixels, pixel, count, 255);
 }
 
 void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t count,

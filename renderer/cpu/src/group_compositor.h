@@ -106,6 +106,11 @@ bool hasIntegerBlend(dl::BlendMode mode);
 void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
                         const uint8_t* layer, uint32_t count, uint32_t opacity);
 
+/// compositeLayerRow8 with every one of the `count` layer pixels `pixel` (surface form): its
+/// bytes, with one chunk of the color for every chunk of the row.
+void compositeSolidLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
+                             const uint8_t* pixel, uint32_t count, uint32_t opacity);
+
 /// A complemented NChannel8 layer over a complemented surface row, scaled by `opacity`
 /// (0..255): render::compositeComplementedLayerN<uint8_t>'s bytes, sixteen bytes at a time where
 /// there is AVX2 and the pixel is at most 16 bytes.
@@ -120,10 +125,18 @@ bool hasIntegerPaint(dl::BlendMode mode, const SurfaceRow& row, uint64_t keepInk
 /// compositeRow in integers for a paint: source pixels in source form (premultiplied; NChannel
 /// the premultiplied complement), `srcStep` bytes apart (0: one solid color), each scaled by its
 /// shape `cover` (0..255) and composited into `row` — the basic formula with `mode`, or in an
-/// isolated knockout group r = s·f + (1 − f)·r. Within two steps of the float path.
+/// isolated knockout group r = s·f + (1 − f)·r. Within two steps of the float path. Not
+/// knockout, the scaled source is a layer row at opacity 255 for compositeLayerRow8: its
+/// bytes, and its vector loops.
 /// Precondition: hasIntegerPaint(mode, row, 0).
 void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
                         uint32_t count, const uint8_t* src, size_t srcStep, const uint8_t* cover);
+
+/// compositePaintRow8 of the solid `color` (source form) at one `cover` over `count` pixels of
+/// a row that is not a knockout group's: a span's run, its bytes.
+/// Precondition: hasIntegerPaint(mode, row, 0) and !row.knockout.
+void compositePaintSpan8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
+                         uint32_t count, const uint8_t* color, uint8_t cover);
 
 /// An isolated knockout group's element at full coverage replaces what is there (§11.4.6,
 /// f = 1): `count` pixels of `row` (8-bit) set to the solid `color` (source form), stored in
@@ -132,6 +145,10 @@ void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t 
                        const uint8_t* color);
 
 namespace detail {
+
+/// compositeLayerRow8's scalar loop, a pixel at a time: the bytes its vector loops must give.
+void compositeLayerRow8Scalar(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
+                              const uint8_t* layer, uint32_t count, uint32_t opacity);
 
 template <typename T> inline T sampleAt(const uint8_t* pixel, uint32_t c) {
     T v;

@@ -170,12 +170,17 @@ class GeneralSink final : public CoverageSink {
     }
 
     void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
-        if (coverage == 255 && mClip == nullptr && mShading == nullptr &&
-            mTile.codec().eightBit()) {
-            // Inside an isolated knockout group a fully covered run replaces what is there.
+        if (mClip == nullptr && mShading == nullptr && mTile.codec().eightBit()) {
+            // A solid color's run in integers: one pixel of it for the whole run; inside an
+            // isolated knockout group a fully covered run replaces what is there.
             const SurfaceRow row = mTile.surfaceRow(y, x0);
-            if (row.knockout && hasIntegerPaint(mMode, row, mKeepInks))
-                return fillKnockoutSpan8(mTile.codec(), row, x1 - x0, mColorBytes);
+            if (hasIntegerPaint(mMode, row, mKeepInks)) {
+                if (!row.knockout)
+                    return compositePaintSpan8(mTile.codec(), mMode, row, x1 - x0, mColorBytes,
+                                               uint8_t(coverage));
+                if (coverage == 255)
+                    return fillKnockoutSpan8(mTile.codec(), row, x1 - x0, mColorBytes);
+            }
         }
         std::memset(mCoverage, int(coverage), x1 - x0);
         cells(y, x0, x1 - x0, mCoverage);

@@ -197,11 +197,11 @@ Status SceneGeometry::convertColors() {
     const uint32_t inks = output.inks();
     const auto& paints = list.data().paints;
     mColors.assign(paints.size() * mPixelBytes, 0);
+    mFolded.clear();
     mShadingOf.assign(paints.size(), dl::kNone);
     mShadings.clear();
     mMeshOf.assign(paints.size(), dl::kNone);
     mMeshes.clear();
-    float values[render::kMaxOutputInks];
     // Only the paints the prepared commands use: a sub-scene (a cell, an RGB group or mask)
     // converts its own, and a mesh is costly to build.
     std::vector<bool> used(paints.size(), false);
@@ -235,9 +235,7 @@ Status SceneGeometry::convertColors() {
             paint.kind == dl::PaintKind::kPattern && !list.data().patterns[paint.pattern].colored;
         if ((paint.kind != dl::PaintKind::kSolid && !uncolored) || !colors.marks(paint.space))
             continue;
-        colors.convert(paint.space, list.components(paint), std::span<float>(values, inks));
-        toWorkingPixel(values, inks, std::clamp(paint.alpha, 0.0f, 1.0f), mLayout.format,
-                       mColors.data() + size_t(i) * mPixelBytes);
+        solidColor(i, 1.0f, mColors.data() + size_t(i) * mPixelBytes);
     }
     // Overprint: the channels each overprinting paint leaves alone (NChannel output only).
     mKeepInks.assign(paints.size(), 0);
@@ -283,6 +281,18 @@ Status SceneGeometry::convertColors() {
     mMaskedPaints.clear();
     mMaskedPaints.resize(mImages.size());
     return Status::ok();
+}
+
+void SceneGeometry::solidColor(uint32_t paint, float opacity, uint8_t* out) const {
+    const dl::Paint& p = mList.data().paints[paint];
+    if (!mConverter->marks(p.space)) {
+        std::memset(out, 0, mPixelBytes); // never marks (§8.6.6.4): transparent
+        return;
+    }
+    float values[render::kMaxOutputInks];
+    const uint32_t inks = mConverter->output().inks();
+    mConverter->convert(p.space, mList.components(p), std::span<float>(values, inks));
+    toWorkingPixel(values, inks, std::clamp(p.alpha, 0.0f, 1.0f) * opacity, mLayout.format, out);
 }
 
 void SceneGeometry::buildCommand(const render::RenderOptions& options, uint32_t index,
@@ -562,14 +572,7 @@ Status SceneGeometry::prepareRgbGroups(ThreadPool& pool,
         if (begin.tag != dl::CommandTag::kBeginGroup || begin.elided || begin.nonIsolated ||
             begin.knockout || begin.keepsShape)
             continue;
-        const dl::Group& g = d.groups[d.commands[mSource[i]].resource];
-        if (g.colorSpace == dl::kNone) continue;
-        const dl::ColorSpace& space = d.colorSpaces[g.colorSpace];
-        const bool grayOrRgb =
-            (space.components == 1 || space.components == 3) &&
-            (space.kind == dl::ColorSpaceKind::kGray || space.kind == dl::ColorSpaceKind::kRGB ||
-             space.kind == dl::ColorSpaceKind::kICC);
-        if (!grayOrRgb) continue;
+        if (!blendsInRgb(d.groups[d.commands[mSource[i]].resource])) continue;
         // Each is a scene of its own (its paints' colors, its geometry): past the limit the
         // rest blend in the inks.
         if (mRgbGroups.size() == kMaxRgbSubScenes) break;
@@ -739,26 +742,36 @@ void SceneGeometry::countNesting() {
 }
 
 bool SceneGeometry::planGroups(uint32_t first, uint32_t count, bool rootIsolated) {
-    // Pass 1, innermost groups first (at their ends): does anything inside a group blend with
-    // its backdrop? Only then does a non-isolated group differ from an isolated one, because
-    // with Normal everywhere the backdrop removal of §11.4.8 undoes exactly what compositing
-    // the result over the backdrop adds (also in a knockout group). A group is drawn in place
-    // (elided) when it is Normal, opaque, unmasked and not knockout, when being isolated would
-    // change nothing for its contents, and when its parent is not a knockout group (which
-    // knocks out by the group's shape as one element, not by each element's).
+    // Innermost groups first (at their ends), three decisions per group.
+    // - Does anything inside blend with its backdrop? Only then does a non-isolated group
+    //   differ from an isolated one, because with Normal everywhere the backdrop removal of
+    //   §11.4.8 undoes exactly what compositing the result over the backdrop adds (also in a
+    //   knockout group).
+    // - Elided (drawn in place): a group that is Normal, opaque, unmasked and not knockout,
+    //   when being isolated would change nothing for its contents and its parent is not a
+    //   knockout group (which knocks out by the group's shape as one element, not by each
+    //   element's); and a group that paints nothing.
+    // - Folded (foldGroup): a group of one paint is that paint drawn with the group's mode
+    //   and opacity; its begin and end are elided.
+    // Paints of an elided group count as its parent's, so nested groups of one paint fold one
+    // into the next.
     struct Open {
         uint32_t begin;
         bool isolated, knockout, needsBackdrop;
+        bool inKnockout; ///< a group around this one is a knockout group
+        uint32_t paints = 0, layers = 0; ///< drawn on this group's surface: paints, child layers
+        uint32_t paint = dl::kNone;      ///< the last of those paints
     };
     const auto& groups = mList.data().groups;
     const auto commands = mList.commands();
-    std::vector<Open> open{{dl::kNone, rootIsolated, false, false}};
+    std::vector<Open> open{{dl::kNone, rootIsolated, false, false, false}};
     for (uint32_t i = first; i < first + count; ++i) {
         PreparedCommand& c = mCommands[i];
         switch (c.tag) {
         case dl::CommandTag::kBeginGroup: {
             const dl::Group& g = groups[commands[mSource[i]].resource];
-            open.push_back({i, g.isolated, g.knockout, false});
+            const Open& parent = open.back();
+            open.push_back({i, g.isolated, g.knockout, false, parent.knockout || parent.inKnockout});
             break;
         }
         case dl::CommandTag::kEndGroup: {
@@ -771,11 +784,24 @@ bool SceneGeometry::planGroups(uint32_t first, uint32_t count, bool rootIsolated
                                  g.softMask == dl::kNone && !g.knockout;
             begin.nonIsolated = !group.isolated && group.needsBackdrop;
             begin.elided = trivial && !parent.knockout && (!group.isolated || !group.needsBackdrop);
+            bool blends = begin.elided && group.needsBackdrop;
+            if (!begin.elided && group.layers == 0 && group.paints == 0) {
+                begin.elided = true; // draws nothing, whatever it is
+            } else if (!begin.elided && group.layers == 0 && group.paints == 1 &&
+                       !group.inKnockout && foldGroup(g, begin, mCommands[group.paint])) {
+                begin.elided = true;
+                blends = mCommands[group.paint].blend != dl::BlendMode::kNormal;
+            }
             c.elided = begin.elided;
-            if (begin.elided)
-                parent.needsBackdrop |= group.needsBackdrop;
-            else
+            if (begin.elided) {
+                parent.needsBackdrop |= blends;
+                parent.paints += group.paints;
+                parent.layers += group.layers;
+                if (group.paints > 0) parent.paint = group.paint;
+            } else {
                 parent.needsBackdrop |= begin.blend != dl::BlendMode::kNormal || begin.nonIsolated;
+                parent.layers += 1;
+            }
             break;
         }
         case dl::CommandTag::kFillPath:
@@ -784,11 +810,70 @@ bool SceneGeometry::planGroups(uint32_t first, uint32_t count, bool rootIsolated
         case dl::CommandTag::kDrawImage:
         case dl::CommandTag::kDrawImageMask:
             if (c.blend != dl::BlendMode::kNormal) open.back().needsBackdrop = true;
+            open.back().paints += 1;
+            open.back().paint = i;
             break;
         default: break;
         }
     }
     return open.front().needsBackdrop;
+}
+
+bool SceneGeometry::foldGroup(const dl::Group& g, const PreparedCommand& begin,
+                              PreparedCommand& paint) {
+    // Group G (mode B, opacity q) holds one paint P. Isolated (or planned so), G's layer is P
+    // over transparent, which is P itself whatever P's mode (with αb = 0 the basic formula of
+    // §11.3.6 gives the source), with P's shape and alpha; compositing it with B and q is P
+    // drawn with mode B and alpha α·q (§11.4.8, §11.6.4.4: q multiplies the source's alpha,
+    // not its shape). Knockout changes nothing for one element (§11.4.6: its initial backdrop
+    // is the backdrop). Non-isolated with P blending, G must be Normal and opaque to leave P
+    // as it is. Not folded: a soft mask (it needs the group's result), a group inside a
+    // knockout group (the group's shape is not P's scaled alpha there), overprint (it keeps
+    // the layer's inks, not the backdrop's), and a group blending in RGB in NChannel output
+    // (its colors convert through RGB). q < 1 needs a solid color to scale.
+    if (g.softMask != dl::kNone || paint.keepInks != 0 || blendsInRgb(g)) return false;
+    dl::BlendMode mode = g.blend;
+    if (begin.nonIsolated) {
+        if (g.blend != dl::BlendMode::kNormal || g.opacity != 1.0f) return false;
+        mode = paint.blend;
+    }
+    if (g.opacity != 1.0f) {
+        const bool solid = (paint.tag == dl::CommandTag::kFillPath ||
+                            paint.tag == dl::CommandTag::kStrokePath) &&
+                           paint.paint != dl::kNone && rowSource(paint) == nullptr;
+        if (!solid) return false;
+        paint.paint = foldedColor(paint.paint, std::clamp(g.opacity, 0.0f, 1.0f));
+    }
+    paint.blend = mode;
+    return true;
+}
+
+bool SceneGeometry::blendsInRgb(const dl::Group& g) const {
+    if (!render::isNChannel(mLayout.format) || g.colorSpace == dl::kNone) return false;
+    const dl::ColorSpace& space = mList.data().colorSpaces[g.colorSpace];
+    return (space.components == 1 || space.components == 3) &&
+           (space.kind == dl::ColorSpaceKind::kGray || space.kind == dl::ColorSpaceKind::kRGB ||
+            space.kind == dl::ColorSpaceKind::kICC);
+}
+
+uint32_t SceneGeometry::foldedColor(uint32_t paint, float opacity) {
+    const uint32_t paints = uint32_t(mList.data().paints.size());
+    uint32_t index = paint;
+    if (paint < paints) {
+        // A color of its own, after the paints' (every per-paint table gets an entry).
+        index = paints + uint32_t(mFolded.size());
+        mFolded.push_back({paint, 1.0f});
+        mColors.resize(mColors.size() + mPixelBytes);
+        mShadingOf.push_back(dl::kNone);
+        mMeshOf.push_back(dl::kNone);
+        mPatternOf.push_back(dl::kNone);
+        mKeepInks.push_back(0);
+    }
+    // Nested groups of one paint fold into the same color: their opacities multiply.
+    Folded& folded = mFolded[index - paints];
+    folded.opacity *= opacity;
+    solidColor(folded.paint, folded.opacity, mColors.data() + size_t(index) * mPixelBytes);
+    return index;
 }
 
 void PreparedScene::narrowBounds() {

@@ -126,6 +126,53 @@ TEST(GroupCompositor, IntegerPaintsMatchTheFloatPath) {
     }
 }
 
+TEST(GroupCompositor, APaintRowGivesTheBytesOfItsPixelsOneByOne) {
+    // compositePaintRow8 over long rows (its stretches and vector loops; runs of one cover and
+    // edge cells; solid and shaded sources) against the same pixels composited one at a time.
+    struct Layout {
+        render::PixelFormat format;
+        uint32_t channels;
+    };
+    for (const Layout layout : {Layout{render::PixelFormat::kRgba8Premultiplied, 4},
+                                Layout{render::PixelFormat::kNChannel8, 5},
+                                Layout{render::PixelFormat::kNChannel8, 7},
+                                Layout{render::PixelFormat::kNChannel8, 12}}) {
+        const uint32_t n = layout.channels;
+        const bool nchannel = render::isNChannel(layout.format);
+        const PixelCodec codec(layout.format, n);
+        std::mt19937 rng(n * 5 + 1);
+        constexpr uint32_t kCount = 600; // more than one stretch
+        for (int m = 0; m < 16; ++m) {
+            const auto mode = dl::BlendMode(m);
+            if (!hasIntegerBlend(mode)) continue;
+            for (const bool shaded : {false, true}) {
+                std::vector<uint8_t> backdrop, source, cover(kCount);
+                for (uint32_t i = 0; i < kCount; ++i) {
+                    const auto d = randomSurfacePixel(rng, n, nchannel);
+                    backdrop.insert(backdrop.end(), d.begin(), d.end());
+                    const auto p = randomSourcePixel(rng, n);
+                    if (shaded || i == 0) source.insert(source.end(), p.begin(), p.end());
+                    // Runs of one cover (spans) between single cells.
+                    cover[i] = i % 97 < 60 ? 255 : i % 97 < 80 ? 140 : uint8_t(rng() % 256);
+                }
+                const size_t step = shaded ? n : 0;
+                std::vector<uint8_t> row = backdrop, one = backdrop;
+                SurfaceRow surface;
+                surface.pixels = row.data();
+                compositePaintRow8(codec, mode, surface, kCount, source.data(), step,
+                                   cover.data());
+                for (uint32_t i = 0; i < kCount; ++i) {
+                    surface.pixels = one.data() + size_t(i) * n;
+                    compositePaintRow8(codec, mode, surface, 1, source.data() + i * step, 0,
+                                       &cover[i]);
+                }
+                ASSERT_EQ(row, one) << "mode " << m << ", " << n << " channels"
+                                    << (shaded ? ", shaded" : ", solid");
+            }
+        }
+    }
+}
+
 TEST(GroupCompositor, OnlyPlainRowsTakeTheIntegerPaint) {
     float alpha[1] = {0}, shape[1] = {0};
     const uint8_t backdrop[4] = {0, 0, 0, 0};
@@ -145,10 +192,10 @@ TEST(GroupCompositor, OnlyPlainRowsTakeTheIntegerPaint) {
     EXPECT_TRUE(hasIntegerPaint(dl::BlendMode::kColorBurn, isolatedKnockout, 0));
 }
 
-TEST(GroupCompositor, ARowGivesTheBytesOfItsPixelsOneByOne) {
-    // Long rows go eight pixels (RGBA) or sixteen bytes (NChannel, up to 16 channels) at a time
-    // where the CPU has the vector instructions for it, single pixels never: both must give the
-    // same bytes, for every mode, with runs of empty layer pixels in between.
+TEST(GroupCompositor, ARowGivesTheBytesOfTheScalarLoop) {
+    // Rows go eight pixels (RGBA) or sixteen bytes (NChannel, up to 16 channels) at a time
+    // where the CPU has the vector instructions for it, their last pixels padded: the bytes of
+    // the scalar loop, for every mode, with runs of empty layer pixels in between.
     std::mt19937 rng(5);
     constexpr auto kNChannel8 = render::PixelFormat::kNChannel8;
     for (const auto& [format, channels] :
@@ -178,9 +225,8 @@ TEST(GroupCompositor, ARowGivesTheBytesOfItsPixelsOneByOne) {
                 const uint32_t opacity = rng() % 2 == 0 ? 255 : rng() % 256;
                 std::vector<uint8_t> row = backdrop, single = backdrop;
                 compositeLayerRow8(codec, mode, row.data(), layer.data(), count, opacity);
-                for (uint32_t i = 0; i < count; ++i)
-                    compositeLayerRow8(codec, mode, single.data() + i * channels,
-                                       layer.data() + i * channels, 1, opacity);
+                detail::compositeLayerRow8Scalar(codec, mode, single.data(), layer.data(), count,
+                                                 opacity);
                 ASSERT_EQ(row, single)
                     << "mode " << m << ", " << channels << " channels, " << count << " pixels";
             }
@@ -235,6 +281,52 @@ TEST(GroupCompositor, ANormalLayerGivesTheBytesOfTheImageComposite) {
                            opacity);
         render::compositeSrcOverImage(reference.data(), layer.data(), count, opacity);
         ASSERT_EQ(fast, reference) << "trial " << trial << ", " << count << " pixels";
+    }
+}
+
+TEST(GroupCompositor, ASolidLayerRowAndASpanGiveTheBytesOfTheirRows) {
+    // One color over a whole row (a chunk of it for every chunk of the row, the last padded)
+    // against the scalar loop over that row; and a paint's span at one cover against the
+    // same paint through a row of covers.
+    std::mt19937 rng(23);
+    constexpr auto kNChannel8 = render::PixelFormat::kNChannel8;
+    for (const auto& [format, channels] :
+         {std::pair{render::PixelFormat::kRgba8Premultiplied, 4u}, std::pair{kNChannel8, 5u},
+          std::pair{kNChannel8, 7u}, std::pair{kNChannel8, 16u}, std::pair{kNChannel8, 17u}}) {
+        const bool nchannel = render::isNChannel(format);
+        const PixelCodec codec(format, channels);
+        for (int m = 0; m < 16; ++m) {
+            const auto mode = dl::BlendMode(m);
+            if (!hasIntegerBlend(mode)) continue;
+            for (int trial = 0; trial < 40; ++trial) {
+                const uint32_t count = trial % 10 == 0 ? 600 : 1 + rng() % 70;
+                const auto pixel = randomSurfacePixel(rng, channels, nchannel);
+                std::vector<uint8_t> layer, backdrop;
+                for (uint32_t i = 0; i < count; ++i) {
+                    layer.insert(layer.end(), pixel.begin(), pixel.end());
+                    const auto d = randomSurfacePixel(rng, channels, nchannel);
+                    backdrop.insert(backdrop.end(), d.begin(), d.end());
+                }
+                const uint32_t opacity = rng() % 2 == 0 ? 255 : rng() % 256;
+                std::vector<uint8_t> solid = backdrop, scalar = backdrop;
+                compositeSolidLayerRow8(codec, mode, solid.data(), pixel.data(), count, opacity);
+                detail::compositeLayerRow8Scalar(codec, mode, scalar.data(), layer.data(), count,
+                                                 opacity);
+                ASSERT_EQ(solid, scalar)
+                    << "mode " << m << ", " << channels << " channels, " << count << " pixels";
+                const auto color = randomSourcePixel(rng, channels);
+                const uint8_t cover = uint8_t(rng() % 2 == 0 ? 255 : rng() % 256);
+                const std::vector<uint8_t> covers(count, cover);
+                std::vector<uint8_t> span = backdrop, row = backdrop;
+                SurfaceRow surface;
+                surface.pixels = span.data();
+                compositePaintSpan8(codec, mode, surface, count, color.data(), cover);
+                surface.pixels = row.data();
+                compositePaintRow8(codec, mode, surface, count, color.data(), 0, covers.data());
+                ASSERT_EQ(span, row) << "mode " << m << ", " << channels << " channels, cover "
+                                     << int(cover);
+            }
+        }
     }
 }
 

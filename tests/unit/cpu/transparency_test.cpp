@@ -4,10 +4,13 @@
 // hand from the spec's formulas (in the comments).
 #include "render_helpers.h"
 #include "tessera/render/color_manager.h"
+#include "tessera/render/stroke.h"
 #include "tessera/scene/prepared_scene.h"
+#include "tessera/scene/thread_pool.h"
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 namespace tessera::testing {
@@ -883,6 +886,158 @@ TEST(Overprint, OverTransparentAndInRgbItChangesNothingVisible) {
     plain.all({0, 0, 1, 0}, 1, BlendMode::kNormal, dl::kDeviceCMYK)
         .all({0, 1, 0, 0}, 1, BlendMode::kNormal, dl::kDeviceCMYK);
     EXPECT_EQ(0, std::memcmp(rgb.data(), render(plain.build()).data(), rgb.sizeBytes()));
+}
+
+// ---- Groups of one paint (SceneGeometry::foldGroup) ------------------------------------------
+
+/// `list` prepared for the CPU backend (kSize × kSize) into `layout`.
+std::shared_ptr<const scene::SceneGeometry> prepare(const dl::DisplayList& list,
+                                                    render::PixelLayout layout = {}) {
+    scene::ThreadPool pool(1);
+    std::vector<std::unique_ptr<render::Stroker>> strokers;
+    render::RenderOptions options;
+    options.width = options.height = kSize;
+    auto built = scene::SceneGeometry::build(list, options, layout, pool, strokers);
+    EXPECT_TRUE(built.isOk()) << built.status().toString();
+    return built.isOk() ? std::move(built).value() : nullptr;
+}
+
+/// Whether every group of `geometry`'s main list is drawn without a layer.
+bool noLayers(const scene::SceneGeometry& geometry) {
+    for (uint32_t i = 0; i < geometry.mainSize(); ++i) {
+        const scene::PreparedCommand& c = geometry.command(i);
+        if (c.tag == dl::CommandTag::kBeginGroup && !c.elided) return false;
+    }
+    return geometry.groupNesting() == 0;
+}
+
+/// The first paint of `geometry`'s main list.
+const scene::PreparedCommand& firstPaint(const scene::SceneGeometry& geometry) {
+    for (uint32_t i = 0; i < geometry.mainSize(); ++i)
+        if (geometry.command(i).tag == dl::CommandTag::kFillPath) return geometry.command(i);
+    ADD_FAILURE() << "no paint";
+    return geometry.command(0);
+}
+
+TEST(GroupPlan, AGroupOfOnePaintIsThatPaintWithTheGroupsModeAndOpacity) {
+    // Isolated, opacity .5: the paint at alpha .8 × .5; its own Screen does not matter over
+    // the transparent layer (the group's Multiply does).
+    Page page;
+    page.all({0, 1, 0}).begin(true, false, BlendMode::kMultiply, 0.5f);
+    page.rect(2, 2, 9, 9, {1, 0, 0}, 0.8f, BlendMode::kScreen).end();
+    auto geometry = prepare(page.build());
+    ASSERT_TRUE(geometry);
+    EXPECT_TRUE(noLayers(*geometry));
+    const scene::PreparedCommand& paint = geometry->command(2);
+    EXPECT_EQ(paint.blend, BlendMode::kMultiply);
+    EXPECT_EQ(geometry->color(paint.paint)[3], 102); // .4 × 255
+    // Nested groups of one paint fold one into the next: opacities multiply; knockout groups
+    // and groups that paint nothing take no layer either.
+    Page nested;
+    nested.begin(true, false, BlendMode::kNormal, 0.5f).begin(true, true, BlendMode::kNormal, 0.5f);
+    nested.begin(false).end().rect(2, 2, 9, 9, {1, 0, 0}).end().end();
+    geometry = prepare(nested.build());
+    ASSERT_TRUE(geometry);
+    EXPECT_TRUE(noLayers(*geometry));
+    EXPECT_EQ(geometry->color(firstPaint(*geometry).paint)[3], 64); // .25 × 255
+    // A non-isolated Normal, opaque knockout group keeps its paint's own mode.
+    Page knockout;
+    knockout.all({0, 1, 0}).begin(false, true).rect(2, 2, 9, 9, {1, 0, 0}, 1, BlendMode::kScreen);
+    geometry = prepare(knockout.end().build());
+    ASSERT_TRUE(geometry);
+    EXPECT_TRUE(noLayers(*geometry));
+    EXPECT_EQ(geometry->command(2).blend, BlendMode::kScreen);
+}
+
+TEST(GroupPlan, GroupsWhoseResultIsNotOnePaintKeepTheirLayer) {
+    auto layered = [](Page& page, render::PixelLayout layout = {}) {
+        auto geometry = prepare(page.build(), std::move(layout));
+        return geometry && !noLayers(*geometry);
+    };
+    Page two; // two paints: the second composites over the first inside the layer
+    two.begin(true, false, BlendMode::kNormal, 0.5f).all({1, 0, 0}).all({0, 0, 1}, 0.5f).end();
+    EXPECT_TRUE(layered(two));
+    Page inKnockout; // an element of a knockout group knocks out by its shape, not its alpha
+    inKnockout.begin(true, true).all({1, 0, 0}).begin(true, false, BlendMode::kNormal, 0.5f);
+    inKnockout.rect(2, 2, 9, 9, {0, 0, 1}).end().end();
+    EXPECT_TRUE(layered(inKnockout));
+    Page masked; // a soft mask needs the group's result
+    beginMasked(masked, dl::SoftMaskKind::kAlpha, [](Page& p) { p.rect(0, 0, 16, 16, {0, 0, 0}); });
+    masked.all({1, 0, 0}).end();
+    EXPECT_TRUE(layered(masked));
+    Page blending; // non-isolated: the paint's Screen sees the backdrop, then the group's Multiply
+    blending.all({0, 1, 0}).begin(false, false, BlendMode::kMultiply);
+    blending.rect(2, 2, 9, 9, {1, 0, 0}, 1, BlendMode::kScreen).end();
+    EXPECT_TRUE(layered(blending));
+    Page rgb; // in NChannel output an RGB group's colors go through RGB
+    rgb.begin(true, false, BlendMode::kMultiply, 1.0f, dl::kDeviceRGB).all({1, 0, 0}).end();
+    EXPECT_TRUE(layered(rgb, {render::PixelFormat::kNChannel8, {}}));
+    Page overprint; // overprint keeps the layer's inks, not the backdrop's
+    overprint.begin(true, false, BlendMode::kNormal, 0.5f);
+    dl::Paint paint;
+    paint.space = dl::kDeviceCMYK;
+    paint.overprint = true;
+    paint.overprintMode = 1; // the zero components are not painted
+    dl::PathBuilder all;
+    all.rect(0, 0, kSize, kSize);
+    overprint.builder().fillPath(overprint.builder().addPath(all), 0, dl::FillRule::kNonZero,
+                                 overprint.builder().addPaint(paint, std::vector<float>{0, 1, 0, 0}));
+    overprint.end();
+    EXPECT_TRUE(layered(overprint, {render::PixelFormat::kNChannel8, {}}));
+}
+
+TEST(GroupPlan, AFoldedGroupDrawsWhatItsLayerDraws) {
+    // Each group of one paint against the same group holding a second paint that covers no
+    // pixel, which keeps its layer: every mode, opacity, isolation, knockout and inner mode, over a
+    // backdrop with antialiased edges, in RGB and NChannel 8 and 16 bit. The two differ by
+    // the layer's rounding only: at most 2 of 255 in 8 bits, 0.05 of 255 in 16.
+    auto page = [](BlendMode mode, float opacity, bool isolated, bool knockout, BlendMode inner,
+                   bool layer) {
+        Page p(!isolated);
+        p.rect(0, 0, 20, kSize, {0.9f, 0.6f, 0.1f}, 0.75f);
+        p.begin(isolated, knockout, mode, opacity);
+        p.rect(3.5f, 2.25f, 21, 17.5f, {0.2f, 0.5f, 0.8f}, 0.8f, inner);
+        if (layer) p.rect(30, 30, 0, 0, {0, 0, 0}); // covers nothing, not even in knockout
+        return p.end().build();
+    };
+    float worst8 = 0, worst16 = 0;
+    for (int m = 0; m < dl::kBlendModeCount; ++m)
+        for (float opacity : {1.0f, 0.6f})
+            for (bool isolated : {true, false})
+                for (bool knockout : {false, true})
+                    for (BlendMode inner : {BlendMode::kNormal, BlendMode::kScreen}) {
+                        const auto mode = BlendMode(m);
+                        const auto folded = page(mode, opacity, isolated, knockout, inner, false);
+                        const auto layered = page(mode, opacity, isolated, knockout, inner, true);
+                        // The reference takes a layer, unless it is a trivial group.
+                        const bool trivial =
+                            mode == BlendMode::kNormal && opacity == 1.0f && !knockout;
+                        ASSERT_TRUE(trivial || !noLayers(*prepare(layered)));
+                        const std::string what = "mode " + std::to_string(m) + " opacity " +
+                                                 std::to_string(opacity) +
+                                                 (isolated ? " isolated" : " non-isolated") +
+                                                 (knockout ? " knockout" : "") + " inner " +
+                                                 std::to_string(int(inner));
+                        const auto a = render(folded), b = render(layered);
+                        for (size_t i = 0; i < a.sizeBytes(); ++i)
+                            worst8 = std::max(worst8, std::abs(float(a.data()[i]) - b.data()[i]));
+                        for (uint32_t depth : {8u, 16u}) {
+                            const auto x = renderN(folded, {}, depth), y = renderN(layered, {}, depth);
+                            for (uint32_t py = 0; py < kSize; ++py)
+                                for (uint32_t px = 0; px < kSize; ++px)
+                                    for (uint32_t c = 0; c < x.channels(); ++c) {
+                                        const float d = std::abs(x.sample(px, py, c) -
+                                                                 y.sample(px, py, c)) * 255.0f;
+                                        (depth == 8 ? worst8 : worst16) =
+                                            std::max(depth == 8 ? worst8 : worst16, d);
+                                        ASSERT_LE(d, depth == 8 ? 2.0f : 0.05f)
+                                            << what << " depth " << depth << " at " << px << ","
+                                            << py << " channel " << c;
+                                    }
+                        }
+                        ASSERT_LE(worst8, 2.0f) << what;
+                    }
+    std::printf("largest difference: %.2f of 255 (8-bit), %.3f (16-bit)\n", worst8, worst16);
 }
 
 } // namespace

@@ -257,6 +257,16 @@ class SceneGeometry final : public render::PreparedList {
     bool planGroups(uint32_t first, uint32_t count, bool rootIsolated);
     /// Group nesting of the main list (layers beside the tile).
     void countNesting();
+    /// planGroups: draws group `g` (its prepared `begin`) of the one paint `paint` as that
+    /// paint, when the pixels agree; false, changing nothing, when they may not.
+    bool foldGroup(const dl::Group& g, const PreparedCommand& begin, PreparedCommand& paint);
+    /// NChannel output: group `g` blends in RGB (its space is gray or RGB; PreparedRgbGroup).
+    bool blendsInRgb(const dl::Group& g) const;
+    /// The index of solid `paint`'s color with its alpha scaled by `opacity`: a new color
+    /// after the paints' for a list paint, the same one scaled again for a folded color.
+    uint32_t foldedColor(uint32_t paint, float opacity);
+    /// Solid paint `paint`'s working pixel (source form), its alpha scaled by `opacity`.
+    void solidColor(uint32_t paint, float opacity, uint8_t* out) const;
 
     uint32_t mGroupNesting = 0;
     bool mPaperBackdrop = false;
@@ -266,7 +276,14 @@ class SceneGeometry final : public render::PreparedList {
     std::vector<PreparedSoftMask> mSoftMasks;
     std::vector<PreparedRgbGroup> mRgbGroups;
     std::vector<uint32_t> mSoftMaskOf; ///< per dl soft mask id: index into mSoftMasks, or none
-    std::vector<uint8_t> mColors;      ///< one working pixel per paint (solid paints only)
+    /// One working pixel per paint (solid paints only), then one per folded color.
+    std::vector<uint8_t> mColors;
+    /// Per folded color (index paints + k): the solid paint it is and the opacity it takes.
+    struct Folded {
+        uint32_t paint;
+        float opacity;
+    };
+    std::vector<Folded> mFolded;
     std::vector<uint32_t> mShadingOf;  ///< per paint: index into mShadings, or kNone
     std::vector<uint64_t> mKeepInks;   ///< per paint: PreparedCommand::keepInks
     std::vector<ShadingPaint> mShadings;
