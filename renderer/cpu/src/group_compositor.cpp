@@ -130,11 +130,12 @@ inline void blendPixel8(render::blend::ChannelLayout layout, uint32_t n, uint8_t
 /// valid premultiplied ink.
 template <uint32_t Channels>
 void multiplyLayerRow8(uint32_t n, uint8_t* dst, const uint8_t* layer, uint32_t count,
-                       int32_t opacity) {
+                       int32_t uniform, const uint8_t* cover) {
     static_assert(render::blend::appliesToSpots(BlendMode::kMultiply));
     n = channelCount<Channels>(n);
     const uint32_t colors = n - 1;
     for (uint32_t i = 0; i < count; ++i, dst += n, layer += n) {
+        const int32_t opacity = cover != nullptr ? cover[i] : uniform;
         const int32_t alphaL = layer[colors], a = div255(alphaL * opacity);
         if (a == 0) continue; // the isolated group painted nothing here
         for (uint32_t c = 0; c < colors; ++c) {
@@ -147,15 +148,18 @@ void multiplyLayerRow8(uint32_t n, uint8_t* dst, const uint8_t* layer, uint32_t 
     }
 }
 
+/// The layer compositor's scalar loop: `count` layer pixels (surface form) over `dst`, each
+/// scaled by `uniform`, or by its own `cover` byte where `cover` is not null (a paint's shape).
 template <BlendMode M, bool NChannel, uint32_t Channels>
 void layerRow8(const render::blend::ChannelLayout layout, uint32_t n, uint8_t* dst,
-               const uint8_t* layer, uint32_t count, int32_t opacity) {
+               const uint8_t* layer, uint32_t count, int32_t uniform, const uint8_t* cover) {
     if constexpr (NChannel && M == BlendMode::kMultiply)
-        return multiplyLayerRow8<Channels>(n, dst, layer, count, opacity);
+        return multiplyLayerRow8<Channels>(n, dst, layer, count, uniform, cover);
     n = channelCount<Channels>(n);
     const uint32_t colors = n - 1;
     int32_t s[Channels != 0 ? Channels : 64];
     for (uint32_t i = 0; i < count; ++i, dst += n, layer += n) {
+        const int32_t opacity = cover != nullptr ? cover[i] : uniform;
         const int32_t alphaL = layer[colors];
         s[colors] = div255(alphaL * opacity);
         // Every premultiplied component is at most its alpha: where the scaled alpha is 0 the
@@ -224,32 +228,51 @@ template <BlendMode M> inline __m256i layerX16(__m256i layer, __m256i d, __m256i
 
 /// layerRow8 for RGBA, eight pixels at a time, the last ones (fewer than eight) through a copy
 /// padded with transparent layer pixels: the same bytes, the whole row. `Solid`: `layer` is
-/// eight pixels of one color, used for every eight.
+/// eight pixels of one color, used for every eight. `cover`: as layerRow8's.
 template <BlendMode M, bool Solid = false>
-void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_t opacity) {
-    const __m256i o = _mm256_set1_epi16(int16_t(opacity));
+void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_t opacity,
+                      const uint8_t* cover) {
+    const __m256i uniform = _mm256_set1_epi16(int16_t(opacity));
     const __m256i alphaBytes = _mm256_set1_epi32(int32_t(0xFF000000u));
-    auto eight = [&](uint8_t* to, const uint8_t* from) {
-        const __m256i l = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(from));
+    // Eight cover bytes to the words of pixels 0–3 and of pixels 4–7.
+    const __m128i lowPixels = _mm_setr_epi8(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+    const __m128i highPixels = _mm_setr_epi8(4, 4, 4, 4, 5, 5, 5, 5, 6, 6, 6, 6, 7, 7, 7, 7);
+    // A solid layer is loaded once, before any store (see forEachChunk).
+    const __m256i solid = Solid ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(layer))
+                                : _mm256_setzero_si256();
+    auto eight = [&](uint8_t* to, const uint8_t* from, const uint8_t* covers) {
+        const __m256i l = Solid && from == layer
+                              ? solid
+                              : _mm256_loadu_si256(reinterpret_cast<const __m256i*>(from));
         if (_mm256_testz_si256(l, alphaBytes)) return; // nothing painted in these eight
         __m256i* out = reinterpret_cast<__m256i*>(to);
         const __m256i d = _mm256_loadu_si256(out);
+        __m256i oLow = uniform, oHigh = uniform;
+        if (covers != nullptr) {
+            const __m128i c = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(covers));
+            oLow = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(c, lowPixels));
+            oHigh = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(c, highPixels));
+        }
         const __m256i lo = layerX16<M>(_mm256_cvtepu8_epi16(_mm256_castsi256_si128(l)),
-                                       _mm256_cvtepu8_epi16(_mm256_castsi256_si128(d)), o);
+                                       _mm256_cvtepu8_epi16(_mm256_castsi256_si128(d)), oLow);
         const __m256i hi = layerX16<M>(_mm256_cvtepu8_epi16(_mm256_extracti128_si256(l, 1)),
-                                       _mm256_cvtepu8_epi16(_mm256_extracti128_si256(d, 1)), o);
+                                       _mm256_cvtepu8_epi16(_mm256_extracti128_si256(d, 1)), oHigh);
         _mm256_storeu_si256(out, _mm256_permute4x64_epi64(_mm256_packus_epi16(lo, hi), 0xD8));
     };
     uint32_t i = 0;
     for (; i + 8 <= count; i += 8)
-        eight(dst + 4 * i, layer + (Solid ? 0 : 4 * i));
+        eight(dst + 4 * i, layer + (Solid ? 0 : 4 * i), cover != nullptr ? cover + i : nullptr);
     if (i == count) return;
     alignas(32) uint8_t d[32] = {}, l[32] = {};
-    const size_t rest = size_t(count - i) * 4;
-    std::memcpy(d, dst + 4 * i, rest);
-    std::memcpy(l, layer + (Solid ? 0 : 4 * i), rest);
-    eight(d, l);
-    std::memcpy(dst + 4 * i, d, rest);
+    uint8_t c[8] = {};
+    for (uint32_t p = i; p < count; ++p) { // a pixel at a time: fixed-size moves
+        std::memcpy(d + 4 * (p - i), dst + 4 * p, 4);
+        std::memcpy(l + 4 * (p - i), layer + (Solid ? 4 * (p - i) : 4 * p), 4);
+        if (cover != nullptr) c[p - i] = cover[p];
+    }
+    eight(d, l, cover != nullptr ? c : nullptr);
+    for (uint32_t p = i; p < count; ++p)
+        std::memcpy(dst + 4 * p, d + 4 * (p - i), 4);
 }
 
 /// NChannel8 pixels of n bytes (2 <= n <= 16) taken sixteen bytes at a time: the floor(16 / n)
@@ -259,11 +282,12 @@ void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_
 struct NChannelChunks {
     NChannelChunks(uint32_t n, uint32_t process, bool spotsBlend)
         : pixels(16 / n), bytes(pixels * n) {
-        alignas(16) uint8_t alphaIndex[16], isAlpha[16], unused[16];
+        alignas(16) uint8_t alphaIndex[16], isAlpha[16], unused[16], pixelIndex[16];
         alignas(16) uint16_t modeTerm[16];
         for (uint32_t b = 0; b < 16; ++b) {
             const uint32_t c = b % n;
             alphaIndex[b] = b < bytes ? uint8_t(b - c + n - 1) : 0x80; // 0x80: pshufb gives 0
+            pixelIndex[b] = b < bytes ? uint8_t(b / n) : 0x80;
             isAlpha[b] = b < bytes && c == n - 1 ? 0xFF : 0;
             unused[b] = b < bytes ? 0 : 0xFF;
             modeTerm[b] = b < bytes && c + 1 < n && (c < process || spotsBlend) ? 0xFFFF : 0;
@@ -271,10 +295,12 @@ struct NChannelChunks {
         alpha = _mm_load_si128(reinterpret_cast<const __m128i*>(alphaIndex));
         alphaBytes = _mm_load_si128(reinterpret_cast<const __m128i*>(isAlpha));
         unusedBytes = _mm_load_si128(reinterpret_cast<const __m128i*>(unused));
+        pixelOf = _mm_load_si128(reinterpret_cast<const __m128i*>(pixelIndex));
         modeWords = _mm256_load_si256(reinterpret_cast<const __m256i*>(modeTerm));
     }
     uint32_t pixels, bytes;
     __m128i alpha, alphaBytes, unusedBytes;
+    __m128i pixelOf; ///< each byte's pixel in the chunk: a pixel's cover byte to its bytes
     __m256i modeWords;
 };
 
@@ -298,33 +324,58 @@ inline __m128i premultipliedBytes(__m128i y, __m128i alpha, const NChannelChunks
                          _mm_andnot_si128(k.alphaBytes, _mm_xor_si128(alpha, _mm_set1_epi8(-1))));
 }
 
-/// Runs `chunk(l, aL, y)` over a row's 16-byte chunks: l the source's bytes, aL each byte's
-/// pixel alpha, y the destination's; it returns the destination's new bytes. Chunks where
+/// Runs `chunk(l, aL, y, o)` over a row's 16-byte chunks: l the source's bytes, aL each byte's
+/// pixel alpha, y the destination's, o the opacity of each byte's pixel in 16-bit lanes
+/// (`uniform`, or where `cover` is not null the pixel's cover byte); it returns the
+/// destination's new bytes. Chunks where
 /// the source painted nothing are skipped. Each chunk's destination is loaded before the
 /// previous chunk is stored, which overlaps it by the bytes past the whole pixels: a load after
 /// an overlapping store waits for that store to land (it cannot be forwarded). The last pixels,
 /// fewer than 16 bytes, go as one chunk through a copy padded with transparent source pixels.
 /// Does the whole row. `Solid`: `src` is one chunk, the whole pixels of one color (a solid
-/// span), used for every chunk.
-template <bool Solid = false, typename F>
+/// span), used for every chunk. `Channels`: n when fixed at compile time (the tail's copies
+/// are then fixed-size moves), else 0.
+template <bool Solid = false, uint32_t Channels = 0, typename F>
 void forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
-                  uint32_t count, F&& chunk) {
+                  uint32_t count, int32_t uniform, const uint8_t* cover, F&& chunk) {
+    n = channelCount<Channels>(n);
     const size_t end = size_t(count) * n;
+    const __m256i same = _mm256_set1_epi16(int16_t(uniform));
+    // The chunk's cover bytes (at most 8 pixels: n >= 2), read whole where 8 are there.
+    auto opacity = [&](uint32_t i) {
+        if (cover == nullptr) return same;
+        __m128i c;
+        if (i + 8 <= count) {
+            c = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(cover + i));
+        } else {
+            uint8_t last[8] = {};
+            for (uint32_t p = i; p < count; ++p)
+                last[p - i] = cover[p];
+            c = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(last));
+        }
+        return _mm256_cvtepu8_epi16(_mm_shuffle_epi8(c, k.pixelOf));
+    };
     auto at = [](uint8_t* p, size_t offset) { return reinterpret_cast<__m128i*>(p + offset); };
     auto from = [](const uint8_t* p, size_t offset) {
         return reinterpret_cast<const __m128i*>(p + offset);
     };
     size_t done = 0;
+    uint32_t pixel = 0;
+    // A solid chunk is loaded once, before any store: what the chunk computes from it alone
+    // (with a uniform opacity) is then computed once, out of the loop.
+    const __m128i solid = Solid ? _mm_loadu_si128(from(src, 0)) : _mm_setzero_si128();
     if (end >= 16) {
         __m128i y = _mm_loadu_si128(at(dst, 0));
-        for (size_t offset = 0;; offset += k.bytes) {
+        for (size_t offset = 0;; offset += k.bytes, pixel += k.pixels) {
             const bool more = offset + k.bytes + 16 <= end;
             const __m128i next = more ? _mm_loadu_si128(at(dst, offset + k.bytes)) : y;
-            const __m128i l = _mm_loadu_si128(from(src, Solid ? 0 : offset));
+            const __m128i l = Solid ? solid : _mm_loadu_si128(from(src, offset));
             const __m128i aL = _mm_shuffle_epi8(l, k.alpha);
-            if (!_mm_testz_si128(aL, aL)) _mm_storeu_si128(at(dst, offset), chunk(l, aL, y));
+            if (Solid || !_mm_testz_si128(aL, aL))
+                _mm_storeu_si128(at(dst, offset), chunk(l, aL, y, opacity(pixel)));
             if (!more) {
                 done = offset + k.bytes;
+                pixel += k.pixels;
                 break;
             }
             y = next;
@@ -334,120 +385,188 @@ void forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8
     const size_t rest = end - done;
     if (rest == 0) return;
     alignas(16) uint8_t d[16] = {}, l[16] = {};
-    std::memcpy(d, dst + done, rest);
-    std::memcpy(l, src + (Solid ? 0 : done), rest);
+    for (size_t b = 0; b < rest; b += n) { // a pixel at a time: fixed-size moves
+        std::memcpy(d + b, dst + done + b, n);
+        std::memcpy(l + b, src + (Solid ? 0 : done) + b, n);
+    }
     const __m128i lv = _mm_load_si128(from(l, 0));
     const __m128i aL = _mm_shuffle_epi8(lv, k.alpha);
     if (_mm_testz_si128(aL, aL)) return;
-    _mm_store_si128(at(d, 0), chunk(lv, aL, _mm_load_si128(at(d, 0))));
-    std::memcpy(dst + done, d, rest);
+    _mm_store_si128(at(d, 0), chunk(lv, aL, _mm_load_si128(at(d, 0)), opacity(pixel)));
+    for (size_t b = 0; b < rest; b += n)
+        std::memcpy(dst + done + b, d + b, n);
 }
 
 /// layerRow8 for NChannel8 (n <= 16), a 16-byte chunk at a time: the same bytes as the scalar
-/// loop, the whole row. `Solid`: forEachChunk's (`layer` is one chunk of one color).
-template <BlendMode M, bool Solid = false>
-void layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
-                              const uint8_t* layer, uint32_t count, int32_t opacity) {
-    const __m256i o = _mm256_set1_epi16(int16_t(opacity));
+/// loop, the whole row. `Solid`: forEachChunk's (`layer` is one chunk of one color); `cover`:
+/// as layerRow8's.
+template <BlendMode M, bool Solid = false, uint32_t Channels = 0>
+void layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* layer,
+                          uint32_t count, int32_t opacity, const uint8_t* cover) {
     const __m256i k255 = _mm256_set1_epi16(255);
     if constexpr (M == BlendMode::kMultiply) // multiplyLayerRow8: Yr = Ys·Yd, alpha the union
-        return forEachChunk<Solid>(k, n, dst, layer, count, [&](__m128i l, __m128i aL, __m128i y) {
-            const __m256i a = div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o));
+        return forEachChunk<Solid, Channels>(
+            k, n, dst, layer, count, opacity, cover,
+            [&](__m128i l, __m128i aL, __m128i y, __m256i o) {
+                const __m256i a = div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o));
+                const __m256i s = div255x16(
+                    _mm256_mullo_epi16(_mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k)), o));
+                const __m256i ys = _mm256_add_epi16(s, _mm256_sub_epi16(k255, a));
+                const __m256i yd = _mm256_cvtepu8_epi16(y);
+                const __m256i ad = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(y, k.alpha));
+                const __m256i ra =
+                    _mm256_sub_epi16(_mm256_add_epi16(a, ad), div255x16(_mm256_mullo_epi16(a, ad)));
+                const __m256i result = _mm256_blendv_epi8(div255x16(_mm256_mullo_epi16(ys, yd)), ra,
+                                                          _mm256_cvtepi8_epi16(k.alphaBytes));
+                const __m128i packed = _mm_packus_epi16(_mm256_castsi256_si128(result),
+                                                        _mm256_extracti128_si256(result, 1));
+                const __m256i transparent = _mm256_cmpeq_epi16(a, _mm256_setzero_si256());
+                const __m128i keep = _mm_or_si128(
+                    k.unusedBytes, _mm_packs_epi16(_mm256_castsi256_si128(transparent),
+                                                   _mm256_extracti128_si256(transparent, 1)));
+                return _mm_blendv_epi8(packed, y, keep);
+            });
+    return forEachChunk<Solid, Channels>(
+        k, n, dst, layer, count, opacity, cover, [&](__m128i l, __m128i aL, __m128i y, __m256i o) {
+            const __m128i ad8 = _mm_shuffle_epi8(y, k.alpha);
             const __m256i s = div255x16(
                 _mm256_mullo_epi16(_mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k)), o));
-            const __m256i ys = _mm256_add_epi16(s, _mm256_sub_epi16(k255, a));
-            const __m256i yd = _mm256_cvtepu8_epi16(y);
-            const __m256i ad = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(y, k.alpha));
+            const __m256i d = _mm256_cvtepu8_epi16(premultipliedBytes(y, ad8, k));
+            const __m256i a = div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o));
+            const __m256i ad = _mm256_cvtepu8_epi16(ad8);
+            const __m256i t = _mm256_blendv_epi8(_mm256_mullo_epi16(ad, s),
+                                                 blendTermX16<M>(s, d, a, ad), k.modeWords);
+            const __m256i sum = _mm256_add_epi16(
+                _mm256_add_epi16(_mm256_mullo_epi16(_mm256_sub_epi16(k255, a), d),
+                                 _mm256_mullo_epi16(_mm256_sub_epi16(k255, ad), s)),
+                t);
             const __m256i ra =
                 _mm256_sub_epi16(_mm256_add_epi16(a, ad), div255x16(_mm256_mullo_epi16(a, ad)));
-            const __m256i result = _mm256_blendv_epi8(div255x16(_mm256_mullo_epi16(ys, yd)), ra,
-                                                      _mm256_cvtepi8_epi16(k.alphaBytes));
+            const __m256i r = _mm256_min_epu16(div255x16(sum), ra);
+            // Back to surface form: inks r + (255 − αr), alpha αr.
+            const __m256i offset =
+                _mm256_andnot_si256(_mm256_cvtepi8_epi16(k.alphaBytes), _mm256_sub_epi16(k255, ra));
+            const __m256i result = _mm256_add_epi16(r, offset);
             const __m128i packed = _mm_packus_epi16(_mm256_castsi256_si128(result),
                                                     _mm256_extracti128_si256(result, 1));
+            // Pixels whose scaled alpha is 0 and the bytes past the whole pixels stay as they were.
             const __m256i transparent = _mm256_cmpeq_epi16(a, _mm256_setzero_si256());
             const __m128i keep = _mm_or_si128(
                 k.unusedBytes, _mm_packs_epi16(_mm256_castsi256_si128(transparent),
                                                _mm256_extracti128_si256(transparent, 1)));
             return _mm_blendv_epi8(packed, y, keep);
         });
-    return forEachChunk<Solid>(k, n, dst, layer, count, [&](__m128i l, __m128i aL, __m128i y) {
-        const __m128i ad8 = _mm_shuffle_epi8(y, k.alpha);
-        const __m256i s =
-            div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k)), o));
-        const __m256i d = _mm256_cvtepu8_epi16(premultipliedBytes(y, ad8, k));
-        const __m256i a = div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o));
-        const __m256i ad = _mm256_cvtepu8_epi16(ad8);
-        const __m256i t = _mm256_blendv_epi8(_mm256_mullo_epi16(ad, s),
-                                             blendTermX16<M>(s, d, a, ad), k.modeWords);
-        const __m256i sum =
-            _mm256_add_epi16(_mm256_add_epi16(_mm256_mullo_epi16(_mm256_sub_epi16(k255, a), d),
-                                              _mm256_mullo_epi16(_mm256_sub_epi16(k255, ad), s)),
-                             t);
-        const __m256i ra =
-            _mm256_sub_epi16(_mm256_add_epi16(a, ad), div255x16(_mm256_mullo_epi16(a, ad)));
-        const __m256i r = _mm256_min_epu16(div255x16(sum), ra);
-        // Back to surface form: inks r + (255 − αr), alpha αr.
-        const __m256i offset =
-            _mm256_andnot_si256(_mm256_cvtepi8_epi16(k.alphaBytes), _mm256_sub_epi16(k255, ra));
-        const __m256i result = _mm256_add_epi16(r, offset);
-        const __m128i packed =
-            _mm_packus_epi16(_mm256_castsi256_si128(result), _mm256_extracti128_si256(result, 1));
-        // Pixels whose scaled alpha is 0 and the bytes past the whole pixels stay as they were.
-        const __m256i transparent = _mm256_cmpeq_epi16(a, _mm256_setzero_si256());
-        const __m128i keep =
-            _mm_or_si128(k.unusedBytes, _mm_packs_epi16(_mm256_castsi256_si128(transparent),
-                                                        _mm256_extracti128_si256(transparent, 1)));
-        return _mm_blendv_epi8(packed, y, keep);
-    });
+}
+
+/// Multiply of an NChannel8 layer over a surface row as a product of bytes, 32 at a time: with
+/// every alpha byte complemented (x' = 255 − x), multiplyLayerRow8 at opacity 255 is
+/// r' = div255(s'·d') byte by byte. Inks are Yr = Ys·Yd already; for alpha,
+/// 255 − div255((255 − A)(255 − Ad)) = A + Ad − div255(A·Ad) exactly (the integer terms do not
+/// move the rounding), the union. So the bytes are multiplyLayerRow8's, and no byte needs
+/// another's: no pixel alignment, any n. `src`: the layer's `count` pixels; with `solid`, the
+/// one pixel, already in this primed form (Ys, alpha 255 − A), for every pixel. A transparent
+/// layer is all 255 primed (Y = 255, 255 − 0): r' = d', skipped.
+void multiplyBytesAvx2(uint8_t* dst, const uint8_t* src, bool solid, uint32_t n, uint32_t count) {
+    // Per byte, whether it is an alpha byte, and the solid pixel primed: n-periodic, read from
+    // the phase a 32-byte block starts at. The masks are built once per n, the solid pattern
+    // once per color a thread meets in a row (a paint's spans are one color).
+    struct Periodic {
+        alignas(32) uint8_t bytes[32 + 64];
+    };
+    static const auto kAlphaMasks = [] {
+        std::vector<Periodic> masks(65);
+        for (uint32_t k = 1; k <= 64; ++k)
+            for (uint32_t b = 0; b < 32 + k; ++b)
+                masks[k].bytes[b] = b % k == k - 1 ? 0xFF : 0;
+        return masks;
+    }();
+    const uint8_t* alphaMask = kAlphaMasks[n].bytes;
+    thread_local Periodic pattern;
+    thread_local uint8_t patternOf[64];
+    thread_local uint32_t patternSize = 0;
+    if (solid && (patternSize != n || std::memcmp(patternOf, src, n) != 0)) {
+        std::memcpy(patternOf, src, n);
+        patternSize = n;
+        for (uint32_t b = 0, c = 0; b < 32 + n; ++b, c = c + 1 == n ? 0 : c + 1)
+            pattern.bytes[b] = src[c];
+    }
+    const size_t end = size_t(count) * n;
+    const uint32_t step = 32 % n;
+    const __m256i ones = _mm256_set1_epi8(-1);
+    auto block = [&](uint8_t* to, const uint8_t* from, uint32_t phase) {
+        const __m256i primed =
+            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(alphaMask + phase));
+        const __m256i l =
+            solid ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pattern.bytes + phase))
+                  : _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(from)),
+                                     primed);
+        if (!solid && _mm256_testc_si256(l, ones)) return; // the layer is empty here
+        __m256i* out = reinterpret_cast<__m256i*>(to);
+        const __m256i d = _mm256_xor_si256(_mm256_loadu_si256(out), primed);
+        const __m256i lo =
+            div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(_mm256_castsi256_si128(l)),
+                                         _mm256_cvtepu8_epi16(_mm256_castsi256_si128(d))));
+        const __m256i hi =
+            div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(_mm256_extracti128_si256(l, 1)),
+                                         _mm256_cvtepu8_epi16(_mm256_extracti128_si256(d, 1))));
+        const __m256i r = _mm256_permute4x64_epi64(_mm256_packus_epi16(lo, hi), 0xD8);
+        _mm256_storeu_si256(out, _mm256_xor_si256(r, primed));
+    };
+    size_t offset = 0;
+    uint32_t phase = 0;
+    for (; offset + 32 <= end; offset += 32) {
+        block(dst + offset, src + offset, phase);
+        phase += step;
+        if (phase >= n) phase -= n;
+    }
+    if (offset == end) return;
+    // The last bytes through a padded copy: transparent layer bytes (primed 255) after them.
+    alignas(32) uint8_t d[32] = {}, l[32];
+    const size_t rest = end - offset;
+    for (size_t b = 0; b < 32; ++b)
+        l[b] = b < rest && !solid ? src[offset + b] : uint8_t(alphaMask[phase + b] ? 0 : 255);
+    for (size_t b = 0; b < rest; ++b)
+        d[b] = dst[offset + b];
+    block(d, l, phase);
+    for (size_t b = 0; b < rest; ++b)
+        dst[offset + b] = d[b];
 }
 
 /// compositeComplementedLayerN for NChannel8 (n <= 16), a 16-byte chunk at a time: the same
 /// bytes, the whole row.
-void complementedLayerRowAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
-                                  const uint8_t* src, uint32_t count, int32_t opacity) {
-    const __m256i o = _mm256_set1_epi16(int16_t(opacity));
+void complementedLayerRowAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
+                              uint32_t count, int32_t opacity) {
     const __m256i k255 = _mm256_set1_epi16(255);
-    return forEachChunk(k, n, dst, src, count, [&](__m128i l, __m128i aL, __m128i y8) {
-        // r = S·o + Y·(255 − α·o) with S = Y_layer − (255 − α) (alpha: S = α); where the
-        // layer's alpha is 0 (and past the whole pixels) S = 0 and r = Y.
-        const __m256i y = _mm256_cvtepu8_epi16(y8);
-        const __m256i s = _mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k));
-        const __m256i inverse =
-            _mm256_sub_epi16(k255, div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o)));
-        const __m256i r = _mm256_add_epi16(div255x16(_mm256_mullo_epi16(s, o)),
-                                           div255x16(_mm256_mullo_epi16(y, inverse)));
-        return _mm_packus_epi16(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
-    });
+    return forEachChunk(
+        k, n, dst, src, count, opacity, nullptr, [&](__m128i l, __m128i aL, __m128i y8, __m256i o) {
+            // r = S·o + Y·(255 − α·o) with S = Y_layer − (255 − α) (alpha: S = α); where the
+            // layer's alpha is 0 (and past the whole pixels) S = 0 and r = Y.
+            const __m256i y = _mm256_cvtepu8_epi16(y8);
+            const __m256i s = _mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k));
+            const __m256i inverse =
+                _mm256_sub_epi16(k255, div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o)));
+            const __m256i r = _mm256_add_epi16(div255x16(_mm256_mullo_epi16(s, o)),
+                                               div255x16(_mm256_mullo_epi16(y, inverse)));
+            return _mm_packus_epi16(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
+        });
 }
 #endif
 
-/// A paint's source pixels (source form, `srcStep` bytes apart: 0 for a solid color), each
-/// scaled by its shape `cover`, as surface-form pixels at `out`: the layer compositeLayerRow8
-/// takes at opacity 255, which gives its blend exactly these pixels back (div255(v·255) = v,
-/// and Y − (255 − α) undoes the surface form). A run of one cover value over a solid color is
-/// one pixel, filled along the run.
-void paintAsLayer8(const PixelCodec& codec, const uint8_t* src, size_t srcStep,
-                   const uint8_t* cover, uint32_t count, uint8_t* out) {
+/// `count` source-form pixels (premultiplied; NChannel the premultiplied complement) as
+/// surface-form ones at `out`, a layer for the layer compositor: NChannel stores Y = P + (1 − α).
+/// Scaled by a cover byte f there (div255 of each sample by f), a layer pixel is the source
+/// pixel scaled by f, as a paint's compositing takes it.
+void surfaceFromSource8(const PixelCodec& codec, const uint8_t* src, uint32_t count, uint8_t* out) {
     const uint32_t n = codec.channels();
-    const bool nchannel = codec.nchannel();
-    auto scaled = [&](const uint8_t* pixel, uint32_t f, uint8_t* to) {
-        const uint8_t alpha = uint8_t(div255(int32_t(pixel[n - 1] * f)));
-        for (uint32_t c = 0; c + 1 < n; ++c)
-            to[c] = uint8_t(div255(int32_t(pixel[c] * f)) + (nchannel ? 255 - alpha : 0));
-        to[n - 1] = alpha;
-    };
-    if (srcStep != 0) {
-        for (uint32_t i = 0; i < count; ++i)
-            scaled(src + i * srcStep, cover[i], out + size_t(i) * n);
+    if (!codec.nchannel()) {
+        std::memcpy(out, src, size_t(count) * n);
         return;
     }
-    for (uint32_t i = 0; i < count;) {
-        uint32_t end = i + 1;
-        while (end < count && cover[end] == cover[i])
-            ++end;
-        scaled(src, cover[i], out + size_t(i) * n);
-        render::detail::fillPixels(out + size_t(i) * n, out + size_t(i) * n, n, end - i);
-        i = end;
+    for (uint32_t i = 0; i < count; ++i, src += n, out += n) {
+        const uint8_t offset = uint8_t(255 - src[n - 1]);
+        for (uint32_t c = 0; c + 1 < n; ++c)
+            out[c] = uint8_t(src[c] + offset);
+        out[n - 1] = src[n - 1];
     }
 }
 
@@ -534,73 +653,90 @@ bool hasIntegerBlend(dl::BlendMode mode) {
     }
 }
 
-void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
-                        const uint8_t* layer, uint32_t count, uint32_t opacity) {
+namespace {
+
+/// The layer compositor behind every integer caller: `count` layer pixels (surface form), or
+/// with `solid` the one pixel `layer` for all of them, over `dst`, each scaled by `opacity`, or
+/// by its own `cover` byte where `cover` is not null (a paint's shape). The vector loops where
+/// there is AVX2 and a pixel fits their chunk (unless `vector` is false), which give the
+/// scalar loop's bytes.
+void layerRow(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst, const uint8_t* layer,
+              bool solid, uint32_t count, uint32_t opacity, const uint8_t* cover,
+              bool vector = true) {
+    const uint32_t n = codec.pixelBytes();
+    if (count == 0 || (solid && layer[n - 1] == 0)) return; // nothing painted: nothing added
     withIntegerMode(mode, [&]<BlendMode M>() {
         withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
+            const auto o = int32_t(opacity);
 #if defined(__AVX2__)
-            // The bytes of the scalar loop, eight RGBA pixels or a 16-byte NChannel chunk at a
-            // time.
+            if constexpr (NChannel && M == BlendMode::kMultiply) {
+                // A product of bytes where every pixel's factor is known without its cover: a
+                // layer at opacity 255, or one color at one opacity (primed once).
+                if (vector && cover == nullptr && (solid || o == 255)) {
+                    if (!solid) return multiplyBytesAvx2(dst, layer, false, n, count);
+                    uint8_t primed[64];
+                    const int32_t alpha = layer[n - 1], a = div255(alpha * o);
+                    for (uint32_t c = 0; c + 1 < n; ++c)
+                        primed[c] = uint8_t(
+                            div255(std::max(0, int32_t(layer[c]) - (255 - alpha)) * o) + 255 - a);
+                    primed[n - 1] = uint8_t(255 - a);
+                    return multiplyBytesAvx2(dst, primed, true, n, count);
+                }
+            }
             if constexpr (!NChannel) {
-                return layerRowRgbaAvx2<M>(dst, layer, count, int32_t(opacity));
-            } else if (codec.channels() <= 16) {
-                return withChunks(codec.channels(), codec.layout().process,
-                                  render::blend::appliesToSpots(M),
-                                  [&](const NChannelChunks& chunks) {
-                                      layerRowNChannelAvx2<M>(chunks, codec.channels(), dst, layer,
-                                                              count, int32_t(opacity));
-                                  });
+                if (vector && !solid) return layerRowRgbaAvx2<M>(dst, layer, count, o, cover);
+                if (vector) {
+                    alignas(32) uint8_t eight[32];
+                    for (uint32_t p = 0; p < 8; ++p)
+                        std::memcpy(eight + 4 * p, layer, 4);
+                    return layerRowRgbaAvx2<M, true>(dst, eight, count, o, cover);
+                }
+            } else if (vector && n <= 16) {
+                return withChunks(
+                    n, codec.layout().process, render::blend::appliesToSpots(M),
+                    [&](const NChannelChunks& k) {
+                        if (!solid)
+                            return layerRowNChannelAvx2<M, false, Channels>(k, n, dst, layer, count,
+                                                                            o, cover);
+                        alignas(16) uint8_t chunk[16] = {};
+                        const uint32_t size = channelCount<Channels>(n);
+                        for (uint32_t p = 0; p < k.pixels && (p + 1) * size <= 16; ++p)
+                            std::memcpy(chunk + p * size, layer, size);
+                        layerRowNChannelAvx2<M, true, Channels>(k, n, dst, chunk, count, o, cover);
+                    });
             }
 #endif
-            layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), dst, layer, count,
-                                             int32_t(opacity));
+            if (!solid)
+                return layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), dst,
+                                                        layer, count, o, cover);
+            // One color: a row of it, a stretch at a time.
+            constexpr uint32_t kStretch = 256;
+            alignas(32) uint8_t row[kStretch * 64];
+            render::detail::fillPixels(row, layer, n, std::min(kStretch, count));
+            for (uint32_t done = 0; done < count; done += kStretch)
+                layerRow8<M, NChannel, Channels>(
+                    codec.layout(), codec.channels(), dst + size_t(done) * n, row,
+                    std::min(kStretch, count - done), o, cover != nullptr ? cover + done : nullptr);
         });
     });
 }
 
+} // namespace
+
+void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
+                        const uint8_t* layer, uint32_t count, uint32_t opacity) {
+    layerRow(codec, mode, dst, layer, false, count, opacity, nullptr);
+}
+
 void detail::compositeLayerRow8Scalar(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
-                                      const uint8_t* layer, uint32_t count, uint32_t opacity) {
-    withIntegerMode(mode, [&]<BlendMode M>() {
-        withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
-            layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), dst, layer, count,
-                                             int32_t(opacity));
-        });
-    });
+                                      const uint8_t* layer, uint32_t count, uint32_t opacity,
+                                      const uint8_t* cover) {
+    layerRow(codec, mode, dst, layer, false, count, opacity, cover, /*vector=*/false);
 }
 
 void compositeSolidLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
                              const uint8_t* pixel, uint32_t count, uint32_t opacity) {
-    const uint32_t n = codec.pixelBytes();
-    if (pixel[n - 1] == 0 || count == 0) return; // an isolated layer adds nothing where empty
-    withIntegerMode(mode, [&]<BlendMode M>() {
-        withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
-#if defined(__AVX2__)
-            // The vector loops with one chunk of the color for every chunk of the row.
-            if constexpr (!NChannel) {
-                alignas(32) uint8_t eight[32];
-                render::detail::fillPixels(eight, pixel, 4, 8);
-                return layerRowRgbaAvx2<M, true>(dst, eight, count, int32_t(opacity));
-            } else if (n <= 16) {
-                return withChunks(n, codec.layout().process, render::blend::appliesToSpots(M),
-                                  [&](const NChannelChunks& chunks) {
-                                      alignas(16) uint8_t chunk[16] = {};
-                                      render::detail::fillPixels(chunk, pixel, n, chunks.pixels);
-                                      layerRowNChannelAvx2<M, true>(chunks, n, dst, chunk, count,
-                                                                    int32_t(opacity));
-                                  });
-            }
-#endif
-            // The scalar loop over a row of the color, a stretch at a time.
-            constexpr uint32_t kStretch = 256;
-            alignas(32) uint8_t layer[kStretch * 64];
-            render::detail::fillPixels(layer, pixel, n, std::min(kStretch, count));
-            for (uint32_t done = 0; done < count; done += kStretch)
-                layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(),
-                                                 dst + size_t(done) * n, layer,
-                                                 std::min(kStretch, count - done),
-                                                 int32_t(opacity));
-        });
-    });
+    layerRow(codec, mode, dst, pixel, true, count, opacity, nullptr);
 }
 
 void compositeComplementedLayerRow8(uint8_t* dst, const uint8_t* src, uint32_t count,
@@ -628,24 +764,30 @@ void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const Surfa
             knockoutRow8<NChannel, Channels>(codec.channels(), row.pixels, src, srcStep, cover,
                                              count);
         });
-    // The paint as a layer row of its own at opacity 255, through the layer compositor (its
-    // vector loops), a stretch at a time.
+    // The paint as a layer of its own with each pixel's cover as its opacity: one pixel of a
+    // solid color, a shaded row in surface form (RGBA's is the row itself).
+    const uint32_t n = codec.pixelBytes();
+    if (srcStep == 0) {
+        uint8_t pixel[64];
+        surfaceFromSource8(codec, src, 1, pixel);
+        return layerRow(codec, mode, row.pixels, pixel, true, count, 255, cover);
+    }
+    TESSERA_CHECK(srcStep == n); // shaded rows are packed
+    if (!codec.nchannel()) return layerRow(codec, mode, row.pixels, src, false, count, 255, cover);
     constexpr uint32_t kStretch = 256;
     alignas(32) uint8_t layer[kStretch * 64];
-    const uint32_t n = codec.pixelBytes();
-    for (uint32_t done = 0; done < count;) {
+    for (uint32_t done = 0; done < count; done += kStretch) {
         const uint32_t m = std::min(kStretch, count - done);
-        paintAsLayer8(codec, src + done * srcStep, srcStep, cover + done, m, layer);
-        compositeLayerRow8(codec, mode, row.pixels + size_t(done) * n, layer, m, 255);
-        done += m;
+        surfaceFromSource8(codec, src + size_t(done) * n, m, layer);
+        layerRow(codec, mode, row.pixels + size_t(done) * n, layer, false, m, 255, cover + done);
     }
 }
 
 void compositePaintSpan8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
                          uint32_t count, const uint8_t* color, uint8_t cover) {
     uint8_t pixel[64];
-    paintAsLayer8(codec, color, 0, &cover, 1, pixel);
-    compositeSolidLayerRow8(codec, mode, row.pixels, pixel, count, 255);
+    surfaceFromSource8(codec, color, 1, pixel);
+    layerRow(codec, mode, row.pixels, pixel, true, count, cover, nullptr);
 }
 
 void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t count,

@@ -147,8 +147,11 @@ void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t 
 namespace detail {
 
 /// compositeLayerRow8's scalar loop, a pixel at a time: the bytes its vector loops must give.
+/// `cover`: each layer pixel scaled by its own cover byte instead of `opacity` (how a paint's
+/// shape scales it), or null.
 void compositeLayerRow8Scalar(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
-                              const uint8_t* layer, uint32_t count, uint32_t opacity);
+                              const uint8_t* layer, uint32_t count, uint32_t opacity,
+                              const uint8_t* cover = nullptr);
 
 template <typename T> inline T sampleAt(const uint8_t* pixel, uint32_t c) {
     T v;

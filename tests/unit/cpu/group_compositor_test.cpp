@@ -126,49 +126,51 @@ TEST(GroupCompositor, IntegerPaintsMatchTheFloatPath) {
     }
 }
 
-TEST(GroupCompositor, APaintRowGivesTheBytesOfItsPixelsOneByOne) {
-    // compositePaintRow8 over long rows (its stretches and vector loops; runs of one cover and
-    // edge cells; solid and shaded sources) against the same pixels composited one at a time.
+TEST(GroupCompositor, APaintRowGivesTheBytesOfTheScalarLoop) {
+    // compositePaintRow8 over long rows (its vector loops with a cover byte per pixel; runs of
+    // one cover, single cells and zero covers; solid and shaded sources) against the scalar
+    // loop over the same pixels in surface form with the same covers.
     struct Layout {
         render::PixelFormat format;
         uint32_t channels;
     };
-    for (const Layout layout : {Layout{render::PixelFormat::kRgba8Premultiplied, 4},
-                                Layout{render::PixelFormat::kNChannel8, 5},
-                                Layout{render::PixelFormat::kNChannel8, 7},
-                                Layout{render::PixelFormat::kNChannel8, 12}}) {
+    for (const Layout layout :
+         {Layout{render::PixelFormat::kRgba8Premultiplied, 4},
+          Layout{render::PixelFormat::kNChannel8, 5}, Layout{render::PixelFormat::kNChannel8, 7},
+          Layout{render::PixelFormat::kNChannel8, 16},
+          Layout{render::PixelFormat::kNChannel8, 17}}) {
         const uint32_t n = layout.channels;
         const bool nchannel = render::isNChannel(layout.format);
         const PixelCodec codec(layout.format, n);
         std::mt19937 rng(n * 5 + 1);
-        constexpr uint32_t kCount = 600; // more than one stretch
         for (int m = 0; m < 16; ++m) {
             const auto mode = dl::BlendMode(m);
             if (!hasIntegerBlend(mode)) continue;
-            for (const bool shaded : {false, true}) {
-                std::vector<uint8_t> backdrop, source, cover(kCount);
-                for (uint32_t i = 0; i < kCount; ++i) {
-                    const auto d = randomSurfacePixel(rng, n, nchannel);
-                    backdrop.insert(backdrop.end(), d.begin(), d.end());
-                    const auto p = randomSourcePixel(rng, n);
-                    if (shaded || i == 0) source.insert(source.end(), p.begin(), p.end());
-                    // Runs of one cover (spans) between single cells.
-                    cover[i] = i % 97 < 60 ? 255 : i % 97 < 80 ? 140 : uint8_t(rng() % 256);
+            for (const bool shaded : {false, true})
+                for (const uint32_t count : {1u, 3u, 13u, 70u, 600u}) {
+                    std::vector<uint8_t> backdrop, source, surface, cover(count);
+                    const auto solid = randomSourcePixel(rng, n);
+                    for (uint32_t i = 0; i < count; ++i) {
+                        const auto d = randomSurfacePixel(rng, n, nchannel);
+                        backdrop.insert(backdrop.end(), d.begin(), d.end());
+                        auto p = shaded ? randomSourcePixel(rng, n) : solid;
+                        if (shaded || i == 0) source.insert(source.end(), p.begin(), p.end());
+                        for (uint32_t c = 0; c + 1 < n && nchannel; ++c)
+                            p[c] = uint8_t(p[c] + 255 - p[n - 1]); // Y = P + (1 − α)
+                        surface.insert(surface.end(), p.begin(), p.end());
+                        const uint32_t k = i % 97;
+                        cover[i] = k < 60 ? 255 : k < 70 ? 0 : k < 80 ? 140 : uint8_t(rng() % 256);
+                    }
+                    std::vector<uint8_t> fast = backdrop, scalar = backdrop;
+                    SurfaceRow row;
+                    row.pixels = fast.data();
+                    compositePaintRow8(codec, mode, row, count, source.data(), shaded ? n : 0,
+                                       cover.data());
+                    detail::compositeLayerRow8Scalar(codec, mode, scalar.data(), surface.data(),
+                                                     count, 255, cover.data());
+                    ASSERT_EQ(fast, scalar) << "mode " << m << ", " << n << " channels, " << count
+                                            << " pixels" << (shaded ? ", shaded" : ", solid");
                 }
-                const size_t step = shaded ? n : 0;
-                std::vector<uint8_t> row = backdrop, one = backdrop;
-                SurfaceRow surface;
-                surface.pixels = row.data();
-                compositePaintRow8(codec, mode, surface, kCount, source.data(), step,
-                                   cover.data());
-                for (uint32_t i = 0; i < kCount; ++i) {
-                    surface.pixels = one.data() + size_t(i) * n;
-                    compositePaintRow8(codec, mode, surface, 1, source.data() + i * step, 0,
-                                       &cover[i]);
-                }
-                ASSERT_EQ(row, one) << "mode " << m << ", " << n << " channels"
-                                    << (shaded ? ", shaded" : ", solid");
-            }
         }
     }
 }
@@ -323,8 +325,8 @@ TEST(GroupCompositor, ASolidLayerRowAndASpanGiveTheBytesOfTheirRows) {
                 compositePaintSpan8(codec, mode, surface, count, color.data(), cover);
                 surface.pixels = row.data();
                 compositePaintRow8(codec, mode, surface, count, color.data(), 0, covers.data());
-                ASSERT_EQ(span, row) << "mode " << m << ", " << channels << " channels, cover "
-                                     << int(cover);
+                ASSERT_EQ(span, row)
+                    << "mode " << m << ", " << channels << " channels, cover " << int(cover);
             }
         }
     }

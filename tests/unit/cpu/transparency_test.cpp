@@ -919,17 +919,17 @@ const scene::PreparedCommand& firstPaint(const scene::SceneGeometry& geometry) {
     return geometry.command(0);
 }
 
-TEST(GroupPlan, AGroupOfOnePaintIsThatPaintWithTheGroupsModeAndOpacity) {
+TEST(GroupPlan, ANormalGroupOfOnePaintIsThatPaintWithTheGroupsOpacity) {
     // Isolated, opacity .5: the paint at alpha .8 × .5; its own Screen does not matter over
-    // the transparent layer (the group's Multiply does).
+    // the transparent layer.
     Page page;
-    page.all({0, 1, 0}).begin(true, false, BlendMode::kMultiply, 0.5f);
+    page.all({0, 1, 0}).begin(true, false, BlendMode::kNormal, 0.5f);
     page.rect(2, 2, 9, 9, {1, 0, 0}, 0.8f, BlendMode::kScreen).end();
     auto geometry = prepare(page.build());
     ASSERT_TRUE(geometry);
     EXPECT_TRUE(noLayers(*geometry));
     const scene::PreparedCommand& paint = geometry->command(2);
-    EXPECT_EQ(paint.blend, BlendMode::kMultiply);
+    EXPECT_EQ(paint.blend, BlendMode::kNormal);
     EXPECT_EQ(geometry->color(paint.paint)[3], 102); // .4 × 255
     // Nested groups of one paint fold one into the next: opacities multiply; knockout groups
     // and groups that paint nothing take no layer either.
@@ -954,6 +954,10 @@ TEST(GroupPlan, GroupsWhoseResultIsNotOnePaintKeepTheirLayer) {
         auto geometry = prepare(page.build(), std::move(layout));
         return geometry && !noLayers(*geometry);
     };
+    Page multiply; // a mode of its own: the layer blends once over the group's bounds
+    multiply.all({0, 1, 0}).begin(true, false, BlendMode::kMultiply);
+    multiply.rect(2, 2, 9, 9, {1, 0, 0}).end();
+    EXPECT_TRUE(layered(multiply));
     Page two; // two paints: the second composites over the first inside the layer
     two.begin(true, false, BlendMode::kNormal, 0.5f).all({1, 0, 0}).all({0, 0, 1}, 0.5f).end();
     EXPECT_TRUE(layered(two));
@@ -965,8 +969,8 @@ TEST(GroupPlan, GroupsWhoseResultIsNotOnePaintKeepTheirLayer) {
     beginMasked(masked, dl::SoftMaskKind::kAlpha, [](Page& p) { p.rect(0, 0, 16, 16, {0, 0, 0}); });
     masked.all({1, 0, 0}).end();
     EXPECT_TRUE(layered(masked));
-    Page blending; // non-isolated: the paint's Screen sees the backdrop, then the group's Multiply
-    blending.all({0, 1, 0}).begin(false, false, BlendMode::kMultiply);
+    Page blending; // non-isolated: the paint's Screen sees the backdrop, then the opacity
+    blending.all({0, 1, 0}).begin(false, true, BlendMode::kNormal, 0.5f);
     blending.rect(2, 2, 9, 9, {1, 0, 0}, 1, BlendMode::kScreen).end();
     EXPECT_TRUE(layered(blending));
     Page rgb; // in NChannel output an RGB group's colors go through RGB
@@ -980,8 +984,9 @@ TEST(GroupPlan, GroupsWhoseResultIsNotOnePaintKeepTheirLayer) {
     paint.overprintMode = 1; // the zero components are not painted
     dl::PathBuilder all;
     all.rect(0, 0, kSize, kSize);
-    overprint.builder().fillPath(overprint.builder().addPath(all), 0, dl::FillRule::kNonZero,
-                                 overprint.builder().addPaint(paint, std::vector<float>{0, 1, 0, 0}));
+    overprint.builder().fillPath(
+        overprint.builder().addPath(all), 0, dl::FillRule::kNonZero,
+        overprint.builder().addPaint(paint, std::vector<float>{0, 1, 0, 0}));
     overprint.end();
     EXPECT_TRUE(layered(overprint, {render::PixelFormat::kNChannel8, {}}));
 }
@@ -1013,21 +1018,22 @@ TEST(GroupPlan, AFoldedGroupDrawsWhatItsLayerDraws) {
                         const bool trivial =
                             mode == BlendMode::kNormal && opacity == 1.0f && !knockout;
                         ASSERT_TRUE(trivial || !noLayers(*prepare(layered)));
-                        const std::string what = "mode " + std::to_string(m) + " opacity " +
-                                                 std::to_string(opacity) +
-                                                 (isolated ? " isolated" : " non-isolated") +
-                                                 (knockout ? " knockout" : "") + " inner " +
-                                                 std::to_string(int(inner));
+                        const std::string what =
+                            "mode " + std::to_string(m) + " opacity " + std::to_string(opacity) +
+                            (isolated ? " isolated" : " non-isolated") +
+                            (knockout ? " knockout" : "") + " inner " + std::to_string(int(inner));
                         const auto a = render(folded), b = render(layered);
                         for (size_t i = 0; i < a.sizeBytes(); ++i)
                             worst8 = std::max(worst8, std::abs(float(a.data()[i]) - b.data()[i]));
                         for (uint32_t depth : {8u, 16u}) {
-                            const auto x = renderN(folded, {}, depth), y = renderN(layered, {}, depth);
+                            const auto x = renderN(folded, {}, depth),
+                                       y = renderN(layered, {}, depth);
                             for (uint32_t py = 0; py < kSize; ++py)
                                 for (uint32_t px = 0; px < kSize; ++px)
                                     for (uint32_t c = 0; c < x.channels(); ++c) {
-                                        const float d = std::abs(x.sample(px, py, c) -
-                                                                 y.sample(px, py, c)) * 255.0f;
+                                        const float d =
+                                            std::abs(x.sample(px, py, c) - y.sample(px, py, c)) *
+                                            255.0f;
                                         (depth == 8 ? worst8 : worst16) =
                                             std::max(depth == 8 ? worst8 : worst16, d);
                                         ASSERT_LE(d, depth == 8 ? 2.0f : 0.05f)

@@ -257,8 +257,9 @@ class SceneGeometry final : public render::PreparedList {
     bool planGroups(uint32_t first, uint32_t count, bool rootIsolated);
     /// Group nesting of the main list (layers beside the tile).
     void countNesting();
-    /// planGroups: draws group `g` (its prepared `begin`) of the one paint `paint` as that
-    /// paint, when the pixels agree; false, changing nothing, when they may not.
+    /// planGroups: draws Normal group `g` (its prepared `begin`) of the one paint `paint` as
+    /// that paint with the group's opacity, when the pixels agree; false, changing nothing,
+    /// when they may not or the layer is faster.
     bool foldGroup(const dl::Group& g, const PreparedCommand& begin, PreparedCommand& paint);
     /// NChannel output: group `g` blends in RGB (its space is gray or RGB; PreparedRgbGroup).
     bool blendsInRgb(const dl::Group& g) const;
@@ -284,8 +285,8 @@ class SceneGeometry final : public render::PreparedList {
         float opacity;
     };
     std::vector<Folded> mFolded;
-    std::vector<uint32_t> mShadingOf;  ///< per paint: index into mShadings, or kNone
-    std::vector<uint64_t> mKeepInks;   ///< per paint: PreparedCommand::keepInks
+    std::vector<uint32_t> mShadingOf; ///< per paint: index into mShadings, or kNone
+    std::vector<uint64_t> mKeepInks;  ///< per paint: PreparedCommand::keepInks
     std::vector<ShadingPaint> mShadings;
     std::vector<uint32_t> mMeshOf; ///< per paint: index into mMeshes, or kNone
     std::vector<std::unique_ptr<MeshPaint>> mMeshes;
