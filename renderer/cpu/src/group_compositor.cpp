@@ -226,8 +226,8 @@ template <BlendMode M> inline __m256i layerX16(__m256i layer, __m256i d, __m256i
     return _mm256_min_epu16(r, _mm256_shuffle_epi8(r, spread));
 }
 
-/// layerRow8 for RGBA, eight pixels at a time, the last ones (fewer than eight) through a copy
-/// padded with transparent layer pixels: the same bytes, the whole row. `Solid`: `layer` is
+/// layerRow8 for RGBA, eight pixels at a time, the last ones (fewer than eight) through masked
+/// loads and stores (a lane is a pixel): the same bytes, the whole row. `Solid`: `layer` is
 /// eight pixels of one color, used for every eight. `cover`: as layerRow8's.
 template <BlendMode M, bool Solid = false>
 void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_t opacity,
@@ -240,15 +240,11 @@ void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_
     // A solid layer is loaded once, before any store (see forEachChunk).
     const __m256i solid = Solid ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(layer))
                                 : _mm256_setzero_si256();
-    auto eight = [&](uint8_t* to, const uint8_t* from, const uint8_t* covers) {
-        const __m256i l = Solid && from == layer
-                              ? solid
-                              : _mm256_loadu_si256(reinterpret_cast<const __m256i*>(from));
-        if (_mm256_testz_si256(l, alphaBytes)) return; // nothing painted in these eight
-        __m256i* out = reinterpret_cast<__m256i*>(to);
-        const __m256i d = _mm256_loadu_si256(out);
+    // Eight layer pixels l over eight surface pixels d, each scaled by its cover byte (or the
+    // opacity): the new surface pixels.
+    auto eight = [&](__m256i l, __m256i d, const uint8_t* covers) {
         __m256i oLow = uniform, oHigh = uniform;
-        if (covers != nullptr) {
+        if (cover != nullptr) {
             const __m128i c = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(covers));
             oLow = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(c, lowPixels));
             oHigh = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(c, highPixels));
@@ -257,22 +253,28 @@ void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_
                                        _mm256_cvtepu8_epi16(_mm256_castsi256_si128(d)), oLow);
         const __m256i hi = layerX16<M>(_mm256_cvtepu8_epi16(_mm256_extracti128_si256(l, 1)),
                                        _mm256_cvtepu8_epi16(_mm256_extracti128_si256(d, 1)), oHigh);
-        _mm256_storeu_si256(out, _mm256_permute4x64_epi64(_mm256_packus_epi16(lo, hi), 0xD8));
+        return _mm256_permute4x64_epi64(_mm256_packus_epi16(lo, hi), 0xD8);
     };
     uint32_t i = 0;
-    for (; i + 8 <= count; i += 8)
-        eight(dst + 4 * i, layer + (Solid ? 0 : 4 * i), cover != nullptr ? cover + i : nullptr);
-    if (i == count) return;
-    alignas(32) uint8_t d[32] = {}, l[32] = {};
-    uint8_t c[8] = {};
-    for (uint32_t p = i; p < count; ++p) { // a pixel at a time: fixed-size moves
-        std::memcpy(d + 4 * (p - i), dst + 4 * p, 4);
-        std::memcpy(l + 4 * (p - i), layer + (Solid ? 4 * (p - i) : 4 * p), 4);
-        if (cover != nullptr) c[p - i] = cover[p];
+    for (; i + 8 <= count; i += 8) {
+        const __m256i l =
+            Solid ? solid : _mm256_loadu_si256(reinterpret_cast<const __m256i*>(layer + 4 * i));
+        if (!Solid && _mm256_testz_si256(l, alphaBytes)) continue; // nothing painted here
+        __m256i* out = reinterpret_cast<__m256i*>(dst + 4 * i);
+        _mm256_storeu_si256(
+            out, eight(l, _mm256_loadu_si256(out), cover != nullptr ? cover + i : nullptr));
     }
-    eight(d, l, cover != nullptr ? c : nullptr);
-    for (uint32_t p = i; p < count; ++p)
-        std::memcpy(dst + 4 * p, d + 4 * (p - i), 4);
+    if (i == count) return;
+    const __m256i lanes = _mm256_cmpgt_epi32(_mm256_set1_epi32(int32_t(count - i)),
+                                             _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    const __m256i l =
+        Solid ? solid : _mm256_maskload_epi32(reinterpret_cast<const int*>(layer + 4 * i), lanes);
+    if (_mm256_testz_si256(l, _mm256_and_si256(alphaBytes, lanes))) return;
+    uint8_t c[8] = {};
+    for (uint32_t p = i; p < count && cover != nullptr; ++p)
+        c[p - i] = cover[p];
+    int* out = reinterpret_cast<int*>(dst + 4 * i);
+    _mm256_maskstore_epi32(out, lanes, eight(l, _mm256_maskload_epi32(out, lanes), c));
 }
 
 /// NChannel8 pixels of n bytes (2 <= n <= 16) taken sixteen bytes at a time: the floor(16 / n)
