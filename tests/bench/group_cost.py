@@ -13,9 +13,8 @@ writes OUT_DIR/<variant>.json for each variant:
   knockout   every run in a knockout group, painting at opacity 0.9
   nonisolated every run in a non-isolated Multiply group
 
-SIZE (default 1): the paints a group holds. A Normal group of one paint (opacity, knockout) is
-drawn as that paint with the group's opacity (the planner folds it); every other group takes a
-layer. Runs stop
+SIZE (default 1): the paints a group holds. A group of one paint is drawn as that paint with
+the group's mode and opacity (the planner folds it); with more, it takes a layer. Runs stop
 at anything that is not a paint, so a group never spans a clip or another group.
 
 Bounds are the control-point boxes of the paths (M, L, C, Q, Z commands) through the command's

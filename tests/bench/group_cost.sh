@@ -8,8 +8,8 @@
 # Usage: tests/bench/group_cost.sh [BUILD_DIR]     (default: build)
 # Environment: SCENE (default ../shared/scenes/tiger.svg), WIDTH x HEIGHT (1920 x 1080),
 #              ROUNDS (3), ITERATIONS (9), COLOR (rgb; or cmyk), SIZE (1: the paints each
-#              group holds; a Normal group of one is folded into its paint, so SIZE=4 measures
-#              the layers of opacity and knockout groups too).
+#              group holds; a group of one is folded into its paint, so SIZE=4 measures
+#              layers).
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"

@@ -465,13 +465,14 @@ void layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst, con
 /// r' = div255(s'·d') byte by byte. Inks are Yr = Ys·Yd already; for alpha,
 /// 255 − div255((255 − A)(255 − Ad)) = A + Ad − div255(A·Ad) exactly (the integer terms do not
 /// move the rounding), the union. So the bytes are multiplyLayerRow8's, and no byte needs
-/// another's: no pixel alignment, any n. `src`: the layer's `count` pixels; with `solid`, the
-/// one pixel, already in this primed form (Ys, alpha 255 − A), for every pixel. A transparent
-/// layer is all 255 primed (Y = 255, 255 − 0): r' = d', skipped.
-void multiplyBytesAvx2(uint8_t* dst, const uint8_t* src, bool solid, uint32_t n, uint32_t count) {
-    // Per byte, whether it is an alpha byte, and the solid pixel primed: n-periodic, read from
-    // the phase a 32-byte block starts at. The masks are built once per n, the solid pattern
-    // once per color a thread meets in a row (a paint's spans are one color).
+/// another's: no pixel alignment, any n. `src`: the layer's `count` pixels; or, where
+/// `pattern` is not null, one pixel for all in this primed form (Ys, alpha 255 − A) as
+/// primedPattern lays it out. A transparent layer is all 255 primed (Y = 255, 255 − 0):
+/// r' = d', skipped.
+void multiplyBytesAvx2(uint8_t* dst, const uint8_t* src, const uint8_t* pattern, uint32_t n,
+                       uint32_t count) {
+    // Per byte, whether it is an alpha byte: n-periodic, read from the phase a 32-byte block
+    // starts at, built once per n.
     struct Periodic {
         alignas(32) uint8_t bytes[32 + 64];
     };
@@ -483,15 +484,7 @@ void multiplyBytesAvx2(uint8_t* dst, const uint8_t* src, bool solid, uint32_t n,
         return masks;
     }();
     const uint8_t* alphaMask = kAlphaMasks[n].bytes;
-    thread_local Periodic pattern;
-    thread_local uint8_t patternOf[64];
-    thread_local uint32_t patternSize = 0;
-    if (solid && (patternSize != n || std::memcmp(patternOf, src, n) != 0)) {
-        std::memcpy(patternOf, src, n);
-        patternSize = n;
-        for (uint32_t b = 0, c = 0; b < 32 + n; ++b, c = c + 1 == n ? 0 : c + 1)
-            pattern.bytes[b] = src[c];
-    }
+    const bool solid = pattern != nullptr;
     const size_t end = size_t(count) * n;
     const uint32_t step = 32 % n;
     const __m256i ones = _mm256_set1_epi8(-1);
@@ -499,7 +492,7 @@ void multiplyBytesAvx2(uint8_t* dst, const uint8_t* src, bool solid, uint32_t n,
         const __m256i primed =
             _mm256_loadu_si256(reinterpret_cast<const __m256i*>(alphaMask + phase));
         const __m256i l =
-            solid ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pattern.bytes + phase))
+            solid ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pattern + phase))
                   : _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(from)),
                                      primed);
         if (!solid && _mm256_testc_si256(l, ones)) return; // the layer is empty here
@@ -532,6 +525,18 @@ void multiplyBytesAvx2(uint8_t* dst, const uint8_t* src, bool solid, uint32_t n,
     block(d, l, phase);
     for (size_t b = 0; b < rest; ++b)
         dst[offset + b] = d[b];
+}
+
+/// A solid layer pixel primed for multiplyBytesAvx2 (scaled by `opacity`: Ys per ink, 255 − A
+/// for alpha), repeated over 32 + n bytes so that a block can start at any phase.
+void primedPattern(const uint8_t* pixel, uint32_t n, int32_t opacity, uint8_t* out) {
+    const int32_t alpha = pixel[n - 1], a = div255(alpha * opacity);
+    for (uint32_t c = 0; c + 1 < n; ++c)
+        out[c] =
+            uint8_t(div255(std::max(0, int32_t(pixel[c]) - (255 - alpha)) * opacity) + 255 - a);
+    out[n - 1] = uint8_t(255 - a);
+    for (uint32_t b = n; b < 32 + n; ++b)
+        out[b] = out[b - n];
 }
 
 /// compositeComplementedLayerN for NChannel8 (n <= 16), a 16-byte chunk at a time: the same
@@ -675,14 +680,10 @@ void layerRow(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst, const u
                 // A product of bytes where every pixel's factor is known without its cover: a
                 // layer at opacity 255, or one color at one opacity (primed once).
                 if (vector && cover == nullptr && (solid || o == 255)) {
-                    if (!solid) return multiplyBytesAvx2(dst, layer, false, n, count);
-                    uint8_t primed[64];
-                    const int32_t alpha = layer[n - 1], a = div255(alpha * o);
-                    for (uint32_t c = 0; c + 1 < n; ++c)
-                        primed[c] = uint8_t(
-                            div255(std::max(0, int32_t(layer[c]) - (255 - alpha)) * o) + 255 - a);
-                    primed[n - 1] = uint8_t(255 - a);
-                    return multiplyBytesAvx2(dst, primed, true, n, count);
+                    if (!solid) return multiplyBytesAvx2(dst, layer, nullptr, n, count);
+                    alignas(32) uint8_t pattern[32 + 64];
+                    primedPattern(layer, n, o, pattern);
+                    return multiplyBytesAvx2(dst, nullptr, pattern, n, count);
                 }
             }
             if constexpr (!NChannel) {
@@ -790,6 +791,71 @@ void compositePaintSpan8(const PixelCodec& codec, dl::BlendMode mode, const Surf
     uint8_t pixel[64];
     surfaceFromSource8(codec, color, 1, pixel);
     layerRow(codec, mode, row.pixels, pixel, true, count, cover, nullptr);
+}
+
+// ---- SolidPaint8 ------------------------------------------------------------------------
+
+/// What SolidPaint8 calls: the loops of one mode and layout, chosen when it is made.
+struct SolidPaint8::Loops {
+    template <BlendMode M, bool NChannel, uint32_t Channels>
+    static void span(const SolidPaint8& p, uint8_t* dst, uint32_t count, uint8_t cover) {
+        if (count == 0 || p.mPixel[p.mBytes - 1] == 0) return;
+#if defined(__AVX2__)
+        if constexpr (NChannel && M == BlendMode::kMultiply)
+            if (cover == 255) return multiplyBytesAvx2(dst, nullptr, p.mPattern, p.mBytes, count);
+        if constexpr (!NChannel) {
+            return layerRowRgbaAvx2<M, true>(dst, p.mChunk, count, cover, nullptr);
+        } else if (p.mChunks != nullptr) {
+            return layerRowNChannelAvx2<M, true, Channels>(
+                *static_cast<const NChannelChunks*>(p.mChunks), p.mBytes, dst, p.mChunk, count,
+                cover, nullptr);
+        }
+#endif
+        layerRow(p.mCodec, M, dst, p.mPixel, true, count, cover, nullptr);
+    }
+    template <BlendMode M, bool NChannel, uint32_t Channels>
+    static void cells(const SolidPaint8& p, uint8_t* dst, const uint8_t* cover, uint32_t count) {
+        if (count == 0 || p.mPixel[p.mBytes - 1] == 0) return;
+#if defined(__AVX2__)
+        if constexpr (!NChannel) {
+            return layerRowRgbaAvx2<M, true>(dst, p.mChunk, count, 255, cover);
+        } else if (p.mChunks != nullptr) {
+            return layerRowNChannelAvx2<M, true, Channels>(
+                *static_cast<const NChannelChunks*>(p.mChunks), p.mBytes, dst, p.mChunk, count, 255,
+                cover);
+        }
+#endif
+        layerRow(p.mCodec, M, dst, p.mPixel, true, count, 255, cover);
+    }
+};
+
+SolidPaint8::SolidPaint8(const PixelCodec& codec, dl::BlendMode mode, const uint8_t* color)
+    : mCodec(codec), mBytes(codec.pixelBytes()) {
+    surfaceFromSource8(codec, color, 1, mPixel);
+    withIntegerMode(mode, [&]<BlendMode M>() {
+        withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
+            mSpan = &Loops::span<M, NChannel, Channels>;
+            mCells = &Loops::cells<M, NChannel, Channels>;
+#if defined(__AVX2__)
+            // The vector loops' solid layer: eight RGBA pixels, or the whole pixels of one
+            // NChannel chunk; Multiply's full-cover runs take the primed pattern.
+            if constexpr (!NChannel) {
+                for (uint32_t p = 0; p < 8; ++p)
+                    std::memcpy(mChunk + 4 * p, mPixel, 4);
+            } else if (mBytes <= 16) {
+                withChunks(mBytes, codec.layout().process, render::blend::appliesToSpots(M),
+                           [&](const NChannelChunks& k) {
+                               // The tables of the CMYK process inks outlive every paint.
+                               if (codec.layout().process == 4) mChunks = &k;
+                           });
+                for (uint32_t p = 0; p < 16 / mBytes; ++p)
+                    std::memcpy(mChunk + p * mBytes, mPixel, mBytes);
+            }
+            if constexpr (NChannel && M == BlendMode::kMultiply)
+                primedPattern(mPixel, mBytes, 255, mPattern);
+#endif
+        });
+    });
 }
 
 void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t count,

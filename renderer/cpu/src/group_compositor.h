@@ -138,6 +138,35 @@ void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const Surfa
 void compositePaintSpan8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
                          uint32_t count, const uint8_t* color, uint8_t cover);
 
+/// A solid color composited with one mode in integers (8-bit formats), its loops chosen once
+/// for the paint: what a paint's spans and runs of edge cells go through on a plain surface row
+/// (hasIntegerPaint and not a knockout group's). The bytes of compositePaintSpan8 and of
+/// compositePaintRow8 with a solid source.
+class SolidPaint8 {
+  public:
+    /// `color`: the solid color in source form. Precondition: hasIntegerBlend(mode).
+    SolidPaint8(const PixelCodec& codec, dl::BlendMode mode, const uint8_t* color);
+    /// `count` pixels at `dst`, every one covered by `cover`.
+    void span(uint8_t* dst, uint32_t count, uint8_t cover) const {
+        mSpan(*this, dst, count, cover);
+    }
+    /// `count` pixels at `dst`, pixel i covered by cover[i].
+    void cells(uint8_t* dst, const uint8_t* cover, uint32_t count) const {
+        mCells(*this, dst, cover, count);
+    }
+
+  private:
+    struct Loops;
+    PixelCodec mCodec;
+    uint32_t mBytes;
+    void (*mSpan)(const SolidPaint8&, uint8_t*, uint32_t, uint8_t) = nullptr;
+    void (*mCells)(const SolidPaint8&, uint8_t*, const uint8_t*, uint32_t) = nullptr;
+    const void* mChunks = nullptr;       ///< the vector loops' chunk tables, where they apply
+    uint8_t mPixel[64] = {};             ///< the color in surface form
+    alignas(32) uint8_t mChunk[32] = {}; ///< the vector loops' solid layer
+    alignas(32) uint8_t mPattern[32 + 64] = {}; ///< NChannel Multiply: the primed pattern
+};
+
 /// An isolated knockout group's element at full coverage replaces what is there (§11.4.6,
 /// f = 1): `count` pixels of `row` (8-bit) set to the solid `color` (source form), stored in
 /// surface form. Precondition: hasIntegerPaint(mode, row, 0) with row.knockout.

@@ -4,6 +4,7 @@
 #include "tessera/render/composite_n.h"
 
 #include <cstring>
+#include <optional>
 
 namespace tessera::cpu {
 namespace {
@@ -167,26 +168,38 @@ class GeneralSink final : public CoverageSink {
           mOriginY(originY), mClip(clip), mClipStride(clipStride), mShadeRow(shadeRow),
           mSource(source), mShape(shape), mColorBytes(color) {
         if (color != nullptr) tile.codec().loadSource(color, mColor);
+        // A solid color over a plain surface (one layer for the whole paint) in integers: its
+        // loops chosen once, here.
+        const SurfaceRow row = tile.surfaceRow(0, 0);
+        if (color != nullptr && tile.codec().eightBit() && !row.knockout &&
+            hasIntegerPaint(mode, row, keepInks))
+            mSolid.emplace(tile.codec(), mode, color);
     }
 
     void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
+        if (mSolid && mClip == nullptr)
+            return mSolid->span(mTile.surfaceRow(y, x0).pixels, x1 - x0, uint8_t(coverage));
         if (mClip == nullptr && mShading == nullptr && mTile.codec().eightBit()) {
-            // A solid color's run in integers: one pixel of it for the whole run; inside an
-            // isolated knockout group a fully covered run replaces what is there.
+            // Inside an isolated knockout group a fully covered run replaces what is there.
             const SurfaceRow row = mTile.surfaceRow(y, x0);
-            if (hasIntegerPaint(mMode, row, mKeepInks)) {
-                if (!row.knockout)
-                    return compositePaintSpan8(mTile.codec(), mMode, row, x1 - x0, mColorBytes,
-                                               uint8_t(coverage));
-                if (coverage == 255)
-                    return fillKnockoutSpan8(mTile.codec(), row, x1 - x0, mColorBytes);
-            }
+            if (row.knockout && coverage == 255 && hasIntegerPaint(mMode, row, mKeepInks))
+                return fillKnockoutSpan8(mTile.codec(), row, x1 - x0, mColorBytes);
         }
         std::memset(mCoverage, int(coverage), x1 - x0);
         cells(y, x0, x1 - x0, mCoverage);
     }
 
     void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
+        const uint8_t* clip = mClip ? mClip + size_t(y) * mClipStride + x0 : nullptr;
+        if (mSolid) {
+            const uint8_t* cover = coverage;
+            if (clip) {
+                for (uint32_t i = 0; i < count; ++i)
+                    mClipped[i] = uint8_t(render::div255(coverage[i] * clip[i]));
+                cover = mClipped;
+            }
+            return mSolid->cells(mTile.surfaceRow(y, x0).pixels, cover, count);
+        }
         const PixelCodec& codec = mTile.codec();
         const uint32_t n = codec.channels(), bytes = codec.pixelBytes();
         if (mSource.size() < size_t(count) * n) mSource.resize(size_t(count) * n);
@@ -195,7 +208,6 @@ class GeneralSink final : public CoverageSink {
             if (mShadeRow.size() < size_t(count) * bytes) mShadeRow.resize(size_t(count) * bytes);
             mShading->shadeRow(mOriginX + float(x0), mOriginY + float(y), count, mShadeRow.data());
         }
-        const uint8_t* clip = mClip ? mClip + size_t(y) * mClipStride + x0 : nullptr;
         if (codec.eightBit()) {
             // 8-bit: what the integer compositor does (most blend modes, knockout elements)
             // goes there.
@@ -245,7 +257,8 @@ class GeneralSink final : public CoverageSink {
     float mColor[64] = {};
     const uint8_t* mColorBytes; ///< the solid color in source form, or null with a shading
     uint8_t mCoverage[4096];
-    uint8_t mClipped[4096]; ///< coverage × clip, for the integer path
+    uint8_t mClipped[4096];            ///< coverage × clip, for the integer path
+    std::optional<SolidPaint8> mSolid; ///< a solid color in integers over a plain surface
 };
 
 /// NChannel policies with the channel count fixed at compile time for CMYK and up to four spots

@@ -751,8 +751,8 @@ bool SceneGeometry::planGroups(uint32_t first, uint32_t count, bool rootIsolated
     //   when being isolated would change nothing for its contents and its parent is not a
     //   knockout group (which knocks out by the group's shape as one element, not by each
     //   element's); and a group that paints nothing.
-    // - Folded (foldGroup): a Normal group of one paint is that paint drawn with the group's
-    //   opacity; its begin and end are elided.
+    // - Folded (foldGroup): a group of one paint is that paint drawn with the group's mode
+    //   and opacity; its begin and end are elided.
     // Paints of an elided group count as its parent's, so nested groups of one paint fold one
     // into the next.
     struct Open {
@@ -822,25 +822,20 @@ bool SceneGeometry::planGroups(uint32_t first, uint32_t count, bool rootIsolated
 
 bool SceneGeometry::foldGroup(const dl::Group& g, const PreparedCommand& begin,
                               PreparedCommand& paint) {
-    // Group G (Normal, opacity q) holds one paint P. Isolated (or planned so), G's layer is P
+    // Group G (mode B, opacity q) holds one paint P. Isolated (or planned so), G's layer is P
     // over transparent, which is P itself whatever P's mode (with αb = 0 the basic formula of
-    // §11.3.6 gives the source), with P's shape and alpha; compositing it with Normal and q is
-    // P drawn with Normal and alpha α·q (§11.4.8, §11.6.4.4: q multiplies the source's alpha,
+    // §11.3.6 gives the source), with P's shape and alpha; compositing it with B and q is P
+    // drawn with mode B and alpha α·q (§11.4.8, §11.6.4.4: q multiplies the source's alpha,
     // not its shape). Knockout changes nothing for one element (§11.4.6: its initial backdrop
-    // is the backdrop). Non-isolated with P blending, G must be opaque to leave P as it is.
-    // Not folded: a group with a blend mode of its own (folded, P would blend pixel by pixel
-    // with its antialiased edges in short runs; the layer blends once over the group's bounds,
-    // which the CPU backend does faster: tiger with every paint in a Multiply group, CMYK,
-    // 14.2 ms folded against 12.3 ms layered), a soft mask (it needs the group's result), a
-    // group inside a knockout group (the group's shape is not P's scaled alpha there),
-    // overprint (it keeps the layer's inks, not the backdrop's), and a group blending in RGB
-    // in NChannel output (its colors convert through RGB). q < 1 needs a solid color to scale.
-    if (g.blend != dl::BlendMode::kNormal || g.softMask != dl::kNone || paint.keepInks != 0 ||
-        blendsInRgb(g))
-        return false;
-    dl::BlendMode mode = dl::BlendMode::kNormal;
+    // is the backdrop). Non-isolated with P blending, G must be Normal and opaque to leave P
+    // as it is. Not folded: a soft mask (it needs the group's result), a group inside a
+    // knockout group (the group's shape is not P's scaled alpha there), overprint (it keeps
+    // the layer's inks, not the backdrop's), and a group blending in RGB in NChannel output
+    // (its colors convert through RGB). q < 1 needs a solid color to scale.
+    if (g.softMask != dl::kNone || paint.keepInks != 0 || blendsInRgb(g)) return false;
+    dl::BlendMode mode = g.blend;
     if (begin.nonIsolated) {
-        if (g.opacity != 1.0f) return false;
+        if (g.blend != dl::BlendMode::kNormal || g.opacity != 1.0f) return false;
         mode = paint.blend;
     }
     if (g.opacity != 1.0f) {

@@ -128,8 +128,9 @@ TEST(GroupCompositor, IntegerPaintsMatchTheFloatPath) {
 
 TEST(GroupCompositor, APaintRowGivesTheBytesOfTheScalarLoop) {
     // compositePaintRow8 over long rows (its vector loops with a cover byte per pixel; runs of
-    // one cover, single cells and zero covers; solid and shaded sources) against the scalar
-    // loop over the same pixels in surface form with the same covers.
+    // one cover, single cells and zero covers; solid and shaded sources), and a solid color's
+    // SolidPaint8 cells and spans, against the scalar loop over the same pixels in surface
+    // form with the same covers.
     struct Layout {
         render::PixelFormat format;
         uint32_t channels;
@@ -170,6 +171,21 @@ TEST(GroupCompositor, APaintRowGivesTheBytesOfTheScalarLoop) {
                                                      count, 255, cover.data());
                     ASSERT_EQ(fast, scalar) << "mode " << m << ", " << n << " channels, " << count
                                             << " pixels" << (shaded ? ", shaded" : ", solid");
+                    if (shaded) continue;
+                    // The same color as a SolidPaint8: its cells, and its spans at one cover.
+                    const SolidPaint8 paint(codec, mode, solid.data());
+                    std::vector<uint8_t> cells = backdrop;
+                    paint.cells(cells.data(), cover.data(), count);
+                    ASSERT_EQ(cells, scalar) << "mode " << m << ", " << n << " channels, cells";
+                    for (const uint8_t one : {uint8_t(255), uint8_t(97), uint8_t(0)}) {
+                        std::vector<uint8_t> span = backdrop, reference = backdrop;
+                        const std::vector<uint8_t> covers(count, one);
+                        paint.span(span.data(), count, one);
+                        detail::compositeLayerRow8Scalar(codec, mode, reference.data(),
+                                                         surface.data(), count, 255, covers.data());
+                        ASSERT_EQ(span, reference)
+                            << "mode " << m << ", " << n << " channels, span at " << int(one);
+                    }
                 }
         }
     }

@@ -919,17 +919,17 @@ const scene::PreparedCommand& firstPaint(const scene::SceneGeometry& geometry) {
     return geometry.command(0);
 }
 
-TEST(GroupPlan, ANormalGroupOfOnePaintIsThatPaintWithTheGroupsOpacity) {
+TEST(GroupPlan, AGroupOfOnePaintIsThatPaintWithTheGroupsModeAndOpacity) {
     // Isolated, opacity .5: the paint at alpha .8 × .5; its own Screen does not matter over
-    // the transparent layer.
+    // the transparent layer, the group's Multiply does.
     Page page;
-    page.all({0, 1, 0}).begin(true, false, BlendMode::kNormal, 0.5f);
+    page.all({0, 1, 0}).begin(true, false, BlendMode::kMultiply, 0.5f);
     page.rect(2, 2, 9, 9, {1, 0, 0}, 0.8f, BlendMode::kScreen).end();
     auto geometry = prepare(page.build());
     ASSERT_TRUE(geometry);
     EXPECT_TRUE(noLayers(*geometry));
     const scene::PreparedCommand& paint = geometry->command(2);
-    EXPECT_EQ(paint.blend, BlendMode::kNormal);
+    EXPECT_EQ(paint.blend, BlendMode::kMultiply);
     EXPECT_EQ(geometry->color(paint.paint)[3], 102); // .4 × 255
     // Nested groups of one paint fold one into the next: opacities multiply; knockout groups
     // and groups that paint nothing take no layer either.
@@ -954,10 +954,6 @@ TEST(GroupPlan, GroupsWhoseResultIsNotOnePaintKeepTheirLayer) {
         auto geometry = prepare(page.build(), std::move(layout));
         return geometry && !noLayers(*geometry);
     };
-    Page multiply; // a mode of its own: the layer blends once over the group's bounds
-    multiply.all({0, 1, 0}).begin(true, false, BlendMode::kMultiply);
-    multiply.rect(2, 2, 9, 9, {1, 0, 0}).end();
-    EXPECT_TRUE(layered(multiply));
     Page two; // two paints: the second composites over the first inside the layer
     two.begin(true, false, BlendMode::kNormal, 0.5f).all({1, 0, 0}).all({0, 0, 1}, 0.5f).end();
     EXPECT_TRUE(layered(two));

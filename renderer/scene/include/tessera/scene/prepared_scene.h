@@ -257,9 +257,9 @@ class SceneGeometry final : public render::PreparedList {
     bool planGroups(uint32_t first, uint32_t count, bool rootIsolated);
     /// Group nesting of the main list (layers beside the tile).
     void countNesting();
-    /// planGroups: draws Normal group `g` (its prepared `begin`) of the one paint `paint` as
-    /// that paint with the group's opacity, when the pixels agree; false, changing nothing,
-    /// when they may not or the layer is faster.
+    /// planGroups: draws group `g` (its prepared `begin`) of the one paint `paint` as that
+    /// paint with the group's mode and opacity, when the pixels agree; false, changing
+    /// nothing, when they may not.
     bool foldGroup(const dl::Group& g, const PreparedCommand& begin, PreparedCommand& paint);
     /// NChannel output: group `g` blends in RGB (its space is gray or RGB; PreparedRgbGroup).
     bool blendsInRgb(const dl::Group& g) const;
