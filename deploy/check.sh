@@ -12,6 +12,30 @@ TESSERA_PRESET="${TESSERA_PRESET:-ci}" tessera_build
 tessera_log "running tests"
 (cd "$TESSERA_ROOT/build" && ctest --output-on-failure -j "${TESSERA_JOBS:-$(nproc)}" "$@")
 
+# Runs a fuzzer (its arguments after NAME and TAIL) in build/fuzz and prints the last TAIL lines
+# of its output. LeakSanitizer's own stop-the-world tracer sometimes crashes ("Tracer caught
+# signal 11", google/sanitizers#1353): that run found nothing and checked nothing, so it runs
+# once more. Any finding, or a second failure, fails the check.
+run_fuzzer() {
+    local name="$1" tail_lines="$2"
+    shift 2
+    local log="$TESSERA_ROOT/build/fuzz/$name.log"
+    for attempt in 1 2; do
+        if (cd "$TESSERA_ROOT/build/fuzz" &&
+            LSAN_OPTIONS="suppressions=$TESSERA_ROOT/tests/fuzz/lsan.supp" "$@" >"$log" 2>&1); then
+            tail -n "$tail_lines" "$log"
+            return 0
+        fi
+        if [ "$attempt" = 1 ] && grep -q "Tracer caught signal" "$log" &&
+            ! grep -q "ERROR: \(AddressSanitizer\|LeakSanitizer: detected\|libFuzzer\|UndefinedBehaviorSanitizer\)" "$log"; then
+            tessera_log "$name: LeakSanitizer's tracer crashed (no finding); running it again"
+            continue
+        fi
+        tail -n 40 "$log"
+        return 1
+    done
+}
+
 fuzz_seconds="${TESSERA_FUZZ_SECONDS:-60}"
 if [ "$fuzz_seconds" -gt 0 ]; then
     tessera_log "fuzzing the wire decoders for ${fuzz_seconds}s (preset fuzz, clang)"
@@ -22,10 +46,8 @@ if [ "$fuzz_seconds" -gt 0 ]; then
     rm -rf "$corpus" && mkdir -p "$corpus"
     "$fuzz_bin/tessera_wire_fuzz_seeds" "$corpus"
     # Leaks inside OpenImageIO (tests/fuzz/lsan.supp) are not ours to fix; any other leak fails.
-    (cd "$TESSERA_ROOT/build/fuzz" &&
-        LSAN_OPTIONS="suppressions=$TESSERA_ROOT/tests/fuzz/lsan.supp" \
-        "$fuzz_bin/tessera_wire_fuzz" -max_total_time="$fuzz_seconds" \
-        -print_final_stats=1 "$corpus" 2>&1 | tail -n 15)
+    run_fuzzer wire_fuzz 15 "$fuzz_bin/tessera_wire_fuzz" -max_total_time="$fuzz_seconds" \
+        -print_final_stats=1 "$corpus"
     svg_seconds="${TESSERA_SVG_FUZZ_SECONDS:-30}"
     svg_corpus="$TESSERA_ROOT/build/fuzz/svg-corpus"
     rm -rf "$svg_corpus" && mkdir -p "$svg_corpus"
@@ -35,9 +57,7 @@ if [ "$fuzz_seconds" -gt 0 ]; then
     fi
     cp "$TESSERA_ROOT/deploy/samples/"*.svg "$svg_corpus/" 2>/dev/null || true
     tessera_log "fuzzing the SVG front end for ${svg_seconds}s ($(ls "$svg_corpus" | wc -l) seeds)"
-    (cd "$TESSERA_ROOT/build/fuzz" &&
-        LSAN_OPTIONS="suppressions=$TESSERA_ROOT/tests/fuzz/lsan.supp" \
-        "$fuzz_bin/tessera_svg_fuzz" -max_total_time="$svg_seconds" -rss_limit_mb=4096 \
-        -print_final_stats=1 "$svg_corpus" 2>&1 | tail -n 8)
+    run_fuzzer svg_fuzz 8 "$fuzz_bin/tessera_svg_fuzz" -max_total_time="$svg_seconds" \
+        -rss_limit_mb=4096 -print_final_stats=1 "$svg_corpus"
 fi
 tessera_log "all tests passed"

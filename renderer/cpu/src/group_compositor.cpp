@@ -330,7 +330,8 @@ inline __m128i premultipliedBytes(__m128i y, __m128i alpha, const NChannelChunks
 /// pixel alpha, y the destination's, o the opacity of each byte's pixel in 16-bit lanes
 /// (`uniform`, or where `cover` is not null the pixel's cover byte); it returns the
 /// destination's new bytes. Chunks where
-/// the source painted nothing are skipped. Each chunk's destination is loaded before the
+/// the source painted nothing are skipped, unless `Solid` (a knockout element paints even
+/// where it is transparent). Each chunk's destination is loaded before the
 /// previous chunk is stored, which overlaps it by the bytes past the whole pixels: a load after
 /// an overlapping store waits for that store to land (it cannot be forwarded). The last pixels,
 /// fewer than 16 bytes, go as one chunk through a copy padded with transparent source pixels.
@@ -393,7 +394,7 @@ void forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8
     }
     const __m128i lv = _mm_load_si128(from(l, 0));
     const __m128i aL = _mm_shuffle_epi8(lv, k.alpha);
-    if (_mm_testz_si128(aL, aL)) return;
+    if (!Solid && _mm_testz_si128(aL, aL)) return;
     _mm_store_si128(at(d, 0), chunk(lv, aL, _mm_load_si128(at(d, 0)), opacity(pixel)));
     for (size_t b = 0; b < rest; b += n)
         std::memcpy(dst + done + b, d + b, n);
@@ -525,6 +526,37 @@ void multiplyBytesAvx2(uint8_t* dst, const uint8_t* src, const uint8_t* pattern,
     block(d, l, phase);
     for (size_t b = 0; b < rest; ++b)
         dst[offset + b] = d[b];
+}
+
+/// knockoutRow8 for NChannel8 (n <= 16) and a solid color, a 16-byte chunk at a time: the same
+/// bytes, the whole row. `chunk`: the color's whole pixels in source form, one chunk's worth.
+/// With f each pixel's cover, r = s·f + (1 − f)·d in premultiplied form, αr likewise and each
+/// ink at most αr; f = 0 leaves the pixel (r = d). Chunks are never skipped: a transparent
+/// element still knocks out.
+template <uint32_t Channels>
+void knockoutRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
+                             const uint8_t* chunk, uint32_t count, const uint8_t* cover) {
+    const __m256i k255 = _mm256_set1_epi16(255);
+    forEachChunk<true, Channels>(
+        k, n, dst, chunk, count, 255, cover, [&](__m128i l, __m128i aL, __m128i y, __m256i o) {
+            const __m128i ad8 = _mm_shuffle_epi8(y, k.alpha);
+            const __m256i keep = _mm256_sub_epi16(k255, o);
+            const __m256i d = _mm256_cvtepu8_epi16(premultipliedBytes(y, ad8, k));
+            const __m256i t =
+                _mm256_add_epi16(div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(l), o)),
+                                 div255x16(_mm256_mullo_epi16(d, keep)));
+            const __m256i ra =
+                _mm256_add_epi16(div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o)),
+                                 div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(ad8), keep)));
+            const __m256i r = _mm256_min_epu16(t, ra);
+            // Back to surface form: inks r + (255 − αr), alpha αr.
+            const __m256i offset =
+                _mm256_andnot_si256(_mm256_cvtepi8_epi16(k.alphaBytes), _mm256_sub_epi16(k255, ra));
+            const __m256i result = _mm256_add_epi16(r, offset);
+            const __m128i packed = _mm_packus_epi16(_mm256_castsi256_si128(result),
+                                                    _mm256_extracti128_si256(result, 1));
+            return _mm_blendv_epi8(packed, y, k.unusedBytes);
+        });
 }
 
 /// A solid layer pixel primed for multiplyBytesAvx2 (scaled by `opacity`: Ys per ink, 255 − A
@@ -731,6 +763,13 @@ void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* ds
     layerRow(codec, mode, dst, layer, false, count, opacity, nullptr);
 }
 
+void detail::compositeKnockoutRow8Scalar(const PixelCodec& codec, uint8_t* dst, const uint8_t* src,
+                                         size_t srcStep, const uint8_t* cover, uint32_t count) {
+    withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
+        knockoutRow8<NChannel, Channels>(codec.channels(), dst, src, srcStep, cover, count);
+    });
+}
+
 void detail::compositeLayerRow8Scalar(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
                                       const uint8_t* layer, uint32_t count, uint32_t opacity,
                                       const uint8_t* cover) {
@@ -764,6 +803,22 @@ void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const Surfa
                         uint32_t count, const uint8_t* src, size_t srcStep, const uint8_t* cover) {
     if (row.knockout)
         return withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
+#if defined(__AVX2__)
+            const uint32_t n = codec.pixelBytes();
+            if constexpr (NChannel) {
+                // A solid color's whole pixels for every chunk; the chunk tables of Normal.
+                if (srcStep == 0 && n <= 16)
+                    return withChunks(
+                        n, codec.layout().process, false, [&](const NChannelChunks& k) {
+                            alignas(16) uint8_t chunk[16] = {};
+                            const uint32_t size = channelCount<Channels>(n);
+                            for (uint32_t p = 0; p < k.pixels && (p + 1) * size <= 16; ++p)
+                                std::memcpy(chunk + p * size, src, size);
+                            knockoutRowNChannelAvx2<Channels>(k, n, row.pixels, chunk, count,
+                                                              cover);
+                        });
+            }
+#endif
             knockoutRow8<NChannel, Channels>(codec.channels(), row.pixels, src, srcStep, cover,
                                              count);
         });

@@ -182,6 +182,11 @@ void compositeLayerRow8Scalar(const PixelCodec& codec, dl::BlendMode mode, uint8
                               const uint8_t* layer, uint32_t count, uint32_t opacity,
                               const uint8_t* cover = nullptr);
 
+/// compositePaintRow8's scalar loop for an isolated knockout group's element: the bytes its
+/// vector loop must give.
+void compositeKnockoutRow8Scalar(const PixelCodec& codec, uint8_t* dst, const uint8_t* src,
+                                 size_t srcStep, const uint8_t* cover, uint32_t count);
+
 template <typename T> inline T sampleAt(const uint8_t* pixel, uint32_t c) {
     T v;
     std::memcpy(&v, pixel + c * sizeof(T), sizeof(T));

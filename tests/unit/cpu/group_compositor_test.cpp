@@ -171,6 +171,20 @@ TEST(GroupCompositor, APaintRowGivesTheBytesOfTheScalarLoop) {
                                                      count, 255, cover.data());
                     ASSERT_EQ(fast, scalar) << "mode " << m << ", " << n << " channels, " << count
                                             << " pixels" << (shaded ? ", shaded" : ", solid");
+                    if (m == 0) {
+                        // An isolated knockout group's element: the lerp by each cover.
+                        std::vector<uint8_t> knocked = backdrop, reference = backdrop;
+                        SurfaceRow knockout;
+                        knockout.knockout = true;
+                        knockout.pixels = knocked.data();
+                        compositePaintRow8(codec, mode, knockout, count, source.data(),
+                                           shaded ? n : 0, cover.data());
+                        detail::compositeKnockoutRow8Scalar(codec, reference.data(), source.data(),
+                                                            shaded ? n : 0, cover.data(), count);
+                        ASSERT_EQ(knocked, reference)
+                            << n << " channels, knockout, " << count << " pixels"
+                            << (shaded ? ", shaded" : ", solid");
+                    }
                     if (shaded) continue;
                     // The same color as a SolidPaint8: its cells, and its spans at one cover.
                     const SolidPaint8 paint(codec, mode, solid.data());
