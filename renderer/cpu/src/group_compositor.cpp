@@ -226,12 +226,12 @@ template <BlendMode M> inline __m256i layerX16(__m256i layer, __m256i d, __m256i
     return _mm256_min_epu16(r, _mm256_shuffle_epi8(r, spread));
 }
 
-/// layerRow8 for RGBA, eight pixels at a time, the last ones (fewer than eight) through masked
-/// loads and stores (a lane is a pixel): the same bytes, the whole row. `Solid`: `layer` is
+/// layerRow8 for RGBA, eight pixels at a time, the last ones (fewer than eight) one at a time:
+/// the same bytes, the whole row. `Solid`: `layer` is
 /// eight pixels of one color, used for every eight. `cover`: as layerRow8's.
-template <BlendMode M, bool Solid = false>
-void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_t opacity,
-                      const uint8_t* cover) {
+template <BlendMode M, bool Solid, bool Covered>
+void layerRowRgbaAvx2Loop(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_t opacity,
+                          const uint8_t* cover) {
     const __m256i uniform = _mm256_set1_epi16(int16_t(opacity));
     const __m256i alphaBytes = _mm256_set1_epi32(int32_t(0xFF000000u));
     // Eight cover bytes to the words of pixels 0–3 and of pixels 4–7.
@@ -244,7 +244,7 @@ void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_
     // opacity): the new surface pixels.
     auto eight = [&](__m256i l, __m256i d, const uint8_t* covers) {
         __m256i oLow = uniform, oHigh = uniform;
-        if (cover != nullptr) {
+        if constexpr (Covered) {
             const __m128i c = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(covers));
             oLow = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(c, lowPixels));
             oHigh = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(c, highPixels));
@@ -261,20 +261,26 @@ void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_
             Solid ? solid : _mm256_loadu_si256(reinterpret_cast<const __m256i*>(layer + 4 * i));
         if (!Solid && _mm256_testz_si256(l, alphaBytes)) continue; // nothing painted here
         __m256i* out = reinterpret_cast<__m256i*>(dst + 4 * i);
-        _mm256_storeu_si256(
-            out, eight(l, _mm256_loadu_si256(out), cover != nullptr ? cover + i : nullptr));
+        _mm256_storeu_si256(out, eight(l, _mm256_loadu_si256(out), Covered ? cover + i : nullptr));
     }
     if (i == count) return;
-    const __m256i lanes = _mm256_cmpgt_epi32(_mm256_set1_epi32(int32_t(count - i)),
-                                             _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-    const __m256i l =
-        Solid ? solid : _mm256_maskload_epi32(reinterpret_cast<const int*>(layer + 4 * i), lanes);
-    if (_mm256_testz_si256(l, _mm256_and_si256(alphaBytes, lanes))) return;
-    uint8_t c[8] = {};
-    for (uint32_t p = i; p < count && cover != nullptr; ++p)
-        c[p - i] = cover[p];
-    int* out = reinterpret_cast<int*>(dst + 4 * i);
-    _mm256_maskstore_epi32(out, lanes, eight(l, _mm256_maskload_epi32(out, lanes), c));
+    // The last pixels (fewer than eight) in the scalar loop: masked stores are microcoded on
+    // some CPUs (AMD), and slower than a few pixels done one at a time. A solid layer's eight
+    // pixels serve them all.
+    render::blend::ChannelLayout layout;
+    layout.colors = 3;
+    layout.process = 3;
+    layerRow8<M, false, 4>(layout, 4, dst + 4 * i, layer + (Solid ? 0 : 4 * i), count - i, opacity,
+                           Covered ? cover + i : nullptr);
+}
+
+/// layerRowRgbaAvx2Loop with or without covers, the choice made once per row.
+template <BlendMode M, bool Solid = false>
+void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_t opacity,
+                      const uint8_t* cover) {
+    if (cover != nullptr)
+        return layerRowRgbaAvx2Loop<M, Solid, true>(dst, layer, count, opacity, cover);
+    layerRowRgbaAvx2Loop<M, Solid, false>(dst, layer, count, opacity, nullptr);
 }
 
 /// NChannel8 pixels of n bytes (2 <= n <= 16) taken sixteen bytes at a time: the floor(16 / n)
@@ -338,15 +344,15 @@ inline __m128i premultipliedBytes(__m128i y, __m128i alpha, const NChannelChunks
 /// Does the whole row. `Solid`: `src` is one chunk, the whole pixels of one color (a solid
 /// span), used for every chunk. `Channels`: n when fixed at compile time (the tail's copies
 /// are then fixed-size moves), else 0.
-template <bool Solid = false, uint32_t Channels = 0, typename F>
-void forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
-                  uint32_t count, int32_t uniform, const uint8_t* cover, F&& chunk) {
+template <bool Solid, uint32_t Channels, bool Covered, typename F>
+void forEachChunkLoop(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
+                      uint32_t count, int32_t uniform, const uint8_t* cover, F&& chunk) {
     n = channelCount<Channels>(n);
     const size_t end = size_t(count) * n;
     const __m256i same = _mm256_set1_epi16(int16_t(uniform));
     // The chunk's cover bytes (at most 8 pixels: n >= 2), read whole where 8 are there.
     auto opacity = [&](uint32_t i) {
-        if (cover == nullptr) return same;
+        if constexpr (!Covered) return same;
         __m128i c;
         if (i + 8 <= count) {
             c = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(cover + i));
@@ -398,6 +404,16 @@ void forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8
     _mm_store_si128(at(d, 0), chunk(lv, aL, _mm_load_si128(at(d, 0)), opacity(pixel)));
     for (size_t b = 0; b < rest; b += n)
         std::memcpy(dst + done + b, d + b, n);
+}
+
+/// forEachChunkLoop with or without covers, the choice made once per row.
+template <bool Solid = false, uint32_t Channels = 0, typename F>
+void forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
+                  uint32_t count, int32_t uniform, const uint8_t* cover, F&& chunk) {
+    if (cover != nullptr)
+        return forEachChunkLoop<Solid, Channels, true>(k, n, dst, src, count, uniform, cover,
+                                                       chunk);
+    forEachChunkLoop<Solid, Channels, false>(k, n, dst, src, count, uniform, nullptr, chunk);
 }
 
 /// layerRow8 for NChannel8 (n <= 16), a 16-byte chunk at a time: the same bytes as the scalar
