@@ -230,8 +230,8 @@ template <BlendMode M> inline __m256i layerX16(__m256i layer, __m256i d, __m256i
 /// the same bytes, the whole row. `Solid`: `layer` is
 /// eight pixels of one color, used for every eight. `cover`: as layerRow8's.
 template <BlendMode M, bool Solid, bool Covered>
-void layerRowRgbaAvx2Loop(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_t opacity,
-                          const uint8_t* cover) {
+[[gnu::flatten]] void layerRowRgbaAvx2Loop(uint8_t* dst, const uint8_t* layer, uint32_t count,
+                                           int32_t opacity, const uint8_t* cover) {
     const __m256i uniform = _mm256_set1_epi16(int16_t(opacity));
     const __m256i alphaBytes = _mm256_set1_epi32(int32_t(0xFF000000u));
     // Eight cover bytes to the words of pixels 0–3 and of pixels 4–7.
@@ -416,6 +416,18 @@ void forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8
     forEachChunkLoop<Solid, Channels, false>(k, n, dst, src, count, uniform, nullptr, chunk);
 }
 
+/// A chunk's new bytes from 16-bit `result` lanes: the destination `y` stays where the source's
+/// scaled alpha `a` is 0 (it painted nothing there) and past the whole pixels.
+inline __m128i packKeeping(__m256i result, __m256i a, __m128i y, const NChannelChunks& k) {
+    const __m128i packed =
+        _mm_packus_epi16(_mm256_castsi256_si128(result), _mm256_extracti128_si256(result, 1));
+    const __m256i transparent = _mm256_cmpeq_epi16(a, _mm256_setzero_si256());
+    const __m128i keep =
+        _mm_or_si128(k.unusedBytes, _mm_packs_epi16(_mm256_castsi256_si128(transparent),
+                                                    _mm256_extracti128_si256(transparent, 1)));
+    return _mm_blendv_epi8(packed, y, keep);
+}
+
 /// layerRow8 for NChannel8 (n <= 16), a 16-byte chunk at a time: the same bytes as the scalar
 /// loop, the whole row. `Solid`: forEachChunk's (`layer` is one chunk of one color); `cover`:
 /// as layerRow8's.
@@ -437,13 +449,7 @@ void layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst, con
                     _mm256_sub_epi16(_mm256_add_epi16(a, ad), div255x16(_mm256_mullo_epi16(a, ad)));
                 const __m256i result = _mm256_blendv_epi8(div255x16(_mm256_mullo_epi16(ys, yd)), ra,
                                                           _mm256_cvtepi8_epi16(k.alphaBytes));
-                const __m128i packed = _mm_packus_epi16(_mm256_castsi256_si128(result),
-                                                        _mm256_extracti128_si256(result, 1));
-                const __m256i transparent = _mm256_cmpeq_epi16(a, _mm256_setzero_si256());
-                const __m128i keep = _mm_or_si128(
-                    k.unusedBytes, _mm_packs_epi16(_mm256_castsi256_si128(transparent),
-                                                   _mm256_extracti128_si256(transparent, 1)));
-                return _mm_blendv_epi8(packed, y, keep);
+                return packKeeping(result, a, y, k);
             });
     return forEachChunk<Solid, Channels>(
         k, n, dst, layer, count, opacity, cover, [&](__m128i l, __m128i aL, __m128i y, __m256i o) {
@@ -465,15 +471,7 @@ void layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst, con
             // Back to surface form: inks r + (255 − αr), alpha αr.
             const __m256i offset =
                 _mm256_andnot_si256(_mm256_cvtepi8_epi16(k.alphaBytes), _mm256_sub_epi16(k255, ra));
-            const __m256i result = _mm256_add_epi16(r, offset);
-            const __m128i packed = _mm_packus_epi16(_mm256_castsi256_si128(result),
-                                                    _mm256_extracti128_si256(result, 1));
-            // Pixels whose scaled alpha is 0 and the bytes past the whole pixels stay as they were.
-            const __m256i transparent = _mm256_cmpeq_epi16(a, _mm256_setzero_si256());
-            const __m128i keep = _mm_or_si128(
-                k.unusedBytes, _mm_packs_epi16(_mm256_castsi256_si128(transparent),
-                                               _mm256_extracti128_si256(transparent, 1)));
-            return _mm_blendv_epi8(packed, y, keep);
+            return packKeeping(_mm256_add_epi16(r, offset), a, y, k);
         });
 }
 
