@@ -344,9 +344,9 @@ inline __m128i premultipliedBytes(__m128i y, __m128i alpha, const NChannelChunks
 /// Does the whole row. `Solid`: `src` is one chunk, the whole pixels of one color (a solid
 /// span), used for every chunk. `Channels`: n when fixed at compile time (the tail's copies
 /// are then fixed-size moves), else 0.
-template <bool Solid, uint32_t Channels, bool Covered, typename F>
-void forEachChunkLoop(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
-                      uint32_t count, int32_t uniform, const uint8_t* cover, F&& chunk) {
+template <bool Solid, uint32_t Channels, bool Covered, bool PadTail, typename F>
+uint32_t forEachChunkLoop(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
+                          uint32_t count, int32_t uniform, const uint8_t* cover, F&& chunk) {
     n = channelCount<Channels>(n);
     const size_t end = size_t(count) * n;
     const __m256i same = _mm256_set1_epi16(int16_t(uniform));
@@ -392,7 +392,7 @@ void forEachChunkLoop(const NChannelChunks& k, uint32_t n, uint8_t* dst, const u
     }
     // Fewer than 16 bytes are left: at most floor(15 / n) pixels, which one chunk holds.
     const size_t rest = end - done;
-    if (rest == 0) return;
+    if (rest == 0 || !PadTail) return pixel;
     alignas(16) uint8_t d[16] = {}, l[16] = {};
     for (size_t b = 0; b < rest; b += n) { // a pixel at a time: fixed-size moves
         std::memcpy(d + b, dst + done + b, n);
@@ -400,20 +400,25 @@ void forEachChunkLoop(const NChannelChunks& k, uint32_t n, uint8_t* dst, const u
     }
     const __m128i lv = _mm_load_si128(from(l, 0));
     const __m128i aL = _mm_shuffle_epi8(lv, k.alpha);
-    if (!Solid && _mm_testz_si128(aL, aL)) return;
+    if (!Solid && _mm_testz_si128(aL, aL)) return count;
     _mm_store_si128(at(d, 0), chunk(lv, aL, _mm_load_si128(at(d, 0)), opacity(pixel)));
     for (size_t b = 0; b < rest; b += n)
         std::memcpy(dst + done + b, d + b, n);
+    return count;
 }
 
 /// forEachChunkLoop with or without covers, the choice made once per row.
-template <bool Solid = false, uint32_t Channels = 0, typename F>
-void forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
-                  uint32_t count, int32_t uniform, const uint8_t* cover, F&& chunk) {
+/// `PadTail` false: the last pixels (fewer than a chunk) are left to the caller's scalar loop,
+/// cheaper than a padded chunk for short runs of cells where the chunk math is long; returns
+/// the pixels done.
+template <bool Solid = false, uint32_t Channels = 0, bool PadTail = true, typename F>
+uint32_t forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
+                      uint32_t count, int32_t uniform, const uint8_t* cover, F&& chunk) {
     if (cover != nullptr)
-        return forEachChunkLoop<Solid, Channels, true>(k, n, dst, src, count, uniform, cover,
-                                                       chunk);
-    forEachChunkLoop<Solid, Channels, false>(k, n, dst, src, count, uniform, nullptr, chunk);
+        return forEachChunkLoop<Solid, Channels, true, PadTail>(k, n, dst, src, count, uniform,
+                                                                cover, chunk);
+    return forEachChunkLoop<Solid, Channels, false, PadTail>(k, n, dst, src, count, uniform,
+                                                             nullptr, chunk);
 }
 
 /// A chunk's new bytes from 16-bit `result` lanes: the destination `y` stays where the source's
@@ -436,7 +441,7 @@ void layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst, con
                           uint32_t count, int32_t opacity, const uint8_t* cover) {
     const __m256i k255 = _mm256_set1_epi16(255);
     if constexpr (M == BlendMode::kMultiply) // multiplyLayerRow8: Yr = Ys·Yd, alpha the union
-        return forEachChunk<Solid, Channels>(
+        return (void)forEachChunk<Solid, Channels>(
             k, n, dst, layer, count, opacity, cover,
             [&](__m128i l, __m128i aL, __m128i y, __m256i o) {
                 const __m256i a = div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o));
@@ -451,7 +456,7 @@ void layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst, con
                                                           _mm256_cvtepi8_epi16(k.alphaBytes));
                 return packKeeping(result, a, y, k);
             });
-    return forEachChunk<Solid, Channels>(
+    return (void)forEachChunk<Solid, Channels>(
         k, n, dst, layer, count, opacity, cover, [&](__m128i l, __m128i aL, __m128i y, __m256i o) {
             const __m128i ad8 = _mm_shuffle_epi8(y, k.alpha);
             const __m256i s = div255x16(
@@ -548,10 +553,10 @@ void multiplyBytesAvx2(uint8_t* dst, const uint8_t* src, const uint8_t* pattern,
 /// ink at most αr; f = 0 leaves the pixel (r = d). Chunks are never skipped: a transparent
 /// element still knocks out.
 template <uint32_t Channels>
-void knockoutRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
-                             const uint8_t* chunk, uint32_t count, const uint8_t* cover) {
+uint32_t knockoutRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
+                                 const uint8_t* chunk, uint32_t count, const uint8_t* cover) {
     const __m256i k255 = _mm256_set1_epi16(255);
-    forEachChunk<true, Channels>(
+    return forEachChunk<true, Channels, false>(
         k, n, dst, chunk, count, 255, cover, [&](__m128i l, __m128i aL, __m128i y, __m256i o) {
             const __m128i ad8 = _mm_shuffle_epi8(y, k.alpha);
             const __m256i keep = _mm256_sub_epi16(k255, o);
@@ -586,11 +591,11 @@ void primedPattern(const uint8_t* pixel, uint32_t n, int32_t opacity, uint8_t* o
 }
 
 /// compositeComplementedLayerN for NChannel8 (n <= 16), a 16-byte chunk at a time: the same
-/// bytes, the whole row.
-void complementedLayerRowAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
-                              uint32_t count, int32_t opacity) {
+/// bytes; returns the pixels done (the last few are the caller's).
+uint32_t complementedLayerRowAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
+                                  const uint8_t* src, uint32_t count, int32_t opacity) {
     const __m256i k255 = _mm256_set1_epi16(255);
-    return forEachChunk(
+    return forEachChunk<false, 0, false>(
         k, n, dst, src, count, opacity, nullptr, [&](__m128i l, __m128i aL, __m128i y8, __m256i o) {
             // r = S·o + Y·(255 − α·o) with S = Y_layer − (255 − α) (alpha: S = α); where the
             // layer's alpha is 0 (and past the whole pixels) S = 0 and r = Y.
@@ -708,6 +713,21 @@ bool hasIntegerBlend(dl::BlendMode mode) {
 
 namespace {
 
+/// layerRow8 with every layer pixel `pixel`: over a row of it, a stretch at a time. Not inlined:
+/// its 16 KiB row would make every caller's frame probe and touch four pages of stack.
+template <BlendMode M, bool NChannel, uint32_t Channels>
+[[gnu::noinline]] void solidLayerRow8(const PixelCodec& codec, uint8_t* dst, const uint8_t* pixel,
+                                      uint32_t count, int32_t opacity, const uint8_t* cover) {
+    constexpr uint32_t kStretch = 256;
+    alignas(32) uint8_t row[kStretch * 64];
+    const uint32_t n = codec.pixelBytes();
+    render::detail::fillPixels(row, pixel, n, std::min(kStretch, count));
+    for (uint32_t done = 0; done < count; done += kStretch)
+        layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), dst + size_t(done) * n,
+                                         row, std::min(kStretch, count - done), opacity,
+                                         cover != nullptr ? cover + done : nullptr);
+}
+
 /// The layer compositor behind every integer caller: `count` layer pixels (surface form), or
 /// with `solid` the one pixel `layer` for all of them, over `dst`, each scaled by `opacity`, or
 /// by its own `cover` byte where `cover` is not null (a paint's shape). The vector loops where
@@ -758,14 +778,7 @@ void layerRow(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst, const u
             if (!solid)
                 return layerRow8<M, NChannel, Channels>(codec.layout(), codec.channels(), dst,
                                                         layer, count, o, cover);
-            // One color: a row of it, a stretch at a time.
-            constexpr uint32_t kStretch = 256;
-            alignas(32) uint8_t row[kStretch * 64];
-            render::detail::fillPixels(row, layer, n, std::min(kStretch, count));
-            for (uint32_t done = 0; done < count; done += kStretch)
-                layerRow8<M, NChannel, Channels>(
-                    codec.layout(), codec.channels(), dst + size_t(done) * n, row,
-                    std::min(kStretch, count - done), o, cover != nullptr ? cover + done : nullptr);
+            solidLayerRow8<M, NChannel, Channels>(codec, dst, layer, count, o, cover);
         });
     });
 }
@@ -798,10 +811,16 @@ void compositeSolidLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_
 void compositeComplementedLayerRow8(uint8_t* dst, const uint8_t* src, uint32_t count,
                                     uint32_t channels, uint32_t opacity) {
 #if defined(__AVX2__)
-    if (channels <= 16)
-        return withChunks(channels, 4, false, [&](const NChannelChunks& chunks) {
-            complementedLayerRowAvx2(chunks, channels, dst, src, count, int32_t(opacity));
+    // Whole chunks in the vector loop, the last pixels in the scalar one.
+    if (channels <= 16) {
+        uint32_t done = 0;
+        withChunks(channels, 4, false, [&](const NChannelChunks& chunks) {
+            done = complementedLayerRowAvx2(chunks, channels, dst, src, count, int32_t(opacity));
         });
+        dst += size_t(done) * channels;
+        src += size_t(done) * channels;
+        count -= done;
+    }
 #endif
     withChannelCount(channels, [&]<uint32_t N>() {
         render::compositeComplementedLayerN<uint8_t, int(N)>(dst, src, count, channels, opacity);
@@ -812,6 +831,24 @@ bool hasIntegerPaint(dl::BlendMode mode, const SurfaceRow& row, uint64_t keepInk
     if (keepInks != 0 || row.alpha != nullptr || row.shape != nullptr) return false;
     return row.knockout ? row.backdrop == nullptr : hasIntegerBlend(mode);
 }
+
+namespace {
+
+/// An NChannel shaded row as a layer in surface form, a stretch at a time. Not inlined: its
+/// 16 KiB stretch would make compositePaintRow8's frame probe and touch four pages of stack.
+[[gnu::noinline]] void shadedLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
+                                       const uint8_t* src, uint32_t count, const uint8_t* cover) {
+    constexpr uint32_t kStretch = 256;
+    alignas(32) uint8_t layer[kStretch * 64];
+    const uint32_t n = codec.pixelBytes();
+    for (uint32_t done = 0; done < count; done += kStretch) {
+        const uint32_t m = std::min(kStretch, count - done);
+        surfaceFromSource8(codec, src + size_t(done) * n, m, layer);
+        layerRow(codec, mode, dst + size_t(done) * n, layer, false, m, 255, cover + done);
+    }
+}
+
+} // namespace
 
 void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
                         uint32_t count, const uint8_t* src, size_t srcStep, const uint8_t* cover) {
@@ -828,8 +865,12 @@ void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const Surfa
                             const uint32_t size = channelCount<Channels>(n);
                             for (uint32_t p = 0; p < k.pixels && (p + 1) * size <= 16; ++p)
                                 std::memcpy(chunk + p * size, src, size);
-                            knockoutRowNChannelAvx2<Channels>(k, n, row.pixels, chunk, count,
-                                                              cover);
+                            // The last pixels in the scalar loop.
+                            const uint32_t done = knockoutRowNChannelAvx2<Channels>(
+                                k, n, row.pixels, chunk, count, cover);
+                            knockoutRow8<NChannel, Channels>(codec.channels(),
+                                                             row.pixels + size_t(done) * n, src, 0,
+                                                             cover + done, count - done);
                         });
             }
 #endif
@@ -846,13 +887,7 @@ void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const Surfa
     }
     TESSERA_CHECK(srcStep == n); // shaded rows are packed
     if (!codec.nchannel()) return layerRow(codec, mode, row.pixels, src, false, count, 255, cover);
-    constexpr uint32_t kStretch = 256;
-    alignas(32) uint8_t layer[kStretch * 64];
-    for (uint32_t done = 0; done < count; done += kStretch) {
-        const uint32_t m = std::min(kStretch, count - done);
-        surfaceFromSource8(codec, src + size_t(done) * n, m, layer);
-        layerRow(codec, mode, row.pixels + size_t(done) * n, layer, false, m, 255, cover + done);
-    }
+    shadedLayerRow8(codec, mode, row.pixels, src, count, cover);
 }
 
 void compositePaintSpan8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
