@@ -12,17 +12,25 @@ TESSERA_PRESET="${TESSERA_PRESET:-ci}" tessera_build
 tessera_log "running tests"
 (cd "$TESSERA_ROOT/build" && ctest --output-on-failure -j "${TESSERA_JOBS:-$(nproc)}" "$@")
 
+# LeakSanitizer in the fuzz builds. Suppressions: leaks inside OpenImageIO (tests/fuzz/lsan.supp)
+# are not ours to fix; any other leak fails. intercept_tls_get_addr=0: with its interception on,
+# LSan takes a bogus dynamic-TLS range ("DTLS 13 at 0x1def-0x800002ef1") from the libraries the
+# codec module dlopens (OpenImageIO's), and its tracer dies scanning it at every leak check
+# ("Tracer caught signal 11"), the seeds program's exit included.
+lsan_options="suppressions=$TESSERA_ROOT/tests/fuzz/lsan.supp:intercept_tls_get_addr=0"
+
 # Runs a fuzzer (its arguments after NAME and TAIL) in build/fuzz and prints the last TAIL lines
 # of its output. LeakSanitizer's own stop-the-world tracer sometimes crashes ("Tracer caught
-# signal 11", google/sanitizers#1353): that run found nothing and checked nothing, so it runs
-# once more. Any finding, or a second failure, fails the check.
+# signal 11", google/sanitizers#1353, also for reasons other than the one above): that run found
+# nothing and checked nothing, so it runs once more. Any finding, or a second failure, fails the
+# check.
 run_fuzzer() {
     local name="$1" tail_lines="$2"
     shift 2
     local log="$TESSERA_ROOT/build/fuzz/$name.log"
     for attempt in 1 2; do
         if (cd "$TESSERA_ROOT/build/fuzz" &&
-            LSAN_OPTIONS="suppressions=$TESSERA_ROOT/tests/fuzz/lsan.supp" "$@" >"$log" 2>&1); then
+            LSAN_OPTIONS="$lsan_options" "$@" >"$log" 2>&1); then
             tail -n "$tail_lines" "$log"
             return 0
         fi
@@ -44,8 +52,7 @@ if [ "$fuzz_seconds" -gt 0 ]; then
     fuzz_bin="$TESSERA_ROOT/build/fuzz/bin"
     corpus="$TESSERA_ROOT/build/fuzz/corpus"
     rm -rf "$corpus" && mkdir -p "$corpus"
-    "$fuzz_bin/tessera_wire_fuzz_seeds" "$corpus"
-    # Leaks inside OpenImageIO (tests/fuzz/lsan.supp) are not ours to fix; any other leak fails.
+    LSAN_OPTIONS="$lsan_options" "$fuzz_bin/tessera_wire_fuzz_seeds" "$corpus"
     run_fuzzer wire_fuzz 15 "$fuzz_bin/tessera_wire_fuzz" -max_total_time="$fuzz_seconds" \
         -print_final_stats=1 "$corpus"
     svg_seconds="${TESSERA_SVG_FUZZ_SECONDS:-30}"

@@ -803,11 +803,6 @@ void detail::compositeLayerRow8Scalar(const PixelCodec& codec, dl::BlendMode mod
     layerRow(codec, mode, dst, layer, false, count, opacity, cover, /*vector=*/false);
 }
 
-void compositeSolidLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
-                             const uint8_t* pixel, uint32_t count, uint32_t opacity) {
-    layerRow(codec, mode, dst, pixel, true, count, opacity, nullptr);
-}
-
 void compositeComplementedLayerRow8(uint8_t* dst, const uint8_t* src, uint32_t count,
                                     uint32_t channels, uint32_t opacity) {
 #if defined(__AVX2__)
@@ -888,13 +883,6 @@ void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const Surfa
     TESSERA_CHECK(srcStep == n); // shaded rows are packed
     if (!codec.nchannel()) return layerRow(codec, mode, row.pixels, src, false, count, 255, cover);
     shadedLayerRow8(codec, mode, row.pixels, src, count, cover);
-}
-
-void compositePaintSpan8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
-                         uint32_t count, const uint8_t* color, uint8_t cover) {
-    uint8_t pixel[64];
-    surfaceFromSource8(codec, color, 1, pixel);
-    layerRow(codec, mode, row.pixels, pixel, true, count, cover, nullptr);
 }
 
 // ---- SolidPaint8 ------------------------------------------------------------------------

@@ -106,11 +106,6 @@ bool hasIntegerBlend(dl::BlendMode mode);
 void compositeLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
                         const uint8_t* layer, uint32_t count, uint32_t opacity);
 
-/// compositeLayerRow8 with every one of the `count` layer pixels `pixel` (surface form): its
-/// bytes, with one chunk of the color for every chunk of the row.
-void compositeSolidLayerRow8(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst,
-                             const uint8_t* pixel, uint32_t count, uint32_t opacity);
-
 /// A complemented NChannel8 layer over a complemented surface row, scaled by `opacity`
 /// (0..255): render::compositeComplementedLayerN<uint8_t>'s bytes, sixteen bytes at a time where
 /// there is AVX2 and the pixel is at most 16 bytes.
@@ -132,16 +127,10 @@ bool hasIntegerPaint(dl::BlendMode mode, const SurfaceRow& row, uint64_t keepInk
 void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
                         uint32_t count, const uint8_t* src, size_t srcStep, const uint8_t* cover);
 
-/// compositePaintRow8 of the solid `color` (source form) at one `cover` over `count` pixels of
-/// a row that is not a knockout group's: a span's run, its bytes.
-/// Precondition: hasIntegerPaint(mode, row, 0) and !row.knockout.
-void compositePaintSpan8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
-                         uint32_t count, const uint8_t* color, uint8_t cover);
-
 /// A solid color composited with one mode in integers (8-bit formats), its loops chosen once
 /// for the paint: what a paint's spans and runs of edge cells go through on a plain surface row
-/// (hasIntegerPaint and not a knockout group's). The bytes of compositePaintSpan8 and of
-/// compositePaintRow8 with a solid source.
+/// (hasIntegerPaint and not a knockout group's). The bytes of compositePaintRow8 with a solid
+/// source (a span: every pixel's cover the same).
 class SolidPaint8 {
   public:
     /// `color`: the solid color in source form. Precondition: hasIntegerBlend(mode).

@@ -316,52 +316,6 @@ TEST(GroupCompositor, ANormalLayerGivesTheBytesOfTheImageComposite) {
     }
 }
 
-TEST(GroupCompositor, ASolidLayerRowAndASpanGiveTheBytesOfTheirRows) {
-    // One color over a whole row (a chunk of it for every chunk of the row, the last padded)
-    // against the scalar loop over that row; and a paint's span at one cover against the
-    // same paint through a row of covers.
-    std::mt19937 rng(23);
-    constexpr auto kNChannel8 = render::PixelFormat::kNChannel8;
-    for (const auto& [format, channels] :
-         {std::pair{render::PixelFormat::kRgba8Premultiplied, 4u}, std::pair{kNChannel8, 5u},
-          std::pair{kNChannel8, 7u}, std::pair{kNChannel8, 16u}, std::pair{kNChannel8, 17u}}) {
-        const bool nchannel = render::isNChannel(format);
-        const PixelCodec codec(format, channels);
-        for (int m = 0; m < 16; ++m) {
-            const auto mode = dl::BlendMode(m);
-            if (!hasIntegerBlend(mode)) continue;
-            for (int trial = 0; trial < 40; ++trial) {
-                const uint32_t count = trial % 10 == 0 ? 600 : 1 + rng() % 70;
-                const auto pixel = randomSurfacePixel(rng, channels, nchannel);
-                std::vector<uint8_t> layer, backdrop;
-                for (uint32_t i = 0; i < count; ++i) {
-                    layer.insert(layer.end(), pixel.begin(), pixel.end());
-                    const auto d = randomSurfacePixel(rng, channels, nchannel);
-                    backdrop.insert(backdrop.end(), d.begin(), d.end());
-                }
-                const uint32_t opacity = rng() % 2 == 0 ? 255 : rng() % 256;
-                std::vector<uint8_t> solid = backdrop, scalar = backdrop;
-                compositeSolidLayerRow8(codec, mode, solid.data(), pixel.data(), count, opacity);
-                detail::compositeLayerRow8Scalar(codec, mode, scalar.data(), layer.data(), count,
-                                                 opacity);
-                ASSERT_EQ(solid, scalar)
-                    << "mode " << m << ", " << channels << " channels, " << count << " pixels";
-                const auto color = randomSourcePixel(rng, channels);
-                const uint8_t cover = uint8_t(rng() % 2 == 0 ? 255 : rng() % 256);
-                const std::vector<uint8_t> covers(count, cover);
-                std::vector<uint8_t> span = backdrop, row = backdrop;
-                SurfaceRow surface;
-                surface.pixels = span.data();
-                compositePaintSpan8(codec, mode, surface, count, color.data(), cover);
-                surface.pixels = row.data();
-                compositePaintRow8(codec, mode, surface, count, color.data(), 0, covers.data());
-                ASSERT_EQ(span, row)
-                    << "mode " << m << ", " << channels << " channels, cover " << int(cover);
-            }
-        }
-    }
-}
-
 TEST(GroupCompositor, AComplementedLayerRowGivesTheBytesOfTheScalarComposite) {
     // A Normal group's NChannel8 layer over its backdrop goes sixteen bytes at a time where the
     // CPU has the vector instructions for it: the bytes of compositeComplementedLayerN.
