@@ -227,11 +227,11 @@ template <BlendMode M> inline __m256i layerX16(__m256i layer, __m256i d, __m256i
 }
 
 /// layerRow8 for RGBA, eight pixels at a time, the last ones (fewer than eight) one at a time:
-/// the same bytes, the whole row. `Solid`: `layer` is
-/// eight pixels of one color, used for every eight. `cover`: as layerRow8's.
+/// the same bytes, the whole row. `Solid`: `layer` is eight pixels of one color (solidChunk's),
+/// used for every eight. `Covered`: each pixel scaled by its cover byte, as layerRow8's `cover`.
 template <BlendMode M, bool Solid, bool Covered>
-[[gnu::flatten]] void layerRowRgbaAvx2Loop(uint8_t* dst, const uint8_t* layer, uint32_t count,
-                                           int32_t opacity, const uint8_t* cover) {
+void layerRowRgbaAvx2Loop(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_t opacity,
+                          const uint8_t* cover) {
     const __m256i uniform = _mm256_set1_epi16(int16_t(opacity));
     const __m256i alphaBytes = _mm256_set1_epi32(int32_t(0xFF000000u));
     // Eight cover bytes to the words of pixels 0–3 and of pixels 4–7.
@@ -326,6 +326,16 @@ template <typename F> void withChunks(uint32_t n, uint32_t process, bool spotsBl
     f(NChannelChunks(n, process, spotsBlend));
 }
 
+/// One pixel of `n` bytes repeated over `out` (32 bytes) as the vector loops' solid layer: the
+/// whole pixels one 16-byte NChannel chunk holds (the rest zero), or eight RGBA pixels (n = 4).
+template <uint32_t Channels = 0> void solidChunk(const uint8_t* pixel, uint32_t n, uint8_t* out) {
+    const uint32_t size = channelCount<Channels>(n);
+    const uint32_t bytes = size == 4 ? 32 : 16;
+    std::memset(out, 0, bytes);
+    for (uint32_t b = 0; b + size <= bytes; b += size) // fixed-size moves when Channels is
+        std::memcpy(out + b, pixel, size);
+}
+
 /// Surface form Y → premultiplied P = max(0, Y − (255 − α)) per ink byte; alpha bytes as they are.
 inline __m128i premultipliedBytes(__m128i y, __m128i alpha, const NChannelChunks& k) {
     return _mm_subs_epu8(y,
@@ -334,16 +344,16 @@ inline __m128i premultipliedBytes(__m128i y, __m128i alpha, const NChannelChunks
 
 /// Runs `chunk(l, aL, y, o)` over a row's 16-byte chunks: l the source's bytes, aL each byte's
 /// pixel alpha, y the destination's, o the opacity of each byte's pixel in 16-bit lanes
-/// (`uniform`, or where `cover` is not null the pixel's cover byte); it returns the
-/// destination's new bytes. Chunks where
-/// the source painted nothing are skipped, unless `Solid` (a knockout element paints even
-/// where it is transparent). Each chunk's destination is loaded before the
+/// (`uniform`, or with `Covered` the pixel's cover byte); it returns the destination's new
+/// bytes. Chunks where the source painted nothing are skipped, unless `Solid` (a knockout
+/// element paints even where it is transparent). Each chunk's destination is loaded before the
 /// previous chunk is stored, which overlaps it by the bytes past the whole pixels: a load after
-/// an overlapping store waits for that store to land (it cannot be forwarded). The last pixels,
-/// fewer than 16 bytes, go as one chunk through a copy padded with transparent source pixels.
-/// Does the whole row. `Solid`: `src` is one chunk, the whole pixels of one color (a solid
-/// span), used for every chunk. `Channels`: n when fixed at compile time (the tail's copies
-/// are then fixed-size moves), else 0.
+/// an overlapping store waits for that store to land (it cannot be forwarded).
+/// - `Solid`: `src` is one chunk, the whole pixels of one color (solidChunk's), for every chunk.
+/// - `Channels`: n when fixed at compile time (the tail's copies are fixed-size moves), else 0.
+/// - `PadTail`: the last pixels (fewer than 16 bytes) go as one chunk through a copy padded with
+///   transparent source pixels; else they are left to the caller.
+/// Returns the pixels done.
 template <bool Solid, uint32_t Channels, bool Covered, bool PadTail, typename F>
 uint32_t forEachChunkLoop(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
                           uint32_t count, int32_t uniform, const uint8_t* cover, F&& chunk) {
@@ -407,10 +417,9 @@ uint32_t forEachChunkLoop(const NChannelChunks& k, uint32_t n, uint8_t* dst, con
     return count;
 }
 
-/// forEachChunkLoop with or without covers, the choice made once per row.
-/// `PadTail` false: the last pixels (fewer than a chunk) are left to the caller's scalar loop,
-/// cheaper than a padded chunk for short runs of cells where the chunk math is long; returns
-/// the pixels done.
+/// forEachChunkLoop with or without covers (`cover` null or not), the choice made once per row.
+/// `PadTail` false leaves the last pixels to the caller's scalar loop: cheaper than a padded
+/// chunk, whose byte copies stall on store forwarding, where the row is long or the math is.
 template <bool Solid = false, uint32_t Channels = 0, bool PadTail = true, typename F>
 uint32_t forEachChunk(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* src,
                       uint32_t count, int32_t uniform, const uint8_t* cover, F&& chunk) {
@@ -756,23 +765,20 @@ void layerRow(const PixelCodec& codec, dl::BlendMode mode, uint8_t* dst, const u
                 if (vector && !solid) return layerRowRgbaAvx2<M>(dst, layer, count, o, cover);
                 if (vector) {
                     alignas(32) uint8_t eight[32];
-                    for (uint32_t p = 0; p < 8; ++p)
-                        std::memcpy(eight + 4 * p, layer, 4);
+                    solidChunk(layer, 4, eight);
                     return layerRowRgbaAvx2<M, true>(dst, eight, count, o, cover);
                 }
             } else if (vector && n <= 16) {
-                return withChunks(
-                    n, codec.layout().process, render::blend::appliesToSpots(M),
-                    [&](const NChannelChunks& k) {
-                        if (!solid)
-                            return layerRowNChannelAvx2<M, false, Channels>(k, n, dst, layer, count,
-                                                                            o, cover);
-                        alignas(16) uint8_t chunk[16] = {};
-                        const uint32_t size = channelCount<Channels>(n);
-                        for (uint32_t p = 0; p < k.pixels && (p + 1) * size <= 16; ++p)
-                            std::memcpy(chunk + p * size, layer, size);
-                        layerRowNChannelAvx2<M, true, Channels>(k, n, dst, chunk, count, o, cover);
-                    });
+                return withChunks(n, codec.layout().process, render::blend::appliesToSpots(M),
+                                  [&](const NChannelChunks& k) {
+                                      if (!solid)
+                                          return layerRowNChannelAvx2<M, false, Channels>(
+                                              k, n, dst, layer, count, o, cover);
+                                      alignas(32) uint8_t chunk[32]; // solidChunk's size
+                                      solidChunk<Channels>(layer, n, chunk);
+                                      layerRowNChannelAvx2<M, true, Channels>(k, n, dst, chunk,
+                                                                              count, o, cover);
+                                  });
             }
 #endif
             if (!solid)
@@ -856,10 +862,8 @@ void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const Surfa
                 if (srcStep == 0 && n <= 16)
                     return withChunks(
                         n, codec.layout().process, false, [&](const NChannelChunks& k) {
-                            alignas(16) uint8_t chunk[16] = {};
-                            const uint32_t size = channelCount<Channels>(n);
-                            for (uint32_t p = 0; p < k.pixels && (p + 1) * size <= 16; ++p)
-                                std::memcpy(chunk + p * size, src, size);
+                            alignas(32) uint8_t chunk[32]; // solidChunk's size
+                            solidChunk<Channels>(src, n, chunk);
                             // The last pixels in the scalar loop.
                             const uint32_t done = knockoutRowNChannelAvx2<Channels>(
                                 k, n, row.pixels, chunk, count, cover);
@@ -872,14 +876,11 @@ void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const Surfa
             knockoutRow8<NChannel, Channels>(codec.channels(), row.pixels, src, srcStep, cover,
                                              count);
         });
-    // The paint as a layer of its own with each pixel's cover as its opacity: one pixel of a
-    // solid color, a shaded row in surface form (RGBA's is the row itself).
+    // A solid color is a SolidPaint8 (GeneralSink keeps one per paint); a shaded row is a
+    // layer of its own in surface form (RGBA's is the row itself), each pixel's cover its
+    // opacity.
+    if (srcStep == 0) return SolidPaint8(codec, mode, src).cells(row.pixels, cover, count);
     const uint32_t n = codec.pixelBytes();
-    if (srcStep == 0) {
-        uint8_t pixel[64];
-        surfaceFromSource8(codec, src, 1, pixel);
-        return layerRow(codec, mode, row.pixels, pixel, true, count, 255, cover);
-    }
     TESSERA_CHECK(srcStep == n); // shaded rows are packed
     if (!codec.nchannel()) return layerRow(codec, mode, row.pixels, src, false, count, 255, cover);
     shadedLayerRow8(codec, mode, row.pixels, src, count, cover);
@@ -887,37 +888,34 @@ void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const Surfa
 
 // ---- SolidPaint8 ------------------------------------------------------------------------
 
-/// What SolidPaint8 calls: the loops of one mode and layout, chosen when it is made.
+/// What SolidPaint8 calls: the loops of one mode and layout, chosen when it is made, with the
+/// color's prebuilt chunk; every pixel scaled by `uniform`, or by its own `cover` byte.
 struct SolidPaint8::Loops {
     template <BlendMode M, bool NChannel, uint32_t Channels>
-    static void span(const SolidPaint8& p, uint8_t* dst, uint32_t count, uint8_t cover) {
+    static void row(const SolidPaint8& p, uint8_t* dst, uint32_t count, int32_t uniform,
+                    const uint8_t* cover) {
         if (count == 0 || p.mPixel[p.mBytes - 1] == 0) return;
 #if defined(__AVX2__)
         if constexpr (NChannel && M == BlendMode::kMultiply)
-            if (cover == 255) return multiplyBytesAvx2(dst, nullptr, p.mPattern, p.mBytes, count);
+            if (cover == nullptr && uniform == 255)
+                return multiplyBytesAvx2(dst, nullptr, p.mPattern, p.mBytes, count);
         if constexpr (!NChannel) {
-            return layerRowRgbaAvx2<M, true>(dst, p.mChunk, count, cover, nullptr);
+            return layerRowRgbaAvx2<M, true>(dst, p.mChunk, count, uniform, cover);
         } else if (p.mChunks != nullptr) {
             return layerRowNChannelAvx2<M, true, Channels>(
                 *static_cast<const NChannelChunks*>(p.mChunks), p.mBytes, dst, p.mChunk, count,
-                cover, nullptr);
+                uniform, cover);
         }
 #endif
-        layerRow(p.mCodec, M, dst, p.mPixel, true, count, cover, nullptr);
+        layerRow(p.mCodec, M, dst, p.mPixel, true, count, uint32_t(uniform), cover);
+    }
+    template <BlendMode M, bool NChannel, uint32_t Channels>
+    static void span(const SolidPaint8& p, uint8_t* dst, uint32_t count, uint8_t cover) {
+        row<M, NChannel, Channels>(p, dst, count, cover, nullptr);
     }
     template <BlendMode M, bool NChannel, uint32_t Channels>
     static void cells(const SolidPaint8& p, uint8_t* dst, const uint8_t* cover, uint32_t count) {
-        if (count == 0 || p.mPixel[p.mBytes - 1] == 0) return;
-#if defined(__AVX2__)
-        if constexpr (!NChannel) {
-            return layerRowRgbaAvx2<M, true>(dst, p.mChunk, count, 255, cover);
-        } else if (p.mChunks != nullptr) {
-            return layerRowNChannelAvx2<M, true, Channels>(
-                *static_cast<const NChannelChunks*>(p.mChunks), p.mBytes, dst, p.mChunk, count, 255,
-                cover);
-        }
-#endif
-        layerRow(p.mCodec, M, dst, p.mPixel, true, count, 255, cover);
+        row<M, NChannel, Channels>(p, dst, count, 255, cover);
     }
 };
 
@@ -931,18 +929,14 @@ SolidPaint8::SolidPaint8(const PixelCodec& codec, dl::BlendMode mode, const uint
 #if defined(__AVX2__)
             // The vector loops' solid layer: eight RGBA pixels, or the whole pixels of one
             // NChannel chunk; Multiply's full-cover runs take the primed pattern.
-            if constexpr (!NChannel) {
-                for (uint32_t p = 0; p < 8; ++p)
-                    std::memcpy(mChunk + 4 * p, mPixel, 4);
-            } else if (mBytes <= 16) {
-                withChunks(mBytes, codec.layout().process, render::blend::appliesToSpots(M),
-                           [&](const NChannelChunks& k) {
-                               // The tables of the CMYK process inks outlive every paint.
-                               if (codec.layout().process == 4) mChunks = &k;
-                           });
-                for (uint32_t p = 0; p < 16 / mBytes; ++p)
-                    std::memcpy(mChunk + p * mBytes, mPixel, mBytes);
-            }
+            if (mBytes <= 16) solidChunk<Channels>(mPixel, mBytes, mChunk);
+            if constexpr (NChannel)
+                if (mBytes <= 16)
+                    withChunks(mBytes, codec.layout().process, render::blend::appliesToSpots(M),
+                               [&](const NChannelChunks& k) {
+                                   // The tables of the CMYK process inks outlive every paint.
+                                   if (codec.layout().process == 4) mChunks = &k;
+                               });
             if constexpr (NChannel && M == BlendMode::kMultiply)
                 primedPattern(mPixel, mBytes, 255, mPattern);
 #endif
@@ -954,12 +948,7 @@ void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t 
                        const uint8_t* color) {
     const uint32_t n = codec.channels();
     uint8_t surface[64];
-    const uint8_t alpha = color[n - 1];
-    // Source form to surface form: NChannel stores Y = P + (1 − α).
-    const uint8_t offset = codec.nchannel() ? uint8_t(255 - alpha) : 0;
-    for (uint32_t c = 0; c + 1 < n; ++c)
-        surface[c] = uint8_t(color[c] + offset);
-    surface[n - 1] = alpha;
+    surfaceFromSource8(codec, color, 1, surface);
     if (n == 4) {
         const uint32_t word = render::detail::loadPixel(surface);
         for (uint32_t i = 0; i < count; ++i)

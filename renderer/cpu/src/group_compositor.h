@@ -121,8 +121,8 @@ bool hasIntegerPaint(dl::BlendMode mode, const SurfaceRow& row, uint64_t keepInk
 /// the premultiplied complement), `srcStep` bytes apart (0: one solid color), each scaled by its
 /// shape `cover` (0..255) and composited into `row` — the basic formula with `mode`, or in an
 /// isolated knockout group r = s·f + (1 − f)·r. Within two steps of the float path. Not
-/// knockout, the scaled source is a layer row at opacity 255 for compositeLayerRow8: its
-/// bytes, and its vector loops.
+/// knockout, the source is a layer with each pixel's cover as its opacity, through the layer
+/// compositor's loops (a solid color as a SolidPaint8).
 /// Precondition: hasIntegerPaint(mode, row, 0).
 void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
                         uint32_t count, const uint8_t* src, size_t srcStep, const uint8_t* cover);

@@ -191,15 +191,9 @@ class GeneralSink final : public CoverageSink {
 
     void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
         const uint8_t* clip = mClip ? mClip + size_t(y) * mClipStride + x0 : nullptr;
-        if (mSolid) {
-            const uint8_t* cover = coverage;
-            if (clip) {
-                for (uint32_t i = 0; i < count; ++i)
-                    mClipped[i] = uint8_t(render::div255(coverage[i] * clip[i]));
-                cover = mClipped;
-            }
-            return mSolid->cells(mTile.surfaceRow(y, x0).pixels, cover, count);
-        }
+        if (mSolid)
+            return mSolid->cells(mTile.surfaceRow(y, x0).pixels, clipped(coverage, clip, count),
+                                 count);
         const PixelCodec& codec = mTile.codec();
         const uint32_t n = codec.channels(), bytes = codec.pixelBytes();
         if (mSource.size() < size_t(count) * n) mSource.resize(size_t(count) * n);
@@ -213,12 +207,7 @@ class GeneralSink final : public CoverageSink {
             // goes there.
             const SurfaceRow row = mTile.surfaceRow(y, x0);
             if (hasIntegerPaint(mMode, row, mKeepInks)) {
-                const uint8_t* cover = coverage;
-                if (clip) {
-                    for (uint32_t i = 0; i < count; ++i)
-                        mClipped[i] = uint8_t(render::div255(coverage[i] * clip[i]));
-                    cover = mClipped;
-                }
+                const uint8_t* cover = clipped(coverage, clip, count);
                 const uint8_t* src = mShading ? mShadeRow.data() : mColorBytes;
                 compositePaintRow8(codec, mMode, row, count, src, mShading ? bytes : 0, cover);
                 return;
@@ -244,6 +233,14 @@ class GeneralSink final : public CoverageSink {
     }
 
   private:
+    /// The integer paths' cover: `coverage` × `clip` (in mClipped), or `coverage` unclipped.
+    const uint8_t* clipped(const uint8_t* coverage, const uint8_t* clip, uint32_t count) {
+        if (clip == nullptr) return coverage;
+        for (uint32_t i = 0; i < count; ++i)
+            mClipped[i] = uint8_t(render::div255(coverage[i] * clip[i]));
+        return mClipped;
+    }
+
     TileRenderer& mTile;
     dl::BlendMode mMode;
     uint64_t mKeepInks;
