@@ -89,7 +89,10 @@ vec4 sampleImage(vec2 p, int layer, bool mask) {
 }
 
 vec4 imageLayer(vec2 device, int layer) {
-    vec3 d = vec3(device, 1.0);
+    // A pixel centre on a texel boundary takes the texel below and to the right of it, as the
+    // CPU's ImagePaint::shadeRowAs does (kNearestTieNudge), not whichever side rounding picks.
+    const float kNearestTieNudge = 1.0 / 256.0;
+    vec3 d = vec3(device + (uFilter == kNearest ? vec2(kNearestTieNudge) : vec2(0.0)), 1.0);
     vec2 p = vec2(dot(uToTexelX, d), dot(uToTexelY, d));
     if (uPaint == kImageMask) {
         float m = clamp(sampleImage(p, 0, true).r / 255.0, 0.0, 1.0);

@@ -174,7 +174,15 @@ template <typename T>
 void ImagePaint::shadeRowAs(float x, float y, uint32_t count, uint8_t* out) const {
     const uint32_t n = mIsMask ? mPixelBytes / sizeof(T) : mSamples;
     const float max = float(render::SampleTraits<T>::kMax);
-    dl::Point p = mDeviceToTexel.apply({x + 0.5f, y + 0.5f});
+    // A pixel centre that falls on a texel boundary (a magnification by 3.75 puts every fourth
+    // one there) takes, in nearest sampling, the texel below and to the right of it in device
+    // space, as exact arithmetic does for an upright image (each texel a half-open interval),
+    // rather than whichever side float rounding picks: the centre moves by kNearestTieNudge
+    // device pixels, and each sample is computed from the row's start, so that no error
+    // accumulates along the row. The GPU's paint.frag nudges by the same amount.
+    constexpr float kNearestTieNudge = 1.0f / 256;
+    const float nudge = mFilter == Filter::kNearest ? kNearestTieNudge : 0.0f;
+    const dl::Point start = mDeviceToTexel.apply({x + 0.5f + nudge, y + 0.5f + nudge});
     const dl::Point step = mDeviceToTexel.applyLinear({1, 0});
     const T* texels = reinterpret_cast<const T*>(mTexels.data());
     const T* maskColor = reinterpret_cast<const T*>(mMaskColor.data());
@@ -184,16 +192,18 @@ void ImagePaint::shadeRowAs(float x, float y, uint32_t count, uint8_t* out) cons
     if (mFilter == Filter::kNearest && !mIsMask) {
         // A nearest sample is its texel: stored premultiplied and valid, each sample already
         // what the weighted sum below would round back to.
-        for (uint32_t i = 0; i < count; ++i, p.x += step.x, p.y += step.y) {
-            const T* t = texels + (size_t(clampY(int32_t(std::floor(p.y)))) * mWidth +
-                                   clampX(int32_t(std::floor(p.x)))) *
+        for (uint32_t i = 0; i < count; ++i) {
+            const float tx = start.x + float(i) * step.x, ty = start.y + float(i) * step.y;
+            const T* t = texels + (size_t(clampY(int32_t(std::floor(ty)))) * mWidth +
+                                   clampX(int32_t(std::floor(tx)))) *
                                       n;
             std::memcpy(out + size_t(i) * n * sizeof(T), t, n * sizeof(T));
         }
         return;
     }
     float acc[64];
-    for (uint32_t i = 0; i < count; ++i, p.x += step.x, p.y += step.y) {
+    for (uint32_t i = 0; i < count; ++i) {
+        const dl::Point p{start.x + float(i) * step.x, start.y + float(i) * step.y};
         T* dst = reinterpret_cast<T*>(out) + size_t(i) * n;
         const uint32_t taps = mIsMask ? 1 : n;
         std::fill_n(acc, taps, 0.0f);

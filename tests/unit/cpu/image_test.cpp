@@ -60,6 +60,20 @@ TEST(Image, NearestShowsImagePixelsAsSquaresRowZeroOnTop) {
     expect(60, 60, 255, 255, 255);
 }
 
+TEST(Image, NearestTakesTheTexelBelowRightOfAPixelCentreOnATexelBoundary) {
+    // The 2 × 2 image on 3 × 3 pixels: texel boundaries at 1.5 run through pixel (1, 1)'s
+    // centre. It takes the quadrant below and to the right of it in device space, whatever the
+    // image's orientation, not the side float rounding happens to pick.
+    auto centre = [](const dl::Affine& m) {
+        const auto image = renderCpu(imageList(quadrants(false), m), kSize, kSize);
+        const uint8_t* p = image.pixel(1, 1);
+        return std::vector<int>{p[0], p[1], p[2]};
+    };
+    EXPECT_EQ(centre({3, 0, 0, -3, 0, 3}), (std::vector<int>{255, 255, 255})); // upright: white
+    EXPECT_EQ(centre({-3, 0, 0, 3, 3, 0}), (std::vector<int>{255, 0, 0}));     // mirrored both: red
+    EXPECT_EQ(centre({0, 3, 3, 0, 0, 0}), (std::vector<int>{0, 255, 0}));      // transposed: green
+}
+
 TEST(Image, InterpolatedMagnificationIsSmooth) {
     const auto image = renderCpu(imageList(quadrants(true)), kSize, kSize);
     // Near the centre the four colors mix; far corners keep theirs.

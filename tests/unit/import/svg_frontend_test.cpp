@@ -213,6 +213,74 @@ TEST(SvgFrontEnd, DataUrlPngIsAnEncodedImageAndFilesNeedAFile) {
               1u);
 }
 
+TEST(SvgFrontEnd, AnImageIsClippedOnlyWhereItCrossesItsViewport) {
+    // A 1x1 opaque red PNG.
+    const std::string png =
+        "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAIAAACQd1PeAAAADE"
+        "lEQVR4nGP4z8AAAAMBAQDJ/pLvAAAAAElFTkSuQmCC";
+    // Fitted exactly (and meet) the image lies inside its viewport: a clip there would cover
+    // each edge pixel by area a second time, so there is none.
+    const ImportResult fitted =
+        importOrFail(svg("<image x=\"2.25\" y=\"3\" width=\"63.5\" height=\"63.5\" href=\"" + png +
+                         "\"/>"
+                         "<image x=\"2\" y=\"3\" width=\"40\" height=\"20\" href=\"" +
+                         png + "\"/>"),
+                     "svg");
+    EXPECT_EQ(commandsWithTag(fitted.list, CommandTag::kDrawImage).size(), 2u);
+    EXPECT_TRUE(commandsWithTag(fitted.list, CommandTag::kPushClipPath).empty());
+    // Sliced, it crosses the viewport's top and bottom: the clip keeps those two edges and lies
+    // outside the image on the left and right.
+    const ImportResult sliced =
+        importOrFail(svg("<image x=\"10\" y=\"10\" width=\"40\" height=\"20\" "
+                         "preserveAspectRatio=\"xMidYMid slice\" href=\"" +
+                         png + "\"/>"),
+                     "svg");
+    const auto clips = commandsWithTag(sliced.list, CommandTag::kPushClipPath);
+    ASSERT_EQ(clips.size(), 1u);
+    const dl::Rect clip = mappedBounds(sliced.list, clips[0]);
+    EXPECT_FLOAT_EQ(clip.y0, 10);
+    EXPECT_FLOAT_EQ(clip.y1, 30);
+    EXPECT_LT(clip.x0, 10);
+    EXPECT_GT(clip.x1, 50);
+}
+
+TEST(SvgFrontEnd, WithNeitherSizeNorViewBoxThePageReachesTheDrawingFromTheOrigin) {
+    // The user space's origin stays the page's top-left; the page ends at the far edges of the
+    // drawing, strokes included.
+    const ImportResult r =
+        importOrFail(svg("<rect x=\"20\" y=\"30\" width=\"100\" height=\"50\" stroke=\"black\" "
+                         "stroke-width=\"4\"/>",
+                         ""),
+                     "svg");
+    EXPECT_EQ(r.list.page(), (dl::Rect{0, 0, 122, 82}));
+    const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
+    ASSERT_EQ(fills.size(), 1u);
+    EXPECT_EQ(mappedBounds(r.list, fills[0]), (dl::Rect{20, 30, 120, 80}));
+}
+
+TEST(SvgFrontEnd, APathDrawnAgainInsideItsOwnMarkersChainIsNoUseCycle) {
+    // resvg's painting/marker/recursive-5: marker m1 uses path p, whose end marker m2 uses p
+    // again. Each use draws a copy of p; only a marker met again is a cycle. So the outer path
+    // draws itself, m1's copy of p, that copy's m2 with its own copy of p, whose m2 is the cycle
+    // left out: three strokes.
+    const ImportResult r = importOrFail(
+        svg("<defs><marker id=\"m1\" markerWidth=\"6\" markerHeight=\"6\"><use href=\"#p\"/>"
+            "</marker><marker id=\"m2\" markerWidth=\"6\" markerHeight=\"6\" refX=\"5\" "
+            "refY=\"3\"><use href=\"#p\"/></marker>"
+            "<path id=\"p\" d=\"M 1 1 5 3 1 5\" fill=\"none\" stroke=\"blue\" "
+            "marker-end=\"url(#m2)\"/></defs>"
+            "<path d=\"M 10 10 L 90 90\" fill=\"none\" stroke=\"green\" "
+            "marker-start=\"url(#m1)\"/>"),
+        "svg");
+    EXPECT_EQ(commandsWithTag(r.list, CommandTag::kStrokePath).size(), 3u);
+    // A use that reaches itself through uses alone is still a cycle and draws nothing.
+    const ImportResult cycle =
+        importOrFail(svg("<g id=\"a\"><rect width=\"1\" height=\"1\"/><use href=\"#b\"/></g>"
+                         "<g id=\"b\"><use href=\"#a\"/></g><use href=\"#a\" x=\"5\"/>"),
+                     "svg");
+    EXPECT_EQ(commandsWithTag(cycle.list, CommandTag::kFillPath).size(), 2u);
+}
+
 TEST(SvgFrontEnd, TextAndFiltersAreWarnedAndTheRestDrawn) {
     const ImportResult r = importOrFail(
         svg("<text x=\"1\" y=\"10\">Hi</text><rect width=\"5\" height=\"5\" filter=\"url(#f)\"/>"),

@@ -126,16 +126,16 @@ void SvgConverter::renderDocument(const dl::Affine& ctm) {
     if (const auto size = pageSize(mDoc)) {
         mRootSize = *size;
     } else {
-        // No size and no viewBox: the drawing's extent, strokes included, is the viewBox
-        // (resvg's structure/svg/no-size).
+        // No size and no viewBox: the page reaches the drawing's far edges, strokes included
+        // (resvg's structure/svg/no-size). Without a viewBox the user space is the viewport's
+        // (SVG 1.1 §7.2), so its origin stays the page's top-left, as in a browser's viewport.
         Frame probe;
         probe.viewport = {100, 100};
         dl::Rect box = dl::Rect::empty();
         for (const uint32_t child : mDoc.at(mDoc.root).children)
             unionBoundingBox(child, probe, dl::Affine::identity(), box, 0, true);
-        if (box.width() > 0 && box.height() > 0) {
-            mRootSize = {box.width(), box.height()};
-            mRootOrigin = {box.x0, box.y0};
+        if (box.width() > 0 && box.height() > 0 && box.x1 > 0 && box.y1 > 0) {
+            mRootSize = {box.x1, box.y1};
         } else {
             mRootSize = {100, 100};
         }
@@ -363,7 +363,6 @@ void SvgConverter::renderViewport(uint32_t index, const Frame& frame) {
         if (w <= 0 || h <= 0 || !inFloatRange({x, y, w, h})) return;
     }
     dl::Affine m = viewBoxTransform(e, x, y, w, h);
-    if (root) m = dl::Affine::translate(-mRootOrigin.x, -mRootOrigin.y).then(m);
     Frame inner = frame;
     inner.ctm = m.then(frame.ctm);
     inner.viewport = {w, h};
@@ -400,7 +399,7 @@ void SvgConverter::renderUse(uint32_t index, const Frame& frame) {
     const Element& e = mDoc.at(index);
     const uint32_t target = hrefTarget(e);
     if (target == kNoElement || mDoc.at(target).foreign || isRecursiveUse(index, target)) return;
-    if (!countExpansion() || !enterReference(target)) return;
+    if (!countExpansion() || !enterReference(target, true)) return;
     Frame inner = frame;
     // SVG 2 §13.3: inside a use, context-fill and context-stroke are the use's paints.
     inner.contextFill = resolvePaint(frame.style.fill, frame);
@@ -648,22 +647,29 @@ uint32_t SvgConverter::referenced(std::string_view id,
     return kNoElement;
 }
 
-bool SvgConverter::enterReference(uint32_t element) {
-    if (std::find(mReferenceStack.begin(), mReferenceStack.end(), element) != mReferenceStack.end())
-        return false; // a reference cycle: the recursive link is ignored
+bool SvgConverter::enterReference(uint32_t element, bool useTarget) {
+    for (auto r = mReferenceStack.rbegin(); r != mReferenceStack.rend(); ++r) {
+        if (r->element == element) return false; // a reference cycle: the link is ignored
+        if (useTarget && !r->useTarget) break;   // past the uses that lead here
+    }
     if (mReferenceStack.size() >= mSvgLimits.maxReferenceDepth) {
         fail(Status(ErrorCode::kLimitExceeded, "SVG references nested over the limit "
                                                "maxReferenceDepth = " +
                                                    std::to_string(mSvgLimits.maxReferenceDepth)));
         return false;
     }
-    mReferenceStack.push_back(element);
+    mReferenceStack.push_back({element, useTarget});
     return true;
 }
 
 void SvgConverter::leaveReference([[maybe_unused]] uint32_t element) {
-    TESSERA_ASSERT(!mReferenceStack.empty() && mReferenceStack.back() == element);
+    TESSERA_ASSERT(!mReferenceStack.empty() && mReferenceStack.back().element == element);
     mReferenceStack.pop_back();
+}
+
+bool SvgConverter::onReferenceStack(uint32_t element) const {
+    return std::any_of(mReferenceStack.begin(), mReferenceStack.end(),
+                       [element](const Reference& r) { return r.element == element; });
 }
 
 bool SvgConverter::countDrawn() {

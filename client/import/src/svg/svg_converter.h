@@ -188,9 +188,15 @@ class SvgConverter {
     /// The non-foreign element `id` names if its name is one of `names`; else kNoElement.
     uint32_t referenced(std::string_view id, std::initializer_list<std::string_view> names) const;
     /// Enters a reference (use, clip, mask, pattern, marker): false when it recurses (the
-    /// recursive link is ignored) or goes deeper than maxReferenceDepth (a failure).
-    bool enterReference(uint32_t element);
+    /// recursive link is ignored) or goes deeper than maxReferenceDepth (a failure). A use's
+    /// target (`useTarget`) recurses only when it is entered again through uses alone: a use
+    /// draws a copy of its target, so the same path drawn again inside a marker (or pattern,
+    /// clip, mask) that it or a copy of it references is no cycle. That marker is on the stack,
+    /// and entering it again is one, so every recursion still ends.
+    bool enterReference(uint32_t element, bool useTarget = false);
     void leaveReference(uint32_t element);
+    /// Whether `element` is being drawn through a reference now.
+    bool onReferenceStack(uint32_t element) const;
     /// Counts an element drawn through a reference; false (and the failure set) past the limit.
     bool countExpansion();
     /// Counts a shape or image drawn; false (and the failure set) past the display list's
@@ -211,11 +217,14 @@ class SvgConverter {
     uint32_t mNestingLevel = 0;
     Warnings mWarnings;
     Viewport mRootSize;
-    dl::Point mRootOrigin{0, 0}; ///< the drawing's top-left when it sets the page (no size)
     std::optional<Length> mUseWidth, mUseHeight;           ///< a <use>'s size for the svg it draws
     std::map<std::array<float, 5>, uint32_t> mSolidPaints; ///< r, g, b, alpha, aa → paint
     std::vector<std::pair<StrokeSpec, uint32_t>> mStrokes; ///< strokes added, up to 64
-    std::vector<uint32_t> mReferenceStack;
+    struct Reference {
+        uint32_t element;
+        bool useTarget;
+    };
+    std::vector<Reference> mReferenceStack;
     uint64_t mExpansions = 0;
     uint64_t mDrawn = 0;     ///< shapes and images drawn
     uint32_t mDrawDepth = 0; ///< renderWithEffects calls open

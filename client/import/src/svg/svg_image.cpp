@@ -10,8 +10,11 @@
 #include "svg_raster.h"
 #include "tessera/dl/image_format.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 
 namespace tessera::import::svg {
 namespace {
@@ -64,6 +67,23 @@ std::vector<uint8_t> decodePercent(std::string_view text) {
         out.push_back(uint8_t(text[i]));
     }
     return out;
+}
+
+/// The clip that keeps a raster image inside its viewport (SVG 2 §12.3, overflow hidden), or
+/// none when the fitted image lies inside it. An image edge that meets the viewport's edge must
+/// not be clipped there too: both would cover the edge pixel by area, and the two coverages
+/// would multiply (a quarter-covered pixel drawn at a sixteenth). So the clip keeps the
+/// viewport's edge only on the sides where the image crosses it (slice), and lies well outside
+/// the image on the others.
+std::optional<dl::Rect> imageClip(const dl::Rect& image, const dl::Rect& viewport) {
+    const float eps = 1e-5f * std::max({std::abs(image.x0), std::abs(image.x1), std::abs(image.y0),
+                                        std::abs(image.y1), 1.0f});
+    const float mx = image.width(), my = image.height();
+    const bool left = image.x0<viewport.x0 - eps, right = image.x1> viewport.x1 + eps;
+    const bool top = image.y0<viewport.y0 - eps, bottom = image.y1> viewport.y1 + eps;
+    if (!(left || right || top || bottom)) return std::nullopt;
+    return dl::Rect{left ? viewport.x0 : image.x0 - mx, top ? viewport.y0 : image.y0 - my,
+                    right ? viewport.x1 : image.x1 + mx, bottom ? viewport.y1 : image.y1 + my};
 }
 
 } // namespace
@@ -221,10 +241,16 @@ void SvgConverter::renderImage(uint32_t index, const Frame& frame) {
     const dl::Affine fit =
         fitViewBox({0, 0, float(iw), float(ih)}, {float(x), float(y), float(x + w), float(y + h)},
                    par ? *par : "");
-    dl::PathBuilder viewport;
-    viewport.rect(float(x), float(y), float(w), float(h));
-    mBuilder.pushClipPath(mBuilder.addPath(viewport), transformId(frame.ctm),
-                          dl::FillRule::kNonZero);
+    const dl::Rect viewport{float(x), float(y), float(x + w), float(y + h)};
+    const std::optional<dl::Rect> clip =
+        nested ? std::optional(viewport)
+               : imageClip(fit.mapRect({0, 0, float(iw), float(ih)}), viewport);
+    if (clip) {
+        dl::PathBuilder path;
+        path.rect(clip->x0, clip->y0, clip->width(), clip->height());
+        mBuilder.pushClipPath(mBuilder.addPath(path), transformId(frame.ctm),
+                              dl::FillRule::kNonZero);
+    }
     if (nested) {
         SvgConverter inner(*nested, mSvgLimits, mLimits, mBuilder, mNestingLevel + 1);
         inner.renderDocument(fit.then(frame.ctm));
@@ -237,7 +263,7 @@ void SvgConverter::renderImage(uint32_t index, const Frame& frame) {
         mBuilder.drawImage(mBuilder.addImage(std::move(image)),
                            transformId(unit.then(fit).then(frame.ctm)));
     }
-    mBuilder.popClip();
+    if (clip) mBuilder.popClip();
 }
 
 } // namespace tessera::import::svg

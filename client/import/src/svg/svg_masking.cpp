@@ -219,8 +219,7 @@ std::optional<uint32_t> SvgConverter::maskSoftMask(uint32_t mask, const Frame& f
 bool SvgConverter::maskChainReturns(uint32_t mask) const {
     for (uint32_t i = mask, steps = 0; i != kNoElement && steps <= mSvgLimits.maxReferenceDepth;
          ++steps) {
-        if (std::find(mReferenceStack.begin(), mReferenceStack.end(), i) != mReferenceStack.end())
-            return true;
+        if (onReferenceStack(i)) return true;
         const auto id = parseFuncIri(mDoc.at(i).propertyOr("mask", "none"));
         i = id ? referenced(*id, {"mask"}) : kNoElement;
     }
