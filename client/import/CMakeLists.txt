@@ -33,6 +33,8 @@ add_library(tessera_import
   src/svg/svg_masking.cpp
   src/svg/svg_image.cpp
   src/svg/svg_raster.cpp
+  src/svg/svg_font.cpp
+  src/svg/svg_text.cpp
 )
 add_library(tessera::import ALIAS tessera_import)
 target_include_directories(tessera_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -40,8 +42,12 @@ target_include_directories(tessera_import SYSTEM PRIVATE ${TESSERA_MUPDF_INCLUDE
 target_compile_definitions(tessera_import PRIVATE FZ_ENABLE_ICC=0)
 # The SVG front end: libxml2 for XML, SVG++ (header-only, Boost) for value grammars.
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+# SVG text: fontconfig finds faces, HarfBuzz shapes runs and gives glyph outlines.
+pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
+pkg_check_modules(HARFBUZZ REQUIRED IMPORTED_TARGET harfbuzz)
 find_path(TESSERA_SVGPP_INCLUDE_DIR svgpp/svgpp.hpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 target_include_directories(tessera_import SYSTEM PRIVATE ${TESSERA_SVGPP_INCLUDE_DIR})
 target_link_libraries(tessera_import PUBLIC tessera::dl tessera::options
-  PRIVATE ${tessera_mupdf_libs} PkgConfig::LIBXML2 Boost::headers)
+  PRIVATE ${tessera_mupdf_libs} PkgConfig::LIBXML2 PkgConfig::FONTCONFIG PkgConfig::HARFBUZZ
+  Boost::headers)

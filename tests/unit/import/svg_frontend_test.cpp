@@ -4,6 +4,7 @@
 #include "test_pdf.h"
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <string>
@@ -281,13 +282,95 @@ TEST(SvgFrontEnd, APathDrawnAgainInsideItsOwnMarkersChainIsNoUseCycle) {
     EXPECT_EQ(commandsWithTag(cycle.list, CommandTag::kFillPath).size(), 2u);
 }
 
-TEST(SvgFrontEnd, TextAndFiltersAreWarnedAndTheRestDrawn) {
+TEST(SvgFrontEnd, FiltersAreWarnedAndTheRestDrawn) {
     const ImportResult r = importOrFail(
         svg("<text x=\"1\" y=\"10\">Hi</text><rect width=\"5\" height=\"5\" filter=\"url(#f)\"/>"),
         "svg");
-    EXPECT_EQ(test::warningCount(r, "svg text"), 1u);
     EXPECT_EQ(test::warningCount(r, "svg filter (drawn unfiltered)"), 1u);
-    EXPECT_EQ(commandsWithTag(r.list, CommandTag::kFillPath).size(), 1u);
+    EXPECT_EQ(commandsWithTag(r.list, CommandTag::kFillPath).size(), 2u); // the text and the rect
+}
+
+/// The bounds of the display list's fills, each in page space.
+std::vector<dl::Rect> fillBounds(const dl::DisplayList& list) {
+    std::vector<dl::Rect> out;
+    for (const dl::Command& c : commandsWithTag(list, CommandTag::kFillPath))
+        out.push_back(mappedBounds(list, c));
+    return out;
+}
+
+// Noto Sans (fonts-noto-core): "H" is 0.738 em wide with side bearings of 0.093 em, caps are
+// 0.714 em tall; a space advances 0.26 em.
+TEST(SvgText, GlyphOutlinesSitOnTheBaselineFromTheTextPosition) {
+    const ImportResult r = importOrFail(
+        svg("<text x=\"10\" y=\"50\" font-family=\"Noto Sans\" font-size=\"20\">H</text>"), "svg");
+    EXPECT_TRUE(r.warnings.empty());
+    const auto boxes = fillBounds(r.list);
+    ASSERT_EQ(boxes.size(), 1u);
+    EXPECT_NEAR(boxes[0].x0, 10 + 0.093 * 20, 0.3);
+    EXPECT_NEAR(boxes[0].x1, 10 + (0.738 - 0.093) * 20, 0.3);
+    EXPECT_NEAR(boxes[0].y1, 50, 0.05);
+    EXPECT_NEAR(boxes[0].y0, 50 - 0.714 * 20, 0.3);
+}
+
+TEST(SvgText, AnchorsAChunkByItsAdvanceWithoutTrailingSpace) {
+    // text-anchor end: the chunk "H" ends at x = 100 (its right bearing before it); the
+    // trailing spaces of the default white-space handling are gone, so they do not shift it.
+    const ImportResult end =
+        importOrFail(svg("<text x=\"100\" y=\"50\" font-family=\"Noto Sans\" font-size=\"20\" "
+                         "text-anchor=\"end\">  H   \n  </text>"),
+                     "svg");
+    const auto e = fillBounds(end.list);
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_NEAR(e[0].x1, 100 - 0.093 * 20, 0.3);
+    const ImportResult middle =
+        importOrFail(svg("<text x=\"100\" y=\"50\" font-family=\"Noto Sans\" font-size=\"20\" "
+                         "text-anchor=\"middle\">H</text>"),
+                     "svg");
+    const auto m = fillBounds(middle.list);
+    ASSERT_EQ(m.size(), 1u);
+    EXPECT_NEAR((m[0].x0 + m[0].x1) / 2, 100, 0.3);
+}
+
+TEST(SvgText, PositionListsStartChunksAndSpacesCollapse) {
+    // x="10 60": the second character starts a chunk at 60. Inside one chunk, runs of white
+    // space collapse to one space's advance.
+    const ImportResult r = importOrFail(
+        svg("<text x=\"10 60\" y=\"50\" font-family=\"Noto Sans\" font-size=\"20\">HH</text>"
+            "<text x=\"10\" y=\"90\" font-family=\"Noto Sans\" font-size=\"20\">H  \t\n  H</text>"),
+        "svg");
+    const auto boxes = fillBounds(r.list);
+    ASSERT_EQ(boxes.size(), 2u);
+    EXPECT_NEAR(boxes[0].x1, 60 + (0.738 - 0.093) * 20, 0.3);
+    EXPECT_NEAR(boxes[1].x1, 10 + (0.738 + 0.26 + 0.738 - 0.093) * 20, 0.3);
+}
+
+TEST(SvgText, EachSpanPaintsWithItsOwnStyleInOrder) {
+    const ImportResult r = importOrFail(
+        svg("<text x=\"10\" y=\"50\" font-family=\"Noto Sans\" fill=\"#ff0000\">A<tspan "
+            "fill=\"#0000ff\" text-decoration=\"underline\">B</tspan>C</text>"),
+        "svg");
+    const auto fills = commandsWithTag(r.list, CommandTag::kFillPath);
+    // the underline (before the glyphs, in the tspan's paint), then A, B, C
+    ASSERT_EQ(fills.size(), 4u);
+    EXPECT_EQ(paintColor(r.list, fills[0].paint), (std::vector<float>{0, 0, 1}));
+    EXPECT_EQ(paintColor(r.list, fills[1].paint), (std::vector<float>{1, 0, 0}));
+    EXPECT_EQ(paintColor(r.list, fills[2].paint), (std::vector<float>{0, 0, 1}));
+    EXPECT_EQ(paintColor(r.list, fills[3].paint), (std::vector<float>{1, 0, 0}));
+    const dl::Rect underline = mappedBounds(r.list, fills[0]), b = mappedBounds(r.list, fills[2]);
+    EXPECT_GT(underline.y0, 50); // below the baseline
+    EXPECT_LT(underline.x0, b.x0);
+    EXPECT_GT(underline.x1, b.x1);
+}
+
+TEST(SvgText, TextInAClipPathClipsByItsGlyphs) {
+    const ImportResult r =
+        importOrFail(svg("<clipPath id=\"c\"><text x=\"10\" y=\"50\" font-family=\"Noto Sans\" "
+                         "font-size=\"20\">H</text></clipPath><rect width=\"100\" height=\"100\" "
+                         "clip-path=\"url(#c)\"/>"),
+                     "svg");
+    const auto clips = commandsWithTag(r.list, CommandTag::kPushClipPath);
+    ASSERT_EQ(clips.size(), 1u);
+    EXPECT_NEAR(mappedBounds(r.list, clips[0]).y1, 50, 0.05);
 }
 
 TEST(SvgFrontEnd, ImportsRunConcurrently) {
@@ -521,6 +604,46 @@ TEST(SvgLimits, UseExpansionsStopABillionLaughs) {
     EXPECT_EQ(commandsWithTag(ok->list, CommandTag::kFillPath).size(), 100u);
     options.svg.maxUseExpansions = 110;
     EXPECT_FALSE(importText(svg(two), options));
+}
+
+TEST(SvgLimits, BoundingBoxWalksStopABillionLaughs) {
+    // The bomb drawn under a clip in objectBoundingBox units, or with a context paint, needs
+    // the box of all it draws: finding it walks 10^9 elements unless the budget stops it.
+    std::string defs = "<rect id=\"l0\" width=\"1\" height=\"1\"/>";
+    for (int i = 1; i <= 9; ++i) {
+        defs += "<g id=\"l" + std::to_string(i) + "\">";
+        for (int k = 0; k < 10; ++k)
+            defs += "<use href=\"#l" + std::to_string(i - 1) + "\"/>";
+        defs += "</g>";
+    }
+    defs += "<clipPath id=\"c\" clipPathUnits=\"objectBoundingBox\"><rect width=\"1\" "
+            "height=\"1\"/></clipPath>";
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = importText(
+        svg("<defs>" + defs + "</defs><g clip-path=\"url(#c)\"><use href=\"#l9\"/></g>"));
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), ErrorCode::kLimitExceeded);
+    EXPECT_NE(r.status().message().find("bounding boxes"), std::string::npos)
+        << r.status().toString();
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+    // At the limit: the box of 10 rects through one use and a g walks 12 elements.
+    ImportOptions options;
+    const std::string small =
+        "<defs><g id=\"g\">" +
+        [] {
+            std::string rects;
+            for (int k = 0; k < 10; ++k)
+                rects += "<rect width=\"1\" height=\"1\"/>";
+            return rects;
+        }() +
+        "</g><clipPath id=\"c\" clipPathUnits=\"objectBoundingBox\"><rect width=\"1\" "
+        "height=\"1\"/></clipPath></defs><g clip-path=\"url(#c)\"><use href=\"#g\"/></g>";
+    options.svg.maxUseExpansions = 12;
+    ASSERT_TRUE(importText(svg(small), options));
+    options.svg.maxUseExpansions = 11;
+    const auto over = importText(svg(small), options);
+    ASSERT_FALSE(over);
+    EXPECT_NE(over.status().message().find("bounding boxes"), std::string::npos);
 }
 
 TEST(SvgLimits, ReferenceDepth) {

@@ -134,6 +134,7 @@ void SvgConverter::renderDocument(const dl::Affine& ctm) {
         dl::Rect box = dl::Rect::empty();
         for (const uint32_t child : mDoc.at(mDoc.root).children)
             unionBoundingBox(child, probe, dl::Affine::identity(), box, 0, true);
+        if (!checkBoxBudget()) return;
         if (box.width() > 0 && box.height() > 0 && box.x1 > 0 && box.y1 > 0) {
             mRootSize = {box.x1, box.y1};
         } else {
@@ -277,7 +278,10 @@ void SvgConverter::renderWithEffectsAt(uint32_t index, const Frame& parent) {
         (maskId && mask == kNoElement && mDoc.find(*maskId) != kNoElement))
         return;
     dl::Rect box;
-    if (clip != kNoElement || mask != kNoElement) box = objectBoundingBox(index, frame);
+    if (clip != kNoElement || mask != kNoElement) {
+        box = objectBoundingBox(index, frame);
+        if (!checkBoxBudget()) return;
+    }
 
     Opened opened;
     if (clip != kNoElement && !openClipPath(clip, frame, box, opened)) {
@@ -321,7 +325,7 @@ void SvgConverter::renderContent(uint32_t index, const Frame& frame) {
     } else if (e.name == "image") {
         renderImage(index, frame);
     } else if (e.name == "text") {
-        mWarnings.add("svg text");
+        renderText(index, frame);
     } else {
         mWarnings.add("svg element <" + e.name + ">");
     }
@@ -404,7 +408,9 @@ void SvgConverter::renderUse(uint32_t index, const Frame& frame) {
     // SVG 2 §13.3: inside a use, context-fill and context-stroke are the use's paints.
     inner.contextFill = resolvePaint(frame.style.fill, frame);
     inner.contextStroke = resolvePaint(frame.style.stroke, frame);
-    inner.contextBox = objectBoundingBox(index, frame);
+    inner.contextBox = dl::Rect::empty();
+    inner.contextUse = index;
+    inner.contextViewport = frame.viewport;
     inner.contextCtm = frame.ctm;
     inner.ctm = dl::Affine::translate(float(length(e, "x", Axis::kX, frame, 0)),
                                       float(length(e, "y", Axis::kY, frame, 0)))
@@ -584,6 +590,13 @@ dl::Rect SvgConverter::objectBoundingBox(uint32_t element, const Frame& frame) c
         if (shapePath(e, frame, path)) box = pathBounds(path);
     } else if (e.name == "image") {
         box = imageViewportRect(e, frame);
+    } else if (e.name == "text") {
+        Frame own = frame;
+        own.style = styleOf(element);
+        box = layoutText(element, own).box;
+    } else if (e.name == "use") {
+        // What it draws: its target, moved by x and y (a context paint's box, SVG 2 §13.3).
+        unionUseBoundingBox(element, frame, dl::Affine::identity(), box, 0, false);
     } else {
         for (const uint32_t child : e.children)
             unionBoundingBox(child, frame, dl::Affine::identity(), box, 0);
@@ -591,13 +604,34 @@ dl::Rect SvgConverter::objectBoundingBox(uint32_t element, const Frame& frame) c
     return box;
 }
 
+bool SvgConverter::countBoxStep() const { return ++mBoxSteps <= mSvgLimits.maxUseExpansions; }
+
+bool SvgConverter::checkBoxBudget() {
+    if (mBoxSteps <= mSvgLimits.maxUseExpansions) return true;
+    fail(Status(ErrorCode::kLimitExceeded,
+                "SVG bounding boxes walk elements through references over the limit "
+                "maxUseExpansions = " +
+                    std::to_string(mSvgLimits.maxUseExpansions)));
+    return false;
+}
+
+dl::Rect SvgConverter::contextBoundingBox(const Frame& frame) const {
+    if (frame.contextUse == kNoElement) return frame.contextBox;
+    Frame use;
+    use.viewport = frame.contextViewport;
+    use.style = styleOf(frame.contextUse);
+    return objectBoundingBox(frame.contextUse, use);
+}
+
 void SvgConverter::unionBoundingBox(uint32_t element, const Frame& frame, const dl::Affine& m,
                                     dl::Rect& box, uint32_t depth, bool withStroke) const {
     const Element& e = mDoc.at(element);
     if (e.foreign || isNonRendering(e.name) || depth > mSvgLimits.maxReferenceDepth) return;
+    // A walk through a billion-laughs use tree stops at the budget (the caller fails).
+    if (!countBoxStep()) return;
     if (e.propertyOr("display", "inline") == "none") return;
     const dl::Affine local = localTransform(e, frame).then(m);
-    if (isShapeElement(e.name) || e.name == "image") {
+    if (isShapeElement(e.name) || e.name == "image" || e.name == "text") {
         dl::Rect own = objectBoundingBox(element, frame);
         if (withStroke && own.x1 >= own.x0 && own.y1 >= own.y0) {
             const Style style = styleOf(element);
@@ -615,20 +649,26 @@ void SvgConverter::unionBoundingBox(uint32_t element, const Frame& frame, const 
             box.include({mapped.x1, mapped.y1});
         }
     } else if (e.name == "use") {
-        const uint32_t target = hrefTarget(e);
-        if (target == kNoElement) return;
-        const dl::Affine shifted = dl::Affine::translate(float(length(e, "x", Axis::kX, frame, 0)),
-                                                         float(length(e, "y", Axis::kY, frame, 0)))
-                                       .then(local);
-        if (mDoc.at(target).name == "symbol") {
-            for (const uint32_t child : mDoc.at(target).children)
-                unionBoundingBox(child, frame, shifted, box, depth + 1, withStroke);
-        } else {
-            unionBoundingBox(target, frame, shifted, box, depth + 1, withStroke);
-        }
+        unionUseBoundingBox(element, frame, local, box, depth, withStroke);
     } else {
         for (const uint32_t child : e.children)
             unionBoundingBox(child, frame, local, box, depth + 1, withStroke);
+    }
+}
+
+void SvgConverter::unionUseBoundingBox(uint32_t use, const Frame& frame, const dl::Affine& m,
+                                       dl::Rect& box, uint32_t depth, bool withStroke) const {
+    const Element& e = mDoc.at(use);
+    const uint32_t target = hrefTarget(e);
+    if (target == kNoElement) return;
+    const dl::Affine shifted = dl::Affine::translate(float(length(e, "x", Axis::kX, frame, 0)),
+                                                     float(length(e, "y", Axis::kY, frame, 0)))
+                                   .then(m);
+    if (mDoc.at(target).name == "symbol") {
+        for (const uint32_t child : mDoc.at(target).children)
+            unionBoundingBox(child, frame, shifted, box, depth + 1, withStroke);
+    } else {
+        unionBoundingBox(target, frame, shifted, box, depth + 1, withStroke);
     }
 }
 

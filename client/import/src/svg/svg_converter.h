@@ -38,6 +38,10 @@ struct Frame {
     /// objectBoundingBox gradient or pattern is laid out in.
     dl::Rect contextBox;
     dl::Affine contextCtm;
+    /// A use's context box is found only when a paint needs it (it walks all the use draws):
+    /// then the use, and the viewport and font size its lengths resolve against.
+    uint32_t contextUse = kNoElement;
+    Viewport contextViewport;
 };
 
 /// A stroke's style and its dash array (resolved to user units, doubled when odd).
@@ -51,12 +55,46 @@ struct StrokeSpec {
 struct ClipChild {
     uint32_t shape;
     Frame frame;
+    /// A text element: which of its runs of glyphs of one span (each filled on its own, so
+    /// that the clip is their union and clip-rule acts within each).
+    uint32_t textRun = 0;
 };
 
 /// Clips and groups opened around one element, closed in reverse order.
 struct Opened {
     enum Item : uint8_t { kClip, kGroup };
     std::vector<Item> items;
+};
+
+/// A text element's span: an element holding some of its characters (text, tspan, a), in
+/// the frame its style computes.
+struct TextSpan {
+    uint32_t element;
+    Frame frame;
+};
+/// A glyph placed: its outline (font units, y up) maps to the text's user space by
+/// `toUser`. Fonts are never released by the FontLibrary, so the pointer stays valid.
+struct TextGlyph {
+    uint32_t span;
+    const Font* font;
+    uint32_t glyph;
+    dl::Affine toUser;
+    float advance; ///< font units
+};
+/// A decoration line: a rectangle in user space, drawn before the glyphs (order 0: under-
+/// and overlines) or after them (1: line-through).
+struct TextLine {
+    uint32_t span;
+    dl::Rect rect;
+    uint8_t order;
+};
+struct TextLayout {
+    std::vector<TextSpan> spans;
+    std::vector<TextGlyph> glyphs;
+    std::vector<TextLine> lines;
+    dl::Rect box = dl::Rect::empty(); ///< the glyph cells and lines (the bounding box)
+    bool noFont = false;              ///< a span found no font at all
+    bool missingGlyphs = false;       ///< a character without a glyph in its font
 };
 
 class SvgConverter {
@@ -121,6 +159,17 @@ class SvgConverter {
     dl::Rect objectBoundingBox(uint32_t element, const Frame& frame) const;
     void unionBoundingBox(uint32_t element, const Frame& frame, const dl::Affine& m, dl::Rect& box,
                           uint32_t depth, bool withStroke = false) const;
+    /// Counts an element a bounding-box walk visits (all walks of the import together, up to
+    /// maxUseExpansions); false past it, and the walk stops: its caller then fails the import
+    /// through checkBoxBudget.
+    bool countBoxStep() const;
+    /// False (and the failure set) once bounding-box walks went past their budget.
+    bool checkBoxBudget();
+    /// A context paint's object bounding box (SVG 2 §13.3).
+    dl::Rect contextBoundingBox(const Frame& frame) const;
+    /// unionBoundingBox of what a use draws, its own transform being `m`.
+    void unionUseBoundingBox(uint32_t use, const Frame& frame, const dl::Affine& m, dl::Rect& box,
+                             uint32_t depth, bool withStroke) const;
 
     // --- painting (svg_paint.cpp)
     /// Fills (stroke null) or strokes path `pathId` (user space) with `paint`; `box` is the
@@ -178,6 +227,22 @@ class SvgConverter {
     /// child's own clip-path.
     void drawClipChild(const ClipChild& child);
 
+    // --- text (svg_text.cpp)
+    struct TextContent;
+    /// Appends the characters of `element` (text, tspan or a, drawn in `frame`) and their
+    /// positions, spans and decorations.
+    void collectText(uint32_t element, const Frame& frame, TextContent& content,
+                     uint32_t depth) const;
+    /// Lays out text element `element` whose style `frame` computes.
+    TextLayout layoutText(uint32_t element, const Frame& frame) const;
+    void renderText(uint32_t element, const Frame& frame);
+    /// The outlines of run `run` of a text element's visible glyphs of one span, with that
+    /// span's decorations (a clip path's child); false when there are none.
+    bool textClipPath(uint32_t element, const Frame& frame, uint32_t run,
+                      dl::PathBuilder& path) const;
+    /// How many runs of glyphs of one span the text element lays out.
+    static uint32_t textRuns(const TextLayout& layout);
+
     // --- images (svg_image.cpp)
     void renderImage(uint32_t element, const Frame& frame);
     dl::Rect imageViewportRect(const Element& e, const Frame& frame) const;
@@ -226,8 +291,9 @@ class SvgConverter {
     };
     std::vector<Reference> mReferenceStack;
     uint64_t mExpansions = 0;
-    uint64_t mDrawn = 0;     ///< shapes and images drawn
-    uint32_t mDrawDepth = 0; ///< renderWithEffects calls open
+    mutable uint64_t mBoxSteps = 0; ///< elements visited by bounding-box walks
+    uint64_t mDrawn = 0;            ///< shapes and images drawn
+    uint32_t mDrawDepth = 0;        ///< renderWithEffects calls open
     /// isRecursiveUse: per use target, the elements its expansion reaches (sorted), and a
     /// marker per element for the search, left all zero between searches.
     mutable std::unordered_map<uint32_t, std::vector<uint32_t>> mReach;

@@ -41,6 +41,13 @@ struct Element {
     uint32_t parent = kNoElement;
     std::vector<uint32_t> children; ///< element indices, document order
     std::string text;               ///< character data directly inside (for <style>)
+    /// The same character data in its place among the children (for text content): each run
+    /// with the number of child elements before it.
+    struct TextRun {
+        uint32_t childrenBefore;
+        std::string text;
+    };
+    std::vector<TextRun> textRuns;
 
     const std::string* attribute(std::string_view key) const {
         const auto it = attributes.find(key);
@@ -61,6 +68,12 @@ struct Element {
 inline bool isShapeElement(std::string_view name) {
     return name == "rect" || name == "circle" || name == "ellipse" || name == "line" ||
            name == "polyline" || name == "polygon" || name == "path";
+}
+
+/// Whether `name` may hold the characters of SVG text (SVG 1.1 §10: text content elements,
+/// and `a` inside them); only these keep Element::textRuns.
+inline bool holdsTextContent(std::string_view name) {
+    return name == "text" || name == "tspan" || name == "textPath" || name == "a";
 }
 
 /// The whole tree. elements[root] is the outermost <svg>.

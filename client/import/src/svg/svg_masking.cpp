@@ -35,10 +35,16 @@ std::vector<ClipChild> SvgConverter::clipChildren(uint32_t clip, const Frame& co
         f.ctm = localTransform(e, content).then(content.ctm);
         if (isShapeElement(e.name)) {
             out.push_back({c, f});
+        } else if (e.name == "text") {
+            const uint32_t runs = textRuns(layoutText(c, f));
+            for (uint32_t run = 0; run < runs; ++run)
+                out.push_back({c, f, run});
         } else if (e.name == "use") {
             // SVG 1.1 §14.3.5: a use may only reference a shape (or text) directly.
             const uint32_t target = hrefTarget(e);
-            if (target == kNoElement || !isShapeElement(mDoc.at(target).name)) continue;
+            if (target == kNoElement ||
+                !(isShapeElement(mDoc.at(target).name) || mDoc.at(target).name == "text"))
+                continue;
             const Element& t = mDoc.at(target);
             if (t.propertyOr("display", "inline") == "none") continue;
             Frame tf = f;
@@ -47,7 +53,13 @@ std::vector<ClipChild> SvgConverter::clipChildren(uint32_t clip, const Frame& co
                          .then(dl::Affine::translate(float(length(e, "x", Axis::kX, f, 0)),
                                                      float(length(e, "y", Axis::kY, f, 0))))
                          .then(f.ctm);
-            out.push_back({target, tf});
+            if (t.name == "text") {
+                const uint32_t runs = textRuns(layoutText(target, tf));
+                for (uint32_t run = 0; run < runs; ++run)
+                    out.push_back({target, tf, run});
+            } else {
+                out.push_back({target, tf});
+            }
         }
     }
     return out;
@@ -84,8 +96,6 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
         content.ctm = units.then(own).then(frame.ctm);
         content.viewport = frame.viewport;
         const std::vector<ClipChild> children = clipChildren(clip, content);
-        for (const uint32_t child : c.children)
-            if (mDoc.at(child).name == "text" && !mDoc.at(child).foreign) mWarnings.add("svg text");
         const auto plain = [&](const ClipChild& child) {
             const Element& e = mDoc.at(child.shape);
             return !e.property("clip-path") || e.propertyOr("clip-path", "none") == "none";
@@ -121,6 +131,7 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
 
 bool SvgConverter::clipChildPath(const ClipChild& child, dl::PathBuilder& path) const {
     const Element& e = mDoc.at(child.shape);
+    if (e.name == "text") return textClipPath(child.shape, child.frame, child.textRun, path);
     if (!child.frame.style.visible) return false;
     return shapePath(e, child.frame, path) && !path.isEmpty();
 }
@@ -237,6 +248,7 @@ void SvgConverter::renderMarkers(const dl::PathBuilder& path, const Frame& frame
     context.contextFill = resolvePaint(s.fill, frame);
     context.contextStroke = resolvePaint(s.stroke, frame);
     context.contextBox = pathBounds(path);
+    context.contextUse = kNoElement;
     context.contextCtm = frame.ctm;
     const auto place = [&](const std::string& id, const MarkerVertex& v, bool start) {
         if (id.empty()) return;
@@ -302,6 +314,8 @@ void SvgConverter::renderMarker(uint32_t marker, const Frame& frame, dl::Point a
         content.contextFill = frame.contextFill;
         content.contextStroke = frame.contextStroke;
         content.contextBox = frame.contextBox;
+        content.contextUse = frame.contextUse;
+        content.contextViewport = frame.contextViewport;
         content.contextCtm = frame.contextCtm;
         renderChildren(marker, content);
         if (clip) mBuilder.popClip();

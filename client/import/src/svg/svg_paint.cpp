@@ -151,7 +151,9 @@ void SvgConverter::paintPath(uint32_t pathId, const Frame& frame, const PaintSpe
     const bool fromContext = spec.kind == Kind::kContextFill || spec.kind == Kind::kContextStroke;
     Frame serverFrame = frame;
     if (fromContext) serverFrame.ctm = frame.contextCtm;
-    const auto sp = serverPaint(server, serverFrame, fromContext ? frame.contextBox : box, opacity);
+    const dl::Rect serverBox = fromContext ? contextBoundingBox(frame) : box;
+    if (!checkBoxBudget()) return;
+    const auto sp = serverPaint(server, serverFrame, serverBox, opacity);
     if (!sp) {
         // A server that paints nothing (no stops, a zero-size box): the fallback, if any, as
         // resvg does (painting/fill/invalid-FuncIRI-with-a-fallback-color).

@@ -67,7 +67,15 @@ class TreeCopier {
             if (child->type == XML_ELEMENT_NODE) {
                 TESSERA_RETURN_IF_ERROR(copyElement(child, index, depth + 1));
             } else if (child->type == XML_TEXT_NODE || child->type == XML_CDATA_SECTION_NODE) {
-                mDoc.elements[index].text += text(child->content);
+                Element& e = mDoc.elements[index];
+                const std::string data = text(child->content);
+                e.text += data;
+                const auto before = uint32_t(e.children.size());
+                if (!holdsTextContent(e.name)) continue;
+                if (e.textRuns.empty() || e.textRuns.back().childrenBefore != before)
+                    e.textRuns.push_back({before, data});
+                else
+                    e.textRuns.back().text += data;
             } else if (child->type == XML_ENTITY_REF_NODE && entityDepth < 8 && child->children) {
                 xmlNode* entity = child->children; // the xmlEntity, whose children are content
                 if (entity->type == XML_ENTITY_DECL)

@@ -212,6 +212,50 @@ Style computeStyle(const Style& parent, const Element& e, const Viewport& viewpo
         if (t == "crispEdges" || t == "optimizeSpeed") s.antialias = false;
         if (t == "auto" || t == "geometricPrecision" || t == "optimizeQuality") s.antialias = true;
     });
+    apply(e, "font-family", [&](std::string_view t) {
+        if (auto families = parseFontFamilies(t); !families.empty())
+            s.fontFamilies = std::move(families);
+    });
+    apply(e, "font-weight", [&](std::string_view t) {
+        // CSS Fonts §3.2, bolder and lighter by its table of relative weights.
+        const int p = parent.fontWeight;
+        if (t == "normal")
+            s.fontWeight = 400;
+        else if (t == "bold")
+            s.fontWeight = 700;
+        else if (t == "bolder")
+            s.fontWeight = p < 350 ? 400 : p < 550 ? 700 : 900;
+        else if (t == "lighter")
+            s.fontWeight = p < 550 ? 100 : p < 750 ? 400 : 700;
+        else if (const auto v = parseNumber(t); v && *v >= 1 && *v <= 1000)
+            s.fontWeight = int(*v);
+    });
+    apply(e, "font-style", [&](std::string_view t) {
+        if (t == "normal") s.fontSlant = FontSlant::kNormal;
+        if (t == "italic") s.fontSlant = FontSlant::kItalic;
+        if (t.starts_with("oblique")) s.fontSlant = FontSlant::kOblique;
+    });
+    apply(e, "text-anchor", [&](std::string_view t) {
+        if (t == "start") s.textAnchor = Style::Anchor::kStart;
+        if (t == "middle") s.textAnchor = Style::Anchor::kMiddle;
+        if (t == "end") s.textAnchor = Style::Anchor::kEnd;
+    });
+    const auto spacing = [&](std::string_view t, double& out) {
+        if (t == "normal")
+            out = 0;
+        else if (const auto l = parseLength(t); l && l->unit != LengthUnit::kPercent)
+            out = resolveLength(*l, Axis::kOther, viewport, s.fontSize);
+    };
+    apply(e, "letter-spacing", [&](std::string_view t) { spacing(t, s.letterSpacing); });
+    apply(e, "word-spacing", [&](std::string_view t) { spacing(t, s.wordSpacing); });
+    if (const std::string* space = e.attribute("xml:space")) {
+        if (*space == "preserve") s.preserveSpace = true;
+        if (*space == "default") s.preserveSpace = false;
+    }
+    apply(e, "text-rendering", [&](std::string_view t) {
+        // SVG 1.1 §15.7: optimizeSpeed may turn antialiasing off (resvg does).
+        s.textAntialias = t != "optimizeSpeed";
+    });
     apply(e, "image-rendering", [&](std::string_view t) {
         s.smoothImages = !(t == "optimizeSpeed" || t == "pixelated" || t == "crisp-edges");
     });

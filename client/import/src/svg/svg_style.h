@@ -5,6 +5,7 @@
 /// computed style; and lengths resolved against a viewport (SVG 1.1 §7.10).
 
 #include "svg_dom.h"
+#include "svg_font.h"
 #include "svg_values.h"
 #include "tessera/dl/types.h"
 
@@ -66,9 +67,18 @@ struct Style {
     std::string markerStart, markerMid, markerEnd; ///< ids, empty = none
     /// Paint order of fill (0), stroke (1) and markers (2) (SVG 2 paint-order).
     std::array<uint8_t, 3> paintOrder = {0, 1, 2};
-    double fontSize = 12;     ///< user units (resvg's default medium)
-    bool smoothImages = true; ///< image-rendering other than optimizeSpeed / pixelated
-    bool antialias = true;    ///< shape-rendering other than crispEdges / optimizeSpeed
+    double fontSize = 12; ///< user units (resvg's default medium)
+    // Text (SVG 1.1 §10.10, CSS Fonts §3, CSS Text §8): all inherited.
+    std::vector<std::string> fontFamilies; ///< font-family in order; empty = the default (serif)
+    int fontWeight = 400;
+    FontSlant fontSlant = FontSlant::kNormal;
+    enum class Anchor : uint8_t { kStart, kMiddle, kEnd };
+    Anchor textAnchor = Anchor::kStart;
+    double letterSpacing = 0, wordSpacing = 0; ///< user units
+    bool preserveSpace = false;                ///< xml:space="preserve"
+    bool smoothImages = true;  ///< image-rendering other than optimizeSpeed / pixelated
+    bool antialias = true;     ///< shape-rendering other than crispEdges / optimizeSpeed
+    bool textAntialias = true; ///< text-rendering other than optimizeSpeed (text ignores the above)
 };
 
 /// The computed style of `element` whose parent computed `parent`. Values that do not parse

@@ -28,7 +28,9 @@ struct SvgLimits {
     uint32_t maxElements = 1'000'000;    ///< elements in the document
     uint32_t maxNestingDepth = 256;      ///< element nesting in the file
     /// Elements drawn through <use>, patterns, markers and masks together: bounds what a chain
-    /// of references multiplies (billion-laughs style documents).
+    /// of references multiplies (billion-laughs style documents). The elements that finding
+    /// bounding boxes visits (objectBoundingBox clips and masks, context paints) have a budget
+    /// of the same size, counted apart.
     uint32_t maxUseExpansions = 1'000'000;
     uint32_t maxReferenceDepth = 32; ///< use → use → … and paint/clip/mask references, nested
     /// Elements nested while drawing, through references included (each reference restarts
