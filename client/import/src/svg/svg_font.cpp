@@ -4,6 +4,17 @@
 
 #include <algorithm>
 #include <cstring>
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(leak_sanitizer)
+#define TESSERA_LSAN 1
+#endif
+#elif defined(__SANITIZE_ADDRESS__)
+#define TESSERA_LSAN 1
+#endif
+#ifdef TESSERA_LSAN
+#include <sanitizer/lsan_interface.h>
+#endif
 #include <fontconfig/fontconfig.h>
 #include <hb-ot.h>
 #include <hb.h>
@@ -139,7 +150,14 @@ std::shared_ptr<const Font> FontLibrary::match(const FontQuery& query) {
     if (const auto it = mByQuery.find(key); it != mByQuery.end()) return it->second;
 
     // One configuration for the process, loaded on first use (fontconfig's own is global).
-    static FcConfig* const config = FcInitLoadConfigAndFonts();
+    // Parsing fontconfig's XML files loses a few hundred bytes once, inside the library
+    // (fontconfig 2.14 through expat): LeakSanitizer is told to look away while it loads.
+    static FcConfig* const config = [] {
+#ifdef TESSERA_LSAN
+        __lsan::ScopedDisabler disabled;
+#endif
+        return FcInitLoadConfigAndFonts();
+    }();
     std::shared_ptr<const Font> font;
     if (config) {
         FcPattern* pattern = FcPatternCreate();
