@@ -155,6 +155,25 @@ template <typename Pixels> class ShadedSink final : public CoverageSink {
     uint8_t mScratch[4096];
 };
 
+/// Makes a lazy layer ready (TileRenderer::touchRow) under each run before the sink it wraps
+/// paints it: only paints into a lazy layer take the extra call.
+class TouchingSink final : public CoverageSink {
+  public:
+    TouchingSink(TileRenderer& tile, CoverageSink& inner) : mTile(tile), mInner(inner) {}
+    void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
+        mTile.touchRow(y, x0, x1);
+        mInner.span(y, x0, x1, coverage);
+    }
+    void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
+        mTile.touchRow(y, x0, x0 + count);
+        mInner.cells(y, x0, count, coverage);
+    }
+
+  private:
+    TileRenderer& mTile;
+    CoverageSink& mInner;
+};
+
 /// Paints through the general compositor (group_compositor.h): a blend mode, or a surface
 /// that keeps group alpha or shape or knocks out. Each run's source is the solid color or the
 /// shaded row, times coverage × clip, which is also the run's shape.
@@ -357,12 +376,12 @@ void TileRenderer::pushClip(const PreparedCommand& command, uint32_t width, uint
 SurfaceRow TileRenderer::surfaceRow(uint32_t y, uint32_t x0) {
     SurfaceRow row;
     const size_t at = size_t(y) * mWidth + x0;
-    if (mLayerDepth == 0) {
+    if (mTopLayer == nullptr) {
         row.pixels = mBaseOrigin + y * mBaseStride + size_t(x0) * mPixelBytes;
         if (mPaper) row.alpha = mPaperAlpha.data() + at;
         return row;
     }
-    Layer& layer = mLayers[mLayerDepth - 1];
+    Layer& layer = *mTopLayer;
     row.pixels = layer.pixels.data() + at * mPixelBytes;
     if (layer.nonIsolated) row.alpha = layer.alpha.data() + at;
     if (layer.keepsShape) row.shape = layer.shape.data() + at;
@@ -432,30 +451,82 @@ void TileRenderer::beginGroup(const PreparedCommand& command, uint32_t index) {
         }
         layer.alpha.resize(pixels);
     }
-    const size_t offset = size_t(layer.x0) * mPixelBytes;
-    const size_t bytes = size_t(layer.x1 - layer.x0) * mPixelBytes;
-    if (layer.backdrop != nullptr)
-        for (uint32_t y = layer.y0; y < layer.y1; ++y)
-            std::memcpy(layer.pixels.data() + y * rowBytes + offset,
-                        layer.backdrop + y * layer.backdropStride + offset, bytes);
-    else
-        clearRect(layer.pixels.data(), layer.x0, layer.y0, layer.x1, layer.y1);
-    // A knockout group composites each element with its initial backdrop: the one copied in
-    // when non-isolated, transparent when isolated (§11.4.6).
     if (command.keepsShape) layer.shape.resize(pixels);
-    for (uint32_t y = layer.y0; y < layer.y1; ++y) {
-        const size_t at = size_t(y) * mWidth + layer.x0;
-        if (command.nonIsolated) std::fill_n(layer.alpha.data() + at, layer.x1 - layer.x0, 0.0f);
-        if (command.keepsShape) std::fill_n(layer.shape.data() + at, layer.x1 - layer.x0, 0.0f);
+    // A main-list group's layer is made ready where it is painted, as it is (touchRow).
+    layer.lazy = index < mScene->geometry().mainSize();
+    if (layer.lazy) {
+        layer.readyX0.resize(mHeight);
+        layer.readyX1.resize(mHeight);
+        std::fill(layer.readyX0.begin() + layer.y0, layer.readyX0.begin() + layer.y1, 0u);
+        std::fill(layer.readyX1.begin() + layer.y0, layer.readyX1.begin() + layer.y1, 0u);
+    } else {
+        for (uint32_t y = layer.y0; y < layer.y1; ++y)
+            initLayerRow(layer, y, layer.x0, layer.x1);
     }
-    ++mLayerDepth;
+    setLayerDepth(mLayerDepth + 1);
+}
+
+void TileRenderer::initLayerRow(Layer& layer, uint32_t y, uint32_t x0, uint32_t x1) {
+    const size_t at = size_t(y) * mWidth + x0;
+    const size_t offset = size_t(x0) * mPixelBytes, bytes = size_t(x1 - x0) * mPixelBytes;
+    uint8_t* row = layer.pixels.data() + size_t(y) * mWidth * mPixelBytes + offset;
+    // A non-isolated group starts as its backdrop (§11.4.8); a knockout group composites each
+    // element with that initial backdrop, or with transparent when isolated (§11.4.6).
+    if (layer.backdrop != nullptr)
+        std::memcpy(row, layer.backdrop + y * layer.backdropStride + offset, bytes);
+    else if (render::isNChannel(mFormat))
+        std::memcpy(row, mInkMask.data() + offset, bytes);
+    else
+        std::memset(row, 0, bytes);
+    if (layer.nonIsolated) std::fill_n(layer.alpha.data() + at, x1 - x0, 0.0f);
+    if (layer.keepsShape) std::fill_n(layer.shape.data() + at, x1 - x0, 0.0f);
+}
+
+void TileRenderer::touchLayerRow(uint32_t depth, uint32_t y, uint32_t x0, uint32_t x1) {
+    Layer& layer = mLayers[depth];
+    if (!layer.lazy || y < layer.y0 || y >= layer.y1) return;
+    x0 = std::max(x0, layer.x0);
+    x1 = std::min(x1, layer.x1);
+    uint32_t &a = layer.readyX0[y], &b = layer.readyX1[y];
+    if (x0 >= x1 || (a < b && x0 >= a && x1 <= b)) return;
+    // Its backdrop is read from the layer below (a knockout parent's backdrop is that one's
+    // own, below it again): that part of it must be ready first.
+    if (layer.backdrop != nullptr && depth > 0) touchLayerRow(depth - 1, y, x0, x1);
+    if (a >= b) {
+        initLayerRow(layer, y, x0, x1);
+        a = x0;
+        b = x1;
+        return;
+    }
+    // The ready columns stay one run: a gap between them and the new ones is made ready too.
+    if (x0 < a) {
+        initLayerRow(layer, y, x0, a);
+        a = x0;
+    }
+    if (x1 > b) {
+        initLayerRow(layer, y, b, x1);
+        b = x1;
+    }
+}
+
+void TileRenderer::readyWholeLayer() {
+    Layer& layer = mLayers[mLayerDepth - 1];
+    for (uint32_t y = layer.y0; y < layer.y1; ++y)
+        touchLayerRow(mLayerDepth - 1, y, layer.x0, layer.x1);
+}
+
+std::pair<uint32_t, uint32_t> TileRenderer::compositeSpan(const Layer& layer, uint32_t y) const {
+    if (!layer.lazy) return {layer.x0, layer.x1};
+    const uint32_t a = layer.readyX0[y], b = layer.readyX1[y];
+    return a < b ? std::pair{a, b} : std::pair{a, a};
 }
 
 void TileRenderer::endGroup() {
     // The mask is rendered above the open layer, then the layer composites through it.
     if (Layer& top = mLayers[mLayerDepth - 1]; top.softMask != dl::kNone)
         renderSoftMask(top.softMask, top);
-    const Layer& layer = mLayers[--mLayerDepth];
+    setLayerDepth(mLayerDepth - 1);
+    const Layer& layer = mLayers[mLayerDepth];
     if (layer.nonIsolated || layer.keepsShape || layer.blend != dl::BlendMode::kNormal ||
         layer.softMask != dl::kNone || surfaceNeedsGeneral())
         return compositeLayer(layer);
@@ -463,12 +534,16 @@ void TileRenderer::endGroup() {
     // opacity as the source's alpha (PDF 32000-1 §11.4.8, §11.6.4.4).
     uint8_t* dst = surface();
     const size_t stride = surfaceStride();
-    const size_t offset = size_t(layer.x0) * mPixelBytes;
     withPixels(mFormat, mChannels, [&]<typename Pixels>() {
-        for (uint32_t y = layer.y0; y < layer.y1; ++y)
+        for (uint32_t y = layer.y0; y < layer.y1; ++y) {
+            const auto [x0, x1] = compositeSpan(layer, y);
+            if (x0 == x1) continue;
+            touchRow(y, x0, x1);
+            const size_t offset = size_t(x0) * mPixelBytes;
             Pixels::layer(dst + y * stride + offset,
-                          layer.pixels.data() + size_t(y) * mWidth * mPixelBytes + offset,
-                          layer.x1 - layer.x0, layer.opacity, mChannels);
+                          layer.pixels.data() + size_t(y) * mWidth * mPixelBytes + offset, x1 - x0,
+                          layer.opacity, mChannels);
+        }
     });
 }
 
@@ -479,11 +554,14 @@ void TileRenderer::compositeLayer(const Layer& layer) {
         // surface, composites in integers, row by row.
         const SurfaceRow first = surfaceRow(layer.y0, layer.x0);
         if (first.alpha == nullptr && first.shape == nullptr && !first.knockout) {
-            const size_t offset = size_t(layer.x0) * mPixelBytes;
-            for (uint32_t y = layer.y0; y < layer.y1; ++y)
-                compositeLayerRow8(mCodec, layer.blend, surfaceRow(y, layer.x0).pixels,
-                                   layer.pixels.data() + size_t(y) * mWidth * mPixelBytes + offset,
-                                   layer.x1 - layer.x0, layer.opacity);
+            for (uint32_t y = layer.y0; y < layer.y1; ++y) {
+                const auto [x0, x1] = compositeSpan(layer, y);
+                if (x0 == x1) continue;
+                touchRow(y, x0, x1);
+                compositeLayerRow8(mCodec, layer.blend, surfaceRow(y, x0).pixels,
+                                   layer.pixels.data() + (size_t(y) * mWidth + x0) * mPixelBytes,
+                                   x1 - x0, layer.opacity);
+            }
             return;
         }
     }
@@ -493,17 +571,20 @@ void TileRenderer::compositeLayer(const Layer& layer) {
     mShapeRow.resize(mWidth);
     float backdrop[64];
     for (uint32_t y = layer.y0; y < layer.y1; ++y) {
+        const auto [x0, x1] = compositeSpan(layer, y);
+        if (x0 == x1) continue;
+        touchRow(y, x0, x1);
         const size_t rowStart = size_t(y) * mWidth;
         const uint32_t alphaBytes = render::bytesPerChannel(mFormat);
-        for (uint32_t x = layer.x0; x < layer.x1; ++x) {
-            float* p = mSourceRow.data() + size_t(x - layer.x0) * n;
+        for (uint32_t x = x0; x < x1; ++x) {
+            float* p = mSourceRow.data() + size_t(x - x0) * n;
             const uint8_t* pixel = layer.pixels.data() + (rowStart + x) * mPixelBytes;
             // Where an isolated group painted nothing it adds nothing (without a shape to keep
             // its parent neither knocks out nor keeps one): compositeRow skips alpha 0.
             if (!layer.nonIsolated && !layer.keepsShape && pixel[mPixelBytes - 1] == 0 &&
                 (alphaBytes == 1 || pixel[mPixelBytes - 2] == 0)) {
                 p[n - 1] = 0.0f;
-                mShapeRow[x - layer.x0] = 1.0f;
+                mShapeRow[x - x0] = 1.0f;
                 continue;
             }
             mCodec.loadSurface(pixel, p);
@@ -526,10 +607,10 @@ void TileRenderer::compositeLayer(const Layer& layer) {
                 layer.softMask != dl::kNone ? opacity * layer.mask[rowStart + x] : opacity;
             for (uint32_t c = 0; c < n; ++c)
                 p[c] *= scale;
-            mShapeRow[x - layer.x0] = layer.keepsShape ? layer.shape[rowStart + x] : 1.0f;
+            mShapeRow[x - x0] = layer.keepsShape ? layer.shape[rowStart + x] : 1.0f;
         }
-        compositeRow(mCodec, layer.blend, surfaceRow(y, layer.x0), layer.x1 - layer.x0,
-                     mSourceRow.data(), mShapeRow.data());
+        compositeRow(mCodec, layer.blend, surfaceRow(y, x0), x1 - x0, mSourceRow.data(),
+                     mShapeRow.data());
     }
 }
 
@@ -572,6 +653,7 @@ void TileRenderer::renderSoftMask(uint32_t index, Layer& masked) {
     layer.nonIsolated = layer.knockout = layer.keepsShape = false;
     layer.softMask = dl::kNone;
     layer.backdrop = nullptr;
+    layer.lazy = false;
     // Only the masked group's rectangle is read back; the content may draw anywhere.
     layer.x0 = 0;
     layer.y0 = 0;
@@ -587,7 +669,7 @@ void TileRenderer::renderSoftMask(uint32_t index, Layer& masked) {
     } else {
         clearRect(layer.pixels.data(), masked.x0, masked.y0, masked.x1, masked.y1);
     }
-    ++mLayerDepth;
+    setLayerDepth(mLayerDepth + 1);
     const dl::Rect tile{mOriginX, mOriginY, mOriginX + float(mWidth), mOriginY + float(mHeight)};
     for (uint32_t i = mask.first; i < mask.first + mask.count; ++i) {
         const PreparedCommand& c = mScene->command(i);
@@ -619,7 +701,7 @@ void TileRenderer::renderSoftMask(uint32_t index, Layer& masked) {
             }
             out[i] = maskValue(mask, v);
         }
-    --mLayerDepth;
+    setLayerDepth(mLayerDepth - 1);
     --mDepth;
 }
 
@@ -741,7 +823,7 @@ void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& c
         mRaster.addPath(command.geometry, mOriginX, mOriginY, command.geometryBounds);
         GeneralSink sink(*this, command.blend, command.keepInks, color, shading, mOriginX, mOriginY,
                          clipMask, mWidth, mShadeRow, mSourceRow, mShapeRow);
-        mRaster.sweep(command.rule, antialias, sink);
+        sweep(command.rule, antialias, sink);
         return;
     }
     if (const RowSource* shading = geometry.rowSource(command)) {
@@ -749,7 +831,7 @@ void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& c
         withPixels(mFormat, mChannels, [&]<typename Pixels>() {
             ShadedSink<Pixels> sink(surface(), surfaceStride(), mPixelBytes, mChannels, *shading,
                                     mOriginX, mOriginY, clipMask, mWidth, mShadeRow);
-            mRaster.sweep(command.rule, antialias, sink);
+            sweep(command.rule, antialias, sink);
         });
         return;
     }
@@ -758,10 +840,16 @@ void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& c
     if (isTransparent(color)) return;
     mRaster.addPath(command.geometry, mOriginX, mOriginY, command.geometryBounds);
     withPixels(mFormat, mChannels, [&]<typename Pixels>() {
-        SolidSink<Pixels> sink(surface(), surfaceStride(), mPixelBytes, mChannels, color,
-                               clip.kind == Clip::Kind::kMask ? clip.mask.data() : nullptr, mWidth);
-        mRaster.sweep(command.rule, antialias, sink);
+        SolidSink<Pixels> sink(surface(), surfaceStride(), mPixelBytes, mChannels, color, clipMask,
+                               mWidth);
+        sweep(command.rule, antialias, sink);
     });
+}
+
+void TileRenderer::sweep(dl::FillRule rule, bool antialias, CoverageSink& sink) {
+    if (!surfaceIsLazy()) return mRaster.sweep(rule, antialias, sink);
+    TouchingSink touching(*this, sink);
+    mRaster.sweep(rule, antialias, touching);
 }
 
 bool TileRenderer::isTransparent(const uint8_t* pixel) const {
@@ -781,7 +869,10 @@ void TileRenderer::draw(uint32_t index) {
     case dl::CommandTag::kBeginGroup:
         if (command.elided) break;
         beginGroup(command, index);
-        if (command.rgbGroup != dl::kNone) renderRgbGroup(command.rgbGroup);
+        if (command.rgbGroup != dl::kNone) {
+            readyWholeLayer(); // drawn whole, by a renderer of its own
+            renderRgbGroup(command.rgbGroup);
+        }
         break;
     case dl::CommandTag::kEndGroup:
         if (!command.elided) endGroup();
@@ -845,7 +936,7 @@ void TileRenderer::render(const PreparedScene& scene, uint32_t tile,
     } else {
         clearRows(mBaseOrigin, mBaseStride);
     }
-    mLayerDepth = 0;
+    setLayerDepth(0);
     // The layer pool holds the scene's deepest nesting of non-trivial groups, and one more for
     // a soft mask drawn above the innermost; it keeps its buffers across tiles and jobs. Only a
     // soft mask's content nesting groups of its own grows it further while drawing.

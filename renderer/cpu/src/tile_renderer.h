@@ -13,6 +13,7 @@
 
 #include <deque>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace tessera::cpu {
@@ -61,10 +62,28 @@ class TileRenderer {
         /// The part of the tile the group can touch (its bounds, a pixel wider), tile pixels:
         /// only this is cleared, kept and composited; the rest of the buffers is stale.
         uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+        /// Lazy: the layer's pixels (and group alpha and shape) are made ready — cleared, or
+        /// the backdrop copied — only where something paints, per row the columns
+        /// [readyX0[y], readyX1[y]) (none when equal); elsewhere the layer holds what it would
+        /// have started as, which composites to nothing, so only the ready columns composite.
+        /// A main-list group is lazy; a soft mask's content and an RGB group (drawn whole)
+        /// are made ready over the whole rectangle.
+        bool lazy = false;
+        std::vector<uint32_t> readyX0, readyX1; ///< per tile row
     };
 
     /// Row `y` of the innermost open surface (a layer, or the tile) from column `x0`.
     SurfaceRow surfaceRow(uint32_t y, uint32_t x0);
+    /// Makes columns [x0, x1) of row y of the innermost surface ready to be painted (a lazy
+    /// layer's; the tile always is). Every writer calls it before it writes.
+    void touchRow(uint32_t y, uint32_t x0, uint32_t x1) {
+        // Rows outside the layer's rectangle hold stale extents: nothing writes there.
+        const Layer* layer = mLazyTop;
+        if (layer == nullptr || (layer->readyX0[y] <= x0 && x1 <= layer->readyX1[y])) return;
+        touchLayerRow(mLayerDepth - 1, y, x0, x1);
+    }
+    /// Whether the innermost surface is a lazy layer (writers then call touchRow).
+    bool surfaceIsLazy() const { return mLazyTop != nullptr; }
     const PixelCodec& codec() const { return mCodec; }
 
   private:
@@ -72,6 +91,8 @@ class TileRenderer {
     void draw(uint32_t index);
     /// `index`: the begin command's, for its bounds.
     void beginGroup(const PreparedCommand& command, uint32_t index);
+    /// Makes the whole rectangle of the innermost layer ready (a layer drawn whole).
+    void readyWholeLayer();
     void endGroup();
     /// Composites the layer just closed into its parent through the general compositor.
     void compositeLayer(const Layer& layer);
@@ -94,15 +115,24 @@ class TileRenderer {
     void renderNested(const SceneGeometry& geometry, const uint8_t* backdrop);
     /// Clears rows y0..y1, columns x0..x1 of a tile-sized working buffer to transparent.
     void clearRect(uint8_t* pixels, uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1);
+    /// touchRow for the layer at `depth`: a non-isolated layer's backdrop (its parent's pixels,
+    /// or a knockout parent's backdrop) is made ready first.
+    void touchLayerRow(uint32_t depth, uint32_t y, uint32_t x0, uint32_t x1);
+    /// Columns [x0, x1) of row y of `layer` as the group starts: its backdrop copied, or
+    /// transparent; group alpha and shape zero.
+    void initLayerRow(Layer& layer, uint32_t y, uint32_t x0, uint32_t x1);
+    /// The columns of row y a closing layer composites: its ready ones (lazy) or its
+    /// rectangle's; x0 == x1 when none.
+    std::pair<uint32_t, uint32_t> compositeSpan(const Layer& layer, uint32_t y) const;
     void pushClip(const PreparedCommand& command, uint32_t width, uint32_t height, bool antialias);
     void paint(const SceneGeometry& geometry, const PreparedCommand& command, bool antialias);
+    /// Sweeps the path added to mRaster into `sink`, through a TouchingSink over a lazy layer.
+    void sweep(dl::FillRule rule, bool antialias, CoverageSink& sink);
     bool isTransparent(const uint8_t* pixel) const;
     /// Clears the tile's rows at `origin` (`stride` apart) to transparent.
     void clearRows(uint8_t* origin, size_t stride);
     void prepareInkMask();
-    uint8_t* surface() {
-        return mLayerDepth == 0 ? mBaseOrigin : mLayers[mLayerDepth - 1].pixels.data();
-    }
+    uint8_t* surface() { return mTopLayer == nullptr ? mBaseOrigin : mTopLayer->pixels.data(); }
     size_t surfaceStride() const {
         return mLayerDepth == 0 ? mBaseStride : size_t(mWidth) * mPixelBytes;
     }
@@ -115,6 +145,14 @@ class TileRenderer {
     /// addresses of open layers, which the backdrops of the layers above point into.
     std::deque<Layer> mLayers;
     uint32_t mLayerDepth = 0;
+    Layer* mTopLayer = nullptr; ///< the innermost layer, null over the tile (setLayerDepth)
+    Layer* mLazyTop = nullptr;  ///< mTopLayer when it is lazy
+    /// Sets mLayerDepth and, from it, mTopLayer and mLazyTop.
+    void setLayerDepth(uint32_t depth) {
+        mLayerDepth = depth;
+        mTopLayer = depth > 0 ? &mLayers[depth - 1] : nullptr;
+        mLazyTop = mTopLayer != nullptr && mTopLayer->lazy ? mTopLayer : nullptr;
+    }
     render::PixelFormat mFormat = render::PixelFormat::kRgba8Premultiplied;
     uint32_t mChannels = 4, mPixelBytes = 4; ///< of the working format (= the target's)
     /// The tile's top-left pixel: in mStage, or in the target when the tile is drawn in place.

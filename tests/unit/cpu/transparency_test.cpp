@@ -304,6 +304,32 @@ TEST(Transparency, IsolatedGroupWithABlendInsideIsNotDrawnInPlace) {
     expectRgba(render(list), 4, 4, {0.5f, 0.5f, 0.5f, 1});
 }
 
+TEST(Transparency, ALayerStartsTransparentWhereOnlyAGroupInsideItPaints) {
+    // Layers are made ready only where something paints into them, and reused: the first
+    // group leaves red in the layer buffer. In the second, the left half is painted by the
+    // group itself; the right half only by a non-isolated group inside it, whose backdrop is
+    // the outer layer there, which must read as transparent (not the red left behind): the
+    // inner Multiply over transparent is its source, gray .5.
+    const auto list = Page()
+                          .all({1, 1, 1})
+                          .begin(true, false, BlendMode::kNormal, 0.5f)
+                          .all({1, 0, 0})
+                          .end()
+                          .begin(true, false, BlendMode::kNormal, 0.5f)
+                          .rect(0, 0, 16, kSize, {0, 0, 1})
+                          .begin(false, false, BlendMode::kMultiply)
+                          .rect(16, 0, 16, kSize, {0.5f, 0.5f, 0.5f}, 1, BlendMode::kMultiply)
+                          .end()
+                          .end()
+                          .build();
+    for (const uint32_t tile : {256u, 16u}) {
+        const auto image = render(list, tile);
+        // Over the pink page (1, .5, .5): blue at .5 on the left, gray .5 at .5 on the right.
+        expectRgba(image, 4, 4, {0.5f, 0.25f, 0.75f, 1});
+        expectRgba(image, 24, 4, {0.75f, 0.5f, 0.5f, 1});
+    }
+}
+
 TEST(Transparency, NestedGroupsAndTilesAgree) {
     // Nested non-isolated, knockout and blended groups rendered with 16-pixel tiles and with one
     // tile give the same bytes: nothing depends on where tiles split the page.
