@@ -853,29 +853,14 @@ namespace {
 
 void compositePaintRow8(const PixelCodec& codec, dl::BlendMode mode, const SurfaceRow& row,
                         uint32_t count, const uint8_t* src, size_t srcStep, const uint8_t* cover) {
-    if (row.knockout)
+    if (row.knockout) {
+        // A solid color is a SolidKnockout8 (GeneralSink keeps one per paint).
+        if (srcStep == 0) return SolidKnockout8(codec, src).cells(row.pixels, cover, count);
         return withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
-#if defined(__AVX2__)
-            const uint32_t n = codec.pixelBytes();
-            if constexpr (NChannel) {
-                // A solid color's whole pixels for every chunk; the chunk tables of Normal.
-                if (srcStep == 0 && n <= 16)
-                    return withChunks(
-                        n, codec.layout().process, false, [&](const NChannelChunks& k) {
-                            alignas(32) uint8_t chunk[32]; // solidChunk's size
-                            solidChunk<Channels>(src, n, chunk);
-                            // The last pixels in the scalar loop.
-                            const uint32_t done = knockoutRowNChannelAvx2<Channels>(
-                                k, n, row.pixels, chunk, count, cover);
-                            knockoutRow8<NChannel, Channels>(codec.channels(),
-                                                             row.pixels + size_t(done) * n, src, 0,
-                                                             cover + done, count - done);
-                        });
-            }
-#endif
             knockoutRow8<NChannel, Channels>(codec.channels(), row.pixels, src, srcStep, cover,
                                              count);
         });
+    }
     // A solid color is a SolidPaint8 (GeneralSink keeps one per paint); a shaded row is a
     // layer of its own in surface form (RGBA's is the row itself), each pixel's cover its
     // opacity.
@@ -944,18 +929,51 @@ SolidPaint8::SolidPaint8(const PixelCodec& codec, dl::BlendMode mode, const uint
     });
 }
 
-void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t count,
-                       const uint8_t* color) {
-    const uint32_t n = codec.channels();
-    uint8_t surface[64];
-    surfaceFromSource8(codec, color, 1, surface);
-    if (n == 4) {
-        const uint32_t word = render::detail::loadPixel(surface);
+// ---- SolidKnockout8 ---------------------------------------------------------------------
+
+struct SolidKnockout8::Loops {
+    template <bool NChannel, uint32_t Channels>
+    static void cells(const SolidKnockout8& p, uint8_t* dst, const uint8_t* cover, uint32_t count) {
+        uint32_t done = 0;
+#if defined(__AVX2__)
+        if constexpr (NChannel)
+            if (p.mChunks != nullptr)
+                done = knockoutRowNChannelAvx2<Channels>(
+                    *static_cast<const NChannelChunks*>(p.mChunks), p.mBytes, dst, p.mChunk, count,
+                    cover); // the last pixels in the scalar loop
+#endif
+        knockoutRow8<NChannel, Channels>(p.mCodec.channels(), dst + size_t(done) * p.mBytes,
+                                         p.mSource, 0, cover + done, count - done);
+    }
+};
+
+SolidKnockout8::SolidKnockout8(const PixelCodec& codec, const uint8_t* color)
+    : mCodec(codec), mBytes(codec.pixelBytes()) {
+    std::memcpy(mSource, color, mBytes);
+    surfaceFromSource8(codec, color, 1, mPixel);
+    withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
+        mCells = &Loops::cells<NChannel, Channels>;
+#if defined(__AVX2__)
+        if constexpr (NChannel)
+            if (mBytes <= 16) {
+                solidChunk<Channels>(mSource, mBytes, mChunk);
+                withChunks(mBytes, codec.layout().process, false, [&](const NChannelChunks& k) {
+                    // The tables of the CMYK process inks outlive every paint.
+                    if (codec.layout().process == 4) mChunks = &k;
+                });
+            }
+#endif
+    });
+}
+
+void SolidKnockout8::fill(uint8_t* dst, uint32_t count) const {
+    if (mBytes == 4) {
+        const uint32_t word = render::detail::loadPixel(mPixel);
         for (uint32_t i = 0; i < count; ++i)
-            render::detail::storePixel(row.pixels + 4 * i, word);
+            render::detail::storePixel(dst + 4 * i, word);
         return;
     }
-    render::detail::fillPixels(row.pixels, surface, n, count);
+    render::detail::fillPixels(dst, mPixel, mBytes, count);
 }
 
 } // namespace tessera::cpu

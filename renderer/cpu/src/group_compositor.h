@@ -156,11 +156,31 @@ class SolidPaint8 {
     alignas(32) uint8_t mPattern[32 + 64] = {}; ///< NChannel Multiply: the primed pattern
 };
 
-/// An isolated knockout group's element at full coverage replaces what is there (§11.4.6,
-/// f = 1): `count` pixels of `row` (8-bit) set to the solid `color` (source form), stored in
-/// surface form. Precondition: hasIntegerPaint(mode, row, 0) with row.knockout.
-void fillKnockoutSpan8(const PixelCodec& codec, const SurfaceRow& row, uint32_t count,
-                       const uint8_t* color);
+/// A solid color as an element of an isolated knockout group (8-bit), its loops and chunk
+/// chosen once per paint as SolidPaint8's: compositePaintRow8's knockout bytes.
+class SolidKnockout8 {
+  public:
+    /// `color`: the solid color in source form. Precondition: what hasIntegerPaint accepts for
+    /// a knockout row.
+    SolidKnockout8(const PixelCodec& codec, const uint8_t* color);
+    /// `count` pixels at `dst`, pixel i covered by cover[i]: lerped from what is there to the
+    /// color by it.
+    void cells(uint8_t* dst, const uint8_t* cover, uint32_t count) const {
+        mCells(*this, dst, cover, count);
+    }
+    /// `count` pixels at `dst` fully covered: the color replaces them.
+    void fill(uint8_t* dst, uint32_t count) const;
+
+  private:
+    struct Loops;
+    PixelCodec mCodec;
+    uint32_t mBytes;
+    void (*mCells)(const SolidKnockout8&, uint8_t*, const uint8_t*, uint32_t) = nullptr;
+    const void* mChunks = nullptr;       ///< the vector loop's chunk tables, where they apply
+    uint8_t mSource[64] = {};            ///< the color in source form
+    uint8_t mPixel[64] = {};             ///< the color in surface form
+    alignas(32) uint8_t mChunk[32] = {}; ///< the vector loop's solid chunk (source form)
+};
 
 namespace detail {
 

@@ -190,20 +190,20 @@ class GeneralSink final : public CoverageSink {
         // A solid color over a plain surface (one layer for the whole paint) in integers: its
         // loops chosen once, here.
         const SurfaceRow row = tile.surfaceRow(0, 0);
-        if (color != nullptr && tile.codec().eightBit() && !row.knockout &&
-            hasIntegerPaint(mode, row, keepInks))
-            mSolid.emplace(tile.codec(), mode, color);
+        if (color != nullptr && tile.codec().eightBit() && hasIntegerPaint(mode, row, keepInks)) {
+            if (row.knockout)
+                mKnockout.emplace(tile.codec(), color);
+            else
+                mSolid.emplace(tile.codec(), mode, color);
+        }
     }
 
     void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
         if (mSolid && mClip == nullptr)
             return mSolid->span(mTile.surfaceRow(y, x0).pixels, x1 - x0, uint8_t(coverage));
-        if (mClip == nullptr && mShading == nullptr && mTile.codec().eightBit()) {
-            // Inside an isolated knockout group a fully covered run replaces what is there.
-            const SurfaceRow row = mTile.surfaceRow(y, x0);
-            if (row.knockout && coverage == 255 && hasIntegerPaint(mMode, row, mKeepInks))
-                return fillKnockoutSpan8(mTile.codec(), row, x1 - x0, mColorBytes);
-        }
+        // Inside an isolated knockout group a fully covered run replaces what is there.
+        if (mKnockout && mClip == nullptr && coverage == 255)
+            return mKnockout->fill(mTile.surfaceRow(y, x0).pixels, x1 - x0);
         std::memset(mCoverage, int(coverage), x1 - x0);
         cells(y, x0, x1 - x0, mCoverage);
     }
@@ -213,6 +213,9 @@ class GeneralSink final : public CoverageSink {
         if (mSolid)
             return mSolid->cells(mTile.surfaceRow(y, x0).pixels, clipped(coverage, clip, count),
                                  count);
+        if (mKnockout)
+            return mKnockout->cells(mTile.surfaceRow(y, x0).pixels, clipped(coverage, clip, count),
+                                    count);
         const PixelCodec& codec = mTile.codec();
         const uint32_t n = codec.channels(), bytes = codec.pixelBytes();
         if (mSource.size() < size_t(count) * n) mSource.resize(size_t(count) * n);
@@ -273,8 +276,9 @@ class GeneralSink final : public CoverageSink {
     float mColor[64] = {};
     const uint8_t* mColorBytes; ///< the solid color in source form, or null with a shading
     uint8_t mCoverage[4096];
-    uint8_t mClipped[4096];            ///< coverage × clip, for the integer path
-    std::optional<SolidPaint8> mSolid; ///< a solid color in integers over a plain surface
+    uint8_t mClipped[4096];                  ///< coverage × clip, for the integer path
+    std::optional<SolidPaint8> mSolid;       ///< a solid color in integers over a plain surface
+    std::optional<SolidKnockout8> mKnockout; ///< or as an element of an isolated knockout group
 };
 
 /// NChannel policies with the channel count fixed at compile time for CMYK and up to four spots

@@ -184,6 +184,14 @@ TEST(GroupCompositor, APaintRowGivesTheBytesOfTheScalarLoop) {
                         ASSERT_EQ(knocked, reference)
                             << n << " channels, knockout, " << count << " pixels"
                             << (shaded ? ", shaded" : ", solid");
+                        if (!shaded) {
+                            // The same element as a SolidKnockout8 (what paints use).
+                            std::vector<uint8_t> element = backdrop;
+                            SolidKnockout8(codec, solid.data())
+                                .cells(element.data(), cover.data(), count);
+                            ASSERT_EQ(element, reference)
+                                << n << " channels, SolidKnockout8, " << count << " pixels";
+                        }
                     }
                     if (shaded) continue;
                     // The same color as a SolidPaint8: its cells, and its spans at one cover.
@@ -280,15 +288,18 @@ TEST(GroupCompositor, AFullyCoveredKnockoutRunIsTheElementsLerpAtFullShape) {
                 filled.insert(filled.end(), d.begin(), d.end());
             }
             lerped = filled;
+            std::vector<uint8_t> celled = filled;
+            const SolidKnockout8 element(codec, color.data());
+            element.fill(filled.data(), 5);
+            const std::vector<uint8_t> cover(5, 255);
             SurfaceRow row;
             row.knockout = true;
-            row.pixels = filled.data();
-            fillKnockoutSpan8(codec, row, 5, color.data());
-            const std::vector<uint8_t> cover(5, 255);
             row.pixels = lerped.data();
             compositePaintRow8(codec, dl::BlendMode::kNormal, row, 5, color.data(), 0,
                                cover.data());
             ASSERT_EQ(filled, lerped) << channels << " channels, trial " << trial;
+            element.cells(celled.data(), cover.data(), 5);
+            ASSERT_EQ(celled, lerped) << channels << " channels, trial " << trial;
         }
     }
 }
