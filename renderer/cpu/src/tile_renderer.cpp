@@ -489,8 +489,10 @@ void TileRenderer::initLayerRow(Layer& layer, uint32_t y, uint32_t x0, uint32_t 
 void TileRenderer::touchLayerRow(uint32_t depth, uint32_t y, uint32_t x0, uint32_t x1) {
     Layer& layer = mLayers[depth];
     if (!layer.lazy || y < layer.y0 || y >= layer.y1) return;
-    x0 = std::max(x0, layer.x0);
-    x1 = std::min(x1, layer.x1);
+    // Whole blocks of kReadyBlock columns: a paint's edge cells and span in one row, which come
+    // one after the other, then mostly find their columns ready.
+    x0 = std::max(x0 & ~(kReadyBlock - 1), layer.x0);
+    x1 = std::min((x1 + kReadyBlock - 1) & ~(kReadyBlock - 1), layer.x1);
     uint32_t &a = layer.readyX0[y], &b = layer.readyX1[y];
     if (x0 >= x1 || (a < b && x0 >= a && x1 <= b)) return;
     // Its backdrop is read from the layer below (a knockout parent's backdrop is that one's

@@ -118,6 +118,7 @@ class TileRenderer {
     /// touchRow for the layer at `depth`: a non-isolated layer's backdrop (its parent's pixels,
     /// or a knockout parent's backdrop) is made ready first.
     void touchLayerRow(uint32_t depth, uint32_t y, uint32_t x0, uint32_t x1);
+    static constexpr uint32_t kReadyBlock = 16; ///< touchLayerRow's granularity, in columns
     /// Columns [x0, x1) of row y of `layer` as the group starts: its backdrop copied, or
     /// transparent; group alpha and shape zero.
     void initLayerRow(Layer& layer, uint32_t y, uint32_t x0, uint32_t x1);
