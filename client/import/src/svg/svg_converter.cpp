@@ -485,13 +485,8 @@ void SvgConverter::renderShape(uint32_t index, const Frame& frame) {
     if (!shapePath(e, frame, path) || path.isEmpty()) return;
     if (!frame.style.visible || !countDrawn()) return;
     const dl::Rect box = pathBounds(path);
-    // Coordinates past float range (1e39 in the file) leave the shape out rather than the
-    // display list invalid.
-    if (!inFloatRange({box.x0, box.y0, box.x1, box.y1})) {
-        mWarnings.add("svg: coordinates out of range (shape not drawn)");
-        return;
-    }
-    const uint32_t pathId = mBuilder.addPath(path);
+    const uint32_t pathId = addDrawnPath(path, box);
+    if (pathId == dl::kNone) return;
     for (const uint8_t step : frame.style.paintOrder) {
         if (step == 0) {
             if (e.name == "line") continue; // a line encloses no area (SVG 2 §10.5)
@@ -516,6 +511,16 @@ void SvgConverter::renderShape(uint32_t index, const Frame& frame) {
             renderMarkers(path, frame);
         }
     }
+}
+
+uint32_t SvgConverter::addDrawnPath(const dl::PathBuilder& path, const dl::Rect& box) {
+    // Coordinates past float range (1e39 in the file) leave the shape out rather than the
+    // display list invalid.
+    if (!inFloatRange({box.x0, box.y0, box.x1, box.y1})) {
+        mWarnings.add("svg: coordinates out of range (shape not drawn)");
+        return dl::kNone;
+    }
+    return mBuilder.addPath(path);
 }
 
 bool SvgConverter::shapePath(const Element& e, const Frame& frame, dl::PathBuilder& path) const {

@@ -134,6 +134,9 @@ class SvgConverter {
     void renderSwitch(uint32_t element, const Frame& frame);
     bool isRecursiveUse(uint32_t use, uint32_t target) const;
     void renderShape(uint32_t element, const Frame& frame);
+    /// Adds a path to draw (user space, bounds `box`) to the list; kNone, with a warning, when
+    /// its coordinates are past float range.
+    uint32_t addDrawnPath(const dl::PathBuilder& path, const dl::Rect& box);
     bool passesConditions(const Element& e) const;
     /// The element's own transform (CSS transform property or the attribute, about
     /// transform-origin); one that does not parse is the identity, as resvg draws it.

@@ -422,12 +422,8 @@ void SvgConverter::renderText(uint32_t index, const Frame& frame) {
         if (path.isEmpty() || !spanFrame.style.visible || !countDrawn()) return;
         Frame span = spanFrame;
         span.style.antialias = span.style.textAntialias;
-        const dl::Rect bounds = pathBounds(path);
-        if (!inFloatRange({bounds.x0, bounds.y0, bounds.x1, bounds.y1})) {
-            mWarnings.add("svg: coordinates out of range (shape not drawn)");
-            return;
-        }
-        const uint32_t pathId = mBuilder.addPath(path);
+        const uint32_t pathId = addDrawnPath(path, pathBounds(path));
+        if (pathId == dl::kNone) return;
         for (const uint8_t step : span.style.paintOrder) {
             if (step == 0) {
                 paintPath(pathId, span, span.style.fill, span.style.fillOpacity, layout.box,
