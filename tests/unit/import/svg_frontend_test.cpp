@@ -362,6 +362,22 @@ TEST(SvgText, EachSpanPaintsWithItsOwnStyleInOrder) {
     EXPECT_GT(underline.x1, b.x1);
 }
 
+TEST(SvgText, PositionsPastFloatRangeLeaveOnlyTheirGlyphsOut) {
+    const ImportResult r = importOrFail(
+        svg("<text x=\"1e39\" y=\"50\" font-family=\"Noto Sans\" "
+            "text-decoration=\"underline\">A</text>"
+            "<text x=\"10\" y=\"50\" letter-spacing=\"1e38\" text-decoration=\"underline\" "
+            "fill=\"url(#g)\">AAAA</text><linearGradient id=\"g\"><stop "
+            "stop-color=\"red\"/></linearGradient>"
+            "<text x=\"10\" y=\"50\" font-size=\"1e39\">B</text>"
+            "<text x=\"10\" y=\"50\" rotate=\"1e30\" font-family=\"Noto Sans\">C</text>"),
+        "svg");
+    EXPECT_GE(test::warningCount(r, "svg text: positions out of range (glyphs not drawn)"), 1u);
+    // The spaced text's first A (its underline reaches past float range, like its other As),
+    // and C turned by some angle.
+    EXPECT_EQ(fillBounds(r.list).size(), 2u);
+}
+
 TEST(SvgText, TextInAClipPathClipsByItsGlyphs) {
     const ImportResult r =
         importOrFail(svg("<clipPath id=\"c\"><text x=\"10\" y=\"50\" font-family=\"Noto Sans\" "

@@ -95,6 +95,7 @@ struct TextLayout {
     dl::Rect box = dl::Rect::empty(); ///< the glyph cells and lines (the bounding box)
     bool noFont = false;              ///< a span found no font at all
     bool missingGlyphs = false;       ///< a character without a glyph in its font
+    bool outOfRange = false;          ///< glyphs left out: positioned past float range
 };
 
 class SvgConverter {

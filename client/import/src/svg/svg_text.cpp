@@ -310,7 +310,13 @@ TextLayout SvgConverter::layoutText(uint32_t element, const Frame& frame) const 
             const dl::Affine toUser = dl::Affine::scale(scale, -scale)
                                           .then(dl::Affine{ca, sa, -sa, ca, 0, 0})
                                           .then(dl::Affine::translate(origin.x, origin.y));
-            layout.glyphs.push_back({content.span[c], font, sg.glyph, toUser, sg.advance});
+            // A position or size past float range (x="1e39", font-size="1e39") leaves the
+            // glyph out, not the display list invalid.
+            const bool inRange = toUser.isFinite() && inFloatRange({toUser.e, toUser.f});
+            if (inRange)
+                layout.glyphs.push_back({content.span[c], font, sg.glyph, toUser, sg.advance});
+            else
+                layout.outOfRange = true;
             pen.x += sg.advance * scale;
             charAdvance[c] += sg.advance * scale;
             // letter-spacing after every character, word-spacing after each space (CSS Text
@@ -357,8 +363,12 @@ TextLayout SvgConverter::layoutText(uint32_t element, const Frame& frame) const 
             // Each line is centred on its metric (as FreeType and resvg read the post and
             // OS/2 tables' positions).
             const auto line = [&](float centre, float thickness, uint8_t order) {
-                layout.lines.push_back(
-                    {d.span, {x0, centre - thickness / 2, x1, centre + thickness / 2}, order});
+                const dl::Rect rect{x0, centre - thickness / 2, x1, centre + thickness / 2};
+                if (!inFloatRange({rect.x0, rect.y0, rect.x1, rect.y1})) {
+                    layout.outOfRange = true;
+                    return;
+                }
+                layout.lines.push_back({d.span, rect, order});
             };
             const float baseline = charY[c];
             if (d.overline)
@@ -414,6 +424,7 @@ void SvgConverter::renderText(uint32_t index, const Frame& frame) {
     const TextLayout layout = layoutText(index, frame);
     if (layout.noFont) mWarnings.add("svg text: no font installed (not drawn)");
     if (layout.missingGlyphs) mWarnings.add("svg text: characters the font has no glyph for");
+    if (layout.outOfRange) mWarnings.add("svg text: positions out of range (glyphs not drawn)");
     if (layout.glyphs.empty()) return;
 
     // Paints one path (text user space) with a span's fill and stroke in its paint order;
