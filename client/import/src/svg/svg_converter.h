@@ -2,12 +2,13 @@
 /// \file
 /// The SVG document tree (styled by the cascade) to a display list: shapes and paths with fill
 /// and stroke, structure (svg, g, use/symbol, switch, a), paint servers, clip paths, masks,
-/// markers, images, group opacity, mix-blend-mode and isolation. Page space is the root
+/// markers, images, text, group opacity, mix-blend-mode and isolation. Page space is the root
 /// viewport in CSS pixels (the outermost svg's width × height), y down.
 ///
 /// One converter per import, single-threaded. Its member functions live in several files by
 /// topic: structure and shapes in svg_converter.cpp, paint servers in svg_paint.cpp, clipping,
-/// masking and markers in svg_masking.cpp, images in svg_image.cpp.
+/// masking and markers in svg_masking.cpp, images in svg_image.cpp, text in svg_text.cpp (its
+/// fonts in svg_font.h, shared by all imports).
 
 #include "../warnings.h"
 #include "svg_dom.h"
