@@ -401,15 +401,20 @@ bool TileRenderer::surfaceNeedsGeneral() const {
     return layer.nonIsolated || layer.keepsShape || layer.knockout;
 }
 
+void TileRenderer::clearPixels(uint8_t* row, uint32_t x0, uint32_t count) {
+    // Transparent (DESIGN: pixel conventions): RGBA all zero; NChannel inks at 1 — no ink — and
+    // alpha 0, the paper's complemented clear (§5.1), which is the ink mask's bytes.
+    const size_t bytes = size_t(count) * mPixelBytes;
+    if (render::isNChannel(mFormat))
+        std::memcpy(row, mInkMask.data() + size_t(x0) * mPixelBytes, bytes);
+    else
+        std::memset(row, 0, bytes);
+}
+
 void TileRenderer::clearRect(uint8_t* pixels, uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1) {
     const size_t rowBytes = size_t(mWidth) * mPixelBytes;
-    const size_t offset = size_t(x0) * mPixelBytes, bytes = size_t(x1 - x0) * mPixelBytes;
-    for (uint32_t y = y0; y < y1; ++y) {
-        if (render::isNChannel(mFormat))
-            std::memcpy(pixels + y * rowBytes + offset, mInkMask.data() + offset, bytes);
-        else
-            std::memset(pixels + y * rowBytes + offset, 0, bytes);
-    }
+    for (uint32_t y = y0; y < y1; ++y)
+        clearPixels(pixels + y * rowBytes + size_t(x0) * mPixelBytes, x0, x1 - x0);
 }
 
 void TileRenderer::beginGroup(const PreparedCommand& command, uint32_t index) {
@@ -456,8 +461,9 @@ void TileRenderer::beginGroup(const PreparedCommand& command, uint32_t index) {
         layer.alpha.resize(pixels);
     }
     if (command.keepsShape) layer.shape.resize(pixels);
-    // A main-list group's layer is made ready where it is painted, as it is (touchRow).
-    layer.lazy = index < mScene->geometry().mainSize();
+    // A main-list group's layer is made ready where it is painted, as it is (touchRow); an RGB
+    // group's is drawn whole, by a renderer of its own.
+    layer.lazy = index < mScene->geometry().mainSize() && command.rgbGroup == dl::kNone;
     if (layer.lazy) {
         layer.readyX0.resize(mHeight);
         layer.readyX1.resize(mHeight);
@@ -478,10 +484,8 @@ void TileRenderer::initLayerRow(Layer& layer, uint32_t y, uint32_t x0, uint32_t 
     // element with that initial backdrop, or with transparent when isolated (§11.4.6).
     if (layer.backdrop != nullptr)
         std::memcpy(row, layer.backdrop + y * layer.backdropStride + offset, bytes);
-    else if (render::isNChannel(mFormat))
-        std::memcpy(row, mInkMask.data() + offset, bytes);
     else
-        std::memset(row, 0, bytes);
+        clearPixels(row, x0, x1 - x0);
     if (layer.nonIsolated) std::fill_n(layer.alpha.data() + at, x1 - x0, 0.0f);
     if (layer.keepsShape) std::fill_n(layer.shape.data() + at, x1 - x0, 0.0f);
 }
@@ -515,18 +519,6 @@ void TileRenderer::touchLayerRow(uint32_t depth, uint32_t y, uint32_t x0, uint32
     }
 }
 
-void TileRenderer::readyWholeLayer() {
-    Layer& layer = mLayers[mLayerDepth - 1];
-    for (uint32_t y = layer.y0; y < layer.y1; ++y)
-        touchLayerRow(mLayerDepth - 1, y, layer.x0, layer.x1);
-}
-
-std::pair<uint32_t, uint32_t> TileRenderer::compositeSpan(const Layer& layer, uint32_t y) const {
-    if (!layer.lazy) return {layer.x0, layer.x1};
-    const uint32_t a = layer.readyX0[y], b = layer.readyX1[y];
-    return a < b ? std::pair{a, b} : std::pair{a, a};
-}
-
 void TileRenderer::endGroup() {
     // The mask is rendered above the open layer, then the layer composites through it.
     if (Layer& top = mLayers[mLayerDepth - 1]; top.softMask != dl::kNone)
@@ -541,15 +533,12 @@ void TileRenderer::endGroup() {
     uint8_t* dst = surface();
     const size_t stride = surfaceStride();
     withPixels(mFormat, mChannels, [&]<typename Pixels>() {
-        for (uint32_t y = layer.y0; y < layer.y1; ++y) {
-            const auto [x0, x1] = compositeSpan(layer, y);
-            if (x0 == x1) continue;
-            touchRow(y, x0, x1);
+        forEachCompositeRow(layer, [&](uint32_t y, uint32_t x0, uint32_t x1) {
             const size_t offset = size_t(x0) * mPixelBytes;
             Pixels::layer(dst + y * stride + offset,
                           layer.pixels.data() + size_t(y) * mWidth * mPixelBytes + offset, x1 - x0,
                           layer.opacity, mChannels);
-        }
+        });
     });
 }
 
@@ -560,14 +549,11 @@ void TileRenderer::compositeLayer(const Layer& layer) {
         // surface, composites in integers, row by row.
         const SurfaceRow first = surfaceRow(layer.y0, layer.x0);
         if (first.alpha == nullptr && first.shape == nullptr && !first.knockout) {
-            for (uint32_t y = layer.y0; y < layer.y1; ++y) {
-                const auto [x0, x1] = compositeSpan(layer, y);
-                if (x0 == x1) continue;
-                touchRow(y, x0, x1);
+            forEachCompositeRow(layer, [&](uint32_t y, uint32_t x0, uint32_t x1) {
                 compositeLayerRow8(mCodec, layer.blend, surfaceRow(y, x0).pixels,
                                    layer.pixels.data() + (size_t(y) * mWidth + x0) * mPixelBytes,
                                    x1 - x0, layer.opacity);
-            }
+            });
             return;
         }
     }
@@ -576,10 +562,7 @@ void TileRenderer::compositeLayer(const Layer& layer) {
     mSourceRow.resize(size_t(mWidth) * n);
     mShapeRow.resize(mWidth);
     float backdrop[64];
-    for (uint32_t y = layer.y0; y < layer.y1; ++y) {
-        const auto [x0, x1] = compositeSpan(layer, y);
-        if (x0 == x1) continue;
-        touchRow(y, x0, x1);
+    forEachCompositeRow(layer, [&](uint32_t y, uint32_t x0, uint32_t x1) {
         const size_t rowStart = size_t(y) * mWidth;
         const uint32_t alphaBytes = render::bytesPerChannel(mFormat);
         for (uint32_t x = x0; x < x1; ++x) {
@@ -617,7 +600,7 @@ void TileRenderer::compositeLayer(const Layer& layer) {
         }
         compositeRow(mCodec, layer.blend, surfaceRow(y, x0), x1 - x0, mSourceRow.data(),
                      mShapeRow.data());
-    }
+    });
 }
 
 namespace {
@@ -788,15 +771,8 @@ void TileRenderer::removePaper() {
 }
 
 void TileRenderer::clearRows(uint8_t* origin, size_t stride) {
-    // Transparent (DESIGN: pixel conventions): RGBA all zero; NChannel inks at 1 — no ink — and
-    // alpha 0, the paper's complemented clear (§5.1), which is the ink mask's bytes.
-    const size_t rowBytes = size_t(mWidth) * mPixelBytes;
-    for (uint32_t y = 0; y < mHeight; ++y) {
-        if (render::isNChannel(mFormat))
-            std::memcpy(origin + y * stride, mInkMask.data(), rowBytes);
-        else
-            std::memset(origin + y * stride, 0, rowBytes);
-    }
+    for (uint32_t y = 0; y < mHeight; ++y)
+        clearPixels(origin + y * stride, 0, mWidth);
 }
 
 void TileRenderer::prepareInkMask() {
@@ -875,10 +851,7 @@ void TileRenderer::draw(uint32_t index) {
     case dl::CommandTag::kBeginGroup:
         if (command.elided) break;
         beginGroup(command, index);
-        if (command.rgbGroup != dl::kNone) {
-            readyWholeLayer(); // drawn whole, by a renderer of its own
-            renderRgbGroup(command.rgbGroup);
-        }
+        if (command.rgbGroup != dl::kNone) renderRgbGroup(command.rgbGroup);
         break;
     case dl::CommandTag::kEndGroup:
         if (!command.elided) endGroup();

@@ -13,7 +13,6 @@
 
 #include <deque>
 #include <memory>
-#include <utility>
 #include <vector>
 
 namespace tessera::cpu {
@@ -78,12 +77,14 @@ class TileRenderer {
     /// layer's; the tile always is). Every writer calls it before it writes.
     void touchRow(uint32_t y, uint32_t x0, uint32_t x1) {
         // Rows outside the layer's rectangle hold stale extents: nothing writes there.
-        const Layer* layer = mLazyTop;
-        if (layer == nullptr || (layer->readyX0[y] <= x0 && x1 <= layer->readyX1[y])) return;
+        const Layer* layer = mTopLayer;
+        if (layer == nullptr || !layer->lazy ||
+            (layer->readyX0[y] <= x0 && x1 <= layer->readyX1[y]))
+            return;
         touchLayerRow(mLayerDepth - 1, y, x0, x1);
     }
     /// Whether the innermost surface is a lazy layer (writers then call touchRow).
-    bool surfaceIsLazy() const { return mLazyTop != nullptr; }
+    bool surfaceIsLazy() const { return mTopLayer != nullptr && mTopLayer->lazy; }
     const PixelCodec& codec() const { return mCodec; }
 
   private:
@@ -91,8 +92,6 @@ class TileRenderer {
     void draw(uint32_t index);
     /// `index`: the begin command's, for its bounds.
     void beginGroup(const PreparedCommand& command, uint32_t index);
-    /// Makes the whole rectangle of the innermost layer ready (a layer drawn whole).
-    void readyWholeLayer();
     void endGroup();
     /// Composites the layer just closed into its parent through the general compositor.
     void compositeLayer(const Layer& layer);
@@ -113,6 +112,8 @@ class TileRenderer {
     /// Draws the content of a sub-geometry (an RGB mask's or group's) in this tile into
     /// mNestedPixels, premultiplied RGBA8, starting as `backdrop` or transparent.
     void renderNested(const SceneGeometry& geometry, const uint8_t* backdrop);
+    /// Clears `count` pixels at `row` (tile column x0 on) to transparent.
+    void clearPixels(uint8_t* row, uint32_t x0, uint32_t count);
     /// Clears rows y0..y1, columns x0..x1 of a tile-sized working buffer to transparent.
     void clearRect(uint8_t* pixels, uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1);
     /// touchRow for the layer at `depth`: a non-isolated layer's backdrop (its parent's pixels,
@@ -122,9 +123,17 @@ class TileRenderer {
     /// Columns [x0, x1) of row y of `layer` as the group starts: its backdrop copied, or
     /// transparent; group alpha and shape zero.
     void initLayerRow(Layer& layer, uint32_t y, uint32_t x0, uint32_t x1);
-    /// The columns of row y a closing layer composites: its ready ones (lazy) or its
-    /// rectangle's; x0 == x1 when none.
-    std::pair<uint32_t, uint32_t> compositeSpan(const Layer& layer, uint32_t y) const;
+    /// Calls `row(y, x0, x1)` for each row of a closing layer with columns to composite (its
+    /// ready ones when lazy, else its rectangle's), once they are ready in the surface below.
+    template <typename F> void forEachCompositeRow(const Layer& layer, F&& row) {
+        for (uint32_t y = layer.y0; y < layer.y1; ++y) {
+            const uint32_t x0 = layer.lazy ? layer.readyX0[y] : layer.x0;
+            const uint32_t x1 = layer.lazy ? layer.readyX1[y] : layer.x1;
+            if (x0 >= x1) continue;
+            touchRow(y, x0, x1);
+            row(y, x0, x1);
+        }
+    }
     void pushClip(const PreparedCommand& command, uint32_t width, uint32_t height, bool antialias);
     void paint(const SceneGeometry& geometry, const PreparedCommand& command, bool antialias);
     /// Sweeps the path added to mRaster into `sink`, through a TouchingSink over a lazy layer.
@@ -147,12 +156,10 @@ class TileRenderer {
     std::deque<Layer> mLayers;
     uint32_t mLayerDepth = 0;
     Layer* mTopLayer = nullptr; ///< the innermost layer, null over the tile (setLayerDepth)
-    Layer* mLazyTop = nullptr;  ///< mTopLayer when it is lazy
-    /// Sets mLayerDepth and, from it, mTopLayer and mLazyTop.
+    /// Sets mLayerDepth and, from it, mTopLayer.
     void setLayerDepth(uint32_t depth) {
         mLayerDepth = depth;
         mTopLayer = depth > 0 ? &mLayers[depth - 1] : nullptr;
-        mLazyTop = mTopLayer != nullptr && mTopLayer->lazy ? mTopLayer : nullptr;
     }
     render::PixelFormat mFormat = render::PixelFormat::kRgba8Premultiplied;
     uint32_t mChannels = 4, mPixelBytes = 4; ///< of the working format (= the target's)

@@ -2,6 +2,7 @@
 // order presentation attributes, sheets, `style` attributes and `!important` resolve in. Cases
 // named after a resvg test (tests/structure/style/*.svg) reproduce that test's document.
 #include "svg/svg_css.h"
+#include "svg/svg_font.h"
 
 #include <gtest/gtest.h>
 #include <initializer_list>
@@ -462,6 +463,19 @@ TEST(SvgCssSelectors, CompoundLimitIsEnforced) {
     EXPECT_EQ(stats.unsupportedSelectors, 1u);
     EXPECT_EQ(doc.property(rect, "fill"), "green");
     EXPECT_EQ(doc.property(rect, "stroke"), "<unset>");
+}
+
+TEST(SvgFonts, TheQueryCacheStaysBoundedAtItsLimitPlusOne) {
+    // Every distinct font-family a document names is a query answered from memory after: a
+    // long-lived daemon fed ever new names must not grow without bound.
+    FontLibrary& fonts = FontLibrary::instance();
+    for (size_t i = 0; i <= FontLibrary::kMaxQueries; ++i) {
+        FontQuery query;
+        query.families = {"No Such Family " + std::to_string(i), "serif"};
+        fonts.match(query);
+        EXPECT_LE(fonts.cachedQueries(), FontLibrary::kMaxQueries);
+    }
+    EXPECT_GE(fonts.cachedQueries(), 1u);
 }
 
 } // namespace

@@ -20,6 +20,7 @@
 #include <array>
 #include <initializer_list>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -56,9 +57,10 @@ struct StrokeSpec {
 struct ClipChild {
     uint32_t shape;
     Frame frame;
-    /// A text element: which of its runs of glyphs of one span (each filled on its own, so
-    /// that the clip is their union and clip-rule acts within each).
-    uint32_t textRun = 0;
+    /// A text element's: the outlines of one of its runs of glyphs of one span (each filled on
+    /// its own, so that the clip is their union and clip-rule acts within each); laid out
+    /// once, when the children are listed. Null for a shape.
+    std::shared_ptr<const dl::PathBuilder> textPath;
 };
 
 /// Clips and groups opened around one element, closed in reverse order.
@@ -226,6 +228,8 @@ class SvgConverter {
     /// The shapes a clip path is made of (SVG 1.1 §14.3.5: shapes, and uses of shapes), each in
     /// its frame; `content` is the clip path's content frame.
     std::vector<ClipChild> clipChildren(uint32_t clipPath, const Frame& content) const;
+    /// A text element's clip children: one per run of glyphs of one span (textClipPaths).
+    void appendTextChildren(uint32_t text, const Frame& frame, std::vector<ClipChild>& out) const;
     /// The path of a clip path's child; false when it draws nothing (invisible, zero-size).
     bool clipChildPath(const ClipChild& child, dl::PathBuilder& path) const;
     /// Fills a clip path's child opaque (the content of a clip path's alpha mask), under the
@@ -241,12 +245,9 @@ class SvgConverter {
     /// Lays out text element `element` whose style `frame` computes.
     TextLayout layoutText(uint32_t element, const Frame& frame) const;
     void renderText(uint32_t element, const Frame& frame);
-    /// The outlines of run `run` of a text element's visible glyphs of one span, with that
-    /// span's decorations (a clip path's child); false when there are none.
-    bool textClipPath(uint32_t element, const Frame& frame, uint32_t run,
-                      dl::PathBuilder& path) const;
-    /// How many runs of glyphs of one span the text element lays out.
-    static uint32_t textRuns(const TextLayout& layout);
+    /// Per run of a text element's glyphs of one span, their outlines with that span's
+    /// decorations, or nothing where the span is invisible (a clip path's children).
+    std::vector<dl::PathBuilder> textClipPaths(uint32_t element, const Frame& frame) const;
 
     // --- images (svg_image.cpp)
     void renderImage(uint32_t element, const Frame& frame);

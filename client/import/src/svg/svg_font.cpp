@@ -104,9 +104,10 @@ Font::Font(hb_font_t* font, std::string file) : mFont(font), mFile(std::move(fil
 
 Font::~Font() { hb_font_destroy(mFont); }
 
-std::vector<ShapedGlyph> Font::shape(std::string_view text) const {
+std::vector<ShapedGlyph> Font::shape(std::u32string_view text) const {
     hb_buffer_t* buffer = hb_buffer_create();
-    hb_buffer_add_utf8(buffer, text.data(), int(text.size()), 0, int(text.size()));
+    hb_buffer_add_utf32(buffer, reinterpret_cast<const uint32_t*>(text.data()), int(text.size()), 0,
+                        int(text.size()));
     hb_buffer_set_direction(buffer, HB_DIRECTION_LTR);
     hb_buffer_guess_segment_properties(buffer);
     hb_shape(mFont, buffer, nullptr, 0);
@@ -196,8 +197,14 @@ std::shared_ptr<const Font> FontLibrary::match(const FontQuery& query) {
         if (matched) FcPatternDestroy(matched);
         FcPatternDestroy(pattern);
     }
+    if (mByQuery.size() >= kMaxQueries) mByQuery.clear(); // the faces stay in mByFile
     mByQuery.emplace(key, font);
     return font;
+}
+
+size_t FontLibrary::cachedQueries() {
+    std::lock_guard lock(mLock);
+    return mByQuery.size();
 }
 
 std::vector<std::string> parseFontFamilies(std::string_view text) {

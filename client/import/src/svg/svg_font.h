@@ -39,8 +39,8 @@ struct GlyphOutline {
     std::vector<float> points; ///< x, y pairs: one per move/line, two per quad, three per cubic
 };
 
-/// One shaped glyph: its id, the byte offset in the run's UTF-8 text of the character it
-/// starts from (HarfBuzz's cluster), and its advance and offset in font units.
+/// One shaped glyph: its id, the index in the run of the character it starts from (HarfBuzz's
+/// cluster), and its advance and offset in font units.
 struct ShapedGlyph {
     uint32_t glyph;
     uint32_t cluster;
@@ -65,9 +65,9 @@ class Font {
     float strikeoutOffset() const { return mStrikeoutOffset; }
     float strikeoutSize() const { return mStrikeoutSize; }
 
-    /// Shapes UTF-8 `text` left to right (the script guessed from the text), with letter
-    /// spacing off; kerning and standard ligatures on as CSS's defaults.
-    std::vector<ShapedGlyph> shape(std::string_view text) const;
+    /// Shapes `text` left to right (the script guessed from the text), with letter spacing
+    /// off; kerning and standard ligatures on as CSS's defaults.
+    std::vector<ShapedGlyph> shape(std::u32string_view text) const;
     /// The glyph's outline (empty for a space); computed once per glyph.
     std::shared_ptr<const GlyphOutline> outline(uint32_t glyph) const;
 
@@ -89,6 +89,10 @@ class FontLibrary {
     /// The face fontconfig matches for `query`, opened once; null when the system has no font
     /// at all or the matched file cannot be read.
     std::shared_ptr<const Font> match(const FontQuery& query);
+    /// Queries answered from memory; at most kMaxQueries (documents name any family they
+    /// like, and the daemon lives long: the answers are forgotten all at once when full).
+    size_t cachedQueries();
+    static constexpr size_t kMaxQueries = 1024;
 
   private:
     FontLibrary() = default;

@@ -24,6 +24,12 @@ dl::Affine rotation(double degrees) {
 
 } // namespace
 
+void SvgConverter::appendTextChildren(uint32_t text, const Frame& frame,
+                                      std::vector<ClipChild>& out) const {
+    for (dl::PathBuilder& path : textClipPaths(text, frame))
+        out.push_back({text, frame, std::make_shared<const dl::PathBuilder>(std::move(path))});
+}
+
 std::vector<ClipChild> SvgConverter::clipChildren(uint32_t clip, const Frame& content) const {
     std::vector<ClipChild> out;
     const Style clipStyle = styleOf(clip);
@@ -36,9 +42,7 @@ std::vector<ClipChild> SvgConverter::clipChildren(uint32_t clip, const Frame& co
         if (isShapeElement(e.name)) {
             out.push_back({c, f});
         } else if (e.name == "text") {
-            const uint32_t runs = textRuns(layoutText(c, f));
-            for (uint32_t run = 0; run < runs; ++run)
-                out.push_back({c, f, run});
+            appendTextChildren(c, f, out);
         } else if (e.name == "use") {
             // SVG 1.1 §14.3.5: a use may only reference a shape (or text) directly.
             const uint32_t target = hrefTarget(e);
@@ -53,13 +57,10 @@ std::vector<ClipChild> SvgConverter::clipChildren(uint32_t clip, const Frame& co
                          .then(dl::Affine::translate(float(length(e, "x", Axis::kX, f, 0)),
                                                      float(length(e, "y", Axis::kY, f, 0))))
                          .then(f.ctm);
-            if (t.name == "text") {
-                const uint32_t runs = textRuns(layoutText(target, tf));
-                for (uint32_t run = 0; run < runs; ++run)
-                    out.push_back({target, tf, run});
-            } else {
+            if (t.name == "text")
+                appendTextChildren(target, tf, out);
+            else
                 out.push_back({target, tf});
-            }
         }
     }
     return out;
@@ -131,7 +132,10 @@ bool SvgConverter::openClipPath(uint32_t clip, const Frame& frame, const dl::Rec
 
 bool SvgConverter::clipChildPath(const ClipChild& child, dl::PathBuilder& path) const {
     const Element& e = mDoc.at(child.shape);
-    if (e.name == "text") return textClipPath(child.shape, child.frame, child.textRun, path);
+    if (child.textPath) {
+        path = *child.textPath;
+        return !path.isEmpty();
+    }
     if (!child.frame.style.visible) return false;
     return shapePath(e, child.frame, path) && !path.isEmpty();
 }

@@ -52,24 +52,6 @@ void decodeUtf8(std::string_view s, std::vector<char32_t>& out) {
     }
 }
 
-void encodeUtf8(char32_t cp, std::string& out) {
-    if (cp < 0x80) {
-        out += char(cp);
-    } else if (cp < 0x800) {
-        out += char(0xC0 | (cp >> 6));
-        out += char(0x80 | (cp & 0x3F));
-    } else if (cp < 0x10000) {
-        out += char(0xE0 | (cp >> 12));
-        out += char(0x80 | ((cp >> 6) & 0x3F));
-        out += char(0x80 | (cp & 0x3F));
-    } else {
-        out += char(0xF0 | (cp >> 18));
-        out += char(0x80 | ((cp >> 12) & 0x3F));
-        out += char(0x80 | ((cp >> 6) & 0x3F));
-        out += char(0x80 | (cp & 0x3F));
-    }
-}
-
 /// Appends a placed glyph's outline, in the text's user space.
 void appendGlyph(const TextGlyph& glyph, dl::PathBuilder& path) {
     const auto outline = glyph.font->outline(glyph.glyph);
@@ -279,18 +261,17 @@ TextLayout SvgConverter::layoutText(uint32_t element, const Frame& frame) const 
             i = j;
             continue;
         }
-        std::string utf8;
-        std::vector<uint32_t> byteToChar; // HarfBuzz's clusters are byte offsets
-        for (size_t k = i; k < j; ++k) {
-            encodeUtf8(content.chars[k], utf8);
-            byteToChar.resize(utf8.size(), uint32_t(k));
-        }
         const float scale = float(style.fontSize) / font->unitsPerEm();
-        const std::vector<ShapedGlyph> glyphs = font->shape(utf8);
+        const std::vector<ShapedGlyph> glyphs =
+            font->shape(std::u32string_view(content.chars.data() + i, j - i));
+        // The character a glyph starts from: its cluster, an index into the run.
+        const auto charOf = [&](const ShapedGlyph& sg) {
+            return i + std::min<size_t>(sg.cluster, j - i - 1);
+        };
         size_t previous = SIZE_MAX;
         for (size_t g = 0; g < glyphs.size(); ++g) {
             const ShapedGlyph& sg = glyphs[g];
-            const size_t c = byteToChar[std::min<size_t>(sg.cluster, byteToChar.size() - 1)];
+            const size_t c = charOf(sg);
             if (c != previous) {
                 // A new character: its dx, dy apply before it (SVG 1.1 §10.5).
                 pen.x += content.dx[c].value;
@@ -321,9 +302,7 @@ TextLayout SvgConverter::layoutText(uint32_t element, const Frame& frame) const 
             charAdvance[c] += sg.advance * scale;
             // letter-spacing after every character, word-spacing after each space (CSS Text
             // §8): added once the character's last glyph is placed.
-            const bool lastOfChar =
-                g + 1 == glyphs.size() ||
-                byteToChar[std::min<size_t>(glyphs[g + 1].cluster, byteToChar.size() - 1)] != c;
+            const bool lastOfChar = g + 1 == glyphs.size() || charOf(glyphs[g + 1]) != c;
             if (lastOfChar) {
                 const Style& own = layout.spans[content.span[c]].frame.style;
                 pen.x += float(own.letterSpacing);
@@ -387,29 +366,31 @@ TextLayout SvgConverter::layoutText(uint32_t element, const Frame& frame) const 
     return layout;
 }
 
-uint32_t SvgConverter::textRuns(const TextLayout& layout) {
-    uint32_t runs = 0;
-    for (size_t g = 0; g < layout.glyphs.size(); ++g)
-        if (g == 0 || layout.glyphs[g].span != layout.glyphs[g - 1].span) ++runs;
-    return runs;
+/// Calls `run(begin, end)` for each run of layout.glyphs of one span, in order.
+template <typename F> void forEachSpanRun(const TextLayout& layout, F&& run) {
+    for (size_t g = 0; g < layout.glyphs.size();) {
+        size_t end = g + 1;
+        while (end < layout.glyphs.size() && layout.glyphs[end].span == layout.glyphs[g].span)
+            ++end;
+        run(g, end);
+        g = end;
+    }
 }
 
-bool SvgConverter::textClipPath(uint32_t element, const Frame& frame, uint32_t run,
-                                dl::PathBuilder& path) const {
+std::vector<dl::PathBuilder> SvgConverter::textClipPaths(uint32_t element,
+                                                         const Frame& frame) const {
     const TextLayout layout = layoutText(element, frame);
-    uint32_t at = 0, span = kNoElement;
-    for (size_t g = 0; g < layout.glyphs.size(); ++g) {
-        if (g > 0 && layout.glyphs[g].span != layout.glyphs[g - 1].span) ++at;
-        if (at > run) break;
-        if (at == run) {
-            span = layout.glyphs[g].span;
-            if (layout.spans[span].frame.style.visible) appendGlyph(layout.glyphs[g], path);
-        }
-    }
-    for (const TextLine& l : layout.lines)
-        if (l.span == span && layout.spans[l.span].frame.style.visible)
-            path.rect(l.rect.x0, l.rect.y0, l.rect.width(), l.rect.height());
-    return !path.isEmpty();
+    std::vector<dl::PathBuilder> paths;
+    forEachSpanRun(layout, [&](size_t begin, size_t end) {
+        const uint32_t span = layout.glyphs[begin].span;
+        dl::PathBuilder& path = paths.emplace_back();
+        if (!layout.spans[span].frame.style.visible) return;
+        for (size_t g = begin; g < end; ++g)
+            appendGlyph(layout.glyphs[g], path);
+        for (const TextLine& l : layout.lines)
+            if (l.span == span) path.rect(l.rect.x0, l.rect.y0, l.rect.width(), l.rect.height());
+    });
+    return paths;
 }
 
 void SvgConverter::renderText(uint32_t index, const Frame& frame) {
@@ -456,16 +437,12 @@ void SvgConverter::renderText(uint32_t index, const Frame& frame) {
     };
     // resvg's and browsers' order: over- and underlines, the glyphs, then line-through.
     lines(0);
-    for (size_t g = 0; g < layout.glyphs.size();) {
-        size_t end = g + 1;
-        while (end < layout.glyphs.size() && layout.glyphs[end].span == layout.glyphs[g].span)
-            ++end;
+    forEachSpanRun(layout, [&](size_t begin, size_t end) {
         dl::PathBuilder path;
-        for (size_t k = g; k < end; ++k)
-            appendGlyph(layout.glyphs[k], path);
-        paint(path, layout.spans[layout.glyphs[g].span].frame);
-        g = end;
-    }
+        for (size_t g = begin; g < end; ++g)
+            appendGlyph(layout.glyphs[g], path);
+        paint(path, layout.spans[layout.glyphs[begin].span].frame);
+    });
     lines(1);
 }
 
