@@ -604,18 +604,31 @@ void primedPattern(const uint8_t* pixel, uint32_t n, int32_t opacity, uint8_t* o
 uint32_t complementedLayerRowAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
                                   const uint8_t* src, uint32_t count, int32_t opacity) {
     const __m256i k255 = _mm256_set1_epi16(255);
-    return forEachChunk<false, 0, false>(
-        k, n, dst, src, count, opacity, nullptr, [&](__m128i l, __m128i aL, __m128i y8, __m256i o) {
-            // r = S·o + Y·(255 − α·o) with S = Y_layer − (255 − α) (alpha: S = α); where the
-            // layer's alpha is 0 (and past the whole pixels) S = 0 and r = Y.
-            const __m256i y = _mm256_cvtepu8_epi16(y8);
-            const __m256i s = _mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k));
-            const __m256i inverse =
-                _mm256_sub_epi16(k255, div255x16(_mm256_mullo_epi16(_mm256_cvtepu8_epi16(aL), o)));
-            const __m256i r = _mm256_add_epi16(div255x16(_mm256_mullo_epi16(s, o)),
-                                               div255x16(_mm256_mullo_epi16(y, inverse)));
-            return _mm_packus_epi16(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
-        });
+    // `Full`: opacity 255, where S·o / 255 = S and α·o / 255 = α exactly (div255 rounds), so
+    // two products and their divisions drop out: the same bytes.
+    auto row = [&]<bool Full>() {
+        return forEachChunk<false, 0, false>(
+            k, n, dst, src, count, opacity, nullptr,
+            [&](__m128i l, __m128i aL, __m128i y8, __m256i o) {
+                // r = S·o + Y·(255 − α·o) with S = Y_layer − (255 − α) (alpha: S = α); where
+                // the layer's alpha is 0 (and past the whole pixels) S = 0 and r = Y.
+                const __m256i y = _mm256_cvtepu8_epi16(y8);
+                const __m256i s = _mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k));
+                const __m256i a = _mm256_cvtepu8_epi16(aL);
+                __m256i r;
+                if constexpr (Full) {
+                    r = _mm256_add_epi16(
+                        s, div255x16(_mm256_mullo_epi16(y, _mm256_sub_epi16(k255, a))));
+                } else {
+                    const __m256i inverse =
+                        _mm256_sub_epi16(k255, div255x16(_mm256_mullo_epi16(a, o)));
+                    r = _mm256_add_epi16(div255x16(_mm256_mullo_epi16(s, o)),
+                                         div255x16(_mm256_mullo_epi16(y, inverse)));
+                }
+                return _mm_packus_epi16(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
+            });
+    };
+    return opacity == 255 ? row.template operator()<true>() : row.template operator()<false>();
 }
 #endif
 
@@ -951,6 +964,8 @@ SolidKnockout8::SolidKnockout8(const PixelCodec& codec, const uint8_t* color)
     : mCodec(codec), mBytes(codec.pixelBytes()) {
     std::memcpy(mSource, color, mBytes);
     surfaceFromSource8(codec, color, 1, mPixel);
+    mFillPixels = uint32_t(sizeof mFill) / mBytes; // at least 8: a pixel has at most 64 bytes
+    render::detail::fillPixels(mFill, mPixel, mBytes, mFillPixels);
     withLayout8(codec, [&]<bool NChannel, uint32_t Channels>() {
         mCells = &Loops::cells<NChannel, Channels>;
 #if defined(__AVX2__)
@@ -967,13 +982,7 @@ SolidKnockout8::SolidKnockout8(const PixelCodec& codec, const uint8_t* color)
 }
 
 void SolidKnockout8::fill(uint8_t* dst, uint32_t count) const {
-    if (mBytes == 4) {
-        const uint32_t word = render::detail::loadPixel(mPixel);
-        for (uint32_t i = 0; i < count; ++i)
-            render::detail::storePixel(dst + 4 * i, word);
-        return;
-    }
-    render::detail::fillPixels(dst, mPixel, mBytes, count);
+    render::detail::fillFromPattern(dst, mFill, mBytes, mFillPixels, count);
 }
 
 } // namespace tessera::cpu

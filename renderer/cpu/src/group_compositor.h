@@ -180,6 +180,8 @@ class SolidKnockout8 {
     uint8_t mSource[64] = {};            ///< the color in source form
     uint8_t mPixel[64] = {};             ///< the color in surface form
     alignas(32) uint8_t mChunk[32] = {}; ///< the vector loop's solid chunk (source form)
+    uint32_t mFillPixels = 0;            ///< the copies of mPixel in mFill
+    uint8_t mFill[512];                  ///< fill's pattern: mPixel repeated
 };
 
 namespace detail {

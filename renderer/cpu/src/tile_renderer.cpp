@@ -174,6 +174,58 @@ class TouchingSink final : public CoverageSink {
     CoverageSink& mInner;
 };
 
+/// A solid color as an element of an isolated knockout group (8-bit; SolidKnockout8's loops,
+/// chosen once per paint), straight into the layer's rows: a fully covered run replaces what is
+/// there, any other run lerps to the color by its cover (coverage × clip). It makes the lazy
+/// layer ready under each run itself.
+class KnockoutSink final : public CoverageSink {
+  public:
+    KnockoutSink(TileRenderer& tile, uint8_t* origin, size_t stride, uint32_t pixelBytes,
+                 const uint8_t* color, const uint8_t* clip, uint32_t clipStride)
+        : mTile(tile), mPaint(tile.codec(), color), mOrigin(origin), mStride(stride),
+          mPixelBytes(pixelBytes), mClip(clip), mClipStride(clipStride) {}
+
+    void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
+        mTile.touchRow(y, x0, x1);
+        uint8_t* dst = row(y, x0);
+        const uint32_t count = x1 - x0;
+        if (mClip == nullptr) {
+            if (coverage == 255) return mPaint.fill(dst, count);
+            std::memset(mCover, int(coverage), count);
+        } else {
+            const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
+            for (uint32_t i = 0; i < count; ++i)
+                mCover[i] = uint8_t(render::div255(coverage * clip[i]));
+        }
+        mPaint.cells(dst, mCover, count);
+    }
+
+    void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
+        mTile.touchRow(y, x0, x0 + count);
+        if (mClip != nullptr) {
+            const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
+            for (uint32_t i = 0; i < count; ++i)
+                mCover[i] = uint8_t(render::div255(coverage[i] * clip[i]));
+            coverage = mCover;
+        }
+        mPaint.cells(row(y, x0), coverage, count);
+    }
+
+  private:
+    uint8_t* row(uint32_t y, uint32_t x0) const {
+        return mOrigin + y * mStride + size_t(x0) * mPixelBytes;
+    }
+
+    TileRenderer& mTile;
+    SolidKnockout8 mPaint;
+    uint8_t* mOrigin;
+    size_t mStride;
+    uint32_t mPixelBytes;
+    const uint8_t* mClip;
+    uint32_t mClipStride;
+    uint8_t mCover[4096]; ///< a run's cover, where it is not the rasterizer's cells
+};
+
 /// Paints through the general compositor (group_compositor.h): a blend mode, or a surface
 /// that keeps group alpha or shape or knocks out. Each run's source is the solid color or the
 /// shaded row, times coverage × clip, which is also the run's shape.
@@ -188,22 +240,16 @@ class GeneralSink final : public CoverageSink {
           mSource(source), mShape(shape), mColorBytes(color) {
         if (color != nullptr) tile.codec().loadSource(color, mColor);
         // A solid color over a plain surface (one layer for the whole paint) in integers: its
-        // loops chosen once, here.
+        // loops chosen once, here (an isolated knockout group's are KnockoutSink's).
         const SurfaceRow row = tile.surfaceRow(0, 0);
-        if (color != nullptr && tile.codec().eightBit() && hasIntegerPaint(mode, row, keepInks)) {
-            if (row.knockout)
-                mKnockout.emplace(tile.codec(), color);
-            else
-                mSolid.emplace(tile.codec(), mode, color);
-        }
+        if (color != nullptr && tile.codec().eightBit() && hasIntegerPaint(mode, row, keepInks) &&
+            !row.knockout)
+            mSolid.emplace(tile.codec(), mode, color);
     }
 
     void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
         if (mSolid && mClip == nullptr)
             return mSolid->span(mTile.surfaceRow(y, x0).pixels, x1 - x0, uint8_t(coverage));
-        // Inside an isolated knockout group a fully covered run replaces what is there.
-        if (mKnockout && mClip == nullptr && coverage == 255)
-            return mKnockout->fill(mTile.surfaceRow(y, x0).pixels, x1 - x0);
         std::memset(mCoverage, int(coverage), x1 - x0);
         cells(y, x0, x1 - x0, mCoverage);
     }
@@ -213,9 +259,6 @@ class GeneralSink final : public CoverageSink {
         if (mSolid)
             return mSolid->cells(mTile.surfaceRow(y, x0).pixels, clipped(coverage, clip, count),
                                  count);
-        if (mKnockout)
-            return mKnockout->cells(mTile.surfaceRow(y, x0).pixels, clipped(coverage, clip, count),
-                                    count);
         const PixelCodec& codec = mTile.codec();
         const uint32_t n = codec.channels(), bytes = codec.pixelBytes();
         if (mSource.size() < size_t(count) * n) mSource.resize(size_t(count) * n);
@@ -276,9 +319,8 @@ class GeneralSink final : public CoverageSink {
     float mColor[64] = {};
     const uint8_t* mColorBytes; ///< the solid color in source form, or null with a shading
     uint8_t mCoverage[4096];
-    uint8_t mClipped[4096];                  ///< coverage × clip, for the integer path
-    std::optional<SolidPaint8> mSolid;       ///< a solid color in integers over a plain surface
-    std::optional<SolidKnockout8> mKnockout; ///< or as an element of an isolated knockout group
+    uint8_t mClipped[4096];            ///< coverage × clip, for the integer path
+    std::optional<SolidPaint8> mSolid; ///< a solid color in integers over a plain surface
 };
 
 /// NChannel policies with the channel count fixed at compile time for CMYK and up to four spots
@@ -405,8 +447,8 @@ void TileRenderer::clearPixels(uint8_t* row, uint32_t x0, uint32_t count) {
     // Transparent (DESIGN: pixel conventions): RGBA all zero; NChannel inks at 1 — no ink — and
     // alpha 0, the paper's complemented clear (§5.1), which is the ink mask's bytes.
     const size_t bytes = size_t(count) * mPixelBytes;
-    if (render::isNChannel(mFormat))
-        std::memcpy(row, mInkMask.data() + size_t(x0) * mPixelBytes, bytes);
+    if (render::isNChannel(mFormat)) // most often a lazy layer's block: no library call
+        render::detail::copyShort(row, mInkMask.data() + size_t(x0) * mPixelBytes, bytes);
     else
         std::memset(row, 0, bytes);
 }
@@ -483,7 +525,7 @@ void TileRenderer::initLayerRow(Layer& layer, uint32_t y, uint32_t x0, uint32_t 
     // A non-isolated group starts as its backdrop (§11.4.8); a knockout group composites each
     // element with that initial backdrop, or with transparent when isolated (§11.4.6).
     if (layer.backdrop != nullptr)
-        std::memcpy(row, layer.backdrop + y * layer.backdropStride + offset, bytes);
+        render::detail::copyShort(row, layer.backdrop + y * layer.backdropStride + offset, bytes);
     else
         clearPixels(row, x0, x1 - x0);
     if (layer.nonIsolated) std::fill_n(layer.alpha.data() + at, x1 - x0, 0.0f);
@@ -803,6 +845,12 @@ void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& c
         const bool knockout = mLayerDepth > 0 && mLayers[mLayerDepth - 1].knockout;
         if (color != nullptr && isTransparent(color) && !knockout) return;
         mRaster.addPath(command.geometry, mOriginX, mOriginY, command.geometryBounds);
+        if (color != nullptr && knockout && mCodec.eightBit() &&
+            hasIntegerPaint(command.blend, surfaceRow(0, 0), command.keepInks)) {
+            KnockoutSink sink(*this, surface(), surfaceStride(), mPixelBytes, color, clipMask,
+                              mWidth);
+            return mRaster.sweep(command.rule, antialias, sink);
+        }
         GeneralSink sink(*this, command.blend, command.keepInks, color, shading, mOriginX, mOriginY,
                          clipMask, mWidth, mShadeRow, mSourceRow, mShapeRow);
         sweep(command.rule, antialias, sink);

@@ -189,6 +189,18 @@ inline void copyShort(uint8_t* dst, const uint8_t* src, size_t bytes) {
     }
 }
 
+/// `count` pixels at `dst` from `pattern`, which holds `patternPixels` copies of one pixel of
+/// `pixelBytes` bytes: a pattern's worth at a time through copyShort. For the many short runs
+/// of one color (a paint's spans), where fillPixels' doubling pays a library call per step and
+/// reads back what it has just written.
+inline void fillFromPattern(uint8_t* dst, const uint8_t* pattern, size_t pixelBytes,
+                            size_t patternPixels, size_t count) {
+    for (size_t done = 0; done < count; done += patternPixels) {
+        const size_t pixels = count - done < patternPixels ? count - done : patternPixels;
+        copyShort(dst + done * pixelBytes, pattern, pixels * pixelBytes);
+    }
+}
+
 } // namespace detail
 
 /// A solid color scaled by one coverage and repeated into a pattern of kPixels pixels, kept
