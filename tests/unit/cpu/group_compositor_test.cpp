@@ -276,30 +276,34 @@ TEST(GroupCompositor, ARowGivesTheBytesOfTheScalarLoop) {
 
 TEST(GroupCompositor, AFullyCoveredKnockoutRunIsTheElementsLerpAtFullShape) {
     std::mt19937 rng(9);
-    for (uint32_t channels : {4u, 5u, 8u}) {
+    // Runs shorter and longer than fill's pattern (512 bytes: 128 RGBA pixels, 102 of CMYK,
+    // 8 of 64 channels), and at a multiple of it.
+    for (uint32_t channels : {4u, 5u, 8u, 64u}) {
         const auto format = channels == 4 ? render::PixelFormat::kRgba8Premultiplied
                                           : render::PixelFormat::kNChannel8;
         const PixelCodec codec(format, channels);
-        for (int trial = 0; trial < 200; ++trial) {
-            const auto color = randomSourcePixel(rng, channels);
-            std::vector<uint8_t> filled, lerped;
-            for (int i = 0; i < 5; ++i) {
-                const auto d = randomSurfacePixel(rng, channels, channels != 4);
-                filled.insert(filled.end(), d.begin(), d.end());
+        for (const uint32_t count : {5u, 8u, 16u, 130u, 700u}) {
+            for (int trial = 0; trial < 40; ++trial) {
+                const auto color = randomSourcePixel(rng, channels);
+                std::vector<uint8_t> filled, lerped;
+                for (uint32_t i = 0; i < count; ++i) {
+                    const auto d = randomSurfacePixel(rng, channels, channels != 4);
+                    filled.insert(filled.end(), d.begin(), d.end());
+                }
+                lerped = filled;
+                std::vector<uint8_t> celled = filled;
+                const SolidKnockout8 element(codec, color.data());
+                element.fill(filled.data(), count);
+                const std::vector<uint8_t> cover(count, 255);
+                SurfaceRow row;
+                row.knockout = true;
+                row.pixels = lerped.data();
+                compositePaintRow8(codec, dl::BlendMode::kNormal, row, count, color.data(), 0,
+                                   cover.data());
+                ASSERT_EQ(filled, lerped) << channels << " channels, " << count << " pixels";
+                element.cells(celled.data(), cover.data(), count);
+                ASSERT_EQ(celled, lerped) << channels << " channels, " << count << " pixels";
             }
-            lerped = filled;
-            std::vector<uint8_t> celled = filled;
-            const SolidKnockout8 element(codec, color.data());
-            element.fill(filled.data(), 5);
-            const std::vector<uint8_t> cover(5, 255);
-            SurfaceRow row;
-            row.knockout = true;
-            row.pixels = lerped.data();
-            compositePaintRow8(codec, dl::BlendMode::kNormal, row, 5, color.data(), 0,
-                               cover.data());
-            ASSERT_EQ(filled, lerped) << channels << " channels, trial " << trial;
-            element.cells(celled.data(), cover.data(), 5);
-            ASSERT_EQ(celled, lerped) << channels << " channels, trial " << trial;
         }
     }
 }
