@@ -446,7 +446,7 @@ inline __m128i packKeeping(__m256i result, __m256i a, __m128i y, const NChannelC
 /// loop, the whole row. `Solid`: forEachChunk's (`layer` is one chunk of one color); `cover`:
 /// as layerRow8's.
 template <BlendMode M, bool Solid = false, uint32_t Channels = 0>
-void layerRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst, const uint8_t* layer,
+void layerRowNChannelAvx2(NChannelChunks k, uint32_t n, uint8_t* dst, const uint8_t* layer,
                           uint32_t count, int32_t opacity, const uint8_t* cover) {
     const __m256i k255 = _mm256_set1_epi16(255);
     if constexpr (M == BlendMode::kMultiply) // multiplyLayerRow8: Yr = Ys·Yd, alpha the union
@@ -562,8 +562,8 @@ void multiplyBytesAvx2(uint8_t* dst, const uint8_t* src, const uint8_t* pattern,
 /// ink at most αr; f = 0 leaves the pixel (r = d). Chunks are never skipped: a transparent
 /// element still knocks out.
 template <uint32_t Channels>
-uint32_t knockoutRowNChannelAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
-                                 const uint8_t* chunk, uint32_t count, const uint8_t* cover) {
+uint32_t knockoutRowNChannelAvx2(NChannelChunks k, uint32_t n, uint8_t* dst, const uint8_t* chunk,
+                                 uint32_t count, const uint8_t* cover) {
     const __m256i k255 = _mm256_set1_epi16(255);
     return forEachChunk<true, Channels, false>(
         k, n, dst, chunk, count, 255, cover, [&](__m128i l, __m128i aL, __m128i y, __m256i o) {
@@ -601,8 +601,8 @@ void primedPattern(const uint8_t* pixel, uint32_t n, int32_t opacity, uint8_t* o
 
 /// compositeComplementedLayerN for NChannel8 (n <= 16), a 16-byte chunk at a time: the same
 /// bytes; returns the pixels done (the last few are the caller's).
-uint32_t complementedLayerRowAvx2(const NChannelChunks& k, uint32_t n, uint8_t* dst,
-                                  const uint8_t* src, uint32_t count, int32_t opacity) {
+uint32_t complementedLayerRowAvx2(NChannelChunks k, uint32_t n, uint8_t* dst, const uint8_t* src,
+                                  uint32_t count, int32_t opacity) {
     const __m256i k255 = _mm256_set1_epi16(255);
     // `Full`: opacity 255, where S·o / 255 = S and α·o / 255 = α exactly (div255 rounds), so
     // two products and their divisions drop out: the same bytes.

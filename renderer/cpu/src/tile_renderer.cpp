@@ -447,8 +447,8 @@ void TileRenderer::clearPixels(uint8_t* row, uint32_t x0, uint32_t count) {
     // Transparent (DESIGN: pixel conventions): RGBA all zero; NChannel inks at 1 — no ink — and
     // alpha 0, the paper's complemented clear (§5.1), which is the ink mask's bytes.
     const size_t bytes = size_t(count) * mPixelBytes;
-    if (render::isNChannel(mFormat)) // most often a lazy layer's block: no library call
-        render::detail::copyShort(row, mInkMask.data() + size_t(x0) * mPixelBytes, bytes);
+    if (render::isNChannel(mFormat))
+        render::detail::copyBytes(row, mInkMask.data() + size_t(x0) * mPixelBytes, bytes);
     else
         std::memset(row, 0, bytes);
 }
@@ -525,7 +525,7 @@ void TileRenderer::initLayerRow(Layer& layer, uint32_t y, uint32_t x0, uint32_t 
     // A non-isolated group starts as its backdrop (§11.4.8); a knockout group composites each
     // element with that initial backdrop, or with transparent when isolated (§11.4.6).
     if (layer.backdrop != nullptr)
-        render::detail::copyShort(row, layer.backdrop + y * layer.backdropStride + offset, bytes);
+        render::detail::copyBytes(row, layer.backdrop + y * layer.backdropStride + offset, bytes);
     else
         clearPixels(row, x0, x1 - x0);
     if (layer.nonIsolated) std::fill_n(layer.alpha.data() + at, x1 - x0, 0.0f);

@@ -189,6 +189,15 @@ inline void copyShort(uint8_t* dst, const uint8_t* src, size_t bytes) {
     }
 }
 
+/// A copy of `bytes` bytes of any length: copyShort's fixed-size moves up to kShortCopy bytes
+/// (a lazy layer's block of columns), the library's memcpy beyond, whose wider loop is faster
+/// once its call and dispatch are paid (a tile's whole rows).
+inline void copyBytes(uint8_t* dst, const uint8_t* src, size_t bytes) {
+    constexpr size_t kShortCopy = 256;
+    if (bytes <= kShortCopy) return copyShort(dst, src, bytes);
+    std::memcpy(dst, src, bytes);
+}
+
 /// `count` pixels at `dst` from `pattern`, which holds `patternPixels` copies of one pixel of
 /// `pixelBytes` bytes: a pattern's worth at a time through copyShort. For the many short runs
 /// of one color (a paint's spans), where fillPixels' doubling pays a library call per step and
