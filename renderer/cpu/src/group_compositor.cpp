@@ -603,30 +603,71 @@ void primedPattern(const uint8_t* pixel, uint32_t n, int32_t opacity, uint8_t* o
 /// bytes; returns the pixels done (the last few are the caller's).
 uint32_t complementedLayerRowAvx2(NChannelChunks k, uint32_t n, uint8_t* dst, const uint8_t* src,
                                   uint32_t count, int32_t opacity) {
-    const __m256i k255 = _mm256_set1_epi16(255);
-    // `Full`: opacity 255, where S·o / 255 = S and α·o / 255 = α exactly (div255 rounds), so
-    // two products and their divisions drop out: the same bytes.
+    const __m256i k255 = _mm256_set1_epi16(255), o = _mm256_set1_epi16(int16_t(opacity));
+    // r = S·o + Y·(255 − α·o) on 16-bit words, with S = Y_layer − (255 − α) (alpha: S = α);
+    // where the layer's alpha is 0 (and past the whole pixels) S = 0 and r = Y. `Full`:
+    // opacity 255, where S·o / 255 = S and α·o / 255 = α exactly (div255 rounds), so two
+    // products and their divisions drop out: the same bytes.
+    auto words = [&]<bool Full>(__m256i s, __m256i a, __m256i y) {
+        if constexpr (Full)
+            return _mm256_add_epi16(s, div255x16(_mm256_mullo_epi16(y, _mm256_sub_epi16(k255, a))));
+        const __m256i inverse = _mm256_sub_epi16(k255, div255x16(_mm256_mullo_epi16(a, o)));
+        return _mm256_add_epi16(div255x16(_mm256_mullo_epi16(s, o)),
+                                div255x16(_mm256_mullo_epi16(y, inverse)));
+    };
     auto row = [&]<bool Full>() {
-        return forEachChunk<false, 0, false>(
-            k, n, dst, src, count, opacity, nullptr,
-            [&](__m128i l, __m128i aL, __m128i y8, __m256i o) {
-                // r = S·o + Y·(255 − α·o) with S = Y_layer − (255 − α) (alpha: S = α); where
-                // the layer's alpha is 0 (and past the whole pixels) S = 0 and r = Y.
-                const __m256i y = _mm256_cvtepu8_epi16(y8);
-                const __m256i s = _mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k));
-                const __m256i a = _mm256_cvtepu8_epi16(aL);
-                __m256i r;
-                if constexpr (Full) {
-                    r = _mm256_add_epi16(
-                        s, div255x16(_mm256_mullo_epi16(y, _mm256_sub_epi16(k255, a))));
-                } else {
-                    const __m256i inverse =
-                        _mm256_sub_epi16(k255, div255x16(_mm256_mullo_epi16(a, o)));
-                    r = _mm256_add_epi16(div255x16(_mm256_mullo_epi16(s, o)),
-                                         div255x16(_mm256_mullo_epi16(y, inverse)));
+        // Two chunks a step, one in each 128-bit lane: the byte work (alpha spread, premultiply,
+        // the test for an empty layer, the pack) is done once for both, and the words are
+        // unpacked in lane instead of widened across lanes. Where one of the two is empty its
+        // words come out as Y: no branch for it. The next pair's destination is loaded before
+        // this pair is stored, as forEachChunkLoop does.
+        const size_t end = size_t(count) * n, step = k.bytes;
+        const __m256i alpha = _mm256_broadcastsi128_si256(k.alpha);
+        const __m256i keepAlpha = _mm256_broadcastsi128_si256(k.alphaBytes);
+        const __m256i ones = _mm256_set1_epi8(-1), zero = _mm256_setzero_si256();
+        auto load2 = [&](const uint8_t* p) {
+            return _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(p + step),
+                                       reinterpret_cast<const __m128i*>(p));
+        };
+        size_t offset = 0;
+        if (step + 16 <= end) {
+            __m256i y = load2(dst);
+            for (;;) {
+                const bool more = offset + 3 * step + 16 <= end;
+                const __m256i next = more ? load2(dst + offset + 2 * step) : y;
+                const __m256i l = load2(src + offset);
+                const __m256i aL = _mm256_shuffle_epi8(l, alpha);
+                if (!_mm256_testz_si256(aL, aL)) {
+                    const __m256i p = _mm256_subs_epu8(
+                        l, _mm256_andnot_si256(keepAlpha, _mm256_xor_si256(aL, ones)));
+                    const __m256i lo = words.template operator()<Full>(
+                        _mm256_unpacklo_epi8(p, zero), _mm256_unpacklo_epi8(aL, zero),
+                        _mm256_unpacklo_epi8(y, zero));
+                    const __m256i hi = words.template operator()<Full>(
+                        _mm256_unpackhi_epi8(p, zero), _mm256_unpackhi_epi8(aL, zero),
+                        _mm256_unpackhi_epi8(y, zero));
+                    const __m256i r = _mm256_packus_epi16(lo, hi);
+                    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + offset),
+                                     _mm256_castsi256_si128(r));
+                    _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + offset + step),
+                                     _mm256_extracti128_si256(r, 1));
                 }
-                return _mm_packus_epi16(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
-            });
+                offset += 2 * step;
+                if (!more) break;
+                y = next;
+            }
+        }
+        // The last chunk or two, a chunk a step.
+        const uint32_t pixels = uint32_t(offset / n);
+        return pixels + forEachChunk<false, 0, false>(
+                            k, n, dst + offset, src + offset, count - pixels, opacity, nullptr,
+                            [&](__m128i l, __m128i aL, __m128i y, __m256i) {
+                                const __m256i r = words.template operator()<Full>(
+                                    _mm256_cvtepu8_epi16(premultipliedBytes(l, aL, k)),
+                                    _mm256_cvtepu8_epi16(aL), _mm256_cvtepu8_epi16(y));
+                                return _mm_packus_epi16(_mm256_castsi256_si128(r),
+                                                        _mm256_extracti128_si256(r, 1));
+                            });
     };
     return opacity == 255 ? row.template operator()<true>() : row.template operator()<false>();
 }
