@@ -56,6 +56,16 @@ class Page {
         mBuilder.endGroup();
         return *this;
     }
+    Page& clip(float x, float y, float w, float h) {
+        dl::PathBuilder path;
+        path.rect(x, y, w, h);
+        mBuilder.pushClipPath(mBuilder.addPath(path), 0, dl::FillRule::kNonZero);
+        return *this;
+    }
+    Page& unclip() {
+        mBuilder.popClip();
+        return *this;
+    }
     uint32_t addSpace(dl::ColorSpace cs) { return mBuilder.addColorSpace(std::move(cs)); }
     dl::DisplayListBuilder& builder() { return mBuilder; }
 
@@ -238,6 +248,35 @@ TEST(Transparency, ATransparentObjectKnocksOut) {
     const auto image = render(list);
     expectRgba(image, 4, 4, {0, 0, 0, 0});
     expectRgba(image, 24, 4, {1, 0, 0, 1});
+}
+
+TEST(Transparency, AClippedKnockoutElementKnocksOutByCoverageTimesClip) {
+    // An isolated knockout group over white: opaque red, then opaque blue at 8 <= x < 30
+    // through a clip at x >= 10.5. Column 10 is half in the clip, so blue's shape there is .5:
+    // half red, half blue, opaque: (.5, 0, .5). Columns 11..19 are blue; 8, 9 and past the clip
+    // red. In CMYK the same: red (0, 1, 1, 0), blue (1, 1, 0, 0), half of each (.5, 1, .5, 0),
+    // opaque.
+    auto scene = [](uint32_t space, std::vector<float> red, std::vector<float> blue) {
+        return Page()
+            .all({1, 1, 1})
+            .begin(true, true)
+            .all(red, 1, BlendMode::kNormal, space)
+            .clip(10.5f, 0, 10, kSize)
+            .rect(8, 0, 22, kSize, blue, 1, BlendMode::kNormal, space)
+            .unclip()
+            .end()
+            .build();
+    };
+    const auto rgb = render(scene(dl::kDeviceRGB, {1, 0, 0}, {0, 0, 1}));
+    expectRgba(rgb, 9, 4, {1, 0, 0, 1});
+    expectRgba(rgb, 10, 4, {0.5f, 0, 0.5f, 1});
+    expectRgba(rgb, 15, 4, {0, 0, 1, 1});
+    expectRgba(rgb, 25, 4, {1, 0, 0, 1});
+    const auto cmyk = renderN(scene(dl::kDeviceCMYK, {0, 1, 1, 0}, {1, 1, 0, 0}));
+    expectInks(cmyk, 9, 4, {0, 1, 1, 0, 1});
+    expectInks(cmyk, 10, 4, {0.5f, 1, 0.5f, 0, 1});
+    expectInks(cmyk, 15, 4, {1, 1, 0, 0, 1});
+    expectInks(cmyk, 25, 4, {0, 1, 1, 0, 1});
 }
 
 TEST(Transparency, NonIsolatedKnockoutCompositesElementsWithItsInitialBackdrop) {
