@@ -19,6 +19,7 @@ add_library(tessera_import
   src/icc_space_installer.cpp
   src/tint_sampler.cpp
   src/image_converter.cpp
+  src/jpx_decoder.cpp
   src/shading_converter.cpp
   src/patch_mesh_decoder.cpp
   src/svg_repair.cpp
@@ -45,9 +46,12 @@ pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 # SVG text: fontconfig finds faces, HarfBuzz shapes runs and gives glyph outlines.
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 pkg_check_modules(HARFBUZZ REQUIRED IMPORTED_TARGET harfbuzz)
+# JPX color where MuPDF's decode cannot give it (src/jpx_decoder.h; MuPDF links it anyway),
+# and the importer tests' JPX encoder.
+pkg_check_modules(OPENJP2 REQUIRED IMPORTED_TARGET GLOBAL libopenjp2)
 find_path(TESSERA_SVGPP_INCLUDE_DIR svgpp/svgpp.hpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 target_include_directories(tessera_import SYSTEM PRIVATE ${TESSERA_SVGPP_INCLUDE_DIR})
 target_link_libraries(tessera_import PUBLIC tessera::dl tessera::options
   PRIVATE ${tessera_mupdf_libs} PkgConfig::LIBXML2 PkgConfig::FONTCONFIG PkgConfig::HARFBUZZ
-  Boost::headers)
+  PkgConfig::OPENJP2 Boost::headers)

@@ -1,7 +1,10 @@
-// The resource walk of icc_space_installer.h. Every frame here holds plain values only (the
-// rule of mupdf.h): MuPDF calls that may raise run inside the fz_try of
-// installIccSpacesNoThrow or of installProfile.
+// The resource walks of icc_space_installer.h. Every frame here holds plain values only (the
+// rule of mupdf.h): MuPDF calls that may raise run inside the fz_try of walkPageNoThrow, of
+// installProfile or of installOpaqueJpx.
 #include "icc_space_installer.h"
+
+#include "jpx_decoder.h"
+#include "mupdf_calls.h"
 
 extern "C" {
 #include <mupdf/pdf.h>
@@ -17,10 +20,15 @@ namespace {
 constexpr int kMaxDepth = 32;
 constexpr int kMaxVisits = 100000;
 
+/// What a walk installs: ICC spaces, or opaque JPX images.
+enum class Installing : int { kIccSpaces, kOpaqueJpx };
+
 /// The walk's state. Trivially destructible on purpose.
 struct Walk {
     fz_context* ctx = nullptr;
     const IccSpaceSink* sink = nullptr;
+    Installing installing = Installing::kIccSpaces;
+    uint64_t maxJpxPixels = 0;        ///< kOpaqueJpx: the largest image decoded afresh
     unsigned char* visited = nullptr; ///< one bit per object number below xrefLength
     int xrefLength = 0;
     int visitsLeft = kMaxVisits;
@@ -112,7 +120,7 @@ void installProfile(Walk* w, pdf_obj* key, pdf_obj* stream) {
 }
 
 void visitColorSpace(Walk* w, pdf_obj* cs, int depth) {
-    if (!enter(w, cs, depth)) return;
+    if (w->installing != Installing::kIccSpaces || !enter(w, cs, depth)) return;
     fz_context* ctx = w->ctx;
     if (pdf_is_stream(ctx, cs)) { // a bare profile stream, which MuPDF also reads as ICCBased
         installProfile(w, cs, cs);
@@ -138,6 +146,102 @@ void visitColorSpace(Walk* w, pdf_obj* cs, int depth) {
     }
 }
 
+/// Whether the last filter of `image` is JPXDecode.
+bool isJpx(fz_context* ctx, pdf_obj* image) {
+    pdf_obj* filter = pdf_dict_geta(ctx, image, PDF_NAME(Filter), PDF_NAME(F));
+    if (pdf_is_array(ctx, filter))
+        filter = pdf_array_get(ctx, filter, pdf_array_len(ctx, filter) - 1);
+    return pdf_name_eq(ctx, filter, PDF_NAME(JPXDecode));
+}
+
+/// The JPX data at `data` decoded afresh without its extra components (jpx_decoder.h), as a
+/// pixmap in `cs` (null: the JPX's own space). Null when there is nothing to ignore, or with
+/// `failed` set when it cannot be decoded here. Raises nothing: no MuPDF call in this frame
+/// raises, and decodeJpxColor throws nothing.
+fz_pixmap* opaqueJpxPixmap(fz_context* ctx, const unsigned char* data, size_t size,
+                           fz_colorspace* cs, uint64_t maxPixels, bool& failed) noexcept {
+    JpxSpace space = JpxSpace::kUnknown;
+    std::string why;
+    const auto channels = static_cast<uint32_t>(cs ? fz_colorspace_n(ctx, cs) : 0);
+    const std::optional<JpxColor> color =
+        decodeJpxColor(data, size, channels, maxPixels, space, why);
+    failed = !why.empty();
+    if (!color) return nullptr;
+    if (!cs)
+        cs = space == JpxSpace::kGray   ? fz_device_gray(ctx)
+             : space == JpxSpace::kCmyk ? fz_device_cmyk(ctx)
+                                        : fz_device_rgb(ctx);
+    fz_pixmap* pix =
+        newPixmapNoThrow(ctx, cs, static_cast<int>(color->width), static_cast<int>(color->height));
+    failed = pix == nullptr;
+    if (!pix) return nullptr;
+    const auto stride = static_cast<size_t>(fz_pixmap_stride(ctx, pix));
+    const size_t rowBytes = size_t{color->channels} * color->width;
+    unsigned char* samples = fz_pixmap_samples(ctx, pix);
+    for (uint32_t y = 0; y < color->height; ++y)
+        std::memcpy(samples + y * stride, color->samples.data() + y * rowBytes, rowBytes);
+    return pix;
+}
+
+/// A JPX image whose codestream has an opacity channel that its dictionary says to ignore
+/// (no /SMaskInData, or 0: PDF 32000-1 Table 89), which MuPDF 1.21 applies anyway and
+/// premultiplies by, losing the color where it is 0: the opaque image is decoded here and put
+/// into MuPDF's store under the image's object, which pdf_load_image looks up first. Images
+/// with /SMask, /Mask, /Decode or /ImageMask, and those in other than a Gray, RGB or CMYK
+/// space, stay MuPDF's. Raises nothing.
+void installOpaqueJpx(Walk* w, pdf_obj* image) {
+    fz_context* ctx = w->ctx;
+    if (!isJpx(ctx, image) || pdf_dict_get_int(ctx, image, PDF_NAME(SMaskInData)) != 0 ||
+        pdf_dict_get(ctx, image, PDF_NAME(SMask)) || pdf_dict_get(ctx, image, PDF_NAME(Mask)) ||
+        pdf_dict_geta(ctx, image, PDF_NAME(Decode), PDF_NAME(D)) ||
+        pdf_dict_get_bool(ctx, image, PDF_NAME(ImageMask)))
+        return;
+    if (void* known = pdf_find_item(ctx, fz_drop_image_imp, image)) {
+        fz_drop_image(ctx, static_cast<fz_image*>(known));
+        return;
+    }
+    fz_buffer* buffer = nullptr;
+    fz_colorspace* cs = nullptr;
+    fz_pixmap* pix = nullptr;
+    fz_image* opaque = nullptr;
+    int failed = 0;
+    fz_var(buffer);
+    fz_var(cs);
+    fz_var(pix);
+    fz_var(opaque);
+    fz_var(failed);
+    fz_try(ctx) {
+        pdf_obj* space = pdf_dict_geta(ctx, image, PDF_NAME(ColorSpace), PDF_NAME(CS));
+        if (space) cs = pdf_load_colorspace(ctx, space);
+        const enum fz_colorspace_type type = cs ? fz_colorspace_type(ctx, cs) : FZ_COLORSPACE_NONE;
+        if (!cs || type == FZ_COLORSPACE_GRAY || type == FZ_COLORSPACE_RGB ||
+            type == FZ_COLORSPACE_CMYK) {
+            // MuPDF leaves JPXDecode to its image loader: the stream's bytes are the JPX data.
+            buffer = pdf_load_stream(ctx, image);
+            unsigned char* data = nullptr;
+            const size_t size = fz_buffer_storage(ctx, buffer, &data);
+            bool undecodable = false;
+            pix = opaqueJpxPixmap(ctx, data, size, cs, w->maxJpxPixels, undecodable);
+            failed = undecodable;
+            if (pix) {
+                opaque = fz_new_image_from_pixmap(ctx, pix, nullptr);
+                opaque->interpolate = pdf_dict_get_bool(ctx, image, PDF_NAME(Interpolate));
+                pdf_store_item(ctx, image, opaque, fz_image_size(ctx, opaque));
+            }
+        }
+    }
+    fz_always(ctx) {
+        fz_drop_image(ctx, opaque);
+        fz_drop_pixmap(ctx, pix);
+        fz_drop_colorspace(ctx, cs);
+        fz_drop_buffer(ctx, buffer);
+    }
+    fz_catch(ctx) { failed = 1; }
+    if (failed)
+        w->sink->skipped(w->sink->arg,
+                         "JPX image whose opacity channel SMaskInData 0 ignores drawn with it");
+}
+
 void visitResources(Walk* w, pdf_obj* resources, int depth);
 
 void visitXObject(Walk* w, pdf_obj* xobject, int depth) {
@@ -147,6 +251,7 @@ void visitXObject(Walk* w, pdf_obj* xobject, int depth) {
         visitColorSpace(w, pdf_dict_geta(ctx, xobject, PDF_NAME(ColorSpace), PDF_NAME(CS)),
                         depth + 1);
         visitXObject(w, pdf_dict_get(ctx, xobject, PDF_NAME(SMask)), depth + 1);
+        if (w->installing == Installing::kOpaqueJpx) installOpaqueJpx(w, xobject);
         return;
     }
     visitResources(w, pdf_dict_get(ctx, xobject, PDF_NAME(Resources)), depth + 1);
@@ -215,27 +320,51 @@ void walkPage(Walk* w, pdf_obj* page) {
     visitAnnotations(w, pdf_dict_get(ctx, page, PDF_NAME(Annots)));
 }
 
-} // namespace
-
-void installIccSpacesNoThrow(fz_context* ctx, fz_page* page, const IccSpaceSink& sink) {
+/// Walks `page` (a PDF page) with `walk` set up; false when a broken object stopped it.
+bool walkPageNoThrow(Walk& walk, fz_page* page) {
+    fz_context* ctx = walk.ctx;
     pdf_page* pdfPage = pdf_page_from_fz_page(ctx, page);
-    if (!pdfPage || !pdfPage->obj || !sink.installed || !sink.skipped) return;
-    Walk walk;
-    walk.ctx = ctx;
-    walk.sink = &sink;
+    if (!pdfPage || !pdfPage->obj) return true;
+    int stopped = 0;
     fz_var(walk.visited);
+    fz_var(stopped);
     fz_try(ctx) {
         walk.xrefLength = pdf_xref_len(ctx, pdfPage->doc);
         walk.visited = static_cast<unsigned char*>(
             fz_calloc(ctx, static_cast<size_t>(walk.xrefLength) / 8 + 1, 1));
         walkPage(&walk, pdfPage->obj);
     }
-    fz_always(ctx) { fz_free(ctx, walk.visited); }
-    fz_catch(ctx) {
-        // A broken object stops the walk; the spaces installed so far stay, the rest fall
-        // back to their alternates as MuPDF would read them.
-        sink.skipped(sink.arg, "ICC profile search stopped by a broken object");
+    fz_always(ctx) {
+        fz_free(ctx, walk.visited);
+        walk.visited = nullptr;
     }
+    fz_catch(ctx) { stopped = 1; }
+    return stopped == 0;
+}
+
+} // namespace
+
+void installIccSpacesNoThrow(fz_context* ctx, fz_page* page, const IccSpaceSink& sink) {
+    if (!sink.installed || !sink.skipped) return;
+    Walk walk;
+    walk.ctx = ctx;
+    walk.sink = &sink;
+    // A broken object stops the walk; the spaces installed so far stay, the rest fall back to
+    // their alternates as MuPDF would read them.
+    if (!walkPageNoThrow(walk, page))
+        sink.skipped(sink.arg, "ICC profile search stopped by a broken object");
+}
+
+void installOpaqueJpxImagesNoThrow(fz_context* ctx, fz_page* page, const IccSpaceSink& sink,
+                                   uint64_t maxPixels) {
+    if (!sink.skipped) return;
+    Walk walk;
+    walk.ctx = ctx;
+    walk.sink = &sink;
+    walk.installing = Installing::kOpaqueJpx;
+    walk.maxJpxPixels = maxPixels;
+    if (!walkPageNoThrow(walk, page))
+        sink.skipped(sink.arg, "JPX image search stopped by a broken object");
 }
 
 } // namespace tessera::import

@@ -18,6 +18,7 @@
 #include "mupdf.h"
 
 #include <cstddef>
+#include <cstdint>
 
 namespace tessera::import {
 
@@ -43,6 +44,16 @@ struct IccSpaceSink {
 /// other spaces. Call after fz_load_page and before fz_run_page. Does nothing for documents
 /// other than PDF. Never raises MuPDF errors; a broken object is skipped.
 void installIccSpacesNoThrow(fz_context* ctx, fz_page* page, const IccSpaceSink& sink);
+
+/// Installs, in MuPDF's store under the image's object as above, an opaque decode of each JPX
+/// image of `page` (found by the same walk) whose codestream carries an opacity channel that
+/// its dictionary says to ignore: no /SMaskInData, or 0 (PDF 32000-1 Table 89). MuPDF 1.21
+/// applies the channel anyway (jpx_decoder.h). Images over `maxPixels` pixels, and those it
+/// cannot decode, stay MuPDF's, with a warning through sink.skipped. Call after
+/// installIccSpacesNoThrow (an image's ICCBased space must be in the store first) and before
+/// fz_run_page. Does nothing for documents other than PDF. Never raises MuPDF errors.
+void installOpaqueJpxImagesNoThrow(fz_context* ctx, fz_page* page, const IccSpaceSink& sink,
+                                   uint64_t maxPixels);
 
 /// Reports the document's output intent (PDF 32000-1 §14.11.5) to sink.outputIntent: the
 /// /DestOutputProfile of the catalog's /OutputIntents entry with /S /GTS_PDFX, else of the first

@@ -46,6 +46,14 @@ fz_pixmap* imagePixmapNoThrow(fz_context* ctx, fz_image* image, int reduce) {
     return pixmap;
 }
 
+fz_pixmap* newPixmapNoThrow(fz_context* ctx, fz_colorspace* space, int width, int height) {
+    fz_pixmap* pixmap = nullptr;
+    fz_var(pixmap);
+    fz_try(ctx) { pixmap = fz_new_pixmap(ctx, space, width, height, nullptr, 0); }
+    fz_catch(ctx) { pixmap = nullptr; }
+    return pixmap;
+}
+
 fz_pixmap* convertPixmapNoThrow(fz_context* ctx, fz_pixmap* pixmap, fz_colorspace* dst) {
     fz_pixmap* out = nullptr;
     fz_var(out);

@@ -22,6 +22,10 @@ bool convertColorNoThrow(fz_context* ctx, fz_colorspace* src, const float* srcVa
 /// a power-of-two subsampling it can decode cheaply). Null on error; drop with fz_drop_pixmap.
 fz_pixmap* imagePixmapNoThrow(fz_context* ctx, fz_image* image, int reduce);
 
+/// fz_new_pixmap: `width` × `height` in `space`, no alpha, samples uninitialized. Null on
+/// error; drop with fz_drop_pixmap.
+fz_pixmap* newPixmapNoThrow(fz_context* ctx, fz_colorspace* space, int width, int height);
+
 /// fz_convert_pixmap to `dst`, keeping alpha. Null on error; drop with fz_drop_pixmap.
 fz_pixmap* convertPixmapNoThrow(fz_context* ctx, fz_pixmap* pixmap, fz_colorspace* dst);
 

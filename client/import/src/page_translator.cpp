@@ -57,6 +57,11 @@ void PageTranslator::begin(fz_context* ctx, fz_device* device, fz_cookie* cookie
     }
 }
 
+uint64_t PageTranslator::maxJpxPixels() const noexcept {
+    constexpr uint64_t kSide = ImageConverter::kMaxImportDimension;
+    return std::min<uint64_t>(mLimits.maxImagePixels, kSide * kSide);
+}
+
 IccSpaceSink PageTranslator::iccSpaceSink() noexcept {
     IccSpaceSink sink;
     sink.arg = this;

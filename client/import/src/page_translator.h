@@ -76,6 +76,9 @@ class PageTranslator {
     /// Where installIccSpacesNoThrow reports to: installed spaces go to the color mapper,
     /// skipped ones to the warnings. Call after begin(); the sink points at this translator.
     IccSpaceSink iccSpaceSink() noexcept;
+    /// The largest JPX image installOpaqueJpxImagesNoThrow decodes afresh: the page's image
+    /// pixel limit, at most what the importer keeps of an image (ImageConverter).
+    uint64_t maxJpxPixels() const noexcept;
 
     /// Records the first failure; later calls do nothing and the run is asked to abort.
     void fail(Status status) noexcept;

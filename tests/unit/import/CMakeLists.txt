@@ -4,6 +4,7 @@ add_executable(tessera_import_tests
   svg_frontend_test.cpp
   importer_pdf_test.cpp
   importer_paint_test.cpp
+  importer_jpx_test.cpp
   importer_color_test.cpp
   tint_sampler_test.cpp
   importer_errors_test.cpp
@@ -14,6 +15,7 @@ add_executable(tessera_import_tests
   test_pdf.cpp
 )
 target_link_libraries(tessera_import_tests PRIVATE tessera::import tessera::dl tessera::options z
+  PkgConfig::OPENJP2
   GTest::gtest_main)
 target_compile_definitions(tessera_import_tests PRIVATE
   TESSERA_CORPUS_DIR="${TESSERA_CORPUS_DIR}" TESSERA_SCENES_DIR="${TESSERA_SCENES_DIR}")
