@@ -216,10 +216,24 @@ template <bool kEvenOdd> inline uint32_t coverageOf(float accumulated, bool anti
 
 } // namespace
 
-template <bool kEvenOdd> void CoverageRasterizer::sweepRows(bool antialias, CoverageSink& sink) {
+template <bool kEvenOdd>
+void CoverageRasterizer::sweepRows(bool antialias, CoverageSink& sink, RowObserver* rows) {
     for (int32_t row = mMinRow; row <= mMaxRow; ++row) {
         uint64_t* bits = &mTouched[size_t(row) * mWordsPerRow];
         float* a = &mArea[size_t(row) * mStride];
+        if (rows != nullptr) {
+            // The runs go from the first touched cell to the last (a span runs on past it
+            // only to the tile's edge, told apart below).
+            uint32_t first = 0, last = mWordsPerRow;
+            while (first < mWordsPerRow && bits[first] == 0)
+                ++first;
+            if (first == mWordsPerRow) continue; // nothing in this row
+            while (bits[last - 1] == 0)
+                --last;
+            const uint32_t x0 = first * 64 + uint32_t(std::countr_zero(bits[first]));
+            const uint32_t x1 = (last - 1) * 64 + 64 - uint32_t(std::countl_zero(bits[last - 1]));
+            rows->row(uint32_t(row), x0, std::min(x1, mWidth));
+        }
         float sum = 0.0f;
         uint32_t x = 0;
         for (uint32_t wi = 0; wi < mWordsPerRow; ++wi) {
@@ -248,19 +262,23 @@ template <bool kEvenOdd> void CoverageRasterizer::sweepRows(bool antialias, Cove
         }
         if (x < mWidth) {
             const uint32_t c = coverageOf<kEvenOdd>(sum, antialias);
-            if (c != 0) sink.span(uint32_t(row), x, mWidth, c);
+            if (c != 0) {
+                if (rows != nullptr) rows->row(uint32_t(row), x, mWidth);
+                sink.span(uint32_t(row), x, mWidth, c);
+            }
         }
     }
     mMinRow = int32_t(mHeight);
     mMaxRow = -1;
 }
 
-void CoverageRasterizer::sweep(dl::FillRule rule, bool antialias, CoverageSink& sink) {
+void CoverageRasterizer::sweep(dl::FillRule rule, bool antialias, CoverageSink& sink,
+                               RowObserver* rows) {
     if (isEmpty()) return;
     if (rule == dl::FillRule::kEvenOdd)
-        sweepRows<true>(antialias, sink);
+        sweepRows<true>(antialias, sink, rows);
     else
-        sweepRows<false>(antialias, sink);
+        sweepRows<false>(antialias, sink, rows);
 }
 
 } // namespace tessera::cpu

@@ -28,6 +28,15 @@ struct CoverageSink {
     virtual void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) = 0;
 };
 
+/// Told the columns each row's runs will cover, [x0, x1), before they go to the sink: what
+/// paints into a lazily made surface readies it there (TileRenderer's lazy layers), once a row.
+struct RowObserver {
+    virtual void row(uint32_t y, uint32_t x0, uint32_t x1) = 0;
+
+  protected:
+    ~RowObserver() = default;
+};
+
 /// One per thread; reused for every command of every tile.
 class CoverageRasterizer {
   public:
@@ -42,8 +51,9 @@ class CoverageRasterizer {
                  const dl::Rect& bounds);
 
     /// Sweeps every touched row, reports coverage to `sink`, and leaves the area empty again.
-    /// With `antialias` false, coverage is thresholded at one half.
-    void sweep(dl::FillRule rule, bool antialias, CoverageSink& sink);
+    /// With `antialias` false, coverage is thresholded at one half. `rows`, where not null, is
+    /// told each row's extent first.
+    void sweep(dl::FillRule rule, bool antialias, CoverageSink& sink, RowObserver* rows = nullptr);
 
     /// True when nothing was added since the last sweep.
     bool isEmpty() const { return mMinRow > mMaxRow; }
@@ -59,7 +69,7 @@ class CoverageRasterizer {
     template <typename T> void clipToColumns(T x0, T y0, T x1, T y1);
     void accumulate(float x0, float y0, float x1, float y1);
     void markCells(uint32_t row, uint32_t from, uint32_t to);
-    template <bool kEvenOdd> void sweepRows(bool antialias, CoverageSink& sink);
+    template <bool kEvenOdd> void sweepRows(bool antialias, CoverageSink& sink, RowObserver* rows);
 
     uint32_t mWidth = 0, mHeight = 0;
     uint32_t mStride = 0;      ///< floats per accumulation row (width + 2)

@@ -155,38 +155,17 @@ template <typename Pixels> class ShadedSink final : public CoverageSink {
     uint8_t mScratch[4096];
 };
 
-/// Makes a lazy layer ready (TileRenderer::touchRow) under each run before the sink it wraps
-/// paints it: only paints into a lazy layer take the extra call.
-class TouchingSink final : public CoverageSink {
-  public:
-    TouchingSink(TileRenderer& tile, CoverageSink& inner) : mTile(tile), mInner(inner) {}
-    void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
-        mTile.touchRow(y, x0, x1);
-        mInner.span(y, x0, x1, coverage);
-    }
-    void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
-        mTile.touchRow(y, x0, x0 + count);
-        mInner.cells(y, x0, count, coverage);
-    }
-
-  private:
-    TileRenderer& mTile;
-    CoverageSink& mInner;
-};
-
 /// A solid color as an element of an isolated knockout group (8-bit; SolidKnockout8's loops,
 /// chosen once per paint), straight into the layer's rows: a fully covered run replaces what is
-/// there, any other run lerps to the color by its cover (coverage × clip). It makes the lazy
-/// layer ready under each run itself.
+/// there, any other run lerps to the color by its cover (coverage × clip).
 class KnockoutSink final : public CoverageSink {
   public:
-    KnockoutSink(TileRenderer& tile, uint8_t* origin, size_t stride, uint32_t pixelBytes,
+    KnockoutSink(const PixelCodec& codec, uint8_t* origin, size_t stride, uint32_t pixelBytes,
                  const uint8_t* color, const uint8_t* clip, uint32_t clipStride)
-        : mTile(tile), mPaint(tile.codec(), color), mOrigin(origin), mStride(stride),
-          mPixelBytes(pixelBytes), mClip(clip), mClipStride(clipStride) {}
+        : mPaint(codec, color), mOrigin(origin), mStride(stride), mPixelBytes(pixelBytes),
+          mClip(clip), mClipStride(clipStride) {}
 
     void span(uint32_t y, uint32_t x0, uint32_t x1, uint32_t coverage) override {
-        mTile.touchRow(y, x0, x1);
         uint8_t* dst = row(y, x0);
         const uint32_t count = x1 - x0;
         if (mClip == nullptr) {
@@ -201,7 +180,6 @@ class KnockoutSink final : public CoverageSink {
     }
 
     void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
-        mTile.touchRow(y, x0, x0 + count);
         if (mClip != nullptr) {
             const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
             for (uint32_t i = 0; i < count; ++i)
@@ -216,7 +194,6 @@ class KnockoutSink final : public CoverageSink {
         return mOrigin + y * mStride + size_t(x0) * mPixelBytes;
     }
 
-    TileRenderer& mTile;
     SolidKnockout8 mPaint;
     uint8_t* mOrigin;
     size_t mStride;
@@ -847,9 +824,9 @@ void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& c
         mRaster.addPath(command.geometry, mOriginX, mOriginY, command.geometryBounds);
         if (color != nullptr && knockout && mCodec.eightBit() &&
             hasIntegerPaint(command.blend, surfaceRow(0, 0), command.keepInks)) {
-            KnockoutSink sink(*this, surface(), surfaceStride(), mPixelBytes, color, clipMask,
+            KnockoutSink sink(mCodec, surface(), surfaceStride(), mPixelBytes, color, clipMask,
                               mWidth);
-            return mRaster.sweep(command.rule, antialias, sink);
+            return sweep(command.rule, antialias, sink);
         }
         GeneralSink sink(*this, command.blend, command.keepInks, color, shading, mOriginX, mOriginY,
                          clipMask, mWidth, mShadeRow, mSourceRow, mShapeRow);
@@ -877,9 +854,7 @@ void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& c
 }
 
 void TileRenderer::sweep(dl::FillRule rule, bool antialias, CoverageSink& sink) {
-    if (!surfaceIsLazy()) return mRaster.sweep(rule, antialias, sink);
-    TouchingSink touching(*this, sink);
-    mRaster.sweep(rule, antialias, touching);
+    mRaster.sweep(rule, antialias, sink, surfaceIsLazy() ? this : nullptr);
 }
 
 bool TileRenderer::isTransparent(const uint8_t* pixel) const {

@@ -23,7 +23,7 @@ using scene::RowSource;
 using scene::SceneGeometry;
 
 /// Per-thread tile state: the rasterizer and the clip-mask stack, reused across tiles.
-class TileRenderer {
+class TileRenderer final : private RowObserver {
   public:
     /// Renders tile `tile` of `scene`. `target` pixel (0, 0) is the region's top-left.
     /// `backdrop`: an opaque pixel of the target's working format that the tile starts as and
@@ -83,7 +83,7 @@ class TileRenderer {
             return;
         touchLayerRow(mLayerDepth - 1, y, x0, x1);
     }
-    /// Whether the innermost surface is a lazy layer (writers then call touchRow).
+    /// Whether the innermost surface is a lazy layer (what paints it readies it: touchRow).
     bool surfaceIsLazy() const { return mTopLayer != nullptr && mTopLayer->lazy; }
     const PixelCodec& codec() const { return mCodec; }
 
@@ -136,8 +136,10 @@ class TileRenderer {
     }
     void pushClip(const PreparedCommand& command, uint32_t width, uint32_t height, bool antialias);
     void paint(const SceneGeometry& geometry, const PreparedCommand& command, bool antialias);
-    /// Sweeps the path added to mRaster into `sink`, through a TouchingSink over a lazy layer.
+    /// Sweeps the path added to mRaster into `sink`; over a lazy layer this renderer observes
+    /// the rows, readying each (touchRow) before its runs are painted.
     void sweep(dl::FillRule rule, bool antialias, CoverageSink& sink);
+    void row(uint32_t y, uint32_t x0, uint32_t x1) override { touchRow(y, x0, x1); }
     bool isTransparent(const uint8_t* pixel) const;
     /// Clears the tile's rows at `origin` (`stride` apart) to transparent.
     void clearRows(uint8_t* origin, size_t stride);
