@@ -287,6 +287,8 @@ void layerRowRgbaAvx2(uint8_t* dst, const uint8_t* layer, uint32_t count, int32_
 /// whole pixels a 16-byte chunk holds, the rest of its bytes (the next pixel's first ones) left
 /// as they are. Per byte: where its pixel's alpha is, whether it is that alpha, and whether it
 /// takes the mode's term (a process ink, or any ink when the mode applies to spots) or Normal's.
+/// The row loops take it by value: a local copy, which their stores through uint8_t pointers
+/// cannot alias, keeps the tables in registers (by reference, every chunk reloaded them).
 struct NChannelChunks {
     NChannelChunks(uint32_t n, uint32_t process, bool spotsBlend)
         : pixels(16 / n), bytes(pixels * n) {
@@ -599,7 +601,7 @@ void primedPattern(const uint8_t* pixel, uint32_t n, int32_t opacity, uint8_t* o
         out[b] = out[b - n];
 }
 
-/// compositeComplementedLayerN for NChannel8 (n <= 16), a 16-byte chunk at a time: the same
+/// compositeComplementedLayerN for NChannel8 (n <= 16), two 16-byte chunks a step: the same
 /// bytes; returns the pixels done (the last few are the caller's).
 uint32_t complementedLayerRowAvx2(NChannelChunks k, uint32_t n, uint8_t* dst, const uint8_t* src,
                                   uint32_t count, int32_t opacity) {
