@@ -5,9 +5,11 @@
 #include "tessera/bench/scene_bench.h"
 #include "tessera/bench/timing_stats.h"
 #include "tessera/dl/builder.h"
+#include "tessera/dl/json.h"
 
+#include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
-
 #include <sstream>
 #include <vector>
 
@@ -101,8 +103,8 @@ TEST(CairoReplay, ClipGroupOpacityAndCmyk) {
     s.render(*canvas);
     const Pixel in = at(*canvas, 25, 50), clipped = at(*canvas, 75, 50);
     EXPECT_NEAR(in.a, 128, 1);
-    EXPECT_EQ(in.r, 0);           // cyan: no red
-    EXPECT_NEAR(in.g, 128, 1);    // premultiplied
+    EXPECT_EQ(in.r, 0);        // cyan: no red
+    EXPECT_NEAR(in.g, 128, 1); // premultiplied
     EXPECT_EQ(clipped.a, 0);
 }
 
@@ -147,8 +149,8 @@ TEST(CairoReplay, CountsWhatItSkips) {
 
 TEST(BenchArgs, ParsesAndRejects) {
     std::ostringstream out;
-    const std::vector<std::string> good = {"tessera-bench", "--scene", "tiger.svg", "--width",
-                                           "800", "--engine", "cairo", "--json"};
+    const std::vector<std::string> good = {"tessera-bench", "--scene",  "tiger.svg", "--width",
+                                           "800",           "--engine", "cairo",     "--json"};
     auto parsed = parseBenchArgs(good, out);
     ASSERT_TRUE(parsed.isOk()) << parsed.status().toString();
     EXPECT_EQ((*parsed)->engine, Engine::kCairo);
@@ -163,6 +165,63 @@ TEST(BenchArgs, ParsesAndRejects) {
     EXPECT_EQ(rejected.status().code(), ErrorCode::kInvalidArgument);
 }
 
+TEST(BenchArgs, SeveralScenesAreRenderedInTurnByTesseraOnly) {
+    std::ostringstream out;
+    const std::vector<std::string> args = {"tessera-bench", "--scene", "a.json", "--scene",
+                                           "b.json",        "--scene", "c.json"};
+    auto parsed = parseBenchArgs(args, out);
+    ASSERT_TRUE(parsed.isOk()) << parsed.status().toString();
+    EXPECT_EQ((*parsed)->scene, "a.json");
+    EXPECT_EQ((*parsed)->alongside, (std::vector<std::string>{"b.json", "c.json"}));
+    for (const char* extra : {"--import-only", "--engine=cairo"}) {
+        std::vector<std::string> refused = args;
+        refused.push_back(extra);
+        auto rejected = parseBenchArgs(refused, out);
+        ASSERT_FALSE(rejected.isOk()) << extra;
+        EXPECT_EQ(rejected.status().code(), ErrorCode::kInvalidArgument);
+    }
+}
+
+TEST(InterleavedBench, EachSceneGetsItsOwnTimesInCommandLineOrder) {
+    // Two lists of different sizes: each result is its own scene's, iterations counted once
+    // per scene.
+    const auto dir = std::filesystem::temp_directory_path() / "tessera_interleaved_bench";
+    std::filesystem::create_directories(dir);
+    std::vector<std::string> files;
+    for (int n : {1, 40}) {
+        Scene s;
+        const uint32_t red = s.solid(1, 0, 0);
+        for (int i = 0; i < n; ++i)
+            s.builder.fillPath(s.rect(float(i), 0, 50, 50), 0, dl::FillRule::kNonZero, red);
+        const auto list = s.builder.build();
+        ASSERT_TRUE(list.isOk()) << list.status().toString();
+        files.push_back((dir / ("scene" + std::to_string(n) + ".json")).string());
+        std::ofstream(files.back()) << dl::writeJson(*list);
+    }
+    SceneBenchConfig config;
+    config.scene = files[0];
+    config.alongside = {files[1]};
+    config.width = 64;
+    config.height = 64;
+    config.threads = 1;
+    config.iterations = 3;
+    auto results = runInterleavedBench(config);
+    ASSERT_TRUE(results.isOk()) << results.status().toString();
+    ASSERT_EQ(results->size(), 2u);
+    EXPECT_EQ((*results)[0].scene, "scene1.json");
+    EXPECT_EQ((*results)[1].scene, "scene40.json");
+    for (const SceneBenchResult& r : *results) {
+        EXPECT_EQ(r.iterations, 3u);
+        EXPECT_EQ(r.width, 64u);
+        EXPECT_EQ(r.backend, "cpu");
+        EXPECT_GT(r.medianMs, 0.0);
+        EXPECT_LE(r.minMs, r.medianMs);
+    }
+    config.alongside = {(dir / "absent.json").string()};
+    EXPECT_FALSE(runInterleavedBench(config).isOk());
+    std::filesystem::remove_all(dir);
+}
+
 TEST(BenchJson, HasEveryField) {
     SceneBenchResult r;
     r.scene = "tiger.svg";
@@ -175,10 +234,11 @@ TEST(BenchJson, HasEveryField) {
     r.medianMs = 17.25;
     r.cairoSkipped = 3;
     const std::string json = formatJson(r);
-    for (const char* key : {"\"scene\":\"tiger.svg\"", "\"engine\":\"cairo\"", "\"backend\":\"cpu\"",
-                            "\"width\":1920", "\"height\":1080", "\"threads\":1",
-                            "\"iterations\":20", "\"import_ms\":", "\"median_ms\":17.250",
-                            "\"min_ms\":", "\"max_ms\":", "\"mad_ms\":", "\"cairo_skipped\":3"})
+    for (const char* key :
+         {"\"scene\":\"tiger.svg\"", "\"engine\":\"cairo\"", "\"backend\":\"cpu\"",
+          "\"width\":1920", "\"height\":1080", "\"threads\":1", "\"iterations\":20",
+          "\"import_ms\":", "\"median_ms\":17.250",
+          "\"min_ms\":", "\"max_ms\":", "\"mad_ms\":", "\"cairo_skipped\":3"})
         EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
     EXPECT_EQ(json.front(), '{');
     EXPECT_EQ(json.back(), '}');

@@ -13,11 +13,17 @@ namespace {
 struct RawBenchArgs {
     uint32_t width = 0, height = 0;
     std::string engine = "tessera", backend = "cpu", color = "rgb", spots;
+    std::vector<std::string> scenes;
     CLI::Option *widthOption = nullptr, *heightOption = nullptr;
 };
 
 void addOptions(CLI::App& app, SceneBenchConfig& config, RawBenchArgs& raw) {
-    app.add_option("--scene", config.scene, "document or .json display list")->required();
+    app.add_option("--scene", raw.scenes,
+                   "document or .json display list; again: scenes rendered in turn, a frame "
+                   "of each per iteration")
+        ->required()
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     raw.widthOption = app.add_option("--width", raw.width, "output width (default 1920, fit)")
                           ->check(CLI::Range(1u, 1u << 16));
     raw.heightOption = app.add_option("--height", raw.height, "output height (default 1080, fit)")
@@ -52,6 +58,8 @@ void addOptions(CLI::App& app, SceneBenchConfig& config, RawBenchArgs& raw) {
 }
 
 Result<SceneBenchConfig> finish(SceneBenchConfig config, const RawBenchArgs& raw) {
+    config.scene = raw.scenes.front();
+    config.alongside.assign(raw.scenes.begin() + 1, raw.scenes.end());
     if (raw.widthOption->count() > 0) config.width = raw.width;
     if (raw.heightOption->count() > 0) config.height = raw.height;
     if (raw.engine == "cairo") {
@@ -65,6 +73,10 @@ Result<SceneBenchConfig> finish(SceneBenchConfig config, const RawBenchArgs& raw
         return Status(ErrorCode::kInvalidArgument,
                       "unknown engine '" + raw.engine + "' (expected tessera, cairo or librsvg)");
     }
+    if (!config.alongside.empty() && (config.importOnly || config.engine != Engine::kTessera))
+        return Status(ErrorCode::kInvalidArgument,
+                      "several --scene values are rendered in turn by Tessera: not with "
+                      "--import-only or another --engine");
     if (config.importOnly && config.engine == Engine::kCairo)
         return Status(ErrorCode::kInvalidArgument,
                       "--import-only times Tessera's import or librsvg's parse, not Cairo");
@@ -131,9 +143,19 @@ int runBenchCli(std::span<const std::string> args, std::ostream& out, std::ostre
             return fail(parsed.status(),
                         parsed.status().code() == ErrorCode::kInvalidArgument ? 2 : 1);
         if (!parsed->has_value()) return 0;
-        auto result = runSceneBench(**parsed);
-        if (!result) return fail(result.status(), 1);
-        out << ((*parsed)->json ? formatJson(*result) : formatHuman(*result)) << '\n';
+        const SceneBenchConfig& config = **parsed;
+        std::vector<SceneBenchResult> results;
+        if (config.alongside.empty()) {
+            auto result = runSceneBench(config);
+            if (!result) return fail(result.status(), 1);
+            results.push_back(std::move(result).value());
+        } else {
+            auto interleaved = runInterleavedBench(config);
+            if (!interleaved) return fail(interleaved.status(), 1);
+            results = std::move(interleaved).value();
+        }
+        for (const SceneBenchResult& r : results)
+            out << (config.json ? formatJson(r) : formatHuman(r)) << '\n';
         return 0;
     } catch (const std::exception& e) {
         return fail(Status(ErrorCode::kInternal, e.what()), 1);

@@ -10,6 +10,9 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
 #include <thread>
 #include <vector>
 
@@ -35,9 +38,9 @@ Result<std::vector<double>> timeFrames(uint32_t iterations, Frame&& frame) {
     return times;
 }
 
-Status runTessera(const dl::DisplayList& list, const cli::OutputGeometry& geometry,
-                  const SceneBenchConfig& config, SceneBenchResult& result,
-                  std::vector<double>& times) {
+/// A renderer made as `config` asks; `result` takes its name and device.
+Result<std::unique_ptr<render::Renderer>> makeRenderer(const SceneBenchConfig& config,
+                                                       SceneBenchResult& result) {
     render::RendererConfig rendererConfig;
     rendererConfig.threads = result.threads;
     rendererConfig.gpu.samples = config.samples;
@@ -51,28 +54,59 @@ Status runTessera(const dl::DisplayList& list, const cli::OutputGeometry& geomet
         if (key == "renderer") result.device = value + result.device;
         if (key == "samples") result.device += " (" + value + "x MSAA)";
     }
-    render::RenderOptions options;
-    options.width = geometry.width;
-    options.height = geometry.height;
-    options.pageToDevice = geometry.pageToDevice;
-    options.threads = result.threads;
-    options.tileSize = config.tileSize;
-    render::RgbaImage image;
-    render::NChannelImage nchannel;
-    if (config.cmyk)
-        nchannel =
-            render::NChannelImage(geometry.width, geometry.height, config.spots, config.depth);
-    else
-        image = render::RgbaImage(geometry.width, geometry.height);
-    const render::RenderTarget target = config.cmyk ? nchannel.target() : image.target();
-    auto timed = timeFrames(config.iterations, [&]() -> Status {
-        if (!config.prepareEach) return (*renderer)->render(list, target, options);
-        auto prepared = (*renderer)->prepare(list, options, render::PixelLayout::of(target));
-        if (!prepared) return prepared.status();
-        render::RenderOptions withPrepared = options;
-        withPrepared.prepared = prepared->get();
-        return (*renderer)->render(list, target, withPrepared);
-    });
+    return std::move(renderer).value();
+}
+
+/// One scene's frame: its list into its own target, as `config` asks.
+class TesseraFrame {
+  public:
+    TesseraFrame(const dl::DisplayList& list, const cli::OutputGeometry& geometry,
+                 const SceneBenchConfig& config, uint32_t threads)
+        : mList(list), mConfig(config) {
+        mOptions.width = geometry.width;
+        mOptions.height = geometry.height;
+        mOptions.pageToDevice = geometry.pageToDevice;
+        mOptions.threads = threads;
+        mOptions.tileSize = config.tileSize;
+        if (config.cmyk)
+            mNChannel =
+                render::NChannelImage(geometry.width, geometry.height, config.spots, config.depth);
+        else
+            mImage = render::RgbaImage(geometry.width, geometry.height);
+    }
+
+    /// Without --prepare-each the list is prepared in the first (warm-up) render and kept, as
+    /// the daemon's prepared cache keeps it: scenes rendered in turn do not prepare each frame.
+    Status render(render::Renderer& renderer) {
+        const render::RenderTarget target = mConfig.cmyk ? mNChannel.target() : mImage.target();
+        if (mConfig.prepareEach || !mPreparedOnce) {
+            auto prepared = renderer.prepare(mList, mOptions, render::PixelLayout::of(target));
+            if (!prepared) return prepared.status();
+            mPrepared = std::move(prepared).value(); // null where the backend shares nothing
+            mPreparedOnce = true;
+        }
+        render::RenderOptions withPrepared = mOptions;
+        withPrepared.prepared = mPrepared.get();
+        return renderer.render(mList, target, withPrepared);
+    }
+
+  private:
+    const dl::DisplayList& mList;
+    const SceneBenchConfig& mConfig;
+    render::RenderOptions mOptions;
+    render::RgbaImage mImage;
+    render::NChannelImage mNChannel;
+    std::shared_ptr<const render::PreparedList> mPrepared;
+    bool mPreparedOnce = false;
+};
+
+Status runTessera(const dl::DisplayList& list, const cli::OutputGeometry& geometry,
+                  const SceneBenchConfig& config, SceneBenchResult& result,
+                  std::vector<double>& times) {
+    auto renderer = makeRenderer(config, result);
+    if (!renderer) return renderer.status();
+    TesseraFrame frame(list, geometry, config, result.threads);
+    auto timed = timeFrames(config.iterations, [&] { return frame.render(**renderer); });
     if (!timed) return timed.status();
     times = std::move(timed).value();
     return Status::ok();
@@ -120,9 +154,12 @@ Status runImports(const SceneBenchConfig& config, std::vector<double>& times) {
 
 } // namespace
 
-Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config) {
+namespace {
+
+/// What every result of `config` shares: its engine, color, iterations and threads.
+SceneBenchResult resultFor(const SceneBenchConfig& config, const std::string& scene) {
     SceneBenchResult result;
-    result.scene = std::filesystem::path(config.scene).filename().string();
+    result.scene = std::filesystem::path(scene).filename().string();
     result.engine = config.engine == Engine::kCairo     ? "cairo"
                     : config.engine == Engine::kLibrsvg ? "librsvg"
                                                         : "tessera";
@@ -133,43 +170,96 @@ Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config) {
     result.prepareEach = config.prepareEach && config.engine == Engine::kTessera;
     result.threads =
         config.threads > 0 ? config.threads : std::max(1u, std::thread::hardware_concurrency());
+    return result;
+}
 
+/// Loads `scene` (timed into result.importMs) and sizes it as `config` asks.
+Result<cli::LoadedDocument> loadScene(const SceneBenchConfig& config, const std::string& scene,
+                                      SceneBenchResult& result,
+                                      std::optional<cli::OutputGeometry>& geometry) {
+    const auto importStart = Clock::now();
+    auto document = cli::loadDocument(scene, 1);
+    if (!document) return document.status();
+    result.importMs = msSince(importStart);
+    const bool defaultSize = !config.width && !config.height;
+    auto sized =
+        cli::computeOutputGeometry(document->list.page(), defaultSize ? 1920u : config.width,
+                                   defaultSize ? 1080u : config.height, std::nullopt);
+    if (!sized) return sized.status();
+    geometry = *sized;
+    result.width = sized->width;
+    result.height = sized->height;
+    return document;
+}
+
+void keepStats(std::span<const double> times, SceneBenchResult& result) {
+    const TimingStats stats = summarize(times);
+    result.medianMs = stats.median;
+    result.minMs = stats.min;
+    result.maxMs = stats.max;
+    result.madMs = stats.mad;
+}
+
+} // namespace
+
+Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config) {
+    SceneBenchResult result = resultFor(config, config.scene);
     if (config.importOnly) {
         result.importOnly = true;
         result.backend = "none";
         result.threads = 1;
         std::vector<double> times;
         TESSERA_RETURN_IF_ERROR(runImports(config, times));
-        const TimingStats stats = summarize(times);
-        result.importMs = result.medianMs = stats.median;
-        result.minMs = stats.min;
-        result.maxMs = stats.max;
-        result.madMs = stats.mad;
+        keepStats(times, result);
+        result.importMs = result.medianMs;
         return result;
     }
-    const auto importStart = Clock::now();
-    auto document = cli::loadDocument(config.scene, 1);
+    std::optional<cli::OutputGeometry> geometry;
+    auto document = loadScene(config, config.scene, result, geometry);
     if (!document) return document.status();
-    result.importMs = msSince(importStart);
-
-    const bool defaultSize = !config.width && !config.height;
-    auto geometry =
-        cli::computeOutputGeometry(document->list.page(), defaultSize ? 1920u : config.width,
-                                   defaultSize ? 1080u : config.height, std::nullopt);
-    if (!geometry) return geometry.status();
-    result.width = geometry->width;
-    result.height = geometry->height;
-
     std::vector<double> times;
     TESSERA_RETURN_IF_ERROR(config.engine == Engine::kCairo
                                 ? runCairo(document->list, *geometry, config, result, times)
                                 : runTessera(document->list, *geometry, config, result, times));
-    const TimingStats stats = summarize(times);
-    result.medianMs = stats.median;
-    result.minMs = stats.min;
-    result.maxMs = stats.max;
-    result.madMs = stats.mad;
+    keepStats(times, result);
     return result;
+}
+
+Result<std::vector<SceneBenchResult>> runInterleavedBench(const SceneBenchConfig& config) {
+    if (config.importOnly || config.engine != Engine::kTessera)
+        return Status(ErrorCode::kInvalidArgument,
+                      "interleaved scenes are Tessera renders: no --import-only, no Cairo");
+    std::vector<std::string> scenes = {config.scene};
+    scenes.insert(scenes.end(), config.alongside.begin(), config.alongside.end());
+    std::vector<SceneBenchResult> results;
+    std::vector<cli::LoadedDocument> documents;
+    std::vector<cli::OutputGeometry> geometries;
+    for (const std::string& scene : scenes) {
+        results.push_back(resultFor(config, scene));
+        std::optional<cli::OutputGeometry> geometry;
+        auto document = loadScene(config, scene, results.back(), geometry);
+        if (!document) return document.status();
+        documents.push_back(std::move(document).value());
+        geometries.push_back(*geometry);
+    }
+    auto renderer = makeRenderer(config, results.front());
+    if (!renderer) return renderer.status();
+    std::vector<TesseraFrame> frames;
+    for (size_t i = 0; i < scenes.size(); ++i) {
+        results[i].backend = results.front().backend;
+        results[i].device = results.front().device;
+        frames.emplace_back(documents[i].list, geometries[i], config, results[i].threads);
+    }
+    std::vector<std::vector<double>> times(scenes.size());
+    for (uint32_t round = 0; round <= config.iterations; ++round)
+        for (size_t i = 0; i < frames.size(); ++i) {
+            const auto start = Clock::now();
+            TESSERA_RETURN_IF_ERROR(frames[i].render(**renderer));
+            if (round > 0) times[i].push_back(msSince(start));
+        }
+    for (size_t i = 0; i < scenes.size(); ++i)
+        keepStats(times[i], results[i]);
+    return results;
 }
 
 std::string formatJson(const SceneBenchResult& r) {

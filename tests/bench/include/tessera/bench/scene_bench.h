@@ -20,7 +20,11 @@ enum class Engine : uint8_t { kTessera = 0, kCairo = 1, kLibrsvg = 2 };
 
 /// One benchmark run, as given on the command line.
 struct SceneBenchConfig {
-    std::string scene;             ///< document or .json display list
+    std::string scene; ///< document or .json display list
+    /// More scenes (--scene given again): rendered in turn with `scene` by one renderer, a
+    /// frame of each per iteration, each timed on its own; so a slow spell of the machine
+    /// falls on all of them alike, and their times compare (Tessera renders only).
+    std::vector<std::string> alongside;
     std::optional<uint32_t> width; ///< both unset: 1920 × 1080
     std::optional<uint32_t> height;
     uint32_t threads = 0;     ///< 0 = one per hardware thread (Cairo: always 1)
@@ -67,6 +71,11 @@ Result<std::optional<SceneBenchConfig>> parseBenchArgs(std::span<const std::stri
 /// Imports once (timed), renders one warm-up and `iterations` timed frames.
 /// Errors: those of loading, sizing, creating the renderer and rendering.
 Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config);
+
+/// runSceneBench for `scene` and every `alongside` one, interleaved: a warm-up frame of each,
+/// then `iterations` rounds of one frame of each in command-line order. One result per scene,
+/// in that order. Errors: as runSceneBench's; --import-only and Cairo are refused.
+Result<std::vector<SceneBenchResult>> runInterleavedBench(const SceneBenchConfig& config);
 
 /// `{"scene":...,"median_ms":...}` on one line, no newline.
 std::string formatJson(const SceneBenchResult& result);
