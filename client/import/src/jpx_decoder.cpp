@@ -8,6 +8,9 @@
 namespace tessera::import {
 namespace {
 
+/// The most components an image decoded here may have: MuPDF's FZ_MAX_COLORS.
+constexpr OPJ_UINT32 kMaxComponents = 32;
+
 /// The bytes OpenJPEG reads, as its memory stream's user data.
 struct Source {
     const uint8_t* data;
@@ -100,6 +103,12 @@ std::optional<JpxColor> decode(const uint8_t* data, size_t size, uint32_t channe
     const uint64_t width = image->x1 - image->x0, height = image->y1 - image->y0;
     if (width == 0 || height == 0 || width * height > maxPixels) {
         why = "JPX image over the pixel limit";
+        return std::nullopt;
+    }
+    // OpenJPEG holds every component at 4 bytes a sample (a codestream may declare thousands):
+    // at most kMaxComponents, and no more samples than an RGBA image at the pixel limit.
+    if (image->numcomps > kMaxComponents || width * height * image->numcomps > 4 * maxPixels) {
+        why = "JPX image with more components than the importer decodes";
         return std::nullopt;
     }
     if (!opj_decode(codec.get(), stream.get(), image.get()) ||

@@ -30,7 +30,8 @@ struct JpxColor {
 /// JPX's own color space has (reported in `space`; unknown takes none). Only an image with
 /// components beyond those is decoded: otherwise, and where OpenJPEG fails, the image has
 /// fewer color components, a component is subsampled or sized unlike the first, it is in a
-/// YCC color space (converting it is MuPDF's job) or it has more than `maxPixels` pixels, the
+/// YCC color space (converting it is MuPDF's job), it has more than `maxPixels` pixels, or more
+/// than 32 components or 4 × `maxPixels` samples in all, the
 /// result is empty, with the reason in `why` (empty when there was nothing to ignore).
 /// Never throws: out of memory is a reason too.
 std::optional<JpxColor> decodeJpxColor(const uint8_t* data, size_t size, uint32_t channels,

@@ -36,7 +36,7 @@ std::string encodeJp2(uint32_t width, uint32_t height, uint32_t components,
         for (uint32_t i = 0; i < width * height; ++i)
             image->comps[c].data[i] = samples[i * components + c];
     // The fourth is opacity (a channel definition box says so), as MuPDF wants it.
-    if (components == 4) image->comps[3].alpha = 1;
+    if (components >= 4) image->comps[3].alpha = 1;
     opj_cparameters_t settings;
     opj_set_default_encoder_parameters(&settings);
     settings.numresolution = 1;
@@ -145,6 +145,15 @@ TEST(ImporterJpx, TheDecoderKeepsTheColorAndRefusesWhatItCannot) {
     EXPECT_TRUE(decodeJpxColor(data, jp2.size(), 3, 4, space, why));
     EXPECT_FALSE(decodeJpxColor(data, jp2.size(), 3, 3, space, why));
     EXPECT_EQ(why, "JPX image over the pixel limit");
+    // Samples: 4 pixels × 4 components = 16 = 4 × the pixel limit of 4; a 5-component image
+    // of as many pixels would be over it.
+    const std::string five = encodeJp2(2, 2, 5, std::vector<uint8_t>(20, 128));
+    EXPECT_FALSE(decodeJpxColor(reinterpret_cast<const uint8_t*>(five.data()), five.size(), 3, 4,
+                                space, why));
+    EXPECT_EQ(why, "JPX image with more components than the importer decodes");
+    EXPECT_TRUE(decodeJpxColor(reinterpret_cast<const uint8_t*>(five.data()), five.size(), 3, 5,
+                               space, why))
+        << why;
     // Truncated data: OpenJPEG's error, no crash.
     why.clear();
     EXPECT_FALSE(decodeJpxColor(data, jp2.size() / 2, 3, 1u << 20, space, why));
