@@ -123,7 +123,21 @@ else()
       --out ${CMAKE_CURRENT_BINARY_DIR}/out-pdfjs
       --json ${CMAKE_CURRENT_BINARY_DIR}/conformance-pdfjs.json)
 endif()
-set_tests_properties(conformance.pdfjs PROPERTIES LABELS "conformance" TIMEOUT 600)
+# pdf-differences: the PDF Association's edge cases (ColorBurn/ColorDodge, atomic fill and
+# stroke under transparency, dashes, caps, indexed colors, ...), whose screenshots are no pixel
+# references: judged by gs and mutool as pdfjs is.
+if(TESSERA_GS_EXECUTABLE AND TESSERA_MUTOOL_EXECUTABLE
+   AND EXISTS "${TESSERA_CORPUS_DIR}/pdf-differences")
+  add_test(NAME conformance.pdf-differences
+    COMMAND tessera-conformance --suite pdf-differences ${tessera_conformance_args}
+      --out ${CMAKE_CURRENT_BINARY_DIR}/out-pdf-differences
+      --json ${CMAKE_CURRENT_BINARY_DIR}/conformance-pdf-differences.json)
+else()
+  tessera_add_skipped_test(conformance.pdf-differences
+    "no gs or mutool, or no corpus (pdf-differences/) at ${TESSERA_CORPUS_DIR}")
+endif()
+set_tests_properties(conformance.pdfjs conformance.pdf-differences PROPERTIES LABELS "conformance"
+  TIMEOUT 600)
 
 if(NOT EXISTS "${TESSERA_CORPUS_DIR}/resvg/tests" OR NOT EXISTS "${TESSERA_CORPUS_DIR}/pdfium-pixel")
   message(WARNING "conformance tests skipped: no corpus at TESSERA_CORPUS_DIR=${TESSERA_CORPUS_DIR}")

@@ -102,11 +102,34 @@ Result<std::vector<ConformanceCase>> listPdfjs(const fs::path& corpus) {
     return cases;
 }
 
+/// pdf-differences/DIR/NAME.pdf, every PDF one folder down, in name order.
+Result<std::vector<ConformanceCase>> listPdfDifferences(const fs::path& corpus) {
+    const fs::path root = corpus / "pdf-differences";
+    std::error_code ec;
+    if (!fs::is_directory(root, ec)) return missing(root, "pdf-differences folder");
+    std::vector<ConformanceCase> cases;
+    for (const auto& dir : fs::directory_iterator(root, ec)) {
+        if (!dir.is_directory()) continue;
+        for (const auto& file : fs::directory_iterator(dir.path(), ec)) {
+            if (!file.is_regular_file() || file.path().extension() != ".pdf") continue;
+            ConformanceCase c;
+            c.id = "pdf-differences/" + dir.path().filename().string() + "/" +
+                   file.path().stem().string();
+            c.documentPath = file.path().string();
+            cases.push_back(std::move(c));
+        }
+    }
+    std::sort(cases.begin(), cases.end(),
+              [](const ConformanceCase& a, const ConformanceCase& b) { return a.id < b.id; });
+    return cases;
+}
+
 Result<std::vector<ConformanceCase>> listSuite(Suite suite, const fs::path& corpus) {
     switch (suite) {
     case Suite::kResvg: return listResvg(corpus);
     case Suite::kPdfium: return listPdfium(corpus);
     case Suite::kPdfjs: return listPdfjs(corpus);
+    case Suite::kPdfDifferences: return listPdfDifferences(corpus);
     }
     return Status(ErrorCode::kInvalidArgument, "unknown suite");
 }
@@ -122,8 +145,9 @@ Result<Suite> parseSuite(const std::string& name) {
     if (name == "resvg") return Suite::kResvg;
     if (name == "pdfium") return Suite::kPdfium;
     if (name == "pdfjs") return Suite::kPdfjs;
+    if (name == "pdf-differences") return Suite::kPdfDifferences;
     return Status(ErrorCode::kInvalidArgument,
-                  "unknown suite '" + name + "' (resvg, pdfium, pdfjs)");
+                  "unknown suite '" + name + "' (resvg, pdfium, pdfjs, pdf-differences)");
 }
 
 const char* suiteName(Suite suite) {
@@ -131,8 +155,13 @@ const char* suiteName(Suite suite) {
     case Suite::kResvg: return "resvg";
     case Suite::kPdfium: return "pdfium";
     case Suite::kPdfjs: return "pdfjs";
+    case Suite::kPdfDifferences: return "pdf-differences";
     }
     return "?";
+}
+
+bool judgedByReferences(Suite suite) {
+    return suite == Suite::kPdfjs || suite == Suite::kPdfDifferences;
 }
 
 std::string caseFileStem(const std::string& id) {

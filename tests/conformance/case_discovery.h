@@ -6,7 +6,8 @@
 /// resvg/tests/shapes/rect/simple-case.svg (expected: the .png beside it), and `pdfium/NAME` for
 /// pdfium-pixel/pdf/NAME.pdf (expected: pixel/NAME_expected.pdf.0.png), and `pdfjs/NAME` for
 /// pdfjs/pdfs/NAME.pdf (no expected image: judged by Ghostscript's and MuPDF's renders, see
-/// reference_judging.h).
+/// reference_judging.h), and `pdf-differences/DIR/NAME` for pdf-differences/DIR/NAME.pdf (its
+/// screenshots of correct and wrong renders are no pixel references: judged as pdfjs).
 
 #include "tessera/dl/status.h"
 
@@ -15,11 +16,14 @@
 
 namespace tessera::conformance {
 
-enum class Suite { kResvg, kPdfium, kPdfjs };
+enum class Suite { kResvg, kPdfium, kPdfjs, kPdfDifferences };
 
-/// "resvg", "pdfium" or "pdfjs".
+/// "resvg", "pdfium", "pdfjs" or "pdf-differences".
 Result<Suite> parseSuite(const std::string& name);
 const char* suiteName(Suite suite);
+/// Whether the suite's cases have no expected images and are judged by Ghostscript's and
+/// MuPDF's renders where the two agree (pdfjs, pdf-differences).
+bool judgedByReferences(Suite suite);
 
 /// One document with its expected image.
 struct ConformanceCase {

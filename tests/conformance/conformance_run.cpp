@@ -216,7 +216,7 @@ Result<RunReport> runConformance(const RunConfig& config) {
 
     std::optional<ReferenceRenders> referenceRenders;
     std::string temporaryCache;
-    if (config.suite == Suite::kPdfjs) {
+    if (judgedByReferences(config.suite)) {
         auto opened = openReferenceRenders(config, report.cases, temporaryCache);
         if (!opened) return opened.status();
         referenceRenders.emplace(std::move(*opened));

@@ -136,6 +136,20 @@ TEST(Discovery, PdfjsCasesAreThePdfsAndAbsentFilesAreExcluded) {
     EXPECT_TRUE((*cases)[1].excludedReason.empty());
 }
 
+TEST(Discovery, PdfDifferencesCasesAreThePdfsOneFolderDownJudgedByReferences) {
+    auto cases =
+        discoverCases(Suite::kPdfDifferences, TESSERA_TEST_CORPUS, {"ColorBurn-ColorDodge/*"});
+    ASSERT_TRUE(cases) << cases.status().toString();
+    ASSERT_EQ(cases->size(), 2u);
+    EXPECT_EQ((*cases)[0].id, "pdf-differences/ColorBurn-ColorDodge/ColorBurn");
+    EXPECT_EQ((*cases)[1].id, "pdf-differences/ColorBurn-ColorDodge/ColorDodge");
+    EXPECT_TRUE((*cases)[0].documentPath.ends_with("ColorBurn-ColorDodge/ColorBurn.pdf"));
+    EXPECT_TRUE((*cases)[0].expectedPath.empty()); // the screenshots are no pixel references
+    EXPECT_TRUE(judgedByReferences(Suite::kPdfDifferences));
+    EXPECT_FALSE(judgedByReferences(Suite::kPdfium));
+    EXPECT_FALSE(parseRunnerOptions({"--suite", "pdf-differences", "--against", "cpu"}));
+}
+
 TEST(RunnerOptions, PdfjsTakesAReferenceCacheAndNoReferenceBackend) {
     auto config = parseRunnerOptions({"--suite", "pdfjs", "--reference-cache", "/tmp/refs"});
     ASSERT_TRUE(config) << config.status().toString();

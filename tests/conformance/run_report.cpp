@@ -119,7 +119,7 @@ Status writeJsonReport(const RunReport& report, const std::string& path) {
                 {"cases", report.cases.size()}}},
               {"cases", std::move(cases)}};
     // Only where the outcome exists, so that the other suites' reports stay as they were.
-    if (report.config.suite == Suite::kPdfjs) {
+    if (judgedByReferences(report.config.suite)) {
         j["summary"]["references_disagree"] = s.referencesDisagree;
         j["reference_cache"] = report.referenceCacheDir;
     }

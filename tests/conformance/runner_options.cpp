@@ -55,7 +55,7 @@ Status applyValue(const std::string& flag, const std::string& value, RunConfig& 
 } // namespace
 
 const char* runnerUsage() {
-    return "usage: tessera-conformance [--corpus DIR] --suite resvg|pdfium|pdfjs\n"
+    return "usage: tessera-conformance [--corpus DIR] --suite resvg|pdfium|pdfjs|pdf-differences\n"
            "         [--include GLOB...] [--include-from FILE] [--tolerances FILE]\n"
            "         [--known-failures FILE] [--out DIR] [--reference-cache DIR]\n"
            "         [--backend cpu|gpu] [--against expected|cpu [--nchannel]] [--json FILE]\n"
@@ -89,8 +89,9 @@ Result<RunConfig> parseRunnerOptions(const std::vector<std::string>& args) {
         }
     }
     if (!haveSuite) return usageError("--suite is required");
-    if (config.suite == Suite::kPdfjs && config.against != render::BackendKind::kNull)
-        return usageError("--against cpu takes its size from an expected image: pdfjs has none");
+    if (judgedByReferences(config.suite) && config.against != render::BackendKind::kNull)
+        return usageError("--against cpu takes its size from an expected image: " +
+                          std::string(suiteName(config.suite)) + " has none");
     if (config.nchannel && config.against == render::BackendKind::kNull)
         return usageError("--nchannel compares with --against cpu: the corpus images are RGB");
     return config;
