@@ -1,6 +1,6 @@
-// The resource walks of icc_space_installer.h. Every frame here holds plain values only (the
-// rule of mupdf.h): MuPDF calls that may raise run inside the fz_try of walkPageNoThrow, of
-// installProfile or of installOpaqueJpx.
+// The resource walk of icc_space_installer.h. Every frame here holds plain values only (the
+// rule of mupdf.h): MuPDF calls that may raise run inside the fz_try of
+// installPageResourcesNoThrow, of installProfile or of installOpaqueJpx.
 #include "icc_space_installer.h"
 
 #include "jpx_decoder.h"
@@ -20,15 +20,11 @@ namespace {
 constexpr int kMaxDepth = 32;
 constexpr int kMaxVisits = 100000;
 
-/// What a walk installs: ICC spaces, or opaque JPX images.
-enum class Installing : int { kIccSpaces, kOpaqueJpx };
-
 /// The walk's state. Trivially destructible on purpose.
 struct Walk {
     fz_context* ctx = nullptr;
     const IccSpaceSink* sink = nullptr;
-    Installing installing = Installing::kIccSpaces;
-    uint64_t maxJpxPixels = 0;        ///< kOpaqueJpx: the largest image decoded afresh
+    uint64_t maxJpxPixels = 0;        ///< the largest JPX image decoded afresh
     unsigned char* visited = nullptr; ///< one bit per object number below xrefLength
     int xrefLength = 0;
     int visitsLeft = kMaxVisits;
@@ -120,7 +116,7 @@ void installProfile(Walk* w, pdf_obj* key, pdf_obj* stream) {
 }
 
 void visitColorSpace(Walk* w, pdf_obj* cs, int depth) {
-    if (w->installing != Installing::kIccSpaces || !enter(w, cs, depth)) return;
+    if (!enter(w, cs, depth)) return;
     fz_context* ctx = w->ctx;
     if (pdf_is_stream(ctx, cs)) { // a bare profile stream, which MuPDF also reads as ICCBased
         installProfile(w, cs, cs);
@@ -251,7 +247,7 @@ void visitXObject(Walk* w, pdf_obj* xobject, int depth) {
         visitColorSpace(w, pdf_dict_geta(ctx, xobject, PDF_NAME(ColorSpace), PDF_NAME(CS)),
                         depth + 1);
         visitXObject(w, pdf_dict_get(ctx, xobject, PDF_NAME(SMask)), depth + 1);
-        if (w->installing == Installing::kOpaqueJpx) installOpaqueJpx(w, xobject);
+        installOpaqueJpx(w, xobject); // its space installed just above
         return;
     }
     visitResources(w, pdf_dict_get(ctx, xobject, PDF_NAME(Resources)), depth + 1);
@@ -320,51 +316,29 @@ void walkPage(Walk* w, pdf_obj* page) {
     visitAnnotations(w, pdf_dict_get(ctx, page, PDF_NAME(Annots)));
 }
 
-/// Walks `page` (a PDF page) with `walk` set up; false when a broken object stopped it.
-bool walkPageNoThrow(Walk& walk, fz_page* page) {
-    fz_context* ctx = walk.ctx;
+} // namespace
+
+void installPageResourcesNoThrow(fz_context* ctx, fz_page* page, const IccSpaceSink& sink,
+                                 uint64_t maxJpxPixels) {
     pdf_page* pdfPage = pdf_page_from_fz_page(ctx, page);
-    if (!pdfPage || !pdfPage->obj) return true;
-    int stopped = 0;
+    if (!pdfPage || !pdfPage->obj || !sink.installed || !sink.skipped) return;
+    Walk walk;
+    walk.ctx = ctx;
+    walk.sink = &sink;
+    walk.maxJpxPixels = maxJpxPixels;
     fz_var(walk.visited);
-    fz_var(stopped);
     fz_try(ctx) {
         walk.xrefLength = pdf_xref_len(ctx, pdfPage->doc);
         walk.visited = static_cast<unsigned char*>(
             fz_calloc(ctx, static_cast<size_t>(walk.xrefLength) / 8 + 1, 1));
         walkPage(&walk, pdfPage->obj);
     }
-    fz_always(ctx) {
-        fz_free(ctx, walk.visited);
-        walk.visited = nullptr;
-    }
-    fz_catch(ctx) { stopped = 1; }
-    return stopped == 0;
-}
-
-} // namespace
-
-void installIccSpacesNoThrow(fz_context* ctx, fz_page* page, const IccSpaceSink& sink) {
-    if (!sink.installed || !sink.skipped) return;
-    Walk walk;
-    walk.ctx = ctx;
-    walk.sink = &sink;
-    // A broken object stops the walk; the spaces installed so far stay, the rest fall back to
-    // their alternates as MuPDF would read them.
-    if (!walkPageNoThrow(walk, page))
+    fz_always(ctx) { fz_free(ctx, walk.visited); }
+    fz_catch(ctx) {
+        // A broken object stops the walk; the spaces and images installed so far stay, the
+        // rest are MuPDF's own (spaces fall back to their alternates).
         sink.skipped(sink.arg, "ICC profile search stopped by a broken object");
-}
-
-void installOpaqueJpxImagesNoThrow(fz_context* ctx, fz_page* page, const IccSpaceSink& sink,
-                                   uint64_t maxPixels) {
-    if (!sink.skipped) return;
-    Walk walk;
-    walk.ctx = ctx;
-    walk.sink = &sink;
-    walk.installing = Installing::kOpaqueJpx;
-    walk.maxJpxPixels = maxPixels;
-    if (!walkPageNoThrow(walk, page))
-        sink.skipped(sink.arg, "JPX image search stopped by a broken object");
+    }
 }
 
 } // namespace tessera::import

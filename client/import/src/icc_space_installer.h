@@ -22,7 +22,7 @@
 
 namespace tessera::import {
 
-/// Receives what installIccSpacesNoThrow finds. Neither call may throw or raise MuPDF errors.
+/// Receives what installPageResourcesNoThrow finds. Neither call may throw or raise MuPDF errors.
 struct IccSpaceSink {
     void* arg = nullptr;
     /// `cs` (n = the space's /N, type Gray, RGB or CMYK) now stands for an ICCBased space with
@@ -41,19 +41,15 @@ struct IccSpaceSink {
 /// Installs (see the file comment) the ICCBased spaces that `page` can use: those named by its
 /// resources and, recursively, by the resources of its form XObjects, patterns, shadings, soft
 /// masks, Type 3 fonts, images and annotation appearances, including alternates and bases of
-/// other spaces. Call after fz_load_page and before fz_run_page. Does nothing for documents
-/// other than PDF. Never raises MuPDF errors; a broken object is skipped.
-void installIccSpacesNoThrow(fz_context* ctx, fz_page* page, const IccSpaceSink& sink);
-
-/// Installs, in MuPDF's store under the image's object as above, an opaque decode of each JPX
-/// image of `page` (found by the same walk) whose codestream carries an opacity channel that
-/// its dictionary says to ignore: no /SMaskInData, or 0 (PDF 32000-1 Table 89). MuPDF 1.21
-/// applies the channel anyway (jpx_decoder.h). Images over `maxPixels` pixels, and those it
-/// cannot decode, stay MuPDF's, with a warning through sink.skipped. Call after
-/// installIccSpacesNoThrow (an image's ICCBased space must be in the store first) and before
-/// fz_run_page. Does nothing for documents other than PDF. Never raises MuPDF errors.
-void installOpaqueJpxImagesNoThrow(fz_context* ctx, fz_page* page, const IccSpaceSink& sink,
-                                   uint64_t maxPixels);
+/// other spaces. The same walk installs, under each image's object, an opaque decode of each JPX
+/// image whose codestream carries an opacity channel that its dictionary says to ignore: no
+/// /SMaskInData, or 0 (PDF 32000-1 Table 89), which MuPDF 1.21 applies anyway
+/// (jpx_decoder.h); images over `maxJpxPixels` pixels, and those it cannot decode, stay MuPDF's,
+/// the latter with a warning through sink.skipped. Call after fz_load_page and before
+/// fz_run_page. Does nothing for documents other than PDF. Never raises MuPDF errors; a broken
+/// object is skipped.
+void installPageResourcesNoThrow(fz_context* ctx, fz_page* page, const IccSpaceSink& sink,
+                                 uint64_t maxJpxPixels);
 
 /// Reports the document's output intent (PDF 32000-1 §14.11.5) to sink.outputIntent: the
 /// /DestOutputProfile of the catalog's /OutputIntents entry with /S /GTS_PDFX, else of the first

@@ -71,8 +71,8 @@ void runPage(fz_context* ctx, ImportJob* job, fz_document* doc, fz_page** page, 
     *dev = newImportDevice(ctx, job->translator);
     job->translator->begin(ctx, *dev, cookie, bounds);
     const IccSpaceSink sink = job->translator->iccSpaceSink();
-    installIccSpacesNoThrow(ctx, *page, sink); // before the run loads any color space
-    installOpaqueJpxImagesNoThrow(ctx, *page, sink, job->translator->maxJpxPixels());
+    // Before the run loads any color space or image.
+    installPageResourcesNoThrow(ctx, *page, sink, job->translator->maxJpxPixels());
     findOutputIntentNoThrow(ctx, *page, sink);
     *stage = kStageRun;
     fz_run_page(ctx, *page, *dev, fz_identity, cookie);

@@ -73,10 +73,10 @@ class PageTranslator {
     void beginTile(fz_rect area, fz_rect view, float xStep, float yStep, fz_matrix ctm);
     void endTile();
 
-    /// Where installIccSpacesNoThrow reports to: installed spaces go to the color mapper,
+    /// Where installPageResourcesNoThrow reports to: installed spaces go to the color mapper,
     /// skipped ones to the warnings. Call after begin(); the sink points at this translator.
     IccSpaceSink iccSpaceSink() noexcept;
-    /// The largest JPX image installOpaqueJpxImagesNoThrow decodes afresh: the page's image
+    /// The largest JPX image installPageResourcesNoThrow decodes afresh: the page's image
     /// pixel limit, at most what the importer keeps of an image (ImageConverter).
     uint64_t maxJpxPixels() const noexcept;
 

@@ -343,6 +343,11 @@ inline __m128i premultipliedBytes(__m128i y, __m128i alpha, const NChannelChunks
     return _mm_subs_epu8(y,
                          _mm_andnot_si128(k.alphaBytes, _mm_xor_si128(alpha, _mm_set1_epi8(-1))));
 }
+/// premultipliedBytes of two chunks, one per 128-bit lane (`alphaBytes`: k.alphaBytes in both).
+inline __m256i premultipliedBytes(__m256i y, __m256i alpha, __m256i alphaBytes) {
+    return _mm256_subs_epu8(
+        y, _mm256_andnot_si256(alphaBytes, _mm256_xor_si256(alpha, _mm256_set1_epi8(-1))));
+}
 
 /// Runs `chunk(l, aL, y, o)` over a row's 16-byte chunks: l the source's bytes, aL each byte's
 /// pixel alpha, y the destination's, o the opacity of each byte's pixel in 16-bit lanes
@@ -625,8 +630,8 @@ uint32_t complementedLayerRowAvx2(NChannelChunks k, uint32_t n, uint8_t* dst, co
         // this pair is stored, as forEachChunkLoop does.
         const size_t end = size_t(count) * n, step = k.bytes;
         const __m256i alpha = _mm256_broadcastsi128_si256(k.alpha);
-        const __m256i keepAlpha = _mm256_broadcastsi128_si256(k.alphaBytes);
-        const __m256i ones = _mm256_set1_epi8(-1), zero = _mm256_setzero_si256();
+        const __m256i alphaBytes = _mm256_broadcastsi128_si256(k.alphaBytes);
+        const __m256i zero = _mm256_setzero_si256();
         auto load2 = [&](const uint8_t* p) {
             return _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(p + step),
                                        reinterpret_cast<const __m128i*>(p));
@@ -640,8 +645,7 @@ uint32_t complementedLayerRowAvx2(NChannelChunks k, uint32_t n, uint8_t* dst, co
                 const __m256i l = load2(src + offset);
                 const __m256i aL = _mm256_shuffle_epi8(l, alpha);
                 if (!_mm256_testz_si256(aL, aL)) {
-                    const __m256i p = _mm256_subs_epu8(
-                        l, _mm256_andnot_si256(keepAlpha, _mm256_xor_si256(aL, ones)));
+                    const __m256i p = premultipliedBytes(l, aL, alphaBytes);
                     const __m256i lo = words.template operator()<Full>(
                         _mm256_unpacklo_epi8(p, zero), _mm256_unpacklo_epi8(aL, zero),
                         _mm256_unpacklo_epi8(y, zero));

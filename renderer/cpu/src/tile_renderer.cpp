@@ -73,6 +73,22 @@ template <typename T, int Channels> struct NChannelPixels {
     }
 };
 
+/// A clipped run's cover into `out`: one `coverage` × each byte of the clip mask's row `clip`.
+const uint8_t* clipCover(uint32_t coverage, const uint8_t* clip, uint32_t count, uint8_t* out) {
+    for (uint32_t i = 0; i < count; ++i)
+        out[i] = uint8_t(render::div255(coverage * clip[i]));
+    return out;
+}
+
+/// As above with a cover per pixel; `coverage` itself where there is no clip (`clip` null).
+const uint8_t* clipCover(const uint8_t* coverage, const uint8_t* clip, uint32_t count,
+                         uint8_t* out) {
+    if (clip == nullptr) return coverage;
+    for (uint32_t i = 0; i < count; ++i)
+        out[i] = uint8_t(render::div255(coverage[i] * clip[i]));
+    return out;
+}
+
 /// Composites a premultiplied solid color through coverage, and through the clip mask if any.
 template <typename Pixels> class SolidSink final : public CoverageSink {
   public:
@@ -86,18 +102,14 @@ template <typename Pixels> class SolidSink final : public CoverageSink {
         if (mClip == nullptr)
             return Pixels::span(dst, x1 - x0, mColor, coverage, mChannels, mPattern);
         const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
-        for (uint32_t i = 0; i < x1 - x0; ++i)
-            mScratch[i] = uint8_t(render::div255(coverage * clip[i]));
-        Pixels::mask(dst, mScratch, x1 - x0, mColor, mChannels);
+        Pixels::mask(dst, clipCover(coverage, clip, x1 - x0, mScratch), x1 - x0, mColor, mChannels);
     }
 
     void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
         uint8_t* dst = mOrigin + y * mStride + size_t(x0) * mPixelBytes;
         if (mClip == nullptr) return Pixels::mask(dst, coverage, count, mColor, mChannels);
         const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
-        for (uint32_t i = 0; i < count; ++i)
-            mScratch[i] = uint8_t(render::div255(coverage[i] * clip[i]));
-        Pixels::mask(dst, mScratch, count, mColor, mChannels);
+        Pixels::mask(dst, clipCover(coverage, clip, count, mScratch), count, mColor, mChannels);
     }
 
   private:
@@ -131,13 +143,8 @@ template <typename Pixels> class ShadedSink final : public CoverageSink {
     void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
         if (mRow.size() < size_t(count) * mPixelBytes) mRow.resize(size_t(count) * mPixelBytes);
         mShading.shadeRow(mOriginX + float(x0), mOriginY + float(y), count, mRow.data());
-        const uint8_t* cov = coverage;
-        if (mClip != nullptr) {
-            const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
-            for (uint32_t i = 0; i < count; ++i)
-                mScratch[i] = uint8_t(render::div255(coverage[i] * clip[i]));
-            cov = mScratch;
-        }
+        const uint8_t* clip = mClip ? mClip + size_t(y) * mClipStride + x0 : nullptr;
+        const uint8_t* cov = clipCover(coverage, clip, count, mScratch);
         Pixels::imageMask(mOrigin + y * mStride + size_t(x0) * mPixelBytes, mRow.data(), cov, count,
                           mChannels);
     }
@@ -171,22 +178,15 @@ class KnockoutSink final : public CoverageSink {
         if (mClip == nullptr) {
             if (coverage == 255) return mPaint.fill(dst, count);
             std::memset(mCover, int(coverage), count);
-        } else {
-            const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
-            for (uint32_t i = 0; i < count; ++i)
-                mCover[i] = uint8_t(render::div255(coverage * clip[i]));
+            return mPaint.cells(dst, mCover, count);
         }
-        mPaint.cells(dst, mCover, count);
+        mPaint.cells(dst, clipCover(coverage, mClip + size_t(y) * mClipStride + x0, count, mCover),
+                     count);
     }
 
     void cells(uint32_t y, uint32_t x0, uint32_t count, const uint8_t* coverage) override {
-        if (mClip != nullptr) {
-            const uint8_t* clip = mClip + size_t(y) * mClipStride + x0;
-            for (uint32_t i = 0; i < count; ++i)
-                mCover[i] = uint8_t(render::div255(coverage[i] * clip[i]));
-            coverage = mCover;
-        }
-        mPaint.cells(row(y, x0), coverage, count);
+        const uint8_t* clip = mClip ? mClip + size_t(y) * mClipStride + x0 : nullptr;
+        mPaint.cells(row(y, x0), clipCover(coverage, clip, count, mCover), count);
     }
 
   private:
@@ -277,10 +277,7 @@ class GeneralSink final : public CoverageSink {
   private:
     /// The integer paths' cover: `coverage` × `clip` (in mClipped), or `coverage` unclipped.
     const uint8_t* clipped(const uint8_t* coverage, const uint8_t* clip, uint32_t count) {
-        if (clip == nullptr) return coverage;
-        for (uint32_t i = 0; i < count; ++i)
-            mClipped[i] = uint8_t(render::div255(coverage[i] * clip[i]));
-        return mClipped;
+        return clipCover(coverage, clip, count, mClipped);
     }
 
     TileRenderer& mTile;
@@ -819,7 +816,7 @@ void TileRenderer::paint(const SceneGeometry& geometry, const PreparedCommand& c
         if (shading == nullptr && command.paint == dl::kNone) return;
         const uint8_t* color = shading == nullptr ? geometry.color(command.paint) : nullptr;
         // A transparent object still knocks out what is under it in a knockout group.
-        const bool knockout = mLayerDepth > 0 && mLayers[mLayerDepth - 1].knockout;
+        const bool knockout = mTopLayer != nullptr && mTopLayer->knockout;
         if (color != nullptr && isTransparent(color) && !knockout) return;
         mRaster.addPath(command.geometry, mOriginX, mOriginY, command.geometryBounds);
         if (color != nullptr && knockout && mCodec.eightBit() &&

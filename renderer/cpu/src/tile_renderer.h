@@ -73,18 +73,6 @@ class TileRenderer final : private RowObserver {
 
     /// Row `y` of the innermost open surface (a layer, or the tile) from column `x0`.
     SurfaceRow surfaceRow(uint32_t y, uint32_t x0);
-    /// Makes columns [x0, x1) of row y of the innermost surface ready to be painted (a lazy
-    /// layer's; the tile always is). Every writer calls it before it writes.
-    void touchRow(uint32_t y, uint32_t x0, uint32_t x1) {
-        // Rows outside the layer's rectangle hold stale extents: nothing writes there.
-        const Layer* layer = mTopLayer;
-        if (layer == nullptr || !layer->lazy ||
-            (layer->readyX0[y] <= x0 && x1 <= layer->readyX1[y]))
-            return;
-        touchLayerRow(mLayerDepth - 1, y, x0, x1);
-    }
-    /// Whether the innermost surface is a lazy layer (what paints it readies it: touchRow).
-    bool surfaceIsLazy() const { return mTopLayer != nullptr && mTopLayer->lazy; }
     const PixelCodec& codec() const { return mCodec; }
 
   private:
@@ -116,6 +104,19 @@ class TileRenderer final : private RowObserver {
     void clearPixels(uint8_t* row, uint32_t x0, uint32_t count);
     /// Clears rows y0..y1, columns x0..x1 of a tile-sized working buffer to transparent.
     void clearRect(uint8_t* pixels, uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1);
+    /// Makes columns [x0, x1) of row y of the innermost surface ready to be painted (a lazy
+    /// layer's; the tile always is): sweep() over a lazy layer (row()) and a closing layer's
+    /// composite (forEachCompositeRow) call it before they write.
+    void touchRow(uint32_t y, uint32_t x0, uint32_t x1) {
+        // Rows outside the layer's rectangle hold stale extents: nothing writes there.
+        const Layer* layer = mTopLayer;
+        if (layer == nullptr || !layer->lazy ||
+            (layer->readyX0[y] <= x0 && x1 <= layer->readyX1[y]))
+            return;
+        touchLayerRow(mLayerDepth - 1, y, x0, x1);
+    }
+    /// Whether the innermost surface is a lazy layer.
+    bool surfaceIsLazy() const { return mTopLayer != nullptr && mTopLayer->lazy; }
     /// touchRow for the layer at `depth`: a non-isolated layer's backdrop (its parent's pixels,
     /// or a knockout parent's backdrop) is made ready first.
     void touchLayerRow(uint32_t depth, uint32_t y, uint32_t x0, uint32_t x1);

@@ -100,18 +100,6 @@ class TesseraFrame {
     bool mPreparedOnce = false;
 };
 
-Status runTessera(const dl::DisplayList& list, const cli::OutputGeometry& geometry,
-                  const SceneBenchConfig& config, SceneBenchResult& result,
-                  std::vector<double>& times) {
-    auto renderer = makeRenderer(config, result);
-    if (!renderer) return renderer.status();
-    TesseraFrame frame(list, geometry, config, result.threads);
-    auto timed = timeFrames(config.iterations, [&] { return frame.render(**renderer); });
-    if (!timed) return timed.status();
-    times = std::move(timed).value();
-    return Status::ok();
-}
-
 Status runCairo(const dl::DisplayList& list, const cli::OutputGeometry& geometry,
                 const SceneBenchConfig& config, SceneBenchResult& result,
                 std::vector<double>& times) {
@@ -173,23 +161,27 @@ SceneBenchResult resultFor(const SceneBenchConfig& config, const std::string& sc
     return result;
 }
 
+/// A loaded scene and the output size its page takes.
+struct LoadedScene {
+    cli::LoadedDocument document;
+    cli::OutputGeometry geometry;
+};
+
 /// Loads `scene` (timed into result.importMs) and sizes it as `config` asks.
-Result<cli::LoadedDocument> loadScene(const SceneBenchConfig& config, const std::string& scene,
-                                      SceneBenchResult& result,
-                                      std::optional<cli::OutputGeometry>& geometry) {
+Result<LoadedScene> loadScene(const SceneBenchConfig& config, const std::string& scene,
+                              SceneBenchResult& result) {
     const auto importStart = Clock::now();
     auto document = cli::loadDocument(scene, 1);
     if (!document) return document.status();
     result.importMs = msSince(importStart);
     const bool defaultSize = !config.width && !config.height;
-    auto sized =
+    auto geometry =
         cli::computeOutputGeometry(document->list.page(), defaultSize ? 1920u : config.width,
                                    defaultSize ? 1080u : config.height, std::nullopt);
-    if (!sized) return sized.status();
-    geometry = *sized;
-    result.width = sized->width;
-    result.height = sized->height;
-    return document;
+    if (!geometry) return geometry.status();
+    result.width = geometry->width;
+    result.height = geometry->height;
+    return LoadedScene{std::move(document).value(), *geometry};
 }
 
 void keepStats(std::span<const double> times, SceneBenchResult& result) {
@@ -200,47 +192,17 @@ void keepStats(std::span<const double> times, SceneBenchResult& result) {
     result.madMs = stats.mad;
 }
 
-} // namespace
-
-Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config) {
-    SceneBenchResult result = resultFor(config, config.scene);
-    if (config.importOnly) {
-        result.importOnly = true;
-        result.backend = "none";
-        result.threads = 1;
-        std::vector<double> times;
-        TESSERA_RETURN_IF_ERROR(runImports(config, times));
-        keepStats(times, result);
-        result.importMs = result.medianMs;
-        return result;
-    }
-    std::optional<cli::OutputGeometry> geometry;
-    auto document = loadScene(config, config.scene, result, geometry);
-    if (!document) return document.status();
-    std::vector<double> times;
-    TESSERA_RETURN_IF_ERROR(config.engine == Engine::kCairo
-                                ? runCairo(document->list, *geometry, config, result, times)
-                                : runTessera(document->list, *geometry, config, result, times));
-    keepStats(times, result);
-    return result;
-}
-
-Result<std::vector<SceneBenchResult>> runInterleavedBench(const SceneBenchConfig& config) {
-    if (config.importOnly || config.engine != Engine::kTessera)
-        return Status(ErrorCode::kInvalidArgument,
-                      "interleaved scenes are Tessera renders: no --import-only, no Cairo");
-    std::vector<std::string> scenes = {config.scene};
-    scenes.insert(scenes.end(), config.alongside.begin(), config.alongside.end());
+/// Tessera renders of `scenes` in turn by one renderer: a warm-up frame of each, then
+/// `iterations` rounds of one frame of each; a result per scene, in order.
+Result<std::vector<SceneBenchResult>> benchTessera(const SceneBenchConfig& config,
+                                                   const std::vector<std::string>& scenes) {
     std::vector<SceneBenchResult> results;
-    std::vector<cli::LoadedDocument> documents;
-    std::vector<cli::OutputGeometry> geometries;
+    std::vector<LoadedScene> loaded;
     for (const std::string& scene : scenes) {
         results.push_back(resultFor(config, scene));
-        std::optional<cli::OutputGeometry> geometry;
-        auto document = loadScene(config, scene, results.back(), geometry);
-        if (!document) return document.status();
-        documents.push_back(std::move(document).value());
-        geometries.push_back(*geometry);
+        auto one = loadScene(config, scene, results.back());
+        if (!one) return one.status();
+        loaded.push_back(std::move(one).value());
     }
     auto renderer = makeRenderer(config, results.front());
     if (!renderer) return renderer.status();
@@ -248,7 +210,8 @@ Result<std::vector<SceneBenchResult>> runInterleavedBench(const SceneBenchConfig
     for (size_t i = 0; i < scenes.size(); ++i) {
         results[i].backend = results.front().backend;
         results[i].device = results.front().device;
-        frames.emplace_back(documents[i].list, geometries[i], config, results[i].threads);
+        frames.emplace_back(loaded[i].document.list, loaded[i].geometry, config,
+                            results[i].threads);
     }
     std::vector<std::vector<double>> times(scenes.size());
     for (uint32_t round = 0; round <= config.iterations; ++round)
@@ -260,6 +223,41 @@ Result<std::vector<SceneBenchResult>> runInterleavedBench(const SceneBenchConfig
     for (size_t i = 0; i < scenes.size(); ++i)
         keepStats(times[i], results[i]);
     return results;
+}
+
+} // namespace
+
+Result<SceneBenchResult> runSceneBench(const SceneBenchConfig& config) {
+    if (config.engine == Engine::kTessera && !config.importOnly) {
+        auto results = benchTessera(config, {config.scene});
+        if (!results) return results.status();
+        return std::move(results->front());
+    }
+    SceneBenchResult result = resultFor(config, config.scene);
+    std::vector<double> times;
+    if (config.importOnly) {
+        result.importOnly = true;
+        result.backend = "none";
+        result.threads = 1;
+        TESSERA_RETURN_IF_ERROR(runImports(config, times));
+        keepStats(times, result);
+        result.importMs = result.medianMs;
+        return result;
+    }
+    auto scene = loadScene(config, config.scene, result);
+    if (!scene) return scene.status();
+    TESSERA_RETURN_IF_ERROR(runCairo(scene->document.list, scene->geometry, config, result, times));
+    keepStats(times, result);
+    return result;
+}
+
+Result<std::vector<SceneBenchResult>> runInterleavedBench(const SceneBenchConfig& config) {
+    if (config.importOnly || config.engine != Engine::kTessera)
+        return Status(ErrorCode::kInvalidArgument,
+                      "interleaved scenes are Tessera renders: no --import-only, no Cairo");
+    std::vector<std::string> scenes = {config.scene};
+    scenes.insert(scenes.end(), config.alongside.begin(), config.alongside.end());
+    return benchTessera(config, scenes);
 }
 
 std::string formatJson(const SceneBenchResult& r) {

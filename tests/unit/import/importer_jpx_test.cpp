@@ -154,6 +154,14 @@ TEST(ImporterJpx, TheDecoderKeepsTheColorAndRefusesWhatItCannot) {
     EXPECT_TRUE(decodeJpxColor(reinterpret_cast<const uint8_t*>(five.data()), five.size(), 3, 5,
                                space, why))
         << why;
+    // Components: 32 decode, 33 are refused from the header.
+    for (const uint32_t components : {32u, 33u}) {
+        const std::string many = encodeJp2(1, 1, components, std::vector<uint8_t>(components, 128));
+        const auto decoded = decodeJpxColor(reinterpret_cast<const uint8_t*>(many.data()),
+                                            many.size(), 3, 1u << 20, space, why);
+        EXPECT_EQ(decoded.has_value(), components == 32) << components << ": " << why;
+    }
+    EXPECT_EQ(why, "JPX image with more components than the importer decodes");
     // Truncated data: OpenJPEG's error, no crash.
     why.clear();
     EXPECT_FALSE(decodeJpxColor(data, jp2.size() / 2, 3, 1u << 20, space, why));
